@@ -1,0 +1,35 @@
+"""Analytic walking-pattern generation for a planar biped (pure numpy).
+
+Eslami, Yousefi-Koma and Khadiv (2016): one-mass, three-mass and proposed
+(three-mass plus leg inertia) inverted-pendulum models, planned over a
+receding horizon of three steps. See ``../shared/paper/METHOD.md`` for the
+readings chosen where the paper is ambiguous; each is repeated in the module
+that implements it.
+"""
+
+from pattern.errors import InvalidParameterError, UnreachableError
+from pattern.generator import LEFT, RIGHT, GaitSample, WalkingPatternGenerator
+from pattern.joints import joint_targets
+from pattern.models import MODEL_NAMES, CoMModel, make_model
+from pattern.params import GRAVITY, GaitParams, RobotParams, StepCommand
+from pattern.scenarios import PAPER_SCENARIOS, Scenario, get_scenario
+
+__all__ = [
+    "GRAVITY",
+    "LEFT",
+    "MODEL_NAMES",
+    "PAPER_SCENARIOS",
+    "RIGHT",
+    "CoMModel",
+    "GaitParams",
+    "GaitSample",
+    "InvalidParameterError",
+    "RobotParams",
+    "Scenario",
+    "StepCommand",
+    "UnreachableError",
+    "WalkingPatternGenerator",
+    "get_scenario",
+    "joint_targets",
+    "make_model",
+]

@@ -1,0 +1,85 @@
+"""ZMP of the full rigid-body model (METHOD.md section 6): the paper's "actual ZMP".
+
+For links i with mass m_i, CoM (x_i, z_i), pitch theta_i and pitch inertia I_i
+about their CoM, with pitch about +y (see :mod:`pattern.params`):
+
+    x_zmp = [sum m_i (zddot_i + g) x_i - sum m_i xddot_i z_i - sum I_i thetaddot_i]
+            / sum m_i (zddot_i + g)
+
+The links are the body (at the hip, raised by ``torso_com_above_hip``), and
+each leg's thigh, shank and foot, placed by forward kinematics. Link
+accelerations come from second-order central differences of the sampled
+positions, so the time grid must be uniform and fine (1 ms is plenty).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from pattern.kinematics import leg_fk
+from pattern.params import GRAVITY, RobotParams
+
+
+def link_states(hip: np.ndarray, joints: np.ndarray, robot: RobotParams) -> list[tuple[float, float, np.ndarray, np.ndarray]]:
+    """(mass [kg], inertia [kg m^2], CoM (..., 2) [m], pitch (...,) [rad]) of every link.
+
+    Args:
+        hip: (..., 2) hip positions.
+        joints: (..., 6) joint angles, right leg then left.
+        robot: link parameters.
+    """
+    hip = np.asarray(hip, dtype=float)
+    body_com = hip + np.array([0.0, robot.torso_com_above_hip])
+    links = [(robot.body_mass, robot.torso_inertia, body_com, np.zeros(hip.shape[:-1]))]
+    for leg in (joints[..., :3], joints[..., 3:]):
+        pose = leg_fk(hip, leg, robot)
+        links += [
+            (robot.thigh_mass, robot.thigh_inertia, pose.thigh_com, pose.thigh_pitch),
+            (robot.shank_mass, robot.shank_inertia, pose.shank_com, pose.shank_pitch),
+            (robot.foot_mass, robot.foot_inertia, pose.foot_com, pose.foot_pitch),
+        ]
+    return links
+
+
+def zmp_from_links(
+    masses: np.ndarray, inertias: np.ndarray, com: np.ndarray, com_acc: np.ndarray, pitch_acc: np.ndarray
+) -> np.ndarray:
+    """The multibody ZMP x [m].
+
+    Args:
+        masses: (n_links,) [kg].
+        inertias: (n_links,) [kg m^2].
+        com: (..., n_links, 2) CoM positions [m].
+        com_acc: (..., n_links, 2) CoM accelerations [m/s^2].
+        pitch_acc: (..., n_links) pitch accelerations [rad/s^2].
+    """
+    vertical = masses * (com_acc[..., 1] + GRAVITY)
+    numerator = np.sum(vertical * com[..., 0] - masses * com_acc[..., 0] * com[..., 1] - inertias * pitch_acc, axis=-1)
+    return numerator / np.sum(vertical, axis=-1)
+
+
+def multibody_zmp(times: np.ndarray, hip: np.ndarray, joints: np.ndarray, robot: RobotParams) -> np.ndarray:
+    """Actual ZMP x [m] of the robot following hip and joint trajectories on a uniform time grid.
+
+    Args:
+        times: (n,) uniformly spaced times [s], n >= 3.
+        hip: (n, 2) hip positions (x, z) [m].
+        joints: (n, 6) joint angles [rad].
+        robot: link parameters.
+    """
+    dt = float(times[1] - times[0])
+    links = link_states(hip, joints, robot)
+    masses = np.array([m for m, _, _, _ in links])
+    inertias = np.array([i for _, i, _, _ in links])
+    com = np.stack([c for _, _, c, _ in links], axis=1)  # (n, links, 2)
+    pitch = np.stack([p for _, _, _, p in links], axis=1)  # (n, links)
+    com_acc = np.gradient(np.gradient(com, dt, axis=0, edge_order=2), dt, axis=0, edge_order=2)
+    pitch_acc = np.gradient(np.gradient(pitch, dt, axis=0, edge_order=2), dt, axis=0, edge_order=2)
+    return zmp_from_links(masses, inertias, com, com_acc, pitch_acc)
+
+
+def static_com_x(hip: np.ndarray, joints: np.ndarray, robot: RobotParams) -> np.ndarray:
+    """Whole-body CoM x [m] of a pose: where a static pose's ZMP must be."""
+    links = link_states(hip, joints, robot)
+    total = sum(m for m, _, _, _ in links)
+    return sum(m * c[..., 0] for m, _, c, _ in links) / total

@@ -1,0 +1,42 @@
+"""Small helpers for polynomials stored as coefficient vectors, lowest power first."""
+
+from __future__ import annotations
+
+import numpy as np
+
+DEGREE = 5
+"""Every polynomial in the planner is stored with DEGREE + 1 coefficients."""
+
+N_COEF = DEGREE + 1
+
+
+def derivative_matrix(n: int = N_COEF) -> np.ndarray:
+    """Matrix D with ``D @ c`` the coefficients of d/dt of the polynomial ``c``."""
+    d = np.zeros((n, n))
+    for i in range(1, n):
+        d[i - 1, i] = i
+    return d
+
+
+def shift_matrix(offset: float, scale: float, n: int = N_COEF) -> np.ndarray:
+    """Matrix S with ``(S @ c)(tau) = c(offset + scale * tau)``."""
+    s = np.zeros((n, n))
+    for j in range(n):  # column j: (offset + scale tau)^j expanded
+        row = np.polynomial.polynomial.polypow([offset, scale], j)
+        s[: len(row), j] = row
+    return s
+
+
+def powers(tau: float | np.ndarray, n: int = N_COEF) -> np.ndarray:
+    """Rows [tau^0, ..., tau^(n-1)], shape (..., n)."""
+    return np.asarray(tau, dtype=float)[..., None] ** np.arange(n)
+
+
+def evaluation_rows(tau: float | np.ndarray, n: int = N_COEF) -> np.ndarray:
+    """Rows that evaluate value, 1st and 2nd derivative at ``tau``: shape (..., 3, n)."""
+    tau = np.asarray(tau, dtype=float)[..., None]
+    k = np.arange(n)
+    value = tau**k
+    first = np.where(k >= 1, k * tau ** np.maximum(k - 1, 0), 0.0)
+    second = np.where(k >= 2, k * (k - 1) * tau ** np.maximum(k - 2, 0), 0.0)
+    return np.stack([value, first, second], axis=-2)

@@ -1,0 +1,84 @@
+"""The paper's four walking scenarios (METHOD.md section 7), by name.
+
+Each walk starts already walking (``start="walking"``) with 20 cm steps and
+the scenario's timing, then runs four steps:
+
+* step 0 is the last 20 cm step. It is planned at t = 0, and its horizon
+  already sees the two longer steps that follow; its DS, [T_ss, T_ss + T_ds],
+  opens the paper's evaluation window.
+* steps 1-3 have the new length (40 or 50 cm): the step length changes at
+  t = T_ss + T_ds, when the swing foot of step 1 lifts off.
+
+The evaluation window [T_ss, end] is one DS plus three full steps: 2.8 s for
+T_ss = 0.8 s and 2.2 s for T_ss = 0.6 s, with single-support midpoints at
+0.5, 1.4 and 2.3 s into the window for T_ss = 0.8 s, as in the paper's figures.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from pattern.errors import InvalidParameterError
+from pattern.params import StepCommand
+
+INITIAL_STEP_LENGTH = 0.2
+"""Step length before the change [m]."""
+
+DOUBLE_SUPPORT = 0.1
+"""T_ds of every paper scenario [s]."""
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A named walk.
+
+    Attributes:
+        name: e.g. ``"paper-40-0.8"``.
+        steps: the step commands.
+        initial_step_length: length of the steps already walked [m].
+        window_start: start of the evaluated window [s].
+        description: one line for tables and plots.
+    """
+
+    name: str
+    steps: tuple[StepCommand, ...]
+    initial_step_length: float
+    window_start: float
+    description: str
+
+    @property
+    def duration(self) -> float:
+        """Time from t = 0 to the end of the last step [s]."""
+        return sum(step.period for step in self.steps)
+
+
+def _paper(new_length_cm: int, single_support: float) -> Scenario:
+    before = StepCommand(INITIAL_STEP_LENGTH, single_support, DOUBLE_SUPPORT)
+    after = StepCommand(new_length_cm / 100, single_support, DOUBLE_SUPPORT)
+    return Scenario(
+        name=f"paper-{new_length_cm}-{single_support}",
+        steps=(before, after, after, after),
+        initial_step_length=INITIAL_STEP_LENGTH,
+        window_start=single_support,
+        description=f"step 20 -> {new_length_cm} cm, T_ss {single_support} s, T_ds {DOUBLE_SUPPORT} s",
+    )
+
+
+PAPER_SCENARIOS: dict[str, Scenario] = {
+    s.name: s for s in (_paper(40, 0.8), _paper(40, 0.6), _paper(50, 0.8), _paper(50, 0.6))
+}
+"""The paper's Tables 2-5, in order."""
+
+
+def get_scenario(name: str) -> Scenario:
+    """Look a paper scenario up by name.
+
+    Raises:
+        InvalidParameterError: unknown name.
+    """
+    try:
+        return PAPER_SCENARIOS[name]
+    except KeyError:
+        raise InvalidParameterError(
+            f"scenario={name!r} is unknown; valid scenarios are {', '.join(PAPER_SCENARIOS)}"
+        ) from None
