@@ -123,7 +123,9 @@ def particular_operator(model: CoMModel) -> np.ndarray:
 
 
 @lru_cache(maxsize=256)
-def horizon_gains(model: CoMModel, single: tuple[float, float, float], double: tuple[float, float, float]) -> HorizonGains:
+def horizon_gains(
+    model: CoMModel, single: tuple[float, float, float], double: tuple[float, float, float]
+) -> HorizonGains:
     """Solve the 18-condition system once for this model and these durations.
 
     Args:

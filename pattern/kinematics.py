@@ -70,7 +70,9 @@ def leg_ik(hip: np.ndarray, ankle: np.ndarray, robot: RobotParams) -> np.ndarray
     return np.stack([thigh, knee, -(thigh + knee)], axis=-1)
 
 
-def leg_ik_velocity(angles: np.ndarray, hip_velocity: np.ndarray, ankle_velocity: np.ndarray, robot: RobotParams) -> np.ndarray:
+def leg_ik_velocity(
+    angles: np.ndarray, hip_velocity: np.ndarray, ankle_velocity: np.ndarray, robot: RobotParams
+) -> np.ndarray:
     """Joint velocities [rad/s] for given hip and ankle velocities (x, z) [m/s], foot kept flat.
 
     Args:

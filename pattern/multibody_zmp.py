@@ -20,7 +20,9 @@ from pattern.kinematics import leg_fk
 from pattern.params import GRAVITY, RobotParams
 
 
-def link_states(hip: np.ndarray, joints: np.ndarray, robot: RobotParams) -> list[tuple[float, float, np.ndarray, np.ndarray]]:
+def link_states(
+    hip: np.ndarray, joints: np.ndarray, robot: RobotParams
+) -> list[tuple[float, float, np.ndarray, np.ndarray]]:
     """(mass [kg], inertia [kg m^2], CoM (..., 2) [m], pitch (...,) [rad]) of every link.
 
     Args:
@@ -82,4 +84,4 @@ def static_com_x(hip: np.ndarray, joints: np.ndarray, robot: RobotParams) -> np.
     """Whole-body CoM x [m] of a pose: where a static pose's ZMP must be."""
     links = link_states(hip, joints, robot)
     total = sum(m for m, _, _, _ in links)
-    return sum(m * c[..., 0] for m, _, c, _ in links) / total
+    return np.asarray(sum(m * c[..., 0] for m, _, c, _ in links) / total)

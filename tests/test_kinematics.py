@@ -1,0 +1,52 @@
+"""pattern.kinematics: IK/FK round trips and reachability."""
+
+import numpy as np
+import pytest
+
+from pattern.errors import UnreachableError
+from pattern.kinematics import leg_fk, leg_ik, leg_ik_velocity
+from pattern.params import RobotParams
+
+ROBOT = RobotParams()
+
+
+def test_fk_of_ik_is_identity():
+    """FK(IK(p)) = p over a grid of reachable ankle targets, feet flat, knee forward."""
+    rng = np.random.default_rng(1)
+    hip = np.column_stack([rng.uniform(-0.3, 0.3, 500), np.full(500, 0.6)])
+    ankle = np.column_stack([rng.uniform(-0.3, 0.3, 500), rng.uniform(0.12, 0.2, 500)])
+    q = leg_ik(hip, ankle, ROBOT)
+    pose = leg_fk(hip, q, ROBOT)
+    np.testing.assert_allclose(pose.ankle, ankle, atol=1e-12)
+    np.testing.assert_allclose(pose.foot_pitch, 0.0, atol=1e-12)
+    assert np.all(q[:, 1] > 0)  # knee flexed forward
+    assert np.all(pose.knee[:, 0] > hip[:, 0] + (ankle[:, 0] - hip[:, 0]) * 0.5 - 1e-9)
+
+
+def test_unreachable_target_raises():
+    """A target beyond the leg's reach raises a ValueError, never returns NaN."""
+    with pytest.raises(ValueError, match="out of reach"):
+        leg_ik(np.array([0.0, 0.6]), np.array([0.7, 0.12]), ROBOT)
+    with pytest.raises(UnreachableError):
+        leg_ik(np.array([0.0, 0.6]), np.array([0.0, 0.6]), ROBOT)
+    with pytest.raises(UnreachableError):
+        leg_ik(np.array([0.0, 0.6]), np.array([np.nan, 0.12]), ROBOT)
+
+
+def test_ik_velocity_matches_finite_difference():
+    """Joint velocities from the Jacobian equal the derivative of IK along a path."""
+    t = np.linspace(0, 1, 2001)
+    hip = np.column_stack([0.3 * t, np.full_like(t, 0.6)])
+    ankle = np.column_stack([0.1 + 0.2 * np.sin(t), 0.12 + 0.05 * t**2])
+    q = leg_ik(hip, ankle, ROBOT)
+    qd = leg_ik_velocity(
+        q, np.column_stack([np.full_like(t, 0.3), 0 * t]), np.column_stack([0.2 * np.cos(t), 0.1 * t]), ROBOT
+    )
+    np.testing.assert_allclose(np.gradient(q, t, axis=0)[5:-5], qd[5:-5], atol=1e-5)
+
+
+def test_standing_pose_geometry():
+    """Ankle below the hip: the thigh leans forward, the shank back, symmetric about the knee."""
+    q = leg_ik(np.array([0.0, 0.6]), np.array([0.0, 0.12]), ROBOT)
+    assert q[0] == pytest.approx(-q[1] / 2)
+    assert q[2] == pytest.approx(-(q[0] + q[1]))

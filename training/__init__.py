@@ -1,0 +1,1 @@
+"""Command-line tools: replication, training, evaluation and benchmarks (``resgait``)."""

@@ -1,0 +1,70 @@
+"""``resgait replicate``: the paper's Tables 2-5 and Figs. 5-9, recomputed."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from pattern.models import MODEL_NAMES
+from pattern.replication import ZmpComparison, compare_zmp
+from pattern.scenarios import PAPER_SCENARIOS
+from training.paper_results import PAPER_MSE_CM2
+
+METRIC_KEYS = ("mse_cm2", "mse_ss_cm2", "mse_ds_cm2", "max_abs_err_cm")
+
+
+def run_replication() -> tuple[dict, dict[str, dict[str, ZmpComparison]]]:
+    """All scenarios x models. Returns (the JSON-ready results, the raw comparisons)."""
+    results: dict = {"scenarios": {}}
+    comparisons: dict[str, dict[str, ZmpComparison]] = {}
+    for name, scenario in PAPER_SCENARIOS.items():
+        comparisons[name] = {model: compare_zmp(scenario, model) for model in MODEL_NAMES}
+        entry = {model: comp.metrics() for model, comp in comparisons[name].items()}
+        for model, comp in comparisons[name].items():
+            entry[model]["min_support_margin_cm"] = comp.support_margin_cm()
+        entry["paper"] = PAPER_MSE_CM2[name]
+        results["scenarios"][name] = entry
+    return results, comparisons
+
+
+def format_table(results: dict) -> str:
+    """Our mean-square errors next to the paper's, one block per scenario."""
+    lines = []
+    header = f"{'model':<11} {'MSE whole':>10} {'(paper)':>8} {'MSE SS':>8} {'(paper)':>8} {'MSE DS':>8} {'(paper)':>8}"
+    header += f" {'max|e| cm':>10} {'margin cm':>10}"
+    for name, entry in results["scenarios"].items():
+        lines += ["", f"{name}: {PAPER_SCENARIOS[name].description}   [mean-square ZMP error, cm^2]", header]
+        for model in MODEL_NAMES:
+            ours, paper = entry[model], entry["paper"][model]
+            lines.append(
+                f"{model:<11} {ours['mse_cm2']:>10.2f} {paper['mse_cm2']:>8.2f} {ours['mse_ss_cm2']:>8.2f} "
+                f"{paper['mse_ss_cm2']:>8.2f} {ours['mse_ds_cm2']:>8.2f} {paper['mse_ds_cm2']:>8.2f} "
+                f"{ours['max_abs_err_cm']:>10.2f} {ours['min_support_margin_cm']:>10.2f}"
+            )
+        order = sorted(MODEL_NAMES, key=lambda m: -entry[m]["mse_cm2"])
+        holds = order == ["one_mass", "three_mass", "proposed"]
+        lines.append(f"ordering one_mass > three_mass > proposed: {'holds' if holds else 'DOES NOT hold'}")
+    return "\n".join(lines)
+
+
+def main(out: str | None, json_path: str | None) -> int:
+    """Run, print, and optionally write figures and JSON."""
+    results, comparisons = run_replication()
+    print(format_table(results))
+    if out:
+        from training.plots import plot_model_errors, plot_replication
+
+        out_dir = Path(out)
+        out_dir.mkdir(parents=True, exist_ok=True)
+        for fig_no, (name, comps) in enumerate(comparisons.items(), start=5):
+            plot_replication(
+                comps, f"Fig. {fig_no}: {PAPER_SCENARIOS[name].description}", out_dir / f"fig{fig_no}_{name}.png"
+            )
+        plot_model_errors(comparisons, out_dir / "fig9_model_errors.png")
+        print(f"\nfigures written to {out_dir}/")
+    if json_path:
+        path = Path(json_path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(json.dumps(results, indent=2))
+        print(f"results written to {path}")
+    return 0
