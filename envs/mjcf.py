@@ -1,0 +1,210 @@
+"""Generate the biped's MJCF from :class:`pattern.RobotParams`: one source of truth for the numbers.
+
+Run ``python -m envs.mjcf`` to rewrite ``envs/assets/biped.xml`` (a test checks
+that the committed file is what this module generates). ``scene.xml`` adds
+the floor, light and sky and includes ``biped.xml``.
+
+Physical choices for an 82 kg humanoid (documented in ``envs/assets/README.md``):
+
+* timestep 2 ms with the implicit-fast integrator;
+* integrated-velocity servos (``intvelocity``): the control is the target
+  joint velocity, MuJoCo integrates it into the position target (the
+  actuator's activation) at every physics step, and the servo tracks that
+  target: kp 20000 N m/rad on hips and knees and 10000 on ankles,
+  kv 100 / 100 / 50 N m s/rad, torque limits 400 / 400 / 300 N m (stiff,
+  harmonic-drive-like servos: softer ones let the stance leg sag enough for
+  the swing foot to touch down early; a larger kv is unstable at 2 ms);
+* joint damping 2 N m s/rad and armature 0.05 kg m^2 (geared-motor scale);
+* foot-floor friction 1.0, box feet foot_length x 0.10 m x 0.04 m sole plates.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import mujoco
+
+from envs import names
+from pattern.params import RobotParams
+
+ASSETS = Path(__file__).parent / "assets"
+BIPED_XML = ASSETS / "biped.xml"
+SCENE_XML = ASSETS / "scene.xml"
+
+
+@dataclass(frozen=True)
+class ActuatorGains:
+    """Position-servo gains per joint kind: (hip, knee, ankle).
+
+    Attributes:
+        kp: stiffness [N m/rad].
+        kv: damping on joint velocity [N m s/rad].
+        torque_limit: force range [N m].
+    """
+
+    kp: tuple[float, float, float] = (20000.0, 20000.0, 10000.0)
+    kv: tuple[float, float, float] = (100.0, 100.0, 50.0)
+    torque_limit: tuple[float, float, float] = (400.0, 400.0, 300.0)
+
+
+JOINT_RANGES = {"hip": (-1.6, 1.2), "knee": (0.0, 2.6), "ankle": (-1.2, 1.2)}
+"""Joint limits [rad]. Hip pitch positive moves the thigh's lower end back."""
+
+LEG_OFFSET_Y = 0.1
+"""Lateral hip offset [m]; visual only, the model is planar."""
+
+SOLE_THICKNESS = 0.04
+SOLE_WIDTH = 0.10
+
+
+def _inertial(pos: tuple[float, float, float], mass: float, pitch_inertia: float) -> str:
+    # Planar model: only the pitch (y) inertia matters. The x and z inertias equal it, so they are plausible.
+    i = max(pitch_inertia, 1e-6)
+    m = max(mass, 1e-6)
+    return (
+        f'<inertial pos="{pos[0]:.6g} {pos[1]:.6g} {pos[2]:.6g}" mass="{m:.6g}" diaginertia="{i:.6g} {i:.6g} {i:.6g}"/>'
+    )
+
+
+def _leg(side: str, robot: RobotParams, y: float) -> str:
+    l1, l2, h0 = robot.thigh_length, robot.shank_length, robot.ankle_height
+    toe, heel = robot.ankle_to_toe, robot.ankle_to_heel
+    sole_x = (toe - heel) / 2
+    return f"""
+      <body name="{side}_thigh" pos="0 {y:.4g} 0">
+        <joint name="{side}_hip" class="hip"/>
+        {_inertial((0.0, 0.0, -robot.thigh_com_fraction * l1), robot.thigh_mass, robot.thigh_inertia)}
+        <geom name="{side}_thigh" class="limb" fromto="0 0 0 0 0 {-l1:.6g}" size="0.06"/>
+        <body name="{side}_shank" pos="0 0 {-l1:.6g}">
+          <joint name="{side}_knee" class="knee"/>
+          {_inertial((0.0, 0.0, -robot.shank_com_fraction * l2), robot.shank_mass, robot.shank_inertia)}
+          <geom name="{side}_shank" class="limb" fromto="0 0 0 0 0 {-l2:.6g}" size="0.045"/>
+          <body name="{side}_foot" pos="0 0 {-l2:.6g}">
+            <joint name="{side}_ankle" class="ankle"/>
+            {_inertial((robot.foot_com_forward, 0.0, -h0 / 2), robot.foot_mass, robot.foot_inertia)}
+            <site name="{side}_ankle" size="0.015"/>
+            <geom name="{side}_ankle_link" class="visual" fromto="0 0 0 0 0 {-(h0 - SOLE_THICKNESS):.6g}" size="0.03"/>
+            <geom name="{side}_sole" class="sole" pos="{sole_x:.6g} 0 {-(h0 - SOLE_THICKNESS / 2):.6g}"
+              size="{robot.foot_length / 2:.6g} {SOLE_WIDTH / 2:.6g} {SOLE_THICKNESS / 2:.6g}"/>
+          </body>
+        </body>
+      </body>"""
+
+
+def biped_xml(robot: RobotParams | None = None, gains: ActuatorGains | None = None) -> str:
+    """The robot's MJCF (no floor): planar root, three hinges per leg, box feet, position servos."""
+    robot = robot or RobotParams()
+    gains = gains or ActuatorGains()
+    joint_defaults = "\n".join(
+        f"""    <default class="{kind}">
+      <joint range="{JOINT_RANGES[kind][0]} {JOINT_RANGES[kind][1]}"/>
+      <intvelocity kp="{gains.kp[i]:g}" kv="{gains.kv[i]:g}"
+        forcerange="{-gains.torque_limit[i]:g} {gains.torque_limit[i]:g}"
+        actrange="{JOINT_RANGES[kind][0]} {JOINT_RANGES[kind][1]}"/>
+    </default>"""
+        for i, kind in enumerate(names.LEG_JOINTS)
+    )
+    legs = "".join(_leg(side, robot, y) for side, y in zip(names.SIDES, (-LEG_OFFSET_Y, LEG_OFFSET_Y)))
+    actuators = "\n".join(
+        f'    <intvelocity name="{joint}" joint="{joint}" class="{joint.split("_")[1]}"/>' for joint in names.JOINTS
+    )
+    hip_z = robot.hip_height
+    return f"""<!-- Generated by `python -m envs.mjcf` from pattern.RobotParams; do not edit by hand. -->
+<mujoco model="residual_gait_biped">
+  <compiler angle="radian" autolimits="true"/>
+  <option timestep="0.002" integrator="implicitfast"/>
+
+  <default>
+    <joint type="hinge" axis="0 1 0" damping="2" armature="0.05"/>
+    <geom contype="0" conaffinity="0" density="0" rgba="0.55 0.6 0.7 1"/>
+{joint_defaults}
+    <default class="visual">
+      <geom type="capsule" group="2"/>
+    </default>
+    <default class="limb">
+      <geom type="capsule" group="3" contype="1" conaffinity="0" rgba="0.55 0.6 0.7 1"/>
+    </default>
+    <default class="sole">
+      <geom type="box" group="3" contype="1" conaffinity="0" friction="1.0 0.02 0.001" rgba="0.3 0.3 0.35 1"/>
+    </default>
+  </default>
+
+  <worldbody>
+    <body name="{names.TORSO}" pos="0 0 0">
+      <camera name="{names.TRACKING_CAMERA}" mode="trackcom" pos="0 -2.6 0.1" xyaxes="1 0 0 0 0 1"/>
+      <joint name="root_x" type="slide" axis="1 0 0" damping="0" armature="0" limited="false"/>
+      <joint name="root_z" type="slide" axis="0 0 1" damping="0" armature="0" limited="false"/>
+      <joint name="root_pitch" type="hinge" axis="0 1 0" damping="0" armature="0" limited="false"/>
+      {_inertial((0.0, 0.0, robot.torso_com_above_hip), robot.body_mass, robot.torso_inertia)}
+      <site name="hip" size="0.02"/>
+      <geom name="torso" class="limb" fromto="0 0 0.05 0 0 0.5" size="0.12"/>
+      <geom name="pelvis" class="limb" fromto="0 {-LEG_OFFSET_Y} 0 0 {LEG_OFFSET_Y} 0" size="0.06"/>{legs}
+    </body>
+  </worldbody>
+
+  <actuator>
+{actuators}
+  </actuator>
+
+  <sensor>
+    <framepos name="torso_position" objtype="site" objname="hip"/>
+    <framepos name="right_ankle_position" objtype="site" objname="right_ankle"/>
+    <framepos name="left_ankle_position" objtype="site" objname="left_ankle"/>
+  </sensor>
+
+  <keyframe>
+    <!-- Standing: hip at z_B = {hip_z} m straight above both ankles, feet flat. Written by envs.mjcf. -->
+    <key name="{names.HOME_KEYFRAME}" qpos="{_home_qpos(robot)}" act="{_home_qpos(robot, joints_only=True)}"/>
+  </keyframe>
+</mujoco>
+"""
+
+
+def _home_qpos(robot: RobotParams, joints_only: bool = False) -> str:
+    import numpy as np
+
+    from pattern.kinematics import leg_ik
+
+    leg = leg_ik(np.array([0.0, robot.hip_height]), np.array([0.0, robot.ankle_height]), robot)
+    joints = list(leg) * 2
+    values = joints if joints_only else [0.0, robot.hip_height, 0.0, *joints]
+    return " ".join(f"{v:.6f}" for v in values)
+
+
+SCENE = """<mujoco model="residual_gait_scene">
+  <include file="biped.xml"/>
+  <statistic center="0 0 0.5" extent="1.6"/>
+  <visual>
+    <headlight diffuse="0.6 0.6 0.6" ambient="0.3 0.3 0.3" specular="0 0 0"/>
+    <global azimuth="90" elevation="-10" offwidth="1280" offheight="720"/>
+  </visual>
+  <asset>
+    <texture type="skybox" builtin="gradient" rgb1="0.3 0.5 0.7" rgb2="0 0 0" width="512" height="3072"/>
+    <texture type="2d" name="groundplane" builtin="checker" mark="edge" rgb1="0.2 0.3 0.4" rgb2="0.1 0.2 0.3"
+      markrgb="0.8 0.8 0.8" width="300" height="300"/>
+    <material name="groundplane" texture="groundplane" texuniform="true" texrepeat="5 5" reflectance="0.2"/>
+  </asset>
+  <worldbody>
+    <light pos="0 0 3" dir="0 0 -1" directional="true"/>
+    <geom name="floor" size="0 0 0.05" type="plane" material="groundplane" contype="0" conaffinity="1"
+      friction="1.0 0.02 0.001"/>
+  </worldbody>
+</mujoco>
+"""
+
+
+def load_model(robot: RobotParams | None = None, gains: ActuatorGains | None = None) -> mujoco.MjModel:
+    """Compile the scene for these parameters (the robot file is passed to MuJoCo as an in-memory asset)."""
+    return mujoco.MjModel.from_xml_string(SCENE, assets={"biped.xml": biped_xml(robot, gains).encode()})
+
+
+def write_assets() -> None:
+    """Rewrite ``envs/assets/biped.xml`` and ``scene.xml`` from the default parameters."""
+    BIPED_XML.write_text(biped_xml())
+    SCENE_XML.write_text(SCENE)
+
+
+if __name__ == "__main__":
+    write_assets()
+    print(f"wrote {BIPED_XML} and {SCENE_XML}")

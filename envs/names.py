@@ -1,0 +1,22 @@
+"""MJCF names used by the env, in one place (dm_control style)."""
+
+from __future__ import annotations
+
+SIDES = ("right", "left")
+"""Leg order everywhere: matches pattern.RIGHT = 0, pattern.LEFT = 1."""
+
+ROOT_JOINTS = ("root_x", "root_z", "root_pitch")
+LEG_JOINTS = ("hip", "knee", "ankle")
+JOINTS = tuple(f"{side}_{joint}" for side in SIDES for joint in LEG_JOINTS)
+"""The six actuated joints, in the order of pattern's joint arrays and of the action."""
+
+ACTUATORS = JOINTS
+"""Actuators are named after their joints."""
+
+TORSO = "torso"
+FOOT_BODIES = tuple(f"{side}_foot" for side in SIDES)
+FOOT_GEOMS = tuple(f"{side}_sole" for side in SIDES)
+ANKLE_SITES = tuple(f"{side}_ankle" for side in SIDES)
+FLOOR = "floor"
+TRACKING_CAMERA = "track"
+HOME_KEYFRAME = "home"

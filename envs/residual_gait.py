@@ -1,0 +1,617 @@
+"""``ResidualGait-v0``: a MuJoCo biped driven by the paper's analytic planner plus a learned residual."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import gymnasium as gym
+import mujoco
+import numpy as np
+from gymnasium import spaces
+
+from envs import names
+from envs.contact import ContactReading, FootContactSensor
+from envs.mjcf import ActuatorGains, load_model
+from envs.random_walk import sample_walk
+from pattern.errors import InvalidParameterError, require_range
+from pattern.generator import STARTS, GaitSample, WalkingPatternGenerator
+from pattern.joints import joint_targets
+from pattern.models import MODEL_NAMES
+from pattern.params import GaitParams, RobotParams, StepCommand
+from pattern.scenarios import PAPER_SCENARIOS
+
+OBS_LAYOUT: tuple[tuple[str, int], ...] = (
+    ("phase_cos", 1),
+    ("phase_sin", 1),
+    ("double_support", 1),
+    ("stance_is_left", 1),
+    ("joint_pos", 6),
+    ("joint_vel", 6),
+    ("nominal_pos", 6),
+    ("nominal_vel", 6),
+    ("torso_pitch", 1),
+    ("torso_pitch_rate", 1),
+    ("torso_height", 1),
+    ("base_vel_x", 1),
+    ("base_vel_z", 1),
+    ("body_x_error", 1),
+    ("body_vel_error", 1),
+    ("joint_error", 6),
+    ("zmp_measured", 1),
+    ("zmp_desired", 1),
+    ("zmp_error_recent", 1),
+    ("foot_contact", 2),
+    ("next_step", 3),
+    ("previous_action", 6),
+)
+"""Observation blocks in order: (name, size). The class docstring's table documents them."""
+
+OBS_SLICES: dict[str, slice] = {}
+_start = 0
+for _name, _size in OBS_LAYOUT:
+    OBS_SLICES[_name] = slice(_start, _start + _size)
+    _start += _size
+OBS_SIZE = _start
+
+REWARD_TERMS = ("zmp", "tracking", "pitch", "action", "smoothness", "alive")
+TERMINATION_REASONS = ("none", "torso_height", "torso_pitch", "body_contact", "non_finite_state", "mujoco_warning")
+
+TORSO_HEIGHT_RANGE = (0.40, 0.85)
+"""Hip height outside this range [m] ends the episode as a fall."""
+TORSO_PITCH_LIMIT = 0.6
+"""|torso pitch| above this [rad] ends the episode as a fall."""
+CONTACT_FORCE_MIN = 1.0
+"""A sole with less normal force [N] counts as not in contact."""
+ZMP_ERROR_MEMORY = 0.9
+"""Per-step decay of the recent-ZMP-error average in the observation."""
+
+
+class ResidualGaitEnv(gym.Env):
+    """A planar 82 kg biped walking on the paper's analytic gait, with a residual on its joint targets.
+
+    The walking-pattern generator of ``pattern`` runs inside the env. It replans
+    at the start of every step (receding horizon over three steps) and gives the
+    nominal joint targets ``q_nom(t)``. Each control step sets the joint
+    servos' targets to ``q_nom + residual_scale * action`` (the targets then
+    move with the plan's velocity until the next control step, with a velocity
+    feed-forward), so ``action = 0`` is exactly the nominal baseline.
+
+    ## Action Space
+    ``Box(-1, 1, (6,), float32)``: residuals for right hip, knee, ankle, left
+    hip, knee, ankle, scaled by ``residual_scale`` [rad]. An action of another
+    shape, or a non-finite one, raises ``ValueError``.
+
+    ## Observation Space
+    ``Box(-inf, inf, (55,), float32)``. Positions are world x relative to the
+    stance ankle where noted; "stance" is the rear foot in double support.
+
+    | index | name | unit | meaning |
+    |---|---|---|---|
+    | 0 | phase_cos | - | cos(2 pi phase), phase = fraction of the current step |
+    | 1 | phase_sin | - | sin(2 pi phase) |
+    | 2 | double_support | - | 1 in double support, 0 in single support |
+    | 3 | stance_is_left | - | 1 if the stance foot is the left one |
+    | 4-9 | joint_pos | rad | joint angles, right hip, knee, ankle, left hip, knee, ankle |
+    | 10-15 | joint_vel | rad/s | joint velocities |
+    | 16-21 | nominal_pos | rad | planner's joint targets q_nom |
+    | 22-27 | nominal_vel | rad/s | planner's joint velocities |
+    | 28 | torso_pitch | rad | torso pitch, positive leaning forward |
+    | 29 | torso_pitch_rate | rad/s | torso pitch rate |
+    | 30 | torso_height | m | hip height above the floor |
+    | 31 | base_vel_x | m/s | hip forward velocity |
+    | 32 | base_vel_z | m/s | hip vertical velocity |
+    | 33 | body_x_error | m | hip x minus planned hip x |
+    | 34 | body_vel_error | m/s | hip x velocity minus planned |
+    | 35-40 | joint_error | rad | joint angles minus q_nom |
+    | 41 | zmp_measured | m | measured ZMP relative to the stance ankle (0 without contact) |
+    | 42 | zmp_desired | m | desired ZMP relative to the stance ankle |
+    | 43 | zmp_error_recent | m | exponential average (decay 0.9 per step) of the ZMP error |
+    | 44-45 | foot_contact | - | 1 if the right / left sole carries more than 1 N |
+    | 46-48 | next_step | m, s, s | upcoming step command: length, T_ss, T_ds |
+    | 49-54 | previous_action | - | the previous action |
+
+    ## Rewards
+    ``reward = zmp + tracking + pitch + action + smoothness + alive`` with
+
+    * ``zmp = zmp_weight * exp(-(e_zmp / zmp_sigma)^2)``, e_zmp the measured
+      minus desired ZMP [m] (0 when no foot touches the floor);
+    * ``tracking = tracking_weight * exp(-(|q - q_nom|^2 / tracking_joint_sigma^2
+      + (x - x_nom)^2 / tracking_body_sigma^2))``;
+    * ``pitch = pitch_weight * exp(-(pitch / pitch_sigma)^2)``;
+    * ``action = -action_weight * mean(a^2)``, in [-action_weight, 0];
+    * ``smoothness = -smoothness_weight * mean((a - a_prev)^2) / 4``, in
+      [-smoothness_weight, 0];
+    * ``alive = alive_weight``.
+
+    Every term is bounded and ``alive_weight > action_weight +
+    smoothness_weight`` is enforced, so a surviving step always earns more than
+    ending the episode: falling never pays. Each term is in ``info`` as
+    ``reward_<name>``; they add up to the reward exactly.
+
+    ## Starting State
+    ``start="walking"`` (default, as in the paper): the robot is mid-walk at
+    the start of a single support, in the planner's pose and velocity for the
+    walk already under way. ``start="rest"``: standing in the ``home`` pose
+    (feet together) for ``rest_duration`` seconds, then walking from rest.
+    Uniform noise of half-width ``reset_noise_scale`` is added to joint angles
+    [rad] and joint velocities [rad/s].
+
+    ## Episode End
+    Termination (``info["termination_reason"]``): ``torso_height`` (hip height
+    outside [0.40, 0.85] m), ``torso_pitch`` (|pitch| > 0.6 rad),
+    ``body_contact`` (a body other than a foot touches the floor),
+    ``non_finite_state`` or ``mujoco_warning`` (the physics diverged; MuJoCo
+    would otherwise reset silently; ``info["mujoco_warning"]`` names it).
+    Truncation: the scenario's walk is complete (``info["walk_complete"]``), or
+    the ``TimeLimit`` of ``max_episode_steps=1500`` (15 s) ends it.
+
+    ## Info
+    ``zmp_measured`` (centre of pressure of the foot-floor contact forces, from
+    ``mujoco.mj_contactForce``, world x [m], NaN in flight), ``zmp_desired``
+    (the planned ZMP mapped onto the actual feet: offset from the support ankle
+    in single support, the same fraction between the actual ankles in double
+    support), ``zmp_error`` (their difference, NaN in flight),
+    ``support_phase`` (``"single"`` / ``"double"``), ``support_min`` /
+    ``support_max`` (x extent of the soles in contact [m]), ``phase``,
+    ``step_index``, ``time`` [s], ``base_velocity`` [m/s], ``commanded_speed``
+    [m/s], the ``reward_<name>`` terms and ``termination_reason``.
+
+    ## Arguments
+    | argument | default | meaning |
+    |---|---|---|
+    | model | "proposed" | CoM model of the planner: "one_mass", "three_mass", "proposed" |
+    | scenario | "random" | "random" (``envs.random_walk``), a paper name ("paper-40-0.8", ...), or steps |
+    | start | "walking" | "walking" or "rest" |
+    | rest_duration | 0.5 | standing time before a rest start [s] |
+    | residual_scale | 0.1 | joint residual per unit action [rad], in (0, 0.5] |
+    | frame_skip | 5 | physics steps (2 ms) per control step: 100 Hz control |
+    | zmp_weight, zmp_sigma | 1.0, 0.05 | ZMP term weight and kernel width [m] |
+    | tracking_weight, tracking_joint_sigma, tracking_body_sigma | 0.5, 0.15, 0.05 | tracking term [rad], [m] |
+    | pitch_weight, pitch_sigma | 0.3, 0.1 | torso pitch term [rad] |
+    | action_weight, smoothness_weight | 0.05, 0.05 | action penalties |
+    | alive_weight | 0.5 | per-step survival reward |
+    | reset_noise_scale | 0.005 | initial joint noise [rad], [rad/s] |
+    | domain_randomization | False | per reset: masses x U(0.9, 1.1), friction x U(0.7, 1.3), gains x U(0.8, 1.2) |
+    | render_mode | None | "human" or "rgb_array" |
+    | width, height | 640, 480 | rgb_array image size [px] |
+
+    Steps are ``StepCommand`` objects or (length [m], T_ss [s], T_ds [s]) tuples.
+
+    ## Version History
+    * v0: initial release.
+    """
+
+    metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 100}
+
+    def __init__(
+        self,
+        model: str = "proposed",
+        scenario: str | Sequence[StepCommand | Sequence[float]] = "random",
+        start: str = "walking",
+        rest_duration: float = 0.5,
+        residual_scale: float = 0.1,
+        frame_skip: int = 5,
+        zmp_weight: float = 1.0,
+        zmp_sigma: float = 0.05,
+        tracking_weight: float = 0.5,
+        tracking_joint_sigma: float = 0.15,
+        tracking_body_sigma: float = 0.05,
+        pitch_weight: float = 0.3,
+        pitch_sigma: float = 0.1,
+        action_weight: float = 0.05,
+        smoothness_weight: float = 0.05,
+        alive_weight: float = 0.5,
+        reset_noise_scale: float = 5e-3,
+        domain_randomization: bool = False,
+        render_mode: str | None = None,
+        width: int = 640,
+        height: int = 480,
+    ) -> None:
+        if model not in MODEL_NAMES:
+            raise InvalidParameterError(f"model={model!r} is unknown; valid models are {', '.join(MODEL_NAMES)}")
+        if start not in STARTS:
+            raise InvalidParameterError(f"start={start!r} is unknown; valid starts are {', '.join(STARTS)}")
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise InvalidParameterError(f"render_mode={render_mode!r} is unknown; valid modes are human, rgb_array")
+        if not isinstance(frame_skip, (int, np.integer)) or not 1 <= frame_skip <= 100:
+            raise InvalidParameterError(f"frame_skip={frame_skip!r} is out of range; valid range is integers [1, 100]")
+        require_range("residual_scale", residual_scale, 0.0, 0.5, low_open=True)
+        require_range("rest_duration", rest_duration, 0.0, 10.0)
+        require_range("reset_noise_scale", reset_noise_scale, 0.0, 0.1)
+        for name, value in (("zmp_sigma", zmp_sigma), ("tracking_joint_sigma", tracking_joint_sigma),
+                            ("tracking_body_sigma", tracking_body_sigma), ("pitch_sigma", pitch_sigma)):  # fmt: skip
+            require_range(name, value, 0.0, 10.0, low_open=True)
+        for name, value in (("zmp_weight", zmp_weight), ("tracking_weight", tracking_weight),
+                            ("pitch_weight", pitch_weight), ("action_weight", action_weight),
+                            ("smoothness_weight", smoothness_weight)):  # fmt: skip
+            require_range(name, value, 0.0, 100.0)
+        require_range("alive_weight", alive_weight, action_weight + smoothness_weight, 100.0, low_open=True)
+        require_range("width", width, 16, 4096)
+        require_range("height", height, 16, 4096)
+
+        self.robot = RobotParams()
+        self.gait = GaitParams()
+        self.planner_model = model
+        self.start = start
+        self.rest_duration = float(rest_duration) if start == "rest" else 0.0
+        self.residual_scale = float(residual_scale)
+        self.frame_skip = int(frame_skip)
+        self.weights = {
+            "zmp": zmp_weight, "tracking": tracking_weight, "pitch": pitch_weight,
+            "action": action_weight, "smoothness": smoothness_weight, "alive": alive_weight,
+        }  # fmt: skip
+        self.sigmas = {
+            "zmp": zmp_sigma,
+            "joint": tracking_joint_sigma,
+            "body": tracking_body_sigma,
+            "pitch": pitch_sigma,
+        }
+        self.reset_noise_scale = float(reset_noise_scale)
+        self.domain_randomization = bool(domain_randomization)
+        self.render_mode = render_mode
+        self.width, self.height = int(width), int(height)
+
+        self.scenario_name, self._fixed_steps = self._parse_scenario(scenario)
+        if self._fixed_steps is not None:
+            self._check_reachable(self._fixed_steps)
+
+        self.model = load_model(self.robot)
+        self.data = mujoco.MjData(self.model)
+        self.control_dt = self.model.opt.timestep * self.frame_skip
+        self.metadata = {**self.metadata, "render_fps": int(round(1.0 / self.control_dt))}
+        self._ids()
+        self._nominal_physics = {
+            "body_mass": self.model.body_mass.copy(),
+            "body_inertia": self.model.body_inertia.copy(),
+            "geom_friction": self.model.geom_friction.copy(),
+            "actuator_gainprm": self.model.actuator_gainprm.copy(),
+            "actuator_biasprm": self.model.actuator_biasprm.copy(),
+        }
+        gains = ActuatorGains()
+        self._feedforward = np.array([gains.kv[i] / gains.kp[i] for i in range(3)] * 2)
+        self._sensor = FootContactSensor(self.model, self._floor_id, self._sole_ids)
+
+        self.action_space = spaces.Box(-1.0, 1.0, shape=(6,), dtype=np.float32)
+        self.observation_space = spaces.Box(-np.inf, np.inf, shape=(OBS_SIZE,), dtype=np.float32)
+
+        self._obs = np.zeros(OBS_SIZE, dtype=np.float64)
+        self._previous_action = np.zeros(6)
+        self._zmp_error_recent = 0.0
+        self._generator: WalkingPatternGenerator | None = None
+        self._renderer: Any = None
+        self._scene_option: Any = None
+        self._viewer: Any = None
+
+    # ---------------------------------------------------------------- set-up
+    def _parse_scenario(self, scenario: Any) -> tuple[str, list[StepCommand] | None]:
+        if isinstance(scenario, str):
+            if scenario == "random":
+                return "random", None
+            if scenario in PAPER_SCENARIOS:
+                return scenario, list(PAPER_SCENARIOS[scenario].steps)
+            valid = ", ".join(["random", *PAPER_SCENARIOS])
+            raise InvalidParameterError(
+                f"scenario={scenario!r} is unknown; valid scenarios are {valid} or a list of steps"
+            )
+        try:
+            steps = [s if isinstance(s, StepCommand) else StepCommand(*map(float, s)) for s in scenario]
+        except (TypeError, ValueError) as err:
+            raise InvalidParameterError(f"scenario: invalid step list ({err})") from err
+        if not steps:
+            raise InvalidParameterError("scenario: the step list is empty; give at least one step")
+        return "custom", steps
+
+    def _check_reachable(self, steps: list[StepCommand]) -> None:
+        """Run the planner over the whole walk and IK every control tick, before any simulation."""
+        generator = self._make_generator(steps)
+        times = np.arange(0.0, generator.end_time, 0.01)
+        try:
+            joint_targets(generator.sample(times), self.robot)
+        except ValueError as err:
+            raise InvalidParameterError(f"scenario: the walk is not reachable by the legs ({err})") from err
+
+    def _make_generator(self, steps: list[StepCommand]) -> WalkingPatternGenerator:
+        initial = (
+            PAPER_SCENARIOS[self.scenario_name].initial_step_length if self.scenario_name in PAPER_SCENARIOS else None
+        )
+        return WalkingPatternGenerator(
+            self.robot, self.planner_model, steps, gait=self.gait, start=self.start,
+            initial_step_length=initial, rest_duration=self.rest_duration,
+        )  # fmt: skip
+
+    def _ids(self) -> None:
+        m = self.model
+        self._floor_id = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, names.FLOOR)
+        self._sole_ids = tuple(mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, g) for g in names.FOOT_GEOMS)
+        self._ankle_site_ids = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, s) for s in names.ANKLE_SITES]
+        self._qpos_joints = np.array(
+            [m.jnt_qposadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, j)] for j in names.JOINTS]
+        )
+        self._qvel_joints = np.array(
+            [m.jnt_dofadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, j)] for j in names.JOINTS]
+        )
+        root = [m.jnt_qposadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, j)] for j in names.ROOT_JOINTS]
+        self._root_x, self._root_z, self._root_pitch = root
+        self._home = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_KEY, names.HOME_KEYFRAME)
+        self._sole_half = self.model.geom_size[list(self._sole_ids)]
+
+    # ----------------------------------------------------------------- reset
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> tuple[np.ndarray, dict]:
+        """Start a new walk. ``options`` is unused."""
+        super().reset(seed=seed)
+        steps = self._fixed_steps if self._fixed_steps is not None else sample_walk(self.np_random)
+        self._generator = self._make_generator(list(steps))
+        self._randomize_physics()
+        mujoco.mj_resetData(self.model, self.data)
+        nominal = self._nominal(0.0)
+        q_nom, qd_nom = nominal[1], nominal[2]
+        if self.start == "rest":
+            mujoco.mj_resetDataKeyframe(self.model, self.data, self._home)
+        else:
+            sample = nominal[0]
+            self.data.qpos[self._root_x] = sample.body_x[0]
+            self.data.qpos[self._root_z] = sample.body_z[0]
+            self.data.qvel[self._root_x] = sample.body_xd[0]
+            self.data.qpos[self._qpos_joints] = q_nom
+            self.data.qvel[self._qvel_joints] = qd_nom
+        noise = self.reset_noise_scale
+        self.data.qpos[self._qpos_joints] += self.np_random.uniform(-noise, noise, 6)
+        self.data.qvel[self._qvel_joints] += self.np_random.uniform(-noise, noise, 6)
+        self._set_servo_targets(q_nom, qd_nom, np.zeros(6))
+        mujoco.mj_forward(self.model, self.data)
+        self._warnings = self._warning_counts()
+        self._previous_action = np.zeros(6)
+        self._zmp_error_recent = 0.0
+        reading = self._sensor.read(self.data)
+        zmp = self._zmp_terms(nominal[0], reading)
+        obs = self._observation(nominal, reading, zmp)
+        info = self._info(nominal[0], reading, zmp, {}, "none")
+        if self.render_mode == "human":
+            self.render()
+        return obs, info
+
+    def _randomize_physics(self) -> None:
+        for key, value in self._nominal_physics.items():
+            getattr(self.model, key)[:] = value
+        if not self.domain_randomization:
+            return
+        rng = self.np_random
+        scale = rng.uniform(0.9, 1.1, self.model.nbody)
+        self.model.body_mass[:] *= scale
+        self.model.body_inertia[:] *= scale[:, None]
+        self.model.geom_friction[:, 0] *= rng.uniform(0.7, 1.3)
+        gain = rng.uniform(0.8, 1.2, self.model.nu)
+        self.model.actuator_gainprm[:, 0] *= gain
+        self.model.actuator_biasprm[:, 1:3] *= gain[:, None]
+
+    # ------------------------------------------------------------------ step
+    def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict]:
+        """Advance one control step (``frame_skip`` physics steps)."""
+        if self._generator is None:
+            raise RuntimeError("call reset() before step()")
+        action = np.asarray(action, dtype=np.float64)
+        if action.shape != (6,):
+            raise InvalidParameterError(f"action has shape {action.shape}; valid shape is (6,) with values in [-1, 1]")
+        if not np.all(np.isfinite(action)):
+            raise InvalidParameterError("action contains NaN or inf; valid values are finite, in [-1, 1]")
+        action = np.clip(action, -1.0, 1.0)
+
+        _, q_nom, qd_nom = self._nominal(self.data.time)
+        self._set_servo_targets(q_nom, qd_nom, self.residual_scale * action)
+        mujoco.mj_step(self.model, self.data, nstep=self.frame_skip)
+
+        reason, warning = self._physics_failure()
+        nominal = self._nominal(self.data.time)
+        if reason != "none":
+            reading = ContactReading(float("nan"), 0.0, np.zeros(2), False)
+            zmp = {"measured": float("nan"), "desired": float("nan"), "error": float("nan"), "stance_x": 0.0}
+            terms = dict.fromkeys(REWARD_TERMS, 0.0)
+            obs = np.nan_to_num(self._observation(nominal, reading, zmp), nan=0.0, posinf=0.0, neginf=0.0)
+        else:
+            reading = self._sensor.read(self.data)
+            zmp = self._zmp_terms(nominal[0], reading)
+            terms = self._reward_terms(nominal, zmp, action)
+            reason = self._fall_reason(reading)
+            obs = self._observation(nominal, reading, zmp)
+        self._previous_action = action.copy()
+        obs[OBS_SLICES["previous_action"]] = action
+        reward = float(sum(terms.values()))
+        terminated = reason != "none"
+        walk_complete = self.data.time >= self._generator.end_time - 1e-9
+        info = self._info(nominal[0], reading, zmp, terms, reason)
+        info["walk_complete"] = bool(walk_complete)
+        if warning:
+            info["mujoco_warning"] = warning
+        if self.render_mode == "human":
+            self.render()
+        return obs, reward, terminated, bool(walk_complete and not terminated), info
+
+    def _set_servo_targets(self, q_nom: np.ndarray, qd_nom: np.ndarray, residual: np.ndarray) -> None:
+        """Servo position targets ``q_nom + residual`` (plus velocity feed-forward), ramping at ``qd_nom``.
+
+        The actuators are MuJoCo ``intvelocity`` servos: the activation is the
+        position target and the control its rate, so within a control step the
+        target moves with the plan's velocity instead of jumping at 100 Hz.
+        ``(kv / kp) qd_nom`` turns the servo damping into damping of the
+        velocity error.
+        """
+        self.data.act[:] = q_nom + self._feedforward * qd_nom + residual
+        self.data.ctrl[:] = qd_nom
+
+    def _nominal(self, t: float) -> tuple[GaitSample, np.ndarray, np.ndarray]:
+        assert self._generator is not None
+        sample = self._generator.sample(t)
+        q, qd = joint_targets(sample, self.robot)
+        return sample, q[0], qd[0]
+
+    # -------------------------------------------------------------- physics
+    def _warning_counts(self) -> np.ndarray:
+        return np.array([w.number for w in self.data.warning])
+
+    def _physics_failure(self) -> tuple[str, str]:
+        counts = self._warning_counts()
+        new = np.flatnonzero(counts > self._warnings)
+        self._warnings = counts
+        if new.size:
+            return "mujoco_warning", mujoco.mjtWarning(int(new[0])).name
+        if not (np.all(np.isfinite(self.data.qpos)) and np.all(np.isfinite(self.data.qvel))):
+            return "non_finite_state", ""
+        return "none", ""
+
+    def _fall_reason(self, reading: ContactReading) -> str:
+        z = self.data.qpos[self._root_z]
+        if not TORSO_HEIGHT_RANGE[0] <= z <= TORSO_HEIGHT_RANGE[1]:
+            return "torso_height"
+        if abs(self.data.qpos[self._root_pitch]) > TORSO_PITCH_LIMIT:
+            return "torso_pitch"
+        if reading.other_contact:
+            return "body_contact"
+        return "none"
+
+    def _ankle_x(self) -> np.ndarray:
+        return self.data.site_xpos[self._ankle_site_ids, 0]
+
+    def _support_extent(self, reading: ContactReading) -> tuple[float, float]:
+        """x extent of the soles carrying load [m] (NaN if none)."""
+        in_contact = reading.foot_force > CONTACT_FORCE_MIN
+        if not np.any(in_contact):
+            return float("nan"), float("nan")
+        ids = np.array(self._sole_ids)[in_contact]
+        centre = self.data.geom_xpos[ids, 0]
+        rot = self.data.geom_xmat[ids].reshape(-1, 3, 3)
+        half = self._sole_half[in_contact]
+        reach = np.abs(rot[:, 0, 0]) * half[:, 0] + np.abs(rot[:, 0, 2]) * half[:, 2]
+        return float(np.min(centre - reach)), float(np.max(centre + reach))
+
+    def _zmp_terms(self, sample: GaitSample, reading: ContactReading) -> dict[str, float]:
+        """Measured, desired (mapped onto the actual feet) and error ZMP [m], and the stance ankle x."""
+        ankles = self._ankle_x()
+        stance = int(sample.stance[0])
+        rear, front, planned = float(sample.rear[0]), float(sample.front[0]), float(sample.zmp[0])
+        if sample.step[0] < 0:  # standing before a rest start
+            desired = float(ankles.mean()) + planned - rear
+        elif sample.double_support[0] and front - rear > 1e-6:
+            fraction = (planned - rear) / (front - rear)
+            desired = ankles[stance] + fraction * (ankles[1 - stance] - ankles[stance])
+        else:
+            desired = ankles[stance] + planned - rear
+        return {"measured": reading.zmp_x, "desired": float(desired), "error": reading.zmp_x - float(desired),
+                "stance_x": float(ankles[stance])}  # fmt: skip
+
+    # ---------------------------------------------------------------- reward
+    def _reward_terms(
+        self, nominal: tuple[GaitSample, np.ndarray, np.ndarray], zmp: dict[str, float], action: np.ndarray
+    ) -> dict[str, float]:
+        sample, q_nom, _ = nominal
+        w, s = self.weights, self.sigmas
+        error = zmp["error"]
+        zmp_term = w["zmp"] * float(np.exp(-((error / s["zmp"]) ** 2))) if np.isfinite(error) else 0.0
+        joint_err = self.data.qpos[self._qpos_joints] - q_nom
+        body_err = self.data.qpos[self._root_x] - sample.body_x[0]
+        track = np.sum(joint_err**2) / s["joint"] ** 2 + body_err**2 / s["body"] ** 2
+        pitch = self.data.qpos[self._root_pitch]
+        return {
+            "zmp": zmp_term,
+            "tracking": w["tracking"] * float(np.exp(-track)),
+            "pitch": w["pitch"] * float(np.exp(-((pitch / s["pitch"]) ** 2))),
+            "action": -w["action"] * float(np.mean(action**2)),
+            "smoothness": -w["smoothness"] * float(np.mean((action - self._previous_action) ** 2)) / 4.0,
+            "alive": w["alive"],
+        }
+
+    # ----------------------------------------------------------- observation
+    def _observation(
+        self, nominal: tuple[GaitSample, np.ndarray, np.ndarray], reading: ContactReading, zmp: dict[str, float]
+    ) -> np.ndarray:
+        sample, q_nom, qd_nom = nominal
+        assert self._generator is not None
+        obs, o = self._obs, OBS_SLICES
+        phase = 2 * np.pi * float(sample.phase[0])
+        q = self.data.qpos[self._qpos_joints]
+        qd = self.data.qvel[self._qvel_joints]
+        obs[o["phase_cos"]] = np.cos(phase)
+        obs[o["phase_sin"]] = np.sin(phase)
+        obs[o["double_support"]] = float(sample.double_support[0])
+        obs[o["stance_is_left"]] = float(sample.stance[0])
+        obs[o["joint_pos"]] = q
+        obs[o["joint_vel"]] = qd
+        obs[o["nominal_pos"]] = q_nom
+        obs[o["nominal_vel"]] = qd_nom
+        obs[o["torso_pitch"]] = self.data.qpos[self._root_pitch]
+        obs[o["torso_pitch_rate"]] = self.data.qvel[self._root_pitch]
+        obs[o["torso_height"]] = self.data.qpos[self._root_z]
+        obs[o["base_vel_x"]] = self.data.qvel[self._root_x]
+        obs[o["base_vel_z"]] = self.data.qvel[self._root_z]
+        obs[o["body_x_error"]] = self.data.qpos[self._root_x] - sample.body_x[0]
+        obs[o["body_vel_error"]] = self.data.qvel[self._root_x] - sample.body_xd[0]
+        obs[o["joint_error"]] = q - q_nom
+        measured, error = zmp["measured"], zmp["error"]
+        obs[o["zmp_measured"]] = measured - zmp["stance_x"] if np.isfinite(measured) else 0.0
+        obs[o["zmp_desired"]] = zmp["desired"] - zmp["stance_x"]
+        if np.isfinite(error):
+            self._zmp_error_recent = ZMP_ERROR_MEMORY * self._zmp_error_recent + (1 - ZMP_ERROR_MEMORY) * error
+        obs[o["zmp_error_recent"]] = self._zmp_error_recent
+        obs[o["foot_contact"]] = reading.foot_force > CONTACT_FORCE_MIN
+        upcoming = self._generator.command(max(int(sample.step[0]), 0) + 1)
+        obs[o["next_step"]] = upcoming.length, upcoming.single_support, upcoming.double_support
+        obs[o["previous_action"]] = self._previous_action
+        return obs.astype(np.float32)  # a new array: never a view of internal state
+
+    def _info(
+        self, sample: GaitSample, reading: ContactReading, zmp: dict[str, float], terms: dict[str, float], reason: str
+    ) -> dict[str, Any]:
+        assert self._generator is not None
+        support_min, support_max = self._support_extent(reading) if reason == "none" else (float("nan"),) * 2
+        step = int(sample.step[0])
+        info: dict[str, Any] = {
+            "time": float(self.data.time),
+            "step_index": step,
+            "phase": float(sample.phase[0]),
+            "support_phase": "double" if sample.double_support[0] else "single",
+            "zmp_measured": float(zmp["measured"]),
+            "zmp_desired": float(zmp["desired"]),
+            "zmp_error": float(zmp["error"]),
+            "support_min": support_min,
+            "support_max": support_max,
+            "base_velocity": float(self.data.qvel[self._root_x]),
+            "commanded_speed": self._generator.command(max(step, 0)).speed if step >= 0 else 0.0,
+            "termination_reason": reason,
+        }
+        for name in REWARD_TERMS:
+            info[f"reward_{name}"] = float(terms.get(name, 0.0))
+        return info
+
+    # ------------------------------------------------------------- rendering
+    def render(self) -> np.ndarray | None:
+        """``rgb_array``: an (height, width, 3) uint8 image from the tracking camera. ``human``: a viewer window."""
+        if self.render_mode == "rgb_array":
+            if self._renderer is None:
+                self._renderer = mujoco.Renderer(self.model, self.height, self.width)
+                self._scene_option = mujoco.MjvOption()
+                self._scene_option.geomgroup[:4] = 1  # the collision geoms (group 3) are the robot's shape
+            self._renderer.update_scene(self.data, camera=names.TRACKING_CAMERA, scene_option=self._scene_option)
+            return self._renderer.render().copy()
+        if self.render_mode == "human":
+            if self._viewer is None:
+                from mujoco import viewer
+
+                self._viewer = viewer.launch_passive(self.model, self.data)
+            self._viewer.sync()
+        return None
+
+    def close(self) -> None:
+        """Release the renderer and viewer."""
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
+        if self._viewer is not None:
+            self._viewer.close()
+            self._viewer = None
+
+    def __getstate__(self) -> dict[str, Any]:
+        state = self.__dict__.copy()
+        state["_renderer"] = None  # GL contexts do not pickle; they are recreated on demand
+        state["_scene_option"] = None
+        state["_viewer"] = None
+        return state

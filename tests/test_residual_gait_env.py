@@ -1,0 +1,224 @@
+"""envs.residual_gait: Gymnasium/SB3 conventions, determinism, rewards, validation, physics honesty."""
+
+import pickle
+import re
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env as gym_check_env
+from stable_baselines3.common.env_checker import check_env as sb3_check_env
+
+import envs
+from envs.residual_gait import OBS_LAYOUT, OBS_SIZE, OBS_SLICES, REWARD_TERMS, ResidualGaitEnv
+from pattern.models import MODEL_NAMES
+
+
+def _rollout(env, seed, n=60, action_seed=0):
+    obs, _ = env.reset(seed=seed)
+    rng = np.random.default_rng(action_seed)
+    out = [obs]
+    for _ in range(n):
+        obs, reward, term, trunc, _ = env.step(rng.uniform(-1, 1, 6).astype(np.float32))
+        out.append(np.append(obs, reward))
+        if term or trunc:
+            break
+    return out
+
+
+@pytest.mark.parametrize("model", MODEL_NAMES)
+def test_gymnasium_and_sb3_checkers(model):
+    """Both libraries' env checkers pass for every planner model."""
+    env = ResidualGaitEnv(model=model)
+    gym_check_env(env, skip_render_check=True)
+    sb3_check_env(ResidualGaitEnv(model=model), warn=True)
+
+
+def test_registered_ids():
+    """The env is registered with a TimeLimit, under both import styles."""
+    env = gym.make(envs.ENV_ID)
+    assert env.spec.max_episode_steps == envs.MAX_EPISODE_STEPS
+    assert isinstance(gym.make("envs:ResidualGait-v0").unwrapped, ResidualGaitEnv)
+
+
+def test_same_seed_same_rollout_different_seed_differs():
+    """Two envs with one seed roll out identically; another seed gives another random walk."""
+    a = _rollout(ResidualGaitEnv(), seed=3)
+    b = _rollout(ResidualGaitEnv(), seed=3)
+    c = _rollout(ResidualGaitEnv(), seed=4)
+    assert len(a) == len(b)
+    for x, y in zip(a, b):
+        np.testing.assert_array_equal(x, y)
+    assert not all(np.array_equal(x, y) for x, y in zip(a, c))
+
+
+def test_reset_with_seed_restores_mujoco_state():
+    """reset(seed) twice gives the same MuJoCo state."""
+    env = ResidualGaitEnv()
+    env.reset(seed=11)
+    first = (env.data.qpos.copy(), env.data.qvel.copy(), env.data.act.copy())
+    for _ in range(20):
+        env.step(env.action_space.sample())
+    env.reset(seed=11)
+    for before, after in zip(first, (env.data.qpos, env.data.qvel, env.data.act)):
+        np.testing.assert_array_equal(before, after)
+
+
+def test_pickle_round_trip():
+    """A pickled env continues exactly like the original."""
+    env = ResidualGaitEnv(scenario="paper-40-0.8")
+    env.reset(seed=0)
+    for _ in range(10):
+        env.step(np.zeros(6))
+    clone = pickle.loads(pickle.dumps(env))
+    action = np.full(6, 0.3)
+    np.testing.assert_array_equal(env.step(action)[0], clone.step(action)[0])
+
+
+def test_reward_is_sum_of_terms():
+    """The reward equals the sum of the reward_<name> terms in info, and a surviving step earns > 0."""
+    env = ResidualGaitEnv()
+    env.reset(seed=1)
+    for _ in range(50):
+        _, reward, term, _, info = env.step(env.action_space.sample())
+        assert reward == sum(info[f"reward_{name}"] for name in REWARD_TERMS)
+        if not term:
+            assert reward > 0
+        else:
+            break
+
+
+def test_returned_arrays_are_not_views():
+    """Observations never alias the env's buffers: editing one changes nothing else."""
+    env = ResidualGaitEnv()
+    obs0, _ = env.reset(seed=0)
+    obs1, *_ = env.step(np.zeros(6))
+    assert not np.shares_memory(obs0, obs1)
+    assert not np.shares_memory(obs1, env._obs)
+    kept = obs1.copy()
+    obs1[:] = 123.0
+    obs2, *_ = env.step(np.zeros(6))
+    assert not np.shares_memory(obs1, obs2)
+    assert not np.array_equal(obs2, obs1)
+    assert not np.array_equal(kept, obs1)
+
+
+def test_random_actions_no_warnings_or_nan():
+    """Random-action episodes end by falls or completion, never by divergence, and stay finite."""
+    env = gym.make(envs.ENV_ID)
+    for seed in range(3):
+        obs, _ = env.reset(seed=seed)
+        for _ in range(400):
+            obs, reward, term, trunc, info = env.step(env.action_space.sample())
+            assert np.all(np.isfinite(obs)) and np.isfinite(reward)
+            assert info["termination_reason"] not in ("mujoco_warning", "non_finite_state"), info
+            if term or trunc:
+                break
+
+
+def test_zero_action_completes_paper_walk():
+    """At zero action the proposed gait completes paper-40-0.8 in physics; ZMP is measured from contacts."""
+    env = gym.make(envs.ENV_ID, scenario="paper-40-0.8", reset_noise_scale=0.0)
+    env.reset(seed=0)
+    errors = []
+    while True:
+        _, _, term, trunc, info = env.step(np.zeros(6))
+        if np.isfinite(info["zmp_error"]):
+            errors.append(info["zmp_error"])
+        if term or trunc:
+            break
+    assert trunc and not term and info["walk_complete"]
+    assert np.std(errors) > 1e-3  # measured, not copied from the plan
+
+
+def test_observation_layout_matches_docstring():
+    """The docstring's observation table lists exactly OBS_LAYOUT's blocks at their indices."""
+    rows = re.findall(r"^\s*\| (\d+)(?:-(\d+))? \| (\w+) \|", ResidualGaitEnv.__doc__, flags=re.M)
+    documented = {name: (int(lo), int(hi or lo)) for lo, hi, name in rows}
+    assert list(documented) == [name for name, _ in OBS_LAYOUT]
+    for name, sl in OBS_SLICES.items():
+        assert documented[name] == (sl.start, sl.stop - 1), name
+    assert f"({OBS_SIZE},)" in ResidualGaitEnv.__doc__
+
+
+def test_observation_contents():
+    """Blocks hold what they say: nominal targets, phase on the unit circle, the previous action."""
+    env = ResidualGaitEnv(scenario="paper-40-0.8")
+    env.reset(seed=0)
+    action = np.linspace(-1, 1, 6)
+    obs, *_ = env.step(action)
+    o = OBS_SLICES
+    assert obs[o["phase_cos"]][0] ** 2 + obs[o["phase_sin"]][0] ** 2 == pytest.approx(1.0, abs=1e-6)
+    np.testing.assert_allclose(obs[o["previous_action"]], action, atol=1e-6)
+    np.testing.assert_allclose(obs[o["joint_error"]], obs[o["joint_pos"]] - obs[o["nominal_pos"]], atol=1e-5)
+    np.testing.assert_allclose(obs[o["next_step"]], [0.4, 0.8, 0.1], atol=1e-6)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "name"),
+    [
+        ({"model": "two_mass"}, "model"),
+        ({"scenario": "paper-90-0.1"}, "scenario"),
+        ({"scenario": [(0.9, 0.8, 0.1)]}, "scenario"),
+        ({"scenario": []}, "scenario"),
+        ({"start": "jumping"}, "start"),
+        ({"residual_scale": -0.1}, "residual_scale"),
+        ({"frame_skip": 0}, "frame_skip"),
+        ({"zmp_sigma": 0.0}, "zmp_sigma"),
+        ({"tracking_joint_sigma": -1.0}, "tracking_joint_sigma"),
+        ({"tracking_body_sigma": 0.0}, "tracking_body_sigma"),
+        ({"pitch_sigma": 0.0}, "pitch_sigma"),
+        ({"zmp_weight": -1.0}, "zmp_weight"),
+        ({"tracking_weight": -1.0}, "tracking_weight"),
+        ({"pitch_weight": -1.0}, "pitch_weight"),
+        ({"action_weight": -1.0}, "action_weight"),
+        ({"smoothness_weight": -1.0}, "smoothness_weight"),
+        ({"alive_weight": 0.01}, "alive_weight"),
+        ({"reset_noise_scale": -0.1}, "reset_noise_scale"),
+        ({"rest_duration": -1.0}, "rest_duration"),
+        ({"render_mode": "ascii"}, "render_mode"),
+        ({"width": 0}, "width"),
+        ({"height": 0}, "height"),
+    ],
+)
+def test_invalid_kwargs_name_themselves(kwargs, name):
+    """Every invalid keyword argument raises ValueError naming it, before any simulation."""
+    with pytest.raises(ValueError, match=name):
+        ResidualGaitEnv(**kwargs)
+
+
+def test_bad_action_shape():
+    """An action of the wrong shape or with NaN raises a clear ValueError."""
+    env = ResidualGaitEnv()
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match="shape"):
+        env.step(np.zeros(5))
+    with pytest.raises(ValueError, match="NaN"):
+        env.step(np.full(6, np.nan))
+
+
+def test_rest_start_and_domain_randomization():
+    """A rest start stands in the home pose; domain randomisation changes the physics per reset."""
+    env = ResidualGaitEnv(start="rest", domain_randomization=True)
+    env.reset(seed=0)
+    assert env.data.qvel[0] == 0.0
+    masses = env.model.body_mass.copy()
+    env.reset(seed=1)
+    assert not np.array_equal(masses, env.model.body_mass)
+    info = {}
+    for _ in range(20):
+        _, _, term, _, info = env.step(np.zeros(6))
+        assert not term
+    assert info["step_index"] == -1  # still standing during rest_duration
+
+
+def test_rgb_array_render():
+    """rgb_array gives an (height, width, 3) uint8 image (headless EGL)."""
+    env = ResidualGaitEnv(render_mode="rgb_array", width=160, height=120)
+    env.reset(seed=0)
+    try:
+        image = env.render()
+    except Exception as err:  # no GL on this machine
+        pytest.skip(f"no OpenGL context: {err}")
+    assert image.shape == (120, 160, 3) and image.dtype == np.uint8
+    env.close()
