@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import mujoco
 import numpy as np
@@ -27,7 +28,7 @@ class ContactReading:
 
 
 class FootContactSensor:
-    """Reads the centre of pressure from ``mujoco.mj_contactForce`` in one pass over the contacts.
+    """Reads the centre of pressure of the foot-floor contact forces.
 
     On a flat floor the ZMP is the centre of pressure of the contact normal
     forces: ``x_zmp = sum f_n,i x_i / sum f_n,i`` over contact points i.
@@ -42,26 +43,43 @@ class FootContactSensor:
         self._model = model
         self._floor = floor_geom
         self._soles = sole_geoms
-        self._wrench = np.zeros(6)
+        self._edges = np.arange(10)  # pyramid edges of one contact: at most 2 (condim - 1) = 10
 
     def read(self, data: mujoco.MjData) -> ContactReading:
-        """Contact forces of the current state (call after ``mj_step`` or ``mj_forward``)."""
-        foot_force = np.zeros(2)
-        moment = 0.0
-        other = False
-        for i in range(data.ncon):
-            contact = data.contact[i]
-            g1, g2 = contact.geom1, contact.geom2
-            if self._floor not in (g1, g2):
-                continue
-            robot_geom = g2 if g1 == self._floor else g1
-            if robot_geom not in self._soles:
-                other = True
-                continue
-            mujoco.mj_contactForce(self._model, data, i, self._wrench)
-            normal = self._wrench[0]  # contact frame: normal component first, >= 0
-            foot_force[self._soles.index(robot_geom)] += normal
-            moment += normal * contact.pos[0]
-        total = float(foot_force.sum())
-        zmp = moment / total if total > 1e-6 else float("nan")
+        """Contact forces of the current state (call after ``mj_step`` or ``mj_forward``).
+
+        The normal force of contact i is read from the constraint forces in
+        one vectorised pass: with pyramidal friction cones it is the sum of
+        the contact's 2 (condim - 1) pyramid-edge forces (what
+        ``mujoco.mj_contactForce`` computes); with elliptic cones, or
+        condim 1, it is the first row.
+        """
+        n = data.ncon
+        if n == 0:
+            return ContactReading(float("nan"), 0.0, np.zeros(2), False)
+        contact = data.contact
+        geom = contact.geom
+        # Robot geoms never collide with each other, so every contact involves the floor
+        # unless a future model adds obstacles: check, and take the other geom of each pair.
+        on_floor = (geom[:, 0] == self._floor) | (geom[:, 1] == self._floor)
+        robot_geom = geom[:, 0] + geom[:, 1] - self._floor
+        right = on_floor & (robot_geom == self._soles[0])
+        left = on_floor & (robot_geom == self._soles[1])
+        other = bool((on_floor & ~(right | left)).any())
+        normal = self._normal_forces(data, contact)
+        foot_force = np.array([normal[right].sum(), normal[left].sum()])
+        total = float(foot_force[0] + foot_force[1])
+        if total <= 1e-6:
+            return ContactReading(float("nan"), total, foot_force, other)
+        on_soles = right | left
+        zmp = float(normal[on_soles] @ contact.pos[on_soles, 0]) / total
         return ContactReading(zmp_x=zmp, normal_force=total, foot_force=foot_force, other_contact=other)
+
+    def _normal_forces(self, data: mujoco.MjData, contact: Any) -> np.ndarray:
+        address, dim = contact.efc_address, contact.dim
+        if self._model.opt.cone == mujoco.mjtCone.mjCONE_ELLIPTIC:
+            return data.efc_force[address]
+        rows = np.where(dim > 1, 2 * (dim - 1), 1)
+        if (rows == rows[0]).all():
+            return data.efc_force[address[:, None] + self._edges[: rows[0]]].sum(axis=1)
+        return np.array([data.efc_force[a : a + r].sum() for a, r in zip(address, rows)])

@@ -2,8 +2,9 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
-from typing import Any
+from typing import Any, NamedTuple
 
 import gymnasium as gym
 import mujoco
@@ -13,9 +14,10 @@ from gymnasium import spaces
 from envs import names
 from envs.contact import ContactReading, FootContactSensor
 from envs.mjcf import ActuatorGains, load_model
+from envs.nominal import NominalTick, NominalTrajectory
 from envs.random_walk import sample_walk
 from pattern.errors import InvalidParameterError, require_range
-from pattern.generator import STARTS, GaitSample, WalkingPatternGenerator
+from pattern.generator import STARTS, WalkingPatternGenerator
 from pattern.joints import joint_targets
 from pattern.models import MODEL_NAMES
 from pattern.params import GaitParams, RobotParams, StepCommand
@@ -65,6 +67,22 @@ CONTACT_FORCE_MIN = 1.0
 """A sole with less normal force [N] counts as not in contact."""
 ZMP_ERROR_MEMORY = 0.9
 """Per-step decay of the recent-ZMP-error average in the observation."""
+
+
+class ZmpTerms(NamedTuple):
+    """ZMP quantities of one control step, world x [m].
+
+    Attributes:
+        measured: centre of pressure of the foot-floor contact forces (NaN in flight).
+        desired: the planned ZMP mapped onto the actual feet.
+        error: measured - desired.
+        stance_x: actual x of the stance (rear) ankle.
+    """
+
+    measured: float
+    desired: float
+    error: float
+    stance_x: float
 
 
 class ResidualGaitEnv(gym.Env):
@@ -165,7 +183,7 @@ class ResidualGaitEnv(gym.Env):
     | start | "walking" | "walking" or "rest" |
     | rest_duration | 0.5 | standing time before a rest start [s] |
     | residual_scale | 0.1 | joint residual per unit action [rad], in (0, 0.5] |
-    | frame_skip | 5 | physics steps (2 ms) per control step: 100 Hz control |
+    | frame_skip | 10 | physics steps (1 ms) per control step: 100 Hz control |
     | zmp_weight, zmp_sigma | 1.0, 0.05 | ZMP term weight and kernel width [m] |
     | tracking_weight, tracking_joint_sigma, tracking_body_sigma | 0.5, 0.15, 0.05 | tracking term [rad], [m] |
     | pitch_weight, pitch_sigma | 0.3, 0.1 | torso pitch term [rad] |
@@ -191,7 +209,7 @@ class ResidualGaitEnv(gym.Env):
         start: str = "walking",
         rest_duration: float = 0.5,
         residual_scale: float = 0.1,
-        frame_skip: int = 5,
+        frame_skip: int = 10,
         zmp_weight: float = 1.0,
         zmp_sigma: float = 0.05,
         tracking_weight: float = 0.5,
@@ -279,6 +297,8 @@ class ResidualGaitEnv(gym.Env):
         self._previous_action = np.zeros(6)
         self._zmp_error_recent = 0.0
         self._generator: WalkingPatternGenerator | None = None
+        self._nominal: NominalTrajectory | None = None
+        self._tick = 0
         self._renderer: Any = None
         self._scene_option: Any = None
         self._viewer: Any = None
@@ -334,7 +354,8 @@ class ResidualGaitEnv(gym.Env):
         root = [m.jnt_qposadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, j)] for j in names.ROOT_JOINTS]
         self._root_x, self._root_z, self._root_pitch = root
         self._home = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_KEY, names.HOME_KEYFRAME)
-        self._sole_half = self.model.geom_size[list(self._sole_ids)]
+        self._sole_id_array = np.array(self._sole_ids)
+        self._sole_half = self.model.geom_size[self._sole_id_array]
 
     # ----------------------------------------------------------------- reset
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> tuple[np.ndarray, dict]:
@@ -342,31 +363,31 @@ class ResidualGaitEnv(gym.Env):
         super().reset(seed=seed)
         steps = self._fixed_steps if self._fixed_steps is not None else sample_walk(self.np_random)
         self._generator = self._make_generator(list(steps))
+        self._nominal = NominalTrajectory(self._generator, self.robot, self.control_dt)
+        self._tick = 0
         self._randomize_physics()
         mujoco.mj_resetData(self.model, self.data)
-        nominal = self._nominal(0.0)
-        q_nom, qd_nom = nominal[1], nominal[2]
+        nominal = self._nominal.at(0)
         if self.start == "rest":
             mujoco.mj_resetDataKeyframe(self.model, self.data, self._home)
         else:
-            sample = nominal[0]
-            self.data.qpos[self._root_x] = sample.body_x[0]
-            self.data.qpos[self._root_z] = sample.body_z[0]
-            self.data.qvel[self._root_x] = sample.body_xd[0]
-            self.data.qpos[self._qpos_joints] = q_nom
-            self.data.qvel[self._qvel_joints] = qd_nom
+            self.data.qpos[self._root_x] = nominal.body_x
+            self.data.qpos[self._root_z] = self.robot.hip_height
+            self.data.qvel[self._root_x] = nominal.body_xd
+            self.data.qpos[self._qpos_joints] = nominal.q
+            self.data.qvel[self._qvel_joints] = nominal.qd
         noise = self.reset_noise_scale
         self.data.qpos[self._qpos_joints] += self.np_random.uniform(-noise, noise, 6)
         self.data.qvel[self._qvel_joints] += self.np_random.uniform(-noise, noise, 6)
-        self._set_servo_targets(q_nom, qd_nom, np.zeros(6))
+        self._set_servo_targets(nominal, np.zeros(6))
         mujoco.mj_forward(self.model, self.data)
-        self._warnings = self._warning_counts()
+        self._warnings = self.data.warning.number.copy()
         self._previous_action = np.zeros(6)
         self._zmp_error_recent = 0.0
         reading = self._sensor.read(self.data)
-        zmp = self._zmp_terms(nominal[0], reading)
+        zmp = self._zmp_terms(nominal, reading)
         obs = self._observation(nominal, reading, zmp)
-        info = self._info(nominal[0], reading, zmp, {}, "none")
+        info = self._info(nominal, reading, zmp, dict.fromkeys(REWARD_TERMS, 0.0), "none")
         if self.render_mode == "human":
             self.render()
         return obs, info
@@ -393,41 +414,41 @@ class ResidualGaitEnv(gym.Env):
         action = np.asarray(action, dtype=np.float64)
         if action.shape != (6,):
             raise InvalidParameterError(f"action has shape {action.shape}; valid shape is (6,) with values in [-1, 1]")
-        if not np.all(np.isfinite(action)):
+        if not math.isfinite(action.sum()):
             raise InvalidParameterError("action contains NaN or inf; valid values are finite, in [-1, 1]")
-        action = np.clip(action, -1.0, 1.0)
+        action = action.clip(-1.0, 1.0)
 
-        _, q_nom, qd_nom = self._nominal(self.data.time)
-        self._set_servo_targets(q_nom, qd_nom, self.residual_scale * action)
+        self._set_servo_targets(self._nominal.at(self._tick), self.residual_scale * action)
         mujoco.mj_step(self.model, self.data, nstep=self.frame_skip)
+        self._tick += 1
+        nominal = self._nominal.at(self._tick)
 
         reason, warning = self._physics_failure()
-        nominal = self._nominal(self.data.time)
         if reason != "none":
             reading = ContactReading(float("nan"), 0.0, np.zeros(2), False)
-            zmp = {"measured": float("nan"), "desired": float("nan"), "error": float("nan"), "stance_x": 0.0}
+            zmp = ZmpTerms(float("nan"), float("nan"), float("nan"), 0.0)
             terms = dict.fromkeys(REWARD_TERMS, 0.0)
             obs = np.nan_to_num(self._observation(nominal, reading, zmp), nan=0.0, posinf=0.0, neginf=0.0)
         else:
             reading = self._sensor.read(self.data)
-            zmp = self._zmp_terms(nominal[0], reading)
+            zmp = self._zmp_terms(nominal, reading)
             terms = self._reward_terms(nominal, zmp, action)
             reason = self._fall_reason(reading)
+            self._previous_action = action
             obs = self._observation(nominal, reading, zmp)
-        self._previous_action = action.copy()
-        obs[OBS_SLICES["previous_action"]] = action
-        reward = float(sum(terms.values()))
+        reward = terms["zmp"] + terms["tracking"] + terms["pitch"] + terms["action"] + terms["smoothness"]
+        reward += terms["alive"]
         terminated = reason != "none"
         walk_complete = self.data.time >= self._generator.end_time - 1e-9
-        info = self._info(nominal[0], reading, zmp, terms, reason)
-        info["walk_complete"] = bool(walk_complete)
+        info = self._info(nominal, reading, zmp, terms, reason)
+        info["walk_complete"] = walk_complete
         if warning:
             info["mujoco_warning"] = warning
         if self.render_mode == "human":
             self.render()
-        return obs, reward, terminated, bool(walk_complete and not terminated), info
+        return obs, reward, terminated, walk_complete and not terminated, info
 
-    def _set_servo_targets(self, q_nom: np.ndarray, qd_nom: np.ndarray, residual: np.ndarray) -> None:
+    def _set_servo_targets(self, nominal: NominalTick, residual: np.ndarray) -> None:
         """Servo position targets ``q_nom + residual`` (plus velocity feed-forward), ramping at ``qd_nom``.
 
         The actuators are MuJoCo ``intvelocity`` servos: the activation is the
@@ -436,26 +457,18 @@ class ResidualGaitEnv(gym.Env):
         ``(kv / kp) qd_nom`` turns the servo damping into damping of the
         velocity error.
         """
-        self.data.act[:] = q_nom + self._feedforward * qd_nom + residual
-        self.data.ctrl[:] = qd_nom
-
-    def _nominal(self, t: float) -> tuple[GaitSample, np.ndarray, np.ndarray]:
-        assert self._generator is not None
-        sample = self._generator.sample(t)
-        q, qd = joint_targets(sample, self.robot)
-        return sample, q[0], qd[0]
+        self.data.act[:] = nominal.q + self._feedforward * nominal.qd + residual
+        self.data.ctrl[:] = nominal.qd
 
     # -------------------------------------------------------------- physics
-    def _warning_counts(self) -> np.ndarray:
-        return np.array([w.number for w in self.data.warning])
-
     def _physics_failure(self) -> tuple[str, str]:
-        counts = self._warning_counts()
-        new = np.flatnonzero(counts > self._warnings)
-        self._warnings = counts
-        if new.size:
-            return "mujoco_warning", mujoco.mjtWarning(int(new[0])).name
-        if not (np.all(np.isfinite(self.data.qpos)) and np.all(np.isfinite(self.data.qvel))):
+        """A new MuJoCo warning (MuJoCo resets the state silently after one), or a non-finite state."""
+        counts = self.data.warning.number
+        if np.any(counts > self._warnings):
+            first = int(np.argmax(counts > self._warnings))
+            self._warnings = counts.copy()
+            return "mujoco_warning", mujoco.mjtWarning(first).name
+        if not math.isfinite(self.data.qpos.sum() + self.data.qvel.sum()):
             return "non_finite_state", ""
         return "none", ""
 
@@ -469,118 +482,115 @@ class ResidualGaitEnv(gym.Env):
             return "body_contact"
         return "none"
 
-    def _ankle_x(self) -> np.ndarray:
-        return self.data.site_xpos[self._ankle_site_ids, 0]
-
     def _support_extent(self, reading: ContactReading) -> tuple[float, float]:
         """x extent of the soles carrying load [m] (NaN if none)."""
-        in_contact = reading.foot_force > CONTACT_FORCE_MIN
-        if not np.any(in_contact):
+        low, high = math.inf, -math.inf
+        for foot, geom in enumerate(self._sole_ids):
+            if reading.foot_force[foot] > CONTACT_FORCE_MIN:
+                centre = self.data.geom_xpos[geom, 0]
+                rot = self.data.geom_xmat[geom]  # row-major 3x3: [0] = R_xx, [2] = R_xz
+                half = self._sole_half[foot]
+                reach = abs(rot[0]) * half[0] + abs(rot[2]) * half[2]
+                low, high = min(low, centre - reach), max(high, centre + reach)
+        if low > high:
             return float("nan"), float("nan")
-        ids = np.array(self._sole_ids)[in_contact]
-        centre = self.data.geom_xpos[ids, 0]
-        rot = self.data.geom_xmat[ids].reshape(-1, 3, 3)
-        half = self._sole_half[in_contact]
-        reach = np.abs(rot[:, 0, 0]) * half[:, 0] + np.abs(rot[:, 0, 2]) * half[:, 2]
-        return float(np.min(centre - reach)), float(np.max(centre + reach))
+        return float(low), float(high)
 
-    def _zmp_terms(self, sample: GaitSample, reading: ContactReading) -> dict[str, float]:
-        """Measured, desired (mapped onto the actual feet) and error ZMP [m], and the stance ankle x."""
-        ankles = self._ankle_x()
-        stance = int(sample.stance[0])
-        rear, front, planned = float(sample.rear[0]), float(sample.front[0]), float(sample.zmp[0])
-        if sample.step[0] < 0:  # standing before a rest start
-            desired = float(ankles.mean()) + planned - rear
-        elif sample.double_support[0] and front - rear > 1e-6:
-            fraction = (planned - rear) / (front - rear)
-            desired = ankles[stance] + fraction * (ankles[1 - stance] - ankles[stance])
+    def _zmp_terms(self, nominal: NominalTick, reading: ContactReading) -> ZmpTerms:
+        """Measured and desired ZMP, the desired one mapped onto the actual feet."""
+        ankles = self.data.site_xpos[self._ankle_site_ids, 0]
+        stance = nominal.stance
+        rear, front = nominal.rear, nominal.front
+        if nominal.step < 0:  # standing before a rest start
+            desired = float(ankles.mean()) + nominal.zmp - rear
+        elif nominal.double_support and front - rear > 1e-6:
+            fraction = (nominal.zmp - rear) / (front - rear)
+            desired = float(ankles[stance] + fraction * (ankles[1 - stance] - ankles[stance]))
         else:
-            desired = ankles[stance] + planned - rear
-        return {"measured": reading.zmp_x, "desired": float(desired), "error": reading.zmp_x - float(desired),
-                "stance_x": float(ankles[stance])}  # fmt: skip
+            desired = float(ankles[stance]) + nominal.zmp - rear
+        return ZmpTerms(reading.zmp_x, desired, reading.zmp_x - desired, float(ankles[stance]))
 
     # ---------------------------------------------------------------- reward
-    def _reward_terms(
-        self, nominal: tuple[GaitSample, np.ndarray, np.ndarray], zmp: dict[str, float], action: np.ndarray
-    ) -> dict[str, float]:
-        sample, q_nom, _ = nominal
+    def _reward_terms(self, nominal: NominalTick, zmp: ZmpTerms, action: np.ndarray) -> dict[str, float]:
         w, s = self.weights, self.sigmas
-        error = zmp["error"]
-        zmp_term = w["zmp"] * float(np.exp(-((error / s["zmp"]) ** 2))) if np.isfinite(error) else 0.0
-        joint_err = self.data.qpos[self._qpos_joints] - q_nom
-        body_err = self.data.qpos[self._root_x] - sample.body_x[0]
-        track = np.sum(joint_err**2) / s["joint"] ** 2 + body_err**2 / s["body"] ** 2
+        error = zmp.error
+        zmp_term = w["zmp"] * math.exp(-((error / s["zmp"]) ** 2)) if math.isfinite(error) else 0.0
+        joint_err = self.data.qpos[self._qpos_joints] - nominal.q
+        body_err = self.data.qpos[self._root_x] - nominal.body_x
+        track = float(joint_err @ joint_err) / s["joint"] ** 2 + body_err**2 / s["body"] ** 2
         pitch = self.data.qpos[self._root_pitch]
+        change = action - self._previous_action
         return {
             "zmp": zmp_term,
-            "tracking": w["tracking"] * float(np.exp(-track)),
-            "pitch": w["pitch"] * float(np.exp(-((pitch / s["pitch"]) ** 2))),
-            "action": -w["action"] * float(np.mean(action**2)),
-            "smoothness": -w["smoothness"] * float(np.mean((action - self._previous_action) ** 2)) / 4.0,
+            "tracking": w["tracking"] * math.exp(-track),
+            "pitch": w["pitch"] * math.exp(-((pitch / s["pitch"]) ** 2)),
+            "action": -w["action"] * float(action @ action) / 6.0,
+            "smoothness": -w["smoothness"] * float(change @ change) / 24.0,
             "alive": w["alive"],
         }
 
     # ----------------------------------------------------------- observation
-    def _observation(
-        self, nominal: tuple[GaitSample, np.ndarray, np.ndarray], reading: ContactReading, zmp: dict[str, float]
-    ) -> np.ndarray:
-        sample, q_nom, qd_nom = nominal
+    def _observation(self, nominal: NominalTick, reading: ContactReading, zmp: ZmpTerms) -> np.ndarray:
         assert self._generator is not None
-        obs, o = self._obs, OBS_SLICES
-        phase = 2 * np.pi * float(sample.phase[0])
-        q = self.data.qpos[self._qpos_joints]
-        qd = self.data.qvel[self._qvel_joints]
-        obs[o["phase_cos"]] = np.cos(phase)
-        obs[o["phase_sin"]] = np.sin(phase)
-        obs[o["double_support"]] = float(sample.double_support[0])
-        obs[o["stance_is_left"]] = float(sample.stance[0])
+        obs, o, data = self._obs, OBS_SLICES, self.data
+        phase = 2 * math.pi * nominal.phase
+        qpos, qvel = data.qpos, data.qvel
+        q = qpos[self._qpos_joints]
+        obs[0] = math.cos(phase)
+        obs[1] = math.sin(phase)
+        obs[2] = nominal.double_support
+        obs[3] = nominal.stance
         obs[o["joint_pos"]] = q
-        obs[o["joint_vel"]] = qd
-        obs[o["nominal_pos"]] = q_nom
-        obs[o["nominal_vel"]] = qd_nom
-        obs[o["torso_pitch"]] = self.data.qpos[self._root_pitch]
-        obs[o["torso_pitch_rate"]] = self.data.qvel[self._root_pitch]
-        obs[o["torso_height"]] = self.data.qpos[self._root_z]
-        obs[o["base_vel_x"]] = self.data.qvel[self._root_x]
-        obs[o["base_vel_z"]] = self.data.qvel[self._root_z]
-        obs[o["body_x_error"]] = self.data.qpos[self._root_x] - sample.body_x[0]
-        obs[o["body_vel_error"]] = self.data.qvel[self._root_x] - sample.body_xd[0]
-        obs[o["joint_error"]] = q - q_nom
-        measured, error = zmp["measured"], zmp["error"]
-        obs[o["zmp_measured"]] = measured - zmp["stance_x"] if np.isfinite(measured) else 0.0
-        obs[o["zmp_desired"]] = zmp["desired"] - zmp["stance_x"]
-        if np.isfinite(error):
-            self._zmp_error_recent = ZMP_ERROR_MEMORY * self._zmp_error_recent + (1 - ZMP_ERROR_MEMORY) * error
-        obs[o["zmp_error_recent"]] = self._zmp_error_recent
+        obs[o["joint_vel"]] = qvel[self._qvel_joints]
+        obs[o["nominal_pos"]] = nominal.q
+        obs[o["nominal_vel"]] = nominal.qd
+        obs[28] = qpos[self._root_pitch]
+        obs[29] = qvel[self._root_pitch]
+        obs[30] = qpos[self._root_z]
+        obs[31] = qvel[self._root_x]
+        obs[32] = qvel[self._root_z]
+        obs[33] = qpos[self._root_x] - nominal.body_x
+        obs[34] = qvel[self._root_x] - nominal.body_xd
+        obs[o["joint_error"]] = q - nominal.q
+        obs[41] = zmp.measured - zmp.stance_x if math.isfinite(zmp.measured) else 0.0
+        obs[42] = zmp.desired - zmp.stance_x
+        if math.isfinite(zmp.error):
+            self._zmp_error_recent = ZMP_ERROR_MEMORY * self._zmp_error_recent + (1 - ZMP_ERROR_MEMORY) * zmp.error
+        obs[43] = self._zmp_error_recent
         obs[o["foot_contact"]] = reading.foot_force > CONTACT_FORCE_MIN
-        upcoming = self._generator.command(max(int(sample.step[0]), 0) + 1)
-        obs[o["next_step"]] = upcoming.length, upcoming.single_support, upcoming.double_support
+        upcoming = self._generator.command(max(nominal.step, 0) + 1)
+        obs[46] = upcoming.length
+        obs[47] = upcoming.single_support
+        obs[48] = upcoming.double_support
         obs[o["previous_action"]] = self._previous_action
         return obs.astype(np.float32)  # a new array: never a view of internal state
 
     def _info(
-        self, sample: GaitSample, reading: ContactReading, zmp: dict[str, float], terms: dict[str, float], reason: str
+        self, nominal: NominalTick, reading: ContactReading, zmp: ZmpTerms, terms: dict[str, float], reason: str
     ) -> dict[str, Any]:
         assert self._generator is not None
         support_min, support_max = self._support_extent(reading) if reason == "none" else (float("nan"),) * 2
-        step = int(sample.step[0])
-        info: dict[str, Any] = {
-            "time": float(self.data.time),
+        step = nominal.step
+        return {
+            "time": self.data.time,
             "step_index": step,
-            "phase": float(sample.phase[0]),
-            "support_phase": "double" if sample.double_support[0] else "single",
-            "zmp_measured": float(zmp["measured"]),
-            "zmp_desired": float(zmp["desired"]),
-            "zmp_error": float(zmp["error"]),
+            "phase": nominal.phase,
+            "support_phase": "double" if nominal.double_support else "single",
+            "zmp_measured": zmp.measured,
+            "zmp_desired": zmp.desired,
+            "zmp_error": zmp.error,
             "support_min": support_min,
             "support_max": support_max,
             "base_velocity": float(self.data.qvel[self._root_x]),
-            "commanded_speed": self._generator.command(max(step, 0)).speed if step >= 0 else 0.0,
+            "commanded_speed": self._generator.command(step).speed if step >= 0 else 0.0,
             "termination_reason": reason,
+            "reward_zmp": terms["zmp"],
+            "reward_tracking": terms["tracking"],
+            "reward_pitch": terms["pitch"],
+            "reward_action": terms["action"],
+            "reward_smoothness": terms["smoothness"],
+            "reward_alive": terms["alive"],
         }
-        for name in REWARD_TERMS:
-            info[f"reward_{name}"] = float(terms.get(name, 0.0))
-        return info
 
     # ------------------------------------------------------------- rendering
     def render(self) -> np.ndarray | None:

@@ -149,6 +149,7 @@ class WalkingPatternGenerator:
         self.start = start
         self._commands: list[StepCommand] = []
         self._plans: list[StepPlan] = []
+        self._end_time: float | None = None
         for command in steps:
             self.append_step(command)
         first = self._commands[0]
@@ -175,6 +176,7 @@ class WalkingPatternGenerator:
         """Add a step after the last command."""
         self._check_reach("length", command.length)
         self._commands.append(command)
+        self._end_time = None
 
     def set_step(self, index: int, command: StepCommand) -> None:
         """Replace the command of a step that has not started yet.
@@ -188,6 +190,7 @@ class WalkingPatternGenerator:
             self._commands.append(command)
         else:
             self._commands[index] = command
+        self._end_time = None
 
     def _check_reach(self, name: str, length: float) -> None:
         limit = 2 * self.robot.max_hip_ankle_offset
@@ -210,7 +213,9 @@ class WalkingPatternGenerator:
     @property
     def end_time(self) -> float:
         """End of the last commanded step [s]."""
-        return self.step_start(len(self._commands))
+        if self._end_time is None:
+            self._end_time = self.step_start(len(self._commands))
+        return self._end_time
 
     # ------------------------------------------------------------- planning
     def _footprint(self, k: int) -> float:
