@@ -165,13 +165,15 @@ class ResidualGaitEnv(gym.Env):
     the ``TimeLimit`` of ``max_episode_steps=1500`` (15 s) ends it.
 
     ## Info
-    ``zmp_measured`` (centre of pressure of the foot-floor contact forces, from
-    ``mujoco.mj_contactForce``, world x [m], NaN in flight), ``zmp_desired``
+    ``zmp_measured`` (centre of pressure of the foot-floor contact normal
+    forces, as ``mujoco.mj_contactForce`` gives them, world x [m], NaN in
+    flight), ``zmp_desired``
     (the planned ZMP mapped onto the actual feet: offset from the support ankle
     in single support, the same fraction between the actual ankles in double
     support), ``zmp_error`` (their difference, NaN in flight),
-    ``support_phase`` (``"single"`` / ``"double"``), ``support_min`` /
-    ``support_max`` (x extent of the soles in contact [m]), ``phase``,
+    ``support_phase`` (``"single"`` / ``"double"``), ``support_progress``
+    (fraction of the current single or double support elapsed),
+    ``support_min`` / ``support_max`` (x extent of the soles in contact [m]), ``phase``,
     ``step_index``, ``time`` [s], ``base_velocity`` [m/s], ``commanded_speed``
     [m/s], the ``reward_<name>`` terms and ``termination_reason``.
 
@@ -576,6 +578,7 @@ class ResidualGaitEnv(gym.Env):
             "step_index": step,
             "phase": nominal.phase,
             "support_phase": "double" if nominal.double_support else "single",
+            "support_progress": self._support_progress(nominal),
             "zmp_measured": zmp.measured,
             "zmp_desired": zmp.desired,
             "zmp_error": zmp.error,
@@ -591,6 +594,17 @@ class ResidualGaitEnv(gym.Env):
             "reward_smoothness": terms["smoothness"],
             "reward_alive": terms["alive"],
         }
+
+    def _support_progress(self, nominal: NominalTick) -> float:
+        """Fraction of the current single or double support elapsed, in [0, 1]."""
+        assert self._generator is not None
+        if nominal.step < 0:
+            return 0.0
+        command = self._generator.command(nominal.step)
+        elapsed = nominal.phase * command.period
+        if nominal.double_support:
+            return min(max((elapsed - command.single_support) / command.double_support, 0.0), 1.0)
+        return min(elapsed / command.single_support, 1.0)
 
     # ------------------------------------------------------------- rendering
     def render(self) -> np.ndarray | None:

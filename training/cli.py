@@ -18,6 +18,25 @@ def build_parser() -> argparse.ArgumentParser:
     rep = sub.add_parser("replicate", help="recompute the paper's Tables 2-5 and Figs. 5-9 (kinematic, no physics)")
     rep.add_argument("--out", help="folder for the PNG figures")
     rep.add_argument("--json", dest="json_path", help="write the results as JSON to this file")
+
+    tr = sub.add_parser("train", help="train a PPO residual policy on ResidualGait-v0")
+    tr.add_argument("--config", help="YAML config (default: training/configs/ppo_residual.yaml)")
+    tr.add_argument("--timesteps", type=int, help="timesteps to train (overrides the config)")
+    tr.add_argument("--n-envs", type=int, help="parallel envs (overrides the config)")
+    tr.add_argument("--seed", type=int, help="seed (overrides the config)")
+    tr.add_argument("--out", help="run directory (default: runs/ppo_residual_<time>)")
+    tr.add_argument("--resume", metavar="RUN", help="continue the run in this directory")
+    tr.add_argument("--no-progress", action="store_true", help="no progress bar")
+
+    ev = sub.add_parser("evaluate", help="baseline vs residual policies in physics: metrics, plots, videos")
+    ev.add_argument("--policy", nargs="+", default=["none"], metavar="RUN|none",
+                    help="run directories, or none for the zero residual (default: none)")  # fmt: skip
+    ev.add_argument("--models", nargs="+", help="evaluate the zero residual on these models' nominal gaits")
+    ev.add_argument("--scenarios", nargs="+", help="paper scenario names (default: all four)")
+    ev.add_argument("--episodes", type=int, default=10, help="episodes per scenario and policy (default: 10)")
+    ev.add_argument("--json", dest="json_path", help="write the results as JSON to this file")
+    ev.add_argument("--out", help="folder for the PNG plots (and videos)")
+    ev.add_argument("--video", action="store_true", help="write a GIF of each policy walking (needs --out)")
     return parser
 
 
@@ -28,6 +47,15 @@ def main(argv: list[str] | None = None) -> int:
         from training.replicate import main as replicate
 
         return replicate(args.out, args.json_path)
+    if args.command == "train":
+        from training.train import train
+
+        train(args.config, args.timesteps, args.n_envs, args.seed, args.out, args.resume, not args.no_progress)
+        return 0
+    if args.command == "evaluate":
+        from training.evaluate import main as evaluate
+
+        return evaluate(args.policy, args.models, args.scenarios, args.episodes, args.json_path, args.out, args.video)
     raise AssertionError(args.command)  # argparse rejects unknown commands first
 
 

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 import matplotlib
@@ -12,6 +12,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from pattern.replication import ZmpComparison  # noqa: E402
+from training.metrics import Episode  # noqa: E402
 
 MODEL_COLOURS = {"one_mass": "tab:red", "three_mass": "tab:orange", "proposed": "tab:blue"}
 
@@ -62,3 +63,80 @@ def plot_model_errors(comparisons: Mapping[str, Mapping[str, ZmpComparison]], pa
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
+
+
+POLICY_COLOURS = ["tab:red", "tab:blue", "tab:green", "tab:purple", "tab:orange", "tab:brown"]
+
+
+def plot_zmp_traces(by_policy: Mapping[str, Sequence[Episode]], scenario: str, path: Path) -> None:
+    """Desired vs measured ZMP over time for each policy (episode 0), support bounds shaded (Figs. 5-8 style)."""
+    fig, axes = plt.subplots(len(by_policy), 1, figsize=(8, 2.8 * len(by_policy)), sharex=True, squeeze=False)
+    for ax, colour, (name, episodes) in zip(axes[:, 0], POLICY_COLOURS, by_policy.items()):
+        ep = episodes[0]
+        shade_support(ax, ep.time, ep.support_min, ep.support_max)
+        ax.plot(ep.time, 100 * ep.zmp_desired, "k--", lw=1.1, label="desired ZMP")
+        ax.plot(ep.time, 100 * ep.zmp_measured, color=colour, lw=1.2, label="measured ZMP (contact forces)")
+        err = 100 * ep.zmp_error[np.isfinite(ep.zmp_error)]
+        rmse = float(np.sqrt(np.mean(err**2))) if err.size else float("nan")
+        status = f"fell ({ep.termination_reason})" if ep.fell else "completed"
+        ax.set_title(f"{name}: RMSE {rmse:.1f} cm, {status}", fontsize=9)
+        ax.set_ylabel("x [cm]")
+        ax.legend(fontsize=7, loc="upper left")
+    axes[-1, 0].set_xlabel("time [s]")
+    fig.suptitle(f"{scenario}: ZMP in physics")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def plot_phase_profiles(results: Mapping, path: Path) -> None:
+    """ZMP RMSE in 10 phase bins (8 across SS, 2 across DS) per scenario, policies side by side."""
+    scenarios = list(results["scenarios"])
+    fig, axes = plt.subplots(1, len(scenarios), figsize=(3.6 * len(scenarios), 3.2), sharey=True, squeeze=False)
+    for ax, scenario in zip(axes[0], scenarios):
+        by_policy = results["scenarios"][scenario]
+        width = 0.8 / max(len(by_policy), 1)
+        for i, (name, metrics) in enumerate(by_policy.items()):
+            values = [np.nan if v is None else v for v in metrics["phase_rmse_cm"]]
+            ax.bar(np.arange(len(values)) + i * width, values, width, label=name, color=POLICY_COLOURS[i % 6])
+        ax.axvspan(7.6, 10, color="0.9", zorder=0)
+        ax.set_xticks(
+            np.arange(10) + 0.4 - width / 2, ["SS0", "", "", "mid", "", "", "", "SS7", "DS0", "DS1"], fontsize=7
+        )
+        ax.set_title(scenario, fontsize=9)
+    axes[0, 0].set_ylabel("ZMP RMSE [cm]")
+    axes[0, -1].legend(fontsize=7)
+    fig.suptitle("Where the ZMP error lives: single support (white) and double support (grey)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def plot_summary(results: Mapping, path: Path) -> None:
+    """ZMP RMSE per scenario and policy, with the fall rate written on each bar."""
+    scenarios = list(results["scenarios"])
+    names = list(next(iter(results["scenarios"].values())))
+    fig, ax = plt.subplots(figsize=(1.9 * len(scenarios) + 2, 3.6))
+    width = 0.8 / len(names)
+    for i, name in enumerate(names):
+        values = [results["scenarios"][s][name]["zmp_rmse_cm"] for s in scenarios]
+        falls = [results["scenarios"][s][name]["fall_rate"] for s in scenarios]
+        bars = ax.bar(np.arange(len(scenarios)) + i * width, values, width, label=name, color=POLICY_COLOURS[i % 6])
+        for bar, fall in zip(bars, falls):
+            ax.annotate(f"falls {fall:.0%}", (bar.get_x() + bar.get_width() / 2, bar.get_height()),
+                        ha="center", va="bottom", fontsize=7)  # fmt: skip
+    ax.set_xticks(np.arange(len(scenarios)) + 0.4 - width / 2, scenarios)
+    ax.set_ylabel("measured ZMP RMSE [cm]")
+    ax.legend(fontsize=8)
+    ax.set_title("ZMP tracking in physics")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def save_gif(frames: Sequence[np.ndarray], path: Path, fps: int = 25) -> None:
+    """Write RGB frames as an animated GIF (Pillow, which matplotlib already needs)."""
+    from PIL import Image
+
+    images = [Image.fromarray(frame) for frame in frames]
+    images[0].save(path, save_all=True, append_images=images[1:], duration=int(1000 / fps), loop=0)

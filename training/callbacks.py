@@ -1,0 +1,90 @@
+"""SB3 callbacks: reward-term logging and evaluation on the paper scenarios."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+from stable_baselines3.common.callbacks import BaseCallback
+
+from envs.residual_gait import REWARD_TERMS
+from training.metrics import summarize
+from training.policy import MODEL_FILE, VECNORMALIZE_FILE, Policy
+from training.rollout import run_episodes
+
+
+class RewardTermsCallback(BaseCallback):
+    """Logs the mean of every ``reward_<name>`` info term, the ZMP error and episode ends to TensorBoard."""
+
+    def _on_step(self) -> bool:
+        for info, done in zip(self.locals["infos"], self.locals["dones"]):
+            for name in REWARD_TERMS:
+                self.logger.record_mean(f"reward/{name}", info[f"reward_{name}"])
+            error = info.get("zmp_error", float("nan"))
+            if np.isfinite(error):
+                self.logger.record_mean("zmp/abs_error_cm", 100.0 * abs(error))
+            if done:
+                fell = info.get("termination_reason", "none") != "none"
+                self.logger.record_mean("episode/fell", float(fell))
+        return True
+
+
+class PaperScenarioEvalCallback(BaseCallback):
+    """Every ``eval_freq`` timesteps, walks the paper scenarios deterministically and logs ZMP RMSE and fall rate.
+
+    The best model so far (lowest mean ZMP RMSE among evaluations with no
+    falls, else the lowest fall rate) is saved to ``best/`` with its
+    VecNormalize statistics.
+
+    Args:
+        env_kwargs: the training env's arguments (scenario excluded).
+        scenarios: scenario names.
+        eval_freq: timesteps between evaluations.
+        episodes: episodes per scenario.
+        best_dir: where the best model goes.
+    """
+
+    def __init__(
+        self, env_kwargs: dict, scenarios: Sequence[str], eval_freq: int, episodes: int, best_dir: Path
+    ) -> None:
+        super().__init__()
+        self.env_kwargs = env_kwargs
+        self.scenarios = list(scenarios)
+        self.eval_freq = eval_freq
+        self.episodes = episodes
+        self.best_dir = best_dir
+        self.best_key: tuple[float, float] = (np.inf, np.inf)
+        self.history: list[dict] = []
+        self._last_eval = 0
+
+    def _on_step(self) -> bool:
+        if self.num_timesteps - self._last_eval < self.eval_freq:
+            return True
+        self._last_eval = self.num_timesteps
+        self.evaluate()
+        return True
+
+    def evaluate(self) -> dict:
+        """Run the evaluation now, log it and keep the best model."""
+        # VecNormalize.normalize_obs only reads the running statistics, so the training ones serve as they are.
+        normalizer = self.model.get_vec_normalize_env()
+        policy = Policy(name="residual", env_kwargs=self.env_kwargs, model=self.model, normalizer=normalizer)
+        results = {name: summarize(run_episodes(policy, name, self.episodes)) for name in self.scenarios}
+        rmse = float(np.mean([r["zmp_rmse_cm"] for r in results.values()]))
+        fall = float(np.mean([r["fall_rate"] for r in results.values()]))
+        for name, r in results.items():
+            self.logger.record(f"eval/{name}/zmp_rmse_cm", r["zmp_rmse_cm"])
+        self.logger.record("eval/zmp_rmse_cm", rmse)
+        self.logger.record("eval/fall_rate", fall)
+        self.history.append({"timesteps": self.num_timesteps, "zmp_rmse_cm": rmse, "fall_rate": fall})
+        key = (fall, rmse)
+        if key < self.best_key:
+            self.best_key = key
+            self.best_dir.mkdir(parents=True, exist_ok=True)
+            self.model.save(self.best_dir / MODEL_FILE)
+            if normalizer is not None:
+                normalizer.save(str(self.best_dir / VECNORMALIZE_FILE))
+        if self.verbose:
+            print(f"eval @ {self.num_timesteps}: ZMP RMSE {rmse:.2f} cm, fall rate {fall:.2f}")
+        return results

@@ -1,0 +1,143 @@
+"""``resgait evaluate``: baseline against residual policies in physics, with metrics, plots and videos."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+from tqdm import tqdm
+
+from pattern.models import MODEL_NAMES
+from pattern.scenarios import PAPER_SCENARIOS
+from training.metrics import Episode, summarize
+from training.policy import Policy, baseline, load_policy
+from training.rollout import make_eval_env, run_episode
+
+TABLE_KEYS = (
+    ("zmp_rmse_cm", "RMSE", "{:6.2f}"),
+    ("zmp_rmse_ss_cm", "SS", "{:6.2f}"),
+    ("zmp_rmse_ds_cm", "DS", "{:6.2f}"),
+    ("max_abs_zmp_err_cm", "max|e|", "{:6.2f}"),
+    ("min_support_margin_cm", "margin", "{:6.2f}"),
+    ("fall_rate", "falls", "{:5.2f}"),
+    ("mean_speed", "v", "{:5.2f}"),
+    ("commanded_speed", "v_cmd", "{:5.2f}"),
+    ("mean_abs_action", "|a|", "{:5.3f}"),
+)
+
+
+def build_policies(policy_args: list[str], models: list[str] | None) -> list[Policy]:
+    """Policies to evaluate: ``none`` is the zero residual, anything else a run directory.
+
+    With ``models``, the zero residual is evaluated on each model's nominal gait.
+
+    Raises:
+        ValueError: an unknown model name or a missing run directory.
+    """
+    for model in models or []:
+        if model not in MODEL_NAMES:
+            raise ValueError(f"models: {model!r} is unknown; valid models are {', '.join(MODEL_NAMES)}")
+    runs = [p for p in policy_args if p != "none"]
+    policies: list[Policy] = []
+    if "none" in policy_args or not runs:
+        if models and models != ["proposed"]:
+            for model in models:
+                policy = baseline(model)
+                policy.name = f"baseline_{model}"
+                policies.append(policy)
+        else:
+            policies.append(baseline("proposed"))
+    for run in runs:
+        name = "residual" if len(runs) == 1 else f"residual_{Path(run).name}"
+        policies.append(load_policy(run, name=name))
+    return policies
+
+
+def evaluate(policies: list[Policy], scenarios: list[str], episodes: int) -> tuple[dict[str, Any], dict]:
+    """Run every policy on every scenario. Returns (JSON-ready results, recorded episodes)."""
+    for name in scenarios:
+        if name not in PAPER_SCENARIOS:
+            raise ValueError(f"scenarios: {name!r} is unknown; valid scenarios are {', '.join(PAPER_SCENARIOS)}")
+    if episodes < 1:
+        raise ValueError(f"episodes={episodes}; valid range is integers >= 1")
+    results: dict[str, Any] = {"scenarios": {}}
+    recorded: dict[str, dict[str, list[Episode]]] = {}
+    total = len(policies) * len(scenarios) * episodes
+    with tqdm(total=total, desc="evaluate", unit="episode") as bar:
+        for scenario in scenarios:
+            results["scenarios"][scenario] = {}
+            recorded[scenario] = {}
+            for policy in policies:
+                env = make_eval_env(policy, scenario)
+                eps = []
+                for seed in range(episodes):
+                    eps.append(run_episode(env, policy, seed))
+                    bar.update()
+                env.close()
+                recorded[scenario][policy.name] = eps
+                results["scenarios"][scenario][policy.name] = summarize(eps)
+    return results, recorded
+
+
+def format_table(results: dict[str, Any]) -> str:
+    """One row per scenario and policy; lengths in cm, speeds in m/s."""
+    header = f"{'scenario':<14} {'policy':<22} " + " ".join(f"{label:>6}" for _, label, _ in TABLE_KEYS)
+    lines = ["ZMP error in cm (RMSE whole / SS / DS, max), support margin in cm, speeds in m/s", header]
+    for scenario, by_policy in results["scenarios"].items():
+        for name, metrics in by_policy.items():
+            cells = " ".join(f"{fmt.format(metrics[key]):>6}" for key, _, fmt in TABLE_KEYS)
+            lines.append(f"{scenario:<14} {name:<22} {cells}")
+    return "\n".join(lines)
+
+
+def write_videos(policies: list[Policy], scenario: str, out_dir: Path) -> list[Path]:
+    """An animated GIF of each policy walking ``scenario`` (seed 0)."""
+    from training.plots import save_gif
+
+    paths = []
+    for policy in policies:
+        env = make_eval_env(policy, scenario, render=True)
+        frames: list = []
+        run_episode(env, policy, seed=0, frames=frames)
+        env.close()
+        path = out_dir / f"video_{policy.name}_{scenario}.gif"
+        save_gif(frames, path, fps=25)
+        paths.append(path)
+    return paths
+
+
+def main(
+    policy_args: list[str],
+    models: list[str] | None,
+    scenarios: list[str] | None,
+    episodes: int,
+    json_path: str | None,
+    out: str | None,
+    video: bool,
+) -> int:
+    """The CLI: evaluate, print the table, write JSON, plots and videos."""
+    scenarios = scenarios or list(PAPER_SCENARIOS)
+    policies = build_policies(policy_args, models)
+    results, recorded = evaluate(policies, scenarios, episodes)
+    print(format_table(results))
+    if json_path:
+        path = Path(json_path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(json.dumps(results, indent=2))
+        print(f"results written to {path}")
+    if out:
+        from training.plots import plot_phase_profiles, plot_summary, plot_zmp_traces
+
+        out_dir = Path(out)
+        out_dir.mkdir(parents=True, exist_ok=True)
+        for scenario, by_policy in recorded.items():
+            plot_zmp_traces(by_policy, scenario, out_dir / f"zmp_{scenario}.png")
+        plot_phase_profiles(results, out_dir / "phase_profile.png")
+        plot_summary(results, out_dir / "summary.png")
+        if video:
+            write_videos(policies, scenarios[0], out_dir)
+        print(f"plots written to {out_dir}/")
+    elif video:
+        print("--video needs --out DIR; no video written")
+    return 0

@@ -1,0 +1,82 @@
+"""Loading and running residual policies: an SB3 model with its VecNormalize statistics, or the zero residual."""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+import yaml
+
+MODEL_FILE = "model.zip"
+VECNORMALIZE_FILE = "vecnormalize.pkl"
+CONFIG_FILE = "config.yaml"
+METADATA_FILE = "metadata.json"
+
+
+@dataclass
+class Policy:
+    """What acts in an evaluation episode.
+
+    Attributes:
+        name: label in tables and plots.
+        env_kwargs: the env arguments it was trained with (scenario excluded).
+        model: an SB3 model, or None for the zero residual (the nominal baseline).
+        normalizer: the run's VecNormalize, in evaluation mode (no updates).
+    """
+
+    name: str
+    env_kwargs: dict[str, Any] = field(default_factory=dict)
+    model: Any = None
+    normalizer: Any = None
+
+    @property
+    def is_baseline(self) -> bool:
+        """True for the zero residual."""
+        return self.model is None
+
+    def act(self, obs: np.ndarray) -> np.ndarray:
+        """Deterministic action for one observation."""
+        if self.model is None:
+            return np.zeros(6, dtype=np.float32)
+        norm = self.normalizer.normalize_obs(obs[None]) if self.normalizer is not None else obs[None]
+        action, _ = self.model.predict(norm, deterministic=True)
+        return np.asarray(action[0], dtype=np.float32)
+
+
+def baseline(model: str = "proposed") -> Policy:
+    """The zero residual on ``model``'s nominal gait."""
+    return Policy(name="baseline", env_kwargs={"model": model})
+
+
+def load_policy(run_dir: str | Path, name: str = "residual") -> Policy:
+    """Load ``model.zip`` and ``vecnormalize.pkl`` from a run directory.
+
+    Raises:
+        ValueError: a file is missing.
+    """
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
+
+    import envs  # noqa: F401  (registers the env)
+
+    run = Path(run_dir)
+    for required in (MODEL_FILE, VECNORMALIZE_FILE, CONFIG_FILE):
+        if not (run / required).is_file():
+            raise ValueError(f"policy={str(run)!r} has no {required}; give a run directory written by resgait train")
+    config = yaml.safe_load((run / CONFIG_FILE).read_text())
+    env_kwargs = {k: v for k, v in config["env_kwargs"].items() if k != "scenario"}
+    venv = DummyVecEnv([lambda: gym.make(config["env_id"], **env_kwargs)])
+    normalizer = VecNormalize.load(str(run / VECNORMALIZE_FILE), venv)
+    normalizer.training = False
+    normalizer.norm_reward = False
+    model = PPO.load(str(run / MODEL_FILE), device="cpu")
+    return Policy(name=name, env_kwargs=env_kwargs, model=model, normalizer=normalizer)
+
+
+def read_metadata(run_dir: str | Path) -> dict[str, Any]:
+    """The run's metadata.json."""
+    return json.loads((Path(run_dir) / METADATA_FILE).read_text())

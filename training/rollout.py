@@ -1,0 +1,64 @@
+"""Running evaluation episodes and recording what the metrics need."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+import envs
+from training.metrics import Episode
+from training.policy import Policy
+
+RECORDED = ("zmp_error", "zmp_measured", "zmp_desired", "support_min", "support_max", "support_progress", "time",
+            "commanded_speed")  # fmt: skip
+
+
+def make_eval_env(policy: Policy, scenario: str, render: bool = False) -> gym.Env:
+    """The env the policy was trained in, on ``scenario``."""
+    kwargs = {**policy.env_kwargs, "scenario": scenario}
+    if render:
+        kwargs.update(render_mode="rgb_array", width=480, height=360)
+    return gym.make(envs.ENV_ID, **kwargs)
+
+
+def run_episode(
+    env: gym.Env, policy: Policy, seed: int, frames: list[np.ndarray] | None = None, frame_every: int = 4
+) -> Episode:
+    """One episode with ``seed``; appends rendered frames to ``frames`` if given."""
+    obs, _ = env.reset(seed=seed)
+    start_x = float(env.unwrapped.data.qpos[0])
+    rows: dict[str, list[float]] = {name: [] for name in RECORDED}
+    double, action_abs = [], []
+    info: dict[str, Any] = {}
+    terminated = truncated = False
+    k = 0
+    while not (terminated or truncated):
+        action = policy.act(obs)
+        obs, _, terminated, truncated, info = env.step(action)
+        for name in RECORDED:
+            rows[name].append(info[name])
+        double.append(info["support_phase"] == "double")
+        action_abs.append(float(np.mean(np.abs(action))))
+        if frames is not None and k % frame_every == 0:
+            frames.append(env.render())
+        k += 1
+    arrays = {name: np.asarray(values, dtype=float) for name, values in rows.items()}
+    return Episode(
+        **arrays,
+        double_support=np.asarray(double),
+        action_abs=np.asarray(action_abs),
+        distance=float(env.unwrapped.data.qpos[0]) - start_x,
+        fell=bool(terminated),
+        termination_reason=str(info.get("termination_reason", "none")),
+    )
+
+
+def run_episodes(policy: Policy, scenario: str, episodes: int, first_seed: int = 0) -> list[Episode]:
+    """``episodes`` episodes of ``scenario`` with seeds first_seed, first_seed + 1, ..."""
+    env = make_eval_env(policy, scenario)
+    try:
+        return [run_episode(env, policy, seed) for seed in range(first_seed, first_seed + episodes)]
+    finally:
+        env.close()

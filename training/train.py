@@ -1,0 +1,160 @@
+"""``resgait train``: PPO on ResidualGait-v0, with VecNormalize statistics saved next to every model."""
+
+from __future__ import annotations
+
+import functools
+import json
+import platform
+import time
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import torch
+from stable_baselines3 import PPO
+from stable_baselines3.common.callbacks import CallbackList, CheckpointCallback
+from stable_baselines3.common.env_util import make_vec_env
+from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv, VecNormalize
+
+import envs  # noqa: F401  (registers the env in this process)
+from training.callbacks import PaperScenarioEvalCallback, RewardTermsCallback
+from training.config import dump_config, load_config
+from training.policy import CONFIG_FILE, METADATA_FILE, MODEL_FILE, VECNORMALIZE_FILE
+
+ACTIVATIONS = {"tanh": torch.nn.Tanh, "relu": torch.nn.ReLU, "elu": torch.nn.ELU}
+
+
+def _make_env(env_id: str, **kwargs: Any) -> gym.Env:
+    """Module-level env factory, so subprocess workers import ``envs`` (which registers the env) by themselves."""
+
+    return gym.make(env_id, **kwargs)
+
+
+def make_envs(config: dict[str, Any]) -> VecEnv:
+    """The vectorised, observation-normalised training envs."""
+    vec_cls = SubprocVecEnv if config["vec_env"] == "subproc" else DummyVecEnv
+    factory = functools.partial(_make_env, config["env_id"], **config["env_kwargs"])
+    venv = make_vec_env(factory, n_envs=config["n_envs"], seed=config["seed"], vec_env_cls=vec_cls)
+    norm = config["normalize"]
+    return VecNormalize(venv, norm_obs=norm["norm_obs"], norm_reward=norm["norm_reward"], clip_obs=norm["clip_obs"],
+                        gamma=norm["gamma"])  # fmt: skip
+
+
+def make_model(config: dict[str, Any], venv: VecEnv, tensorboard_dir: Path | None) -> PPO:
+    """PPO whose policy starts at the nominal gait: near-zero mean action, small std."""
+    pol = config["policy"]
+    if pol["activation"] not in ACTIVATIONS:
+        raise ValueError(f"policy.activation={pol['activation']!r}; valid values are {', '.join(ACTIVATIONS)}")
+    model = PPO(
+        "MlpPolicy",
+        venv,
+        seed=config["seed"],
+        device="cpu",
+        tensorboard_log=str(tensorboard_dir) if tensorboard_dir else None,
+        policy_kwargs={
+            "net_arch": list(pol["net_arch"]),
+            "activation_fn": ACTIVATIONS[pol["activation"]],
+            "log_std_init": float(pol["log_std_init"]),
+        },
+        **config["ppo"],
+    )
+    scale_last_layer(model, float(pol.get("last_layer_gain", 0.01)))
+    return model
+
+
+def scale_last_layer(model: PPO, gain: float) -> None:
+    """Re-initialise the action mean layer orthogonally with ``gain`` and zero bias (residual RL practice)."""
+    layer = model.policy.action_net
+    torch.nn.init.orthogonal_(layer.weight, gain=gain)
+    torch.nn.init.zeros_(layer.bias)
+
+
+def metadata(config: dict[str, Any], model: PPO, wall_time: float, previous: dict | None) -> dict[str, Any]:
+    """What the run directory records about how the model was made."""
+    import importlib.metadata as im
+
+    spec = gym.spec(config["env_id"])
+    packages = {
+        p: im.version(p) for p in ("residual-gait", "gymnasium", "mujoco", "stable-baselines3", "torch", "numpy")
+    }
+    return {
+        "env_id": config["env_id"],
+        "env_version": spec.version,
+        "max_episode_steps": spec.max_episode_steps,
+        "timesteps": int(model.num_timesteps),
+        "wall_time_s": round(wall_time + (previous or {}).get("wall_time_s", 0.0), 1),
+        "seed": config["seed"],
+        "n_envs": config["n_envs"],
+        "vec_env": config["vec_env"],
+        "python": platform.python_version(),
+        "packages": packages,
+        "finished": time.strftime("%Y-%m-%dT%H:%M:%S"),
+    }
+
+
+def train(
+    config_path: str | None = None,
+    timesteps: int | None = None,
+    n_envs: int | None = None,
+    seed: int | None = None,
+    out: str | None = None,
+    resume: str | None = None,
+    progress_bar: bool = True,
+    verbose: int = 1,
+) -> Path:
+    """Train (or resume) a run and return its directory.
+
+    A run directory holds ``model.zip``, ``vecnormalize.pkl``, the resolved
+    ``config.yaml``, ``metadata.json``, ``checkpoints/``, ``best/`` and
+    TensorBoard logs in ``tb/``.
+    """
+    if resume:
+        run = Path(resume)
+        if not (run / MODEL_FILE).is_file():
+            raise ValueError(f"resume={resume!r} has no {MODEL_FILE}")
+        config = load_config(run / CONFIG_FILE, n_envs=n_envs, seed=seed)
+        previous = json.loads((run / METADATA_FILE).read_text()) if (run / METADATA_FILE).is_file() else None
+    else:
+        config = load_config(config_path, total_timesteps=timesteps, n_envs=n_envs, seed=seed)
+        run = Path(out) if out else Path("runs") / time.strftime("ppo_residual_%Y%m%d_%H%M%S")
+        previous = None
+    run.mkdir(parents=True, exist_ok=True)
+    steps = timesteps if timesteps is not None else config["total_timesteps"]
+
+    venv = make_envs(config)
+    if resume:
+        venv = VecNormalize.load(str(run / VECNORMALIZE_FILE), venv.venv)
+        model = PPO.load(str(run / MODEL_FILE), env=venv, device="cpu", tensorboard_log=str(run / "tb"))
+    else:
+        model = make_model(config, venv, run / "tb")
+    dump_config(config, run / CONFIG_FILE)
+
+    eval_cfg = config.get("eval", {})
+    callbacks = [RewardTermsCallback()]
+    if eval_cfg.get("freq"):
+        env_kwargs = {k: v for k, v in config["env_kwargs"].items() if k != "scenario"}
+        callbacks.append(PaperScenarioEvalCallback(env_kwargs, eval_cfg["scenarios"], int(eval_cfg["freq"]),
+                                                   int(eval_cfg.get("episodes", 1)), run / "best"))  # fmt: skip
+    if config.get("checkpoint_freq"):
+        every = max(int(config["checkpoint_freq"]) // config["n_envs"], 1)
+        callbacks.append(
+            CheckpointCallback(every, str(run / "checkpoints"), name_prefix="model", save_vecnormalize=True)
+        )
+    for cb in callbacks:
+        cb.verbose = verbose
+
+    start = time.perf_counter()
+    model.learn(steps, callback=CallbackList(callbacks), progress_bar=progress_bar, reset_num_timesteps=not resume,
+                tb_log_name="ppo")  # fmt: skip
+    wall = time.perf_counter() - start
+    model.save(run / MODEL_FILE)
+    venv.save(str(run / VECNORMALIZE_FILE))
+    meta = metadata(config, model, wall, previous)
+    eval_cb = next((cb for cb in callbacks if isinstance(cb, PaperScenarioEvalCallback)), None)
+    if eval_cb is not None:
+        meta["eval_history"] = (previous or {}).get("eval_history", []) + eval_cb.history
+    (run / METADATA_FILE).write_text(json.dumps(meta, indent=2))
+    venv.close()
+    if verbose:
+        print(f"run saved to {run}/ ({model.num_timesteps} timesteps, {wall:.0f} s)")
+    return run
