@@ -1,0 +1,83 @@
+"""training.train and training.evaluate: a smoke run saves, reloads with VecNormalize, resumes and evaluates."""
+
+import json
+
+import numpy as np
+import pytest
+import yaml
+
+from training.config import DEFAULT_CONFIG
+from training.evaluate import main as evaluate_main
+from training.policy import load_policy, read_metadata
+from training.train import train
+
+METRIC_KEYS = {"zmp_rmse_cm", "zmp_rmse_ss_cm", "zmp_rmse_ds_cm", "max_abs_zmp_err_cm", "min_support_margin_cm",
+               "fall_rate", "episodes", "mean_speed", "commanded_speed", "phase_rmse_cm"}  # fmt: skip
+
+
+@pytest.fixture(scope="module")
+def run_dir(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("smoke")
+    config = yaml.safe_load(DEFAULT_CONFIG.read_text())
+    config.update(n_envs=1, vec_env="dummy", total_timesteps=512, checkpoint_freq=256)
+    config["ppo"].update(n_steps=256, batch_size=64, n_epochs=2)
+    config["policy"]["net_arch"] = [32, 32]
+    config["eval"] = {"freq": 256, "episodes": 1, "scenarios": ["paper-40-0.6"]}
+    path = tmp / "config.yaml"
+    path.write_text(yaml.safe_dump(config))
+    return train(str(path), out=str(tmp / "run"), progress_bar=False, verbose=0)
+
+
+def test_run_directory_contents(run_dir):
+    """model, VecNormalize stats, resolved config, metadata, checkpoints and the best model are saved."""
+    for name in ("model.zip", "vecnormalize.pkl", "config.yaml", "metadata.json"):
+        assert (run_dir / name).is_file(), name
+    assert any((run_dir / "checkpoints").glob("*vecnormalize*.pkl"))
+    assert (run_dir / "best" / "vecnormalize.pkl").is_file()
+    meta = read_metadata(run_dir)
+    assert meta["env_id"] == "ResidualGait-v0" and meta["env_version"] == 0
+    assert meta["timesteps"] == 512 and meta["seed"] == 0
+    assert {"gymnasium", "mujoco", "stable-baselines3", "torch"} <= set(meta["packages"])
+    assert meta["eval_history"]
+
+
+def test_reload_uses_saved_normalisation(run_dir):
+    """The reloaded policy normalises with the saved statistics and starts near the nominal gait."""
+    policy = load_policy(run_dir)
+    assert policy.normalizer.obs_rms.count > 100
+    assert not policy.normalizer.training
+    obs = np.zeros(55, dtype=np.float32)
+    action = policy.act(obs)
+    assert action.shape == (6,) and np.all(np.abs(action) < 0.5)
+
+
+def test_resume_continues_timesteps(run_dir):
+    """--resume continues the same run: timesteps add up."""
+    train(resume=str(run_dir), timesteps=256, progress_bar=False, verbose=0)
+    assert read_metadata(run_dir)["timesteps"] == 768
+
+
+def test_evaluate_json_schema(run_dir, tmp_path):
+    """evaluate writes {"scenarios": {NAME: {"baseline": {...}, "residual": {...}}}} with every metric key."""
+    path = tmp_path / "eval.json"
+    code = evaluate_main(["none", str(run_dir)], None, ["paper-40-0.6"], 1, str(path), str(tmp_path / "plots"), False)
+    assert code == 0
+    data = json.loads(path.read_text())
+    entry = data["scenarios"]["paper-40-0.6"]
+    assert set(entry) == {"baseline", "residual"}
+    for metrics in entry.values():
+        assert METRIC_KEYS <= set(metrics)
+        assert len(metrics["phase_rmse_cm"]) == 10
+    assert {"summary.png", "phase_profile.png", "zmp_paper-40-0.6.png"} <= {
+        p.name for p in (tmp_path / "plots").iterdir()
+    }
+
+
+def test_evaluate_rejects_bad_input():
+    """Unknown models and scenarios raise ValueError naming them."""
+    with pytest.raises(ValueError, match="models"):
+        evaluate_main(["none"], ["lipm"], None, 1, None, None, False)
+    with pytest.raises(ValueError, match="scenarios"):
+        evaluate_main(["none"], None, ["paper-1-1"], 1, None, None, False)
+    with pytest.raises(ValueError, match="episodes"):
+        evaluate_main(["none"], None, ["paper-40-0.8"], 0, None, None, False)
