@@ -57,6 +57,8 @@ class NominalTrajectory:
             front=float(s.front[i]),
             q=self.q[i],
             qd=self.qd[i],
+            hip=np.array([s.body_x[i], s.body_z[i]]),
+            ankles=np.column_stack([s.ankle_x[i], s.ankle_z[i]]),
         )
 
     def _evaluate_step_of(self, tick: int) -> None:
@@ -86,6 +88,8 @@ class NominalTick:
         zmp: planned ZMP x [m].
         rear, front: planned rear and front ankle x [m].
         q, qd: (6,) joint targets [rad] and velocities [rad/s] (read-only views).
+        hip: (2,) planned hip (x, z) [m].
+        ankles: (2, 2) planned (x, z) of the right and left ankle [m].
     """
 
     step: int
@@ -99,3 +103,5 @@ class NominalTick:
     front: float
     q: np.ndarray
     qd: np.ndarray
+    hip: np.ndarray
+    ankles: np.ndarray

@@ -16,9 +16,10 @@ from envs.contact import ContactReading, FootContactSensor
 from envs.mjcf import ActuatorGains, load_model
 from envs.nominal import NominalTick, NominalTrajectory
 from envs.random_walk import sample_walk
-from pattern.errors import InvalidParameterError, require_range
+from pattern.errors import InvalidParameterError, UnreachableError, require_range
 from pattern.generator import STARTS, WalkingPatternGenerator
 from pattern.joints import joint_targets
+from pattern.kinematics import leg_ik
 from pattern.models import MODEL_NAMES
 from pattern.params import GaitParams, RobotParams, StepCommand
 from pattern.scenarios import PAPER_SCENARIOS
@@ -56,6 +57,7 @@ for _name, _size in OBS_LAYOUT:
     _start += _size
 OBS_SIZE = _start
 
+ACTION_MODES = ("joint", "task")
 REWARD_TERMS = ("zmp", "tracking", "pitch", "action", "smoothness", "alive")
 TERMINATION_REASONS = ("none", "torso_height", "torso_pitch", "body_contact", "non_finite_state", "mujoco_warning")
 
@@ -91,14 +93,22 @@ class ResidualGaitEnv(gym.Env):
     The walking-pattern generator of ``pattern`` runs inside the env. It replans
     at the start of every step (receding horizon over three steps) and gives the
     nominal joint targets ``q_nom(t)``. Each control step sets the joint
-    servos' targets to ``q_nom + residual_scale * action`` (the targets then
-    move with the plan's velocity until the next control step, with a velocity
-    feed-forward), so ``action = 0`` is exactly the nominal baseline.
+    servos' targets to ``q_nom + residual`` (the targets then move with the
+    plan's velocity until the next control step, with a velocity
+    feed-forward). ``action = 0`` gives a zero residual: exactly the nominal
+    baseline, through the same code path.
 
     ## Action Space
-    ``Box(-1, 1, (6,), float32)``: residuals for right hip, knee, ankle, left
-    hip, knee, ankle, scaled by ``residual_scale`` [rad]. An action of another
-    shape, or a non-finite one, raises ``ValueError``.
+    ``Box(-1, 1, (6,), float32)``. An action of another shape, or a
+    non-finite one, raises ``ValueError``. Two modes (``action_mode``):
+
+    * ``"joint"``: residuals for right hip, knee, ankle, left hip, knee,
+      ankle: ``residual = residual_scale * action`` [rad].
+    * ``"task"``: offsets of the planned hip (x, z), right ankle (x, z) and
+      left ankle (x, z), each ``task_residual_scale * action`` [m], mapped to
+      joints by the planner's IK with the feet kept flat:
+      ``residual = IK(offset plan) - IK(plan)``. A leg whose offset target is
+      out of reach keeps its nominal target (``info["ik_clamped"]``).
 
     ## Observation Space
     ``Box(-inf, inf, (55,), float32)``. Positions are world x relative to the
@@ -184,7 +194,9 @@ class ResidualGaitEnv(gym.Env):
     | scenario | "random" | "random" (``envs.random_walk``), a paper name ("paper-40-0.8", ...), or steps |
     | start | "walking" | "walking" or "rest" |
     | rest_duration | 0.5 | standing time before a rest start [s] |
+    | action_mode | "joint" | "joint" or "task" (see Action Space) |
     | residual_scale | 0.1 | joint residual per unit action [rad], in (0, 0.5] |
+    | task_residual_scale | 0.03 | task-space offset per unit action [m], in (0, 0.1] |
     | frame_skip | 10 | physics steps (1 ms) per control step: 100 Hz control |
     | zmp_weight, zmp_sigma | 1.0, 0.05 | ZMP term weight and kernel width [m] |
     | tracking_weight, tracking_joint_sigma, tracking_body_sigma | 0.5, 0.15, 0.05 | tracking term [rad], [m] |
@@ -210,7 +222,9 @@ class ResidualGaitEnv(gym.Env):
         scenario: str | Sequence[StepCommand | Sequence[float]] = "random",
         start: str = "walking",
         rest_duration: float = 0.5,
+        action_mode: str = "joint",
         residual_scale: float = 0.1,
+        task_residual_scale: float = 0.03,
         frame_skip: int = 10,
         zmp_weight: float = 1.0,
         zmp_sigma: float = 0.05,
@@ -236,7 +250,10 @@ class ResidualGaitEnv(gym.Env):
             raise InvalidParameterError(f"render_mode={render_mode!r} is unknown; valid modes are human, rgb_array")
         if not isinstance(frame_skip, (int, np.integer)) or not 1 <= frame_skip <= 100:
             raise InvalidParameterError(f"frame_skip={frame_skip!r} is out of range; valid range is integers [1, 100]")
+        if action_mode not in ACTION_MODES:
+            raise InvalidParameterError(f"action_mode={action_mode!r} is unknown; valid modes are joint, task")
         require_range("residual_scale", residual_scale, 0.0, 0.5, low_open=True)
+        require_range("task_residual_scale", task_residual_scale, 0.0, 0.1, low_open=True)
         require_range("rest_duration", rest_duration, 0.0, 10.0)
         require_range("reset_noise_scale", reset_noise_scale, 0.0, 0.1)
         for name, value in (("zmp_sigma", zmp_sigma), ("tracking_joint_sigma", tracking_joint_sigma),
@@ -255,7 +272,9 @@ class ResidualGaitEnv(gym.Env):
         self.planner_model = model
         self.start = start
         self.rest_duration = float(rest_duration) if start == "rest" else 0.0
+        self.action_mode = action_mode
         self.residual_scale = float(residual_scale)
+        self.task_residual_scale = float(task_residual_scale)
         self.frame_skip = int(frame_skip)
         self.weights = {
             "zmp": zmp_weight, "tracking": tracking_weight, "pitch": pitch_weight,
@@ -420,7 +439,12 @@ class ResidualGaitEnv(gym.Env):
             raise InvalidParameterError("action contains NaN or inf; valid values are finite, in [-1, 1]")
         action = action.clip(-1.0, 1.0)
 
-        self._set_servo_targets(self._nominal.at(self._tick), self.residual_scale * action)
+        current = self._nominal.at(self._tick)
+        if self.action_mode == "joint":
+            residual, clamped = self.residual_scale * action, False
+        else:
+            residual, clamped = self._task_residual(current, action)
+        self._set_servo_targets(current, residual)
         mujoco.mj_step(self.model, self.data, nstep=self.frame_skip)
         self._tick += 1
         nominal = self._nominal.at(self._tick)
@@ -444,11 +468,32 @@ class ResidualGaitEnv(gym.Env):
         walk_complete = self.data.time >= self._generator.end_time - 1e-9
         info = self._info(nominal, reading, zmp, terms, reason)
         info["walk_complete"] = walk_complete
+        info["ik_clamped"] = clamped
         if warning:
             info["mujoco_warning"] = warning
         if self.render_mode == "human":
             self.render()
         return obs, reward, terminated, walk_complete and not terminated, info
+
+    def _task_residual(self, nominal: NominalTick, action: np.ndarray) -> tuple[np.ndarray, bool]:
+        """Joint residual of task-space offsets: IK(offset plan) - IK(plan), per leg.
+
+        Returns the (6,) residual [rad] and whether a leg was out of reach (its residual is then 0).
+        """
+        offset = self.task_residual_scale * action
+        hip = nominal.hip + offset[:2]
+        residual = np.zeros(6)
+        clamped = False
+        for foot in range(2):
+            ankle = nominal.ankles[foot] + offset[2 + 2 * foot : 4 + 2 * foot]
+            try:
+                target = leg_ik(hip, ankle, self.robot)
+                planned = leg_ik(nominal.hip, nominal.ankles[foot], self.robot)
+            except UnreachableError:
+                clamped = True
+                continue
+            residual[3 * foot : 3 * foot + 3] = target - planned
+        return residual, clamped
 
     def _set_servo_targets(self, nominal: NominalTick, residual: np.ndarray) -> None:
         """Servo position targets ``q_nom + residual`` (plus velocity feed-forward), ramping at ``qd_nom``.

@@ -162,6 +162,8 @@ def test_observation_contents():
         ({"scenario": [(0.9, 0.8, 0.1)]}, "scenario"),
         ({"scenario": []}, "scenario"),
         ({"start": "jumping"}, "start"),
+        ({"action_mode": "cartesian"}, "action_mode"),
+        ({"task_residual_scale": 0.5}, "task_residual_scale"),
         ({"residual_scale": -0.1}, "residual_scale"),
         ({"frame_skip": 0}, "frame_skip"),
         ({"zmp_sigma": 0.0}, "zmp_sigma"),

@@ -37,6 +37,10 @@ def build_parser() -> argparse.ArgumentParser:
     ev.add_argument("--json", dest="json_path", help="write the results as JSON to this file")
     ev.add_argument("--out", help="folder for the PNG plots (and videos)")
     ev.add_argument("--video", action="store_true", help="write a GIF of each policy walking (needs --out)")
+
+    be = sub.add_parser("bench", help="measure env, planner and PPO costs as ratios to raw MuJoCo")
+    be.add_argument("--json", dest="json_path", help="write the results as JSON to this file")
+    be.add_argument("--quick", action="store_true", help="shorter runs (noisier)")
     return parser
 
 
@@ -56,6 +60,10 @@ def main(argv: list[str] | None = None) -> int:
         from training.evaluate import main as evaluate
 
         return evaluate(args.policy, args.models, args.scenarios, args.episodes, args.json_path, args.out, args.video)
+    if args.command == "bench":
+        from training.bench import main as bench
+
+        return bench(args.json_path, args.quick)
     raise AssertionError(args.command)  # argparse rejects unknown commands first
 
 

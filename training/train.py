@@ -40,7 +40,7 @@ def make_envs(config: dict[str, Any]) -> VecEnv:
                         gamma=norm["gamma"])  # fmt: skip
 
 
-def make_model(config: dict[str, Any], venv: VecEnv, tensorboard_dir: Path | None) -> PPO:
+def make_model(config: dict[str, Any], venv: VecEnv, tensorboard_dir: Path | None, verbose: int = 0) -> PPO:
     """PPO whose policy starts at the nominal gait: near-zero mean action, small std."""
     pol = config["policy"]
     if pol["activation"] not in ACTIVATIONS:
@@ -50,6 +50,7 @@ def make_model(config: dict[str, Any], venv: VecEnv, tensorboard_dir: Path | Non
         venv,
         seed=config["seed"],
         device="cpu",
+        verbose=verbose,
         tensorboard_log=str(tensorboard_dir) if tensorboard_dir else None,
         policy_kwargs={
             "net_arch": list(pol["net_arch"]),
@@ -126,7 +127,7 @@ def train(
         venv = VecNormalize.load(str(run / VECNORMALIZE_FILE), venv.venv)
         model = PPO.load(str(run / MODEL_FILE), env=venv, device="cpu", tensorboard_log=str(run / "tb"))
     else:
-        model = make_model(config, venv, run / "tb")
+        model = make_model(config, venv, run / "tb", verbose=0 if progress_bar else verbose)
     dump_config(config, run / CONFIG_FILE)
 
     eval_cfg = config.get("eval", {})

@@ -1,0 +1,280 @@
+"""``resgait bench``: where the time goes, as ratios measured in one run on the project's own model.
+
+Every timing is the median of several repetitions, in microseconds. Ratios
+compare like with like from the same process: the env's step against raw
+``mujoco.mj_step`` on states taken from the same walk, and PPO on our env
+against PPO on Gymnasium's Walker2d-v5 with the same settings.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import mujoco
+import numpy as np
+
+import envs
+from envs.residual_gait import ResidualGaitEnv
+from pattern.generator import WalkingPatternGenerator
+from pattern.params import RobotParams, StepCommand
+
+TARGETS = {
+    "env_efficiency": (">=", 0.85),
+    "replan_per_mj_step": ("<=", 5.0),
+    "traj_eval_per_mj_step": ("<=", 0.5),
+    "ppo_fps_ratio": (">=", 1.0),
+}
+
+
+def _median_us(fn: Callable[[], Any], repeats: int = 5, number: int = 200) -> float:
+    """Median over ``repeats`` of the mean time of ``number`` calls [us]."""
+    samples = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        for _ in range(number):
+            fn()
+        samples.append((time.perf_counter() - start) / number * 1e6)
+    return float(np.median(samples))
+
+
+class _Timer:
+    """Accumulates the time spent in wrapped callables."""
+
+    def __init__(self) -> None:
+        self.total: dict[str, float] = {}
+
+    def wrap(self, name: str, fn: Callable) -> Callable:
+        def timed(*args: Any, **kwargs: Any) -> Any:
+            start = time.perf_counter()
+            try:
+                return fn(*args, **kwargs)
+            finally:
+                self.total[name] = self.total.get(name, 0.0) + time.perf_counter() - start
+
+        return timed
+
+
+def snapshots(env: gym.Env, n: int, action: np.ndarray) -> list[tuple[np.ndarray, ...]]:
+    """Physics states met by the env along a walk at ``action``, with MuJoCo's solver warm start."""
+    env.reset(seed=0)
+    d = env.unwrapped.data
+    states = []
+    for _ in range(n):
+        states.append((d.qpos.copy(), d.qvel.copy(), d.act.copy(), d.ctrl.copy(), d.qacc_warmstart.copy()))
+        _, _, term, trunc, _ = env.step(action)
+        if term or trunc:
+            env.reset(seed=0)
+    return states
+
+
+def raw_mj_step_us(model: mujoco.MjModel, data: mujoco.MjData, states: list, frame_skip: int) -> float:
+    """Raw mujoco.mj_step [us], run as the env runs it: ``frame_skip`` steps from each recorded state."""
+
+    def restore_only() -> None:
+        for state in states:
+            _restore(data, state)
+
+    def restore_and_step() -> None:
+        for state in states:
+            _restore(data, state)
+            mujoco.mj_step(model, data, nstep=frame_skip)
+
+    total = _median_us(restore_and_step, number=3) - _median_us(restore_only, number=3)
+    return total / (len(states) * frame_skip)
+
+
+def _restore(data: mujoco.MjData, state: tuple[np.ndarray, ...]) -> None:
+    data.qpos[:], data.qvel[:], data.act[:], data.ctrl[:], data.qacc_warmstart[:] = state
+
+
+def bench_env(steps: int = 2000) -> dict[str, float]:
+    """env.step at zero action against raw mj_step, with a breakdown of the step's cost."""
+    env = ResidualGaitEnv(scenario="paper-40-0.8")
+    zero = np.zeros(6)
+    mj_step_us = raw_mj_step_us(env.model, env.data, snapshots(env, 300, zero), env.frame_skip)
+
+
+    def run_steps() -> float:
+        env.reset(seed=0)
+        total, n = 0.0, 0
+        while n < steps:
+            start = time.perf_counter()
+            _, _, term, trunc, _ = env.step(zero)
+            total += time.perf_counter() - start
+            n += 1
+            if term or trunc:
+                env.reset(seed=0)
+        return total / n * 1e6
+
+    env_step_us = float(np.median([run_steps() for _ in range(5)]))
+
+    # Breakdown: wrap the pieces of env.step in timers (this run is slower; only its shares are used).
+    timer = _Timer()
+    env.reset(seed=0)
+    nominal_at = type(env._nominal).at
+    original_step = mujoco.mj_step
+    original_read = env._sensor.read
+    original_zmp = env._zmp_terms
+    original_obs, original_reward, original_info = env._observation, env._reward_terms, env._info
+    mujoco.mj_step = timer.wrap("physics", original_step)
+    env._sensor.read = timer.wrap("contact_zmp", original_read)
+    env._zmp_terms = timer.wrap("contact_zmp", original_zmp)
+    env._observation = timer.wrap("observation_reward", original_obs)
+    env._reward_terms = timer.wrap("observation_reward", original_reward)
+    env._info = timer.wrap("observation_reward", original_info)
+    type(env._nominal).at = timer.wrap("planner", nominal_at)
+    try:
+        start = time.perf_counter()
+        n = 0
+        env.reset(seed=0)
+        timer.total.clear()
+        while n < steps:
+            _, _, term, trunc, _ = env.step(zero)
+            n += 1
+            if term or trunc:
+                env.reset(seed=0)
+        total = time.perf_counter() - start
+    finally:
+        mujoco.mj_step = original_step
+        type(env._nominal).at = nominal_at
+        del env._sensor.read, env._zmp_terms, env._observation, env._reward_terms, env._info
+    shares = {k: v / total for k, v in timer.total.items()}
+    shares["other"] = 1.0 - sum(shares.values())
+    breakdown = {f"breakdown_{k}_us": share * env_step_us for k, share in shares.items()}
+    traj_eval_us = breakdown["breakdown_planner_us"] / 2  # at() runs twice per control step: servo targets, then obs
+    return {
+        "mj_step_us": mj_step_us,
+        "env_step_us": env_step_us,
+        "frame_skip": env.frame_skip,
+        "env_efficiency": env.frame_skip * mj_step_us / env_step_us,
+        "traj_eval_us": traj_eval_us,
+        "traj_eval_per_mj_step": traj_eval_us / mj_step_us,
+        **breakdown,
+    }
+
+
+def bench_replan(mj_step_us: float) -> dict[str, float]:
+    """One receding-horizon replan (factorisation reused), and a cold one that builds the gains."""
+    robot = RobotParams()
+    commands = [StepCommand(0.3, 0.7, 0.1)] * 400
+
+    def one_walk() -> None:
+        gen = WalkingPatternGenerator(robot, "proposed", commands)
+        for k in range(399):
+            gen.plan(k)
+
+    walk_us = _median_us(one_walk, repeats=5, number=1)
+    build_us = _median_us(lambda: WalkingPatternGenerator(robot, "proposed", commands), repeats=5, number=5)
+    replan_us = (walk_us - build_us) / 399
+    from pattern.horizon import horizon_gains
+    from pattern.models import make_model
+
+    model = make_model("proposed", robot)
+    cold_us = _median_us(lambda: horizon_gains.__wrapped__(model, (0.7, 0.7, 0.7), (0.1, 0.1, 0.1)), number=20)
+    return {"replan_us": replan_us, "replan_per_mj_step": replan_us / mj_step_us, "replan_cold_us": cold_us}
+
+
+def _walker_efficiency(steps: int = 3000) -> float:
+    """Walker2d-v5's env.step at zero action against its own raw mj_step, measured as for our env."""
+    env = gym.make("Walker2d-v5")
+    inner = env.unwrapped
+    zero = np.zeros(env.action_space.shape)
+    mj_us = raw_mj_step_us(inner.model, inner.data, snapshots(env, 300, zero), inner.frame_skip)
+
+    def run_steps() -> float:
+        inner.reset(seed=0)
+        total = 0.0
+        for _ in range(steps):
+            start = time.perf_counter()
+            _, _, term, _, _ = inner.step(zero)
+            total += time.perf_counter() - start
+            if term:
+                inner.reset(seed=0)
+        return total / steps * 1e6
+
+    step_us = float(np.median([run_steps() for _ in range(3)]))
+    return inner.frame_skip * mj_us / step_us
+
+
+def _ppo_fps(env_id: str, kwargs: dict, timesteps: int) -> float:
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.env_util import make_vec_env
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    venv = VecNormalize(make_vec_env(env_id, n_envs=2, seed=0, env_kwargs=kwargs))
+    model = PPO("MlpPolicy", venv, n_steps=1024, batch_size=256, n_epochs=10, seed=0, device="cpu",
+                policy_kwargs={"net_arch": [256, 256]})  # fmt: skip
+    start = time.perf_counter()
+    model.learn(timesteps)
+    fps = timesteps / (time.perf_counter() - start)
+    venv.close()
+    return fps
+
+
+def _vec_scaling(steps: int = 2000) -> dict[str, float]:
+    from stable_baselines3.common.env_util import make_vec_env
+    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
+
+    from training.train import _make_env
+
+    out = {}
+    for n, cls in ((1, DummyVecEnv), (2, SubprocVecEnv)):
+        import functools
+
+        venv = make_vec_env(functools.partial(_make_env, envs.ENV_ID), n_envs=n, seed=0, vec_env_cls=cls)
+        venv.reset()
+        actions = np.zeros((n, 6), dtype=np.float32)
+        start = time.perf_counter()
+        for _ in range(steps // n):
+            venv.step(actions)
+        out[f"{n}_env{'s' if n > 1 else ''}_steps_per_s"] = (steps // n) * n / (time.perf_counter() - start)
+        venv.close()
+    return out
+
+
+def run_bench(quick: bool = False) -> dict[str, Any]:
+    """Every measurement; ``quick`` shortens the PPO runs (for tests)."""
+    results: dict[str, Any] = bench_env(steps=500 if quick else 2000)
+    results.update(bench_replan(results["mj_step_us"]))
+    ppo_steps = 2048 if quick else 16384
+    ours = _ppo_fps(envs.ENV_ID, {}, ppo_steps)
+    walker = _ppo_fps("Walker2d-v5", {}, ppo_steps)
+    results.update(ppo_fps=ours, walker2d_ppo_fps=walker, ppo_fps_ratio=ours / walker)
+    results["vec_scaling"] = _vec_scaling(500 if quick else 2000)
+    results["walker2d_env_efficiency"] = _walker_efficiency(500 if quick else 3000)
+    return results
+
+
+def format_table(results: dict[str, Any]) -> str:
+    """Aligned key / value / target rows."""
+    lines = [f"{'key':<32} {'value':>12}  target"]
+    for key, value in results.items():
+        if isinstance(value, dict):
+            for sub, v in value.items():
+                lines.append(f"{key + '.' + sub:<32} {v:>12.1f}")
+            continue
+        target = TARGETS.get(key)
+        mark = ""
+        if target:
+            op, bound = target
+            ok = value >= bound if op == ">=" else value <= bound
+            mark = f"{op} {bound}  {'ok' if ok else 'MISSED'}"
+        lines.append(f"{key:<32} {value:>12.3f}  {mark}")
+    return "\n".join(lines)
+
+
+def main(json_path: str | None, quick: bool = False) -> int:
+    """The CLI."""
+    results = run_bench(quick)
+    print(format_table(results))
+    if json_path:
+        path = Path(json_path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(json.dumps(results, indent=2))
+        print(f"results written to {path}")
+    return 0
