@@ -20,3 +20,7 @@ ANKLE_SITES = tuple(f"{side}_ankle" for side in SIDES)
 FLOOR = "floor"
 TRACKING_CAMERA = "track"
 HOME_KEYFRAME = "home"
+SOLE_CONTACT_SENSORS = tuple(f"{side}_sole_floor" for side in SIDES)
+"""Contact sensors of each sole against the floor (net force at the centre of pressure)."""
+ROBOT_FLOOR_SENSOR = "robot_floor"
+"""Contact sensor counting every robot-floor contact."""

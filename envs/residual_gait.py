@@ -12,7 +12,7 @@ import numpy as np
 from gymnasium import spaces
 
 from envs import names
-from envs.contact import ContactReading, FootContactSensor
+from envs.contact import NO_CONTACT, ContactReading, FootContactSensor
 from envs.mjcf import ActuatorGains, load_model
 from envs.nominal import NominalTick, NominalTrajectory
 from envs.random_walk import sample_walk
@@ -309,7 +309,7 @@ class ResidualGaitEnv(gym.Env):
         }
         gains = ActuatorGains()
         self._feedforward = np.array([gains.kv[i] / gains.kp[i] for i in range(3)] * 2)
-        self._sensor = FootContactSensor(self.model, self._floor_id, self._sole_ids)
+        self._sensor = FootContactSensor(self.model)
 
         self.action_space = spaces.Box(-1.0, 1.0, shape=(6,), dtype=np.float32)
         self.observation_space = spaces.Box(-np.inf, np.inf, shape=(OBS_SIZE,), dtype=np.float32)
@@ -363,7 +363,6 @@ class ResidualGaitEnv(gym.Env):
 
     def _ids(self) -> None:
         m = self.model
-        self._floor_id = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, names.FLOOR)
         self._sole_ids = tuple(mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, g) for g in names.FOOT_GEOMS)
         self._ankle_site_ids = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, s) for s in names.ANKLE_SITES]
         self._qpos_joints = np.array(
@@ -451,7 +450,7 @@ class ResidualGaitEnv(gym.Env):
 
         reason, warning = self._physics_failure()
         if reason != "none":
-            reading = ContactReading(float("nan"), 0.0, np.zeros(2), False)
+            reading = NO_CONTACT
             zmp = ZmpTerms(float("nan"), float("nan"), float("nan"), 0.0)
             terms = dict.fromkeys(REWARD_TERMS, 0.0)
             obs = np.nan_to_num(self._observation(nominal, reading, zmp), nan=0.0, posinf=0.0, neginf=0.0)

@@ -98,7 +98,6 @@ def bench_env(steps: int = 2000) -> dict[str, float]:
     zero = np.zeros(6)
     mj_step_us = raw_mj_step_us(env.model, env.data, snapshots(env, 300, zero), env.frame_skip)
 
-
     def run_steps() -> float:
         env.reset(seed=0)
         total, n = 0.0, 0
