@@ -37,6 +37,8 @@ class NominalTrajectory:
         self.sample: GaitSample | None = None
         self.q = np.zeros((0, 6))
         self.qd = np.zeros((0, 6))
+        self.hip = np.zeros((0, 2))
+        self.ankles = np.zeros((0, 2, 2))
 
     def at(self, tick: int) -> NominalTick:
         """The nominal gait at tick ``tick``, evaluating its walking step first if needed."""
@@ -57,8 +59,8 @@ class NominalTrajectory:
             front=float(s.front[i]),
             q=self.q[i],
             qd=self.qd[i],
-            hip=np.array([s.body_x[i], s.body_z[i]]),
-            ankles=np.column_stack([s.ankle_x[i], s.ankle_z[i]]),
+            hip=self.hip[i],
+            ankles=self.ankles[i],
         )
 
     def _evaluate_step_of(self, tick: int) -> None:
@@ -70,8 +72,10 @@ class NominalTrajectory:
         times = dt * np.arange(tick, last)
         self.sample = self.generator.sample(times)
         self.q, self.qd = joint_targets(self.sample, self.robot)
-        self.q.setflags(write=False)
-        self.qd.setflags(write=False)
+        self.hip = np.stack([self.sample.body_x, self.sample.body_z], axis=-1)
+        self.ankles = np.stack([self.sample.ankle_x, self.sample.ankle_z], axis=-1)  # (n, foot, xz)
+        for array in (self.q, self.qd, self.hip, self.ankles):
+            array.setflags(write=False)
         self._first, self._end = tick, last
 
 

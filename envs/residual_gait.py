@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from types import SimpleNamespace
 from typing import Any, NamedTuple
 
 import gymnasium as gym
@@ -56,6 +57,8 @@ for _name, _size in OBS_LAYOUT:
     OBS_SLICES[_name] = slice(_start, _start + _size)
     _start += _size
 OBS_SIZE = _start
+OBS_INDEX = SimpleNamespace(**{name: sl.start for name, sl in OBS_SLICES.items()})
+"""First index of each observation block, by name: ``OBS_INDEX.torso_pitch``."""
 
 ACTION_MODES = ("joint", "task")
 REWARD_TERMS = ("zmp", "tracking", "pitch", "action", "smoothness", "alive")
@@ -365,12 +368,12 @@ class ResidualGaitEnv(gym.Env):
         m = self.model
         self._sole_ids = tuple(mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, g) for g in names.FOOT_GEOMS)
         self._ankle_site_ids = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, s) for s in names.ANKLE_SITES]
-        self._qpos_joints = np.array(
-            [m.jnt_qposadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, j)] for j in names.JOINTS]
-        )
-        self._qvel_joints = np.array(
-            [m.jnt_dofadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, j)] for j in names.JOINTS]
-        )
+        # Hinges and slides only: qpos and qvel share addresses, and the six leg joints are contiguous,
+        # so slices give views instead of copies.
+        assert m.nq == m.nv
+        joints = [int(m.jnt_qposadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, j)]) for j in names.JOINTS]
+        assert joints == list(range(joints[0], joints[0] + 6))
+        self._qpos_joints = self._qvel_joints = slice(joints[0], joints[0] + 6)
         root = [m.jnt_qposadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, j)] for j in names.ROOT_JOINTS]
         self._root_x, self._root_z, self._root_pitch = root
         self._home = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_KEY, names.HOME_KEYFRAME)
@@ -387,7 +390,7 @@ class ResidualGaitEnv(gym.Env):
         self._tick = 0
         self._randomize_physics()
         mujoco.mj_resetData(self.model, self.data)
-        nominal = self._nominal.at(0)
+        nominal = self._current = self._nominal.at(0)
         if self.start == "rest":
             mujoco.mj_resetDataKeyframe(self.model, self.data, self._home)
         else:
@@ -438,7 +441,7 @@ class ResidualGaitEnv(gym.Env):
             raise InvalidParameterError("action contains NaN or inf; valid values are finite, in [-1, 1]")
         action = action.clip(-1.0, 1.0)
 
-        current = self._nominal.at(self._tick)
+        current = self._current
         if self.action_mode == "joint":
             residual, clamped = self.residual_scale * action, False
         else:
@@ -446,7 +449,7 @@ class ResidualGaitEnv(gym.Env):
         self._set_servo_targets(current, residual)
         mujoco.mj_step(self.model, self.data, nstep=self.frame_skip)
         self._tick += 1
-        nominal = self._nominal.at(self._tick)
+        nominal = self._current = self._nominal.at(self._tick)
 
         reason, warning = self._physics_failure()
         if reason != "none":
@@ -508,15 +511,22 @@ class ResidualGaitEnv(gym.Env):
 
     # -------------------------------------------------------------- physics
     def _physics_failure(self) -> tuple[str, str]:
-        """A new MuJoCo warning (MuJoCo resets the state silently after one), or a non-finite state."""
+        """A new MuJoCo warning, MuJoCo's sign of diverged physics.
+
+        MuJoCo checks every step for NaN, infinite or huge positions,
+        velocities and accelerations; on finding one it raises a warning and
+        resets the state silently, so the warning counters are the reliable
+        signal. Bad positions or velocities give ``non_finite_state``, other
+        warnings (bad qacc, full contact buffer, ...) ``mujoco_warning``.
+        """
         counts = self.data.warning.number
-        if np.any(counts > self._warnings):
-            first = int(np.argmax(counts > self._warnings))
-            self._warnings = counts.copy()
-            return "mujoco_warning", mujoco.mjtWarning(first).name
-        if not math.isfinite(self.data.qpos.sum() + self.data.qvel.sum()):
-            return "non_finite_state", ""
-        return "none", ""
+        if not (counts > self._warnings).any():
+            return "none", ""
+        first = mujoco.mjtWarning(int(np.argmax(counts > self._warnings)))
+        self._warnings = counts.copy()
+        if first in (mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_BADQVEL):
+            return "non_finite_state", first.name
+        return "mujoco_warning", first.name
 
     def _fall_reason(self, reading: ContactReading) -> str:
         z = self.data.qpos[self._root_z]
@@ -582,32 +592,30 @@ class ResidualGaitEnv(gym.Env):
         phase = 2 * math.pi * nominal.phase
         qpos, qvel = data.qpos, data.qvel
         q = qpos[self._qpos_joints]
-        obs[0] = math.cos(phase)
-        obs[1] = math.sin(phase)
-        obs[2] = nominal.double_support
-        obs[3] = nominal.stance
+        obs[OBS_INDEX.phase_cos] = math.cos(phase)
+        obs[OBS_INDEX.phase_sin] = math.sin(phase)
+        obs[OBS_INDEX.double_support] = nominal.double_support
+        obs[OBS_INDEX.stance_is_left] = nominal.stance
         obs[o["joint_pos"]] = q
         obs[o["joint_vel"]] = qvel[self._qvel_joints]
         obs[o["nominal_pos"]] = nominal.q
         obs[o["nominal_vel"]] = nominal.qd
-        obs[28] = qpos[self._root_pitch]
-        obs[29] = qvel[self._root_pitch]
-        obs[30] = qpos[self._root_z]
-        obs[31] = qvel[self._root_x]
-        obs[32] = qvel[self._root_z]
-        obs[33] = qpos[self._root_x] - nominal.body_x
-        obs[34] = qvel[self._root_x] - nominal.body_xd
+        obs[OBS_INDEX.torso_pitch] = qpos[self._root_pitch]
+        obs[OBS_INDEX.torso_pitch_rate] = qvel[self._root_pitch]
+        obs[OBS_INDEX.torso_height] = qpos[self._root_z]
+        obs[OBS_INDEX.base_vel_x] = qvel[self._root_x]
+        obs[OBS_INDEX.base_vel_z] = qvel[self._root_z]
+        obs[OBS_INDEX.body_x_error] = qpos[self._root_x] - nominal.body_x
+        obs[OBS_INDEX.body_vel_error] = qvel[self._root_x] - nominal.body_xd
         obs[o["joint_error"]] = q - nominal.q
-        obs[41] = zmp.measured - zmp.stance_x if math.isfinite(zmp.measured) else 0.0
-        obs[42] = zmp.desired - zmp.stance_x
+        obs[OBS_INDEX.zmp_measured] = zmp.measured - zmp.stance_x if math.isfinite(zmp.measured) else 0.0
+        obs[OBS_INDEX.zmp_desired] = zmp.desired - zmp.stance_x
         if math.isfinite(zmp.error):
             self._zmp_error_recent = ZMP_ERROR_MEMORY * self._zmp_error_recent + (1 - ZMP_ERROR_MEMORY) * zmp.error
-        obs[43] = self._zmp_error_recent
+        obs[OBS_INDEX.zmp_error_recent] = self._zmp_error_recent
         obs[o["foot_contact"]] = reading.foot_force > CONTACT_FORCE_MIN
         upcoming = self._generator.command(max(nominal.step, 0) + 1)
-        obs[46] = upcoming.length
-        obs[47] = upcoming.single_support
-        obs[48] = upcoming.double_support
+        obs[o["next_step"]] = upcoming.length, upcoming.single_support, upcoming.double_support
         obs[o["previous_action"]] = self._previous_action
         return obs.astype(np.float32)  # a new array: never a view of internal state
 

@@ -299,7 +299,9 @@ class WalkingPatternGenerator:
     def sample(self, times: np.ndarray | float) -> GaitSample:
         """The nominal gait at ``times`` [s] (scalar or 1-D, any order)."""
         t = np.atleast_1d(np.asarray(times, dtype=float))
-        steps = np.array([self.step_at(ti) for ti in t])
+        last = self.step_at(float(t.max())) if t.size else -1
+        starts = np.array([self.plan(k).start_time for k in range(last + 1)])
+        steps = np.searchsorted(starts, t, side="right") - 1  # -1 before the first step
         out = _empty_sample(t, self.robot.hip_height)
         for k in np.unique(steps):
             mask = steps == k
