@@ -12,13 +12,19 @@ $(STAMP): pyproject.toml constraints.txt
 	$(BIN)/pip install -c constraints.txt -e '.[dev]'
 	touch $(STAMP)
 
+POLICY := training/pretrained/ppo_task_residual
+
 demo: $(STAMP)
-	$(BIN)/resgait replicate --out results/replicate --json results/replicate/replicate.json
+	$(BIN)/resgait replicate --out results/replicate --json results/replicate.json
+	$(BIN)/resgait evaluate --policy none $(POLICY) --episodes 10 --json results/evaluate.json --out results/evaluate
 
 test: $(STAMP)
 	$(BIN)/ruff check .
 	$(BIN)/mypy
 	$(BIN)/pytest
+
+bench: $(STAMP)
+	$(BIN)/resgait bench --json results/bench.json
 
 lint: $(STAMP)
 	$(BIN)/ruff check .

@@ -1,0 +1,26 @@
+"""training.bench: the measurements run and report sane ratios (no timing assertions: machines are noisy)."""
+
+import pytest
+
+from training.bench import bench_env, bench_replan, format_table, run_bench
+
+
+def test_env_bench_smoke():
+    """The env benchmark reports every key, and its breakdown adds up to the step cost."""
+    result = bench_env(steps=100)
+    assert result["mj_step_us"] > 0 and result["env_step_us"] > 0
+    assert 0 < result["env_efficiency"] < 2
+    parts = [v for k, v in result.items() if k.startswith("breakdown_")]
+    assert sum(parts) == pytest.approx(result["env_step_us"])
+    replan = bench_replan(result["mj_step_us"])
+    assert replan["replan_us"] > 0 and replan["replan_cold_us"] > replan["replan_us"]
+    assert "env_efficiency" in format_table({**result, **replan})
+
+
+@pytest.mark.slow
+def test_full_bench_quick_mode():
+    """resgait bench --quick: every key of the issue, PPO on both envs."""
+    result = run_bench(quick=True)
+    for key in ("mj_step_us", "env_step_us", "env_efficiency", "replan_us", "replan_per_mj_step", "traj_eval_us",
+                "ppo_fps", "vec_scaling", "walker2d_env_efficiency"):  # fmt: skip
+        assert key in result
