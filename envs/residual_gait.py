@@ -110,7 +110,7 @@ class ResidualGaitEnv(gym.Env):
     * ``"task"``: offsets of the planned hip (x, z), right ankle (x, z) and
       left ankle (x, z), each ``task_residual_scale * action`` [m], mapped to
       joints by the planner's IK with the feet kept flat:
-      ``residual = IK(offset plan) - IK(plan)``. A leg whose offset target is
+      ``residual = IK(offset plan) - q_nom``. A leg whose offset target is
       out of reach keeps its nominal target (``info["ik_clamped"]``).
 
     ## Observation Space
@@ -478,24 +478,27 @@ class ResidualGaitEnv(gym.Env):
         return obs, reward, terminated, walk_complete and not terminated, info
 
     def _task_residual(self, nominal: NominalTick, action: np.ndarray) -> tuple[np.ndarray, bool]:
-        """Joint residual of task-space offsets: IK(offset plan) - IK(plan), per leg.
+        """Joint residual of task-space offsets: IK(offset plan) - q_nom, both legs in one IK call.
 
         Returns the (6,) residual [rad] and whether a leg was out of reach (its residual is then 0).
         """
+        if not action.any():
+            return np.zeros(6), False  # exactly the nominal targets
         offset = self.task_residual_scale * action
         hip = nominal.hip + offset[:2]
-        residual = np.zeros(6)
-        clamped = False
-        for foot in range(2):
-            ankle = nominal.ankles[foot] + offset[2 + 2 * foot : 4 + 2 * foot]
-            try:
-                target = leg_ik(hip, ankle, self.robot)
-                planned = leg_ik(nominal.hip, nominal.ankles[foot], self.robot)
-            except UnreachableError:
-                clamped = True
-                continue
-            residual[3 * foot : 3 * foot + 3] = target - planned
-        return residual, clamped
+        ankles = nominal.ankles + offset[2:].reshape(2, 2)
+        try:
+            return leg_ik(np.stack([hip, hip]), ankles, self.robot).ravel() - nominal.q, False
+        except UnreachableError:
+            residual = np.zeros(6)
+            for foot in range(2):
+                try:
+                    residual[3 * foot : 3 * foot + 3] = (
+                        leg_ik(hip, ankles[foot], self.robot) - nominal.q[3 * foot : 3 * foot + 3]
+                    )
+                except UnreachableError:
+                    pass  # this leg keeps its nominal target
+            return residual, True
 
     def _set_servo_targets(self, nominal: NominalTick, residual: np.ndarray) -> None:
         """Servo position targets ``q_nom + residual`` (plus velocity feed-forward), ramping at ``qd_nom``.

@@ -224,3 +224,18 @@ def test_rgb_array_render():
         pytest.skip(f"no OpenGL context: {err}")
     assert image.shape == (120, 160, 3) and image.dtype == np.uint8
     env.close()
+
+
+def test_task_residual_clamps_unreachable_leg():
+    """A leg whose offset target is out of reach keeps its nominal target; the other leg still moves."""
+    env = ResidualGaitEnv(scenario="paper-40-0.8", action_mode="task", task_residual_scale=0.1)
+    env.reset(seed=0)
+    tick = env._current
+    far = tick.ankles.copy()
+    far[0, 0] = tick.hip[0] + 0.65  # right ankle already near the edge of reach
+    stretched = type(tick)(**{**tick.__dict__, "ankles": far})
+    action = np.array([0.0, 0.0, 1.0, 0.0, 0.0, 1.0])  # right ankle 10 cm further, left ankle 10 cm up
+    residual, clamped = env._task_residual(stretched, action)
+    assert clamped
+    np.testing.assert_array_equal(residual[:3], 0.0)
+    assert np.abs(residual[3:]).max() > 0.01
