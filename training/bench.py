@@ -8,10 +8,8 @@ against PPO on Gymnasium's Walker2d-v5 with the same settings.
 
 from __future__ import annotations
 
-import json
 import time
 from collections.abc import Callable
-from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
@@ -22,6 +20,7 @@ import envs
 from envs.residual_gait import ResidualGaitEnv
 from pattern.generator import WalkingPatternGenerator
 from pattern.params import RobotParams, StepCommand
+from training.output import write_json
 
 TARGETS = {
     "env_efficiency": (">=", 0.85),
@@ -272,8 +271,5 @@ def main(json_path: str | None, quick: bool = False) -> int:
     results = run_bench(quick)
     print(format_table(results))
     if json_path:
-        path = Path(json_path)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        path.write_text(json.dumps(results, indent=2))
-        print(f"results written to {path}")
+        write_json(results, json_path)
     return 0

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import Any
 
@@ -11,6 +10,7 @@ from tqdm import tqdm
 from pattern.models import MODEL_NAMES
 from pattern.scenarios import PAPER_SCENARIOS
 from training.metrics import Episode, summarize
+from training.output import write_json
 from training.policy import Policy, baseline, load_policy
 from training.rollout import make_eval_env, run_episode
 
@@ -122,10 +122,7 @@ def main(
     results, recorded = evaluate(policies, scenarios, episodes)
     print(format_table(results))
     if json_path:
-        path = Path(json_path)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        path.write_text(json.dumps(results, indent=2))
-        print(f"results written to {path}")
+        write_json(results, json_path)
     if out:
         from training.plots import plot_phase_profiles, plot_summary, plot_zmp_traces
 

@@ -2,12 +2,12 @@
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 from pattern.models import MODEL_NAMES
 from pattern.replication import ZmpComparison, compare_zmp
 from pattern.scenarios import PAPER_SCENARIOS
+from training.output import write_json
 from training.paper_results import PAPER_MSE_CM2
 
 METRIC_KEYS = ("mse_cm2", "mse_ss_cm2", "mse_ds_cm2", "max_abs_err_cm")
@@ -63,8 +63,5 @@ def main(out: str | None, json_path: str | None) -> int:
         plot_model_errors(comparisons, out_dir / "fig9_model_errors.png")
         print(f"\nfigures written to {out_dir}/")
     if json_path:
-        path = Path(json_path)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        path.write_text(json.dumps(results, indent=2))
-        print(f"results written to {path}")
+        write_json(results, json_path)
     return 0
