@@ -32,7 +32,8 @@ def build_parser() -> argparse.ArgumentParser:
     ev.add_argument("--policy", nargs="+", default=["none"], metavar="RUN|none",
                     help="run directories, or none for the zero residual (default: none)")  # fmt: skip
     ev.add_argument("--models", nargs="+", help="evaluate the zero residual on these models' nominal gaits")
-    ev.add_argument("--scenarios", nargs="+", help="paper scenario names (default: all four)")
+    ev.add_argument("--scenarios", nargs="+", help="paper scenario names or random (default: the paper's four)")
+    ev.add_argument("--domain-randomization", action="store_true", help="randomise masses, friction, gains per episode")
     ev.add_argument("--episodes", type=int, default=10, help="episodes per scenario and policy (default: 10)")
     ev.add_argument("--json", dest="json_path", help="write the results as JSON to this file")
     ev.add_argument("--out", help="folder for the PNG plots (and videos)")
@@ -59,7 +60,8 @@ def main(argv: list[str] | None = None) -> int:
     if args.command == "evaluate":
         from training.evaluate import main as evaluate
 
-        return evaluate(args.policy, args.models, args.scenarios, args.episodes, args.json_path, args.out, args.video)
+        return evaluate(args.policy, args.models, args.scenarios, args.episodes, args.json_path, args.out, args.video,
+                        args.domain_randomization)  # fmt: skip
     if args.command == "bench":
         from training.bench import main as bench
 

@@ -54,11 +54,20 @@ def build_policies(policy_args: list[str], models: list[str] | None) -> list[Pol
     return policies
 
 
-def evaluate(policies: list[Policy], scenarios: list[str], episodes: int) -> tuple[dict[str, Any], dict]:
-    """Run every policy on every scenario. Returns (JSON-ready results, recorded episodes)."""
+EVAL_SCENARIOS = (*PAPER_SCENARIOS, "random")
+"""Accepted scenario names: the paper's four, and the env's random walks (a different walk per episode seed)."""
+
+
+def evaluate(
+    policies: list[Policy], scenarios: list[str], episodes: int, env_overrides: dict[str, Any] | None = None
+) -> tuple[dict[str, Any], dict]:
+    """Run every policy on every scenario. Returns (JSON-ready results, recorded episodes).
+
+    ``env_overrides`` (for example ``{"domain_randomization": True}``) apply to every policy's env.
+    """
     for name in scenarios:
-        if name not in PAPER_SCENARIOS:
-            raise ValueError(f"scenarios: {name!r} is unknown; valid scenarios are {', '.join(PAPER_SCENARIOS)}")
+        if name not in EVAL_SCENARIOS:
+            raise ValueError(f"scenarios: {name!r} is unknown; valid scenarios are {', '.join(EVAL_SCENARIOS)}")
     if episodes < 1:
         raise ValueError(f"episodes={episodes}; valid range is integers >= 1")
     results: dict[str, Any] = {"scenarios": {}}
@@ -69,7 +78,7 @@ def evaluate(policies: list[Policy], scenarios: list[str], episodes: int) -> tup
             results["scenarios"][scenario] = {}
             recorded[scenario] = {}
             for policy in policies:
-                env = make_eval_env(policy, scenario)
+                env = make_eval_env(policy, scenario, overrides=env_overrides)
                 eps = []
                 for seed in range(episodes):
                     eps.append(run_episode(env, policy, seed))
@@ -115,11 +124,14 @@ def main(
     json_path: str | None,
     out: str | None,
     video: bool,
+    domain_randomization: bool = False,
 ) -> int:
     """The CLI: evaluate, print the table, write JSON, plots and videos."""
     scenarios = scenarios or list(PAPER_SCENARIOS)
     policies = build_policies(policy_args, models)
-    results, recorded = evaluate(policies, scenarios, episodes)
+    overrides = {"domain_randomization": True} if domain_randomization else None
+    results, recorded = evaluate(policies, scenarios, episodes, overrides)
+    results["domain_randomization"] = domain_randomization
     print(format_table(results))
     if json_path:
         write_json(results, json_path)

@@ -15,9 +15,9 @@ RECORDED = ("zmp_error", "zmp_measured", "zmp_desired", "support_min", "support_
             "commanded_speed")  # fmt: skip
 
 
-def make_eval_env(policy: Policy, scenario: str, render: bool = False) -> gym.Env:
-    """The env the policy was trained in, on ``scenario``."""
-    kwargs = {**policy.env_kwargs, "scenario": scenario}
+def make_eval_env(policy: Policy, scenario: str, render: bool = False, overrides: dict | None = None) -> gym.Env:
+    """The env the policy was trained in, on ``scenario``, with ``overrides`` applied."""
+    kwargs = {**policy.env_kwargs, **(overrides or {}), "scenario": scenario}
     if render:
         kwargs.update(render_mode="rgb_array", width=480, height=360)
     return gym.make(envs.ENV_ID, **kwargs)
