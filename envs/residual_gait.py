@@ -633,14 +633,14 @@ class ResidualGaitEnv(gym.Env):
             "step_index": step,
             "phase": nominal.phase,
             "support_phase": "double" if nominal.double_support else "single",
-            "support_progress": self._support_progress(nominal),
+            "support_progress": nominal.support_progress,
             "zmp_measured": zmp.measured,
             "zmp_desired": zmp.desired,
             "zmp_error": zmp.error,
             "support_min": support_min,
             "support_max": support_max,
             "base_velocity": float(self.data.qvel[self._root_x]),
-            "commanded_speed": self._generator.command(step).speed if step >= 0 else 0.0,
+            "commanded_speed": nominal.commanded_speed,
             "termination_reason": reason,
             "reward_zmp": terms["zmp"],
             "reward_tracking": terms["tracking"],
@@ -649,17 +649,6 @@ class ResidualGaitEnv(gym.Env):
             "reward_smoothness": terms["smoothness"],
             "reward_alive": terms["alive"],
         }
-
-    def _support_progress(self, nominal: NominalTick) -> float:
-        """Fraction of the current single or double support elapsed, in [0, 1]."""
-        assert self._generator is not None
-        if nominal.step < 0:
-            return 0.0
-        command = self._generator.command(nominal.step)
-        elapsed = nominal.phase * command.period
-        if nominal.double_support:
-            return min(max((elapsed - command.single_support) / command.double_support, 0.0), 1.0)
-        return min(elapsed / command.single_support, 1.0)
 
     # ------------------------------------------------------------- rendering
     def render(self) -> np.ndarray | None:
