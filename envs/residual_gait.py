@@ -317,7 +317,6 @@ class ResidualGaitEnv(gym.Env):
         self.action_space = spaces.Box(-1.0, 1.0, shape=(6,), dtype=np.float32)
         self.observation_space = spaces.Box(-np.inf, np.inf, shape=(OBS_SIZE,), dtype=np.float32)
 
-        self._obs = np.zeros(OBS_SIZE, dtype=np.float64)
         self._previous_action = np.zeros(6)
         self._zmp_error_recent = 0.0
         self._generator: WalkingPatternGenerator | None = None
@@ -590,37 +589,30 @@ class ResidualGaitEnv(gym.Env):
 
     # ----------------------------------------------------------- observation
     def _observation(self, nominal: NominalTick, reading: ContactReading, zmp: ZmpTerms) -> np.ndarray:
+        """The observation, assembled in ``OBS_LAYOUT`` order as one new float32 array (never a view)."""
         assert self._generator is not None
-        obs, o, data = self._obs, OBS_SLICES, self.data
+        qpos, qvel = self.data.qpos.tolist(), self.data.qvel.tolist()  # plain floats: cheaper than numpy scalars
+        joints = self._qpos_joints
+        q, q_nom = qpos[joints], nominal.q.tolist()
         phase = 2 * math.pi * nominal.phase
-        qpos, qvel = data.qpos, data.qvel
-        q = qpos[self._qpos_joints]
-        obs[OBS_INDEX.phase_cos] = math.cos(phase)
-        obs[OBS_INDEX.phase_sin] = math.sin(phase)
-        obs[OBS_INDEX.double_support] = nominal.double_support
-        obs[OBS_INDEX.stance_is_left] = nominal.stance
-        obs[o["joint_pos"]] = q
-        obs[o["joint_vel"]] = qvel[self._qvel_joints]
-        obs[o["nominal_pos"]] = nominal.q
-        obs[o["nominal_vel"]] = nominal.qd
-        obs[OBS_INDEX.torso_pitch] = qpos[self._root_pitch]
-        obs[OBS_INDEX.torso_pitch_rate] = qvel[self._root_pitch]
-        obs[OBS_INDEX.torso_height] = qpos[self._root_z]
-        obs[OBS_INDEX.base_vel_x] = qvel[self._root_x]
-        obs[OBS_INDEX.base_vel_z] = qvel[self._root_z]
-        obs[OBS_INDEX.body_x_error] = qpos[self._root_x] - nominal.body_x
-        obs[OBS_INDEX.body_vel_error] = qvel[self._root_x] - nominal.body_xd
-        obs[o["joint_error"]] = q - nominal.q
-        obs[OBS_INDEX.zmp_measured] = zmp.measured - zmp.stance_x if math.isfinite(zmp.measured) else 0.0
-        obs[OBS_INDEX.zmp_desired] = zmp.desired - zmp.stance_x
         if math.isfinite(zmp.error):
             self._zmp_error_recent = ZMP_ERROR_MEMORY * self._zmp_error_recent + (1 - ZMP_ERROR_MEMORY) * zmp.error
-        obs[OBS_INDEX.zmp_error_recent] = self._zmp_error_recent
-        obs[o["foot_contact"]] = reading.foot_force > CONTACT_FORCE_MIN
         upcoming = self._generator.command(max(nominal.step, 0) + 1)
-        obs[o["next_step"]] = upcoming.length, upcoming.single_support, upcoming.double_support
-        obs[o["previous_action"]] = self._previous_action
-        return obs.astype(np.float32)  # a new array: never a view of internal state
+        x, z, pitch = self._root_x, self._root_z, self._root_pitch
+        values = [
+            math.cos(phase), math.sin(phase), float(nominal.double_support), float(nominal.stance),
+            *q, *qvel[joints], *q_nom, *nominal.qd.tolist(),
+            qpos[pitch], qvel[pitch], qpos[z], qvel[x], qvel[z],
+            qpos[x] - nominal.body_x, qvel[x] - nominal.body_xd,
+            *[a - b for a, b in zip(q, q_nom)],
+            zmp.measured - zmp.stance_x if math.isfinite(zmp.measured) else 0.0,
+            zmp.desired - zmp.stance_x,
+            self._zmp_error_recent,
+            float(reading.foot_force[0] > CONTACT_FORCE_MIN), float(reading.foot_force[1] > CONTACT_FORCE_MIN),
+            upcoming.length, upcoming.single_support, upcoming.double_support,
+            *self._previous_action.tolist(),
+        ]  # fmt: skip
+        return np.array(values, dtype=np.float32)
 
     def _info(
         self, nominal: NominalTick, reading: ContactReading, zmp: ZmpTerms, terms: dict[str, float], reason: str
