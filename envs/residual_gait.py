@@ -570,20 +570,22 @@ class ResidualGaitEnv(gym.Env):
 
     # ---------------------------------------------------------------- reward
     def _reward_terms(self, nominal: NominalTick, zmp: ZmpTerms, action: np.ndarray) -> dict[str, float]:
+        """The named reward terms (see the class docstring); plain-float arithmetic on 6-vectors."""
         w, s = self.weights, self.sigmas
+        qpos = self.data.qpos.tolist()
         error = zmp.error
         zmp_term = w["zmp"] * math.exp(-((error / s["zmp"]) ** 2)) if math.isfinite(error) else 0.0
-        joint_err = self.data.qpos[self._qpos_joints] - nominal.q
-        body_err = self.data.qpos[self._root_x] - nominal.body_x
-        track = float(joint_err @ joint_err) / s["joint"] ** 2 + body_err**2 / s["body"] ** 2
-        pitch = self.data.qpos[self._root_pitch]
-        change = action - self._previous_action
+        joint_sq = sum((a - b) ** 2 for a, b in zip(qpos[self._qpos_joints], nominal.q.tolist()))
+        body_err = qpos[self._root_x] - nominal.body_x
+        track = joint_sq / s["joint"] ** 2 + body_err**2 / s["body"] ** 2
+        pitch = qpos[self._root_pitch]
+        now, before = action.tolist(), self._previous_action.tolist()
         return {
             "zmp": zmp_term,
             "tracking": w["tracking"] * math.exp(-track),
             "pitch": w["pitch"] * math.exp(-((pitch / s["pitch"]) ** 2)),
-            "action": -w["action"] * float(action @ action) / 6.0,
-            "smoothness": -w["smoothness"] * float(change @ change) / 24.0,
+            "action": -w["action"] * sum(a * a for a in now) / 6.0,
+            "smoothness": -w["smoothness"] * sum((a - b) ** 2 for a, b in zip(now, before)) / 24.0,
             "alive": w["alive"],
         }
 
