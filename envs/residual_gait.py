@@ -113,6 +113,10 @@ class ResidualGaitEnv(gym.Env):
       ``residual = IK(offset plan) - q_nom``. A leg whose offset target is
       out of reach keeps its nominal target (``info["ik_clamped"]``).
 
+    With ``action_filter = f > 0`` the residual follows a first-order
+    low-pass of the actions, ``applied = f * applied_prev + (1 - f) * action``,
+    which keeps a policy's step-to-step jitter off the servos.
+
     ## Observation Space
     ``Box(-inf, inf, (55,), float32)``. Positions are world x relative to the
     stance ankle where noted; "stance" is the rear foot in double support.
@@ -140,7 +144,7 @@ class ResidualGaitEnv(gym.Env):
     | 43 | zmp_error_recent | m | exponential average (decay 0.9 per step) of the ZMP error |
     | 44-45 | foot_contact | - | 1 if the right / left sole carries more than 1 N |
     | 46-48 | next_step | m, s, s | upcoming step command: length, T_ss, T_ds |
-    | 49-54 | previous_action | - | the previous action |
+    | 49-54 | previous_action | - | the previous applied action (the previous action when action_filter = 0) |
 
     ## Rewards
     ``reward = zmp + tracking + pitch + action + smoothness + alive`` with
@@ -200,6 +204,7 @@ class ResidualGaitEnv(gym.Env):
     | action_mode | "joint" | "joint" or "task" (see Action Space) |
     | residual_scale | 0.1 | joint residual per unit action [rad], in (0, 0.5] |
     | task_residual_scale | 0.03 | task-space offset per unit action [m], in (0, 0.1] |
+    | action_filter | 0.0 | low-pass factor in [0, 0.95]: applied = f * applied_prev + (1 - f) * action |
     | frame_skip | 10 | physics steps (1 ms) per control step: 100 Hz control |
     | zmp_weight, zmp_sigma | 1.0, 0.05 | ZMP term weight and kernel width [m] |
     | tracking_weight, tracking_joint_sigma, tracking_body_sigma | 0.5, 0.15, 0.05 | tracking term [rad], [m] |
@@ -228,6 +233,7 @@ class ResidualGaitEnv(gym.Env):
         action_mode: str = "joint",
         residual_scale: float = 0.1,
         task_residual_scale: float = 0.03,
+        action_filter: float = 0.0,
         frame_skip: int = 10,
         zmp_weight: float = 1.0,
         zmp_sigma: float = 0.05,
@@ -257,6 +263,7 @@ class ResidualGaitEnv(gym.Env):
             raise InvalidParameterError(f"action_mode={action_mode!r} is unknown; valid modes are joint, task")
         require_range("residual_scale", residual_scale, 0.0, 0.5, low_open=True)
         require_range("task_residual_scale", task_residual_scale, 0.0, 0.1, low_open=True)
+        require_range("action_filter", action_filter, 0.0, 0.95)
         require_range("rest_duration", rest_duration, 0.0, 10.0)
         require_range("reset_noise_scale", reset_noise_scale, 0.0, 0.1)
         for name, value in (("zmp_sigma", zmp_sigma), ("tracking_joint_sigma", tracking_joint_sigma),
@@ -278,6 +285,7 @@ class ResidualGaitEnv(gym.Env):
         self.action_mode = action_mode
         self.residual_scale = float(residual_scale)
         self.task_residual_scale = float(task_residual_scale)
+        self.action_filter = float(action_filter)
         self.frame_skip = int(frame_skip)
         self.weights = {
             "zmp": zmp_weight, "tracking": tracking_weight, "pitch": pitch_weight,
@@ -318,6 +326,7 @@ class ResidualGaitEnv(gym.Env):
         self.observation_space = spaces.Box(-np.inf, np.inf, shape=(OBS_SIZE,), dtype=np.float32)
 
         self._previous_action = np.zeros(6)
+        self._applied_action = np.zeros(6)
         self._zmp_error_recent = 0.0
         self._generator: WalkingPatternGenerator | None = None
         self._nominal: NominalTrajectory | None = None
@@ -405,6 +414,7 @@ class ResidualGaitEnv(gym.Env):
         mujoco.mj_forward(self.model, self.data)
         self._warnings = self.data.warning.number.copy()
         self._previous_action = np.zeros(6)
+        self._applied_action = np.zeros(6)
         self._zmp_error_recent = 0.0
         reading = self._sensor.read(self.data)
         zmp = self._zmp_terms(nominal, reading)
@@ -441,10 +451,13 @@ class ResidualGaitEnv(gym.Env):
         action = action.clip(-1.0, 1.0)
 
         current = self._current
+        smoothing = self.action_filter
+        applied = action if smoothing == 0.0 else smoothing * self._applied_action + (1.0 - smoothing) * action
+        self._applied_action = applied
         if self.action_mode == "joint":
-            residual, clamped = self.residual_scale * action, False
+            residual, clamped = self.residual_scale * applied, False
         else:
-            residual, clamped = self._task_residual(current, action)
+            residual, clamped = self._task_residual(current, applied)
         self._set_servo_targets(current, residual)
         mujoco.mj_step(self.model, self.data, nstep=self.frame_skip)
         self._tick += 1
@@ -612,7 +625,7 @@ class ResidualGaitEnv(gym.Env):
             self._zmp_error_recent,
             float(reading.foot_force[0] > CONTACT_FORCE_MIN), float(reading.foot_force[1] > CONTACT_FORCE_MIN),
             upcoming.length, upcoming.single_support, upcoming.double_support,
-            *self._previous_action.tolist(),
+            *self._applied_action.tolist(),
         ]  # fmt: skip
         return np.array(values, dtype=np.float32)
 

@@ -164,6 +164,7 @@ def test_observation_contents():
         ({"start": "jumping"}, "start"),
         ({"action_mode": "cartesian"}, "action_mode"),
         ({"task_residual_scale": 0.5}, "task_residual_scale"),
+        ({"action_filter": 1.0}, "action_filter"),
         ({"residual_scale": -0.1}, "residual_scale"),
         ({"frame_skip": 0}, "frame_skip"),
         ({"zmp_sigma": 0.0}, "zmp_sigma"),
@@ -239,3 +240,14 @@ def test_task_residual_clamps_unreachable_leg():
     assert clamped
     np.testing.assert_array_equal(residual[:3], 0.0)
     assert np.abs(residual[3:]).max() > 0.01
+
+
+def test_action_filter_low_passes_the_residual():
+    """With action_filter f, the applied action (observed as previous_action) is the EMA of the actions."""
+    env = ResidualGaitEnv(scenario="paper-40-0.8", action_filter=0.5)
+    env.reset(seed=0)
+    ones = np.ones(6)
+    obs, *_ = env.step(ones)
+    np.testing.assert_allclose(obs[OBS_SLICES["previous_action"]], 0.5)
+    obs, *_ = env.step(ones)
+    np.testing.assert_allclose(obs[OBS_SLICES["previous_action"]], 0.75)
