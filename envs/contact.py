@@ -8,7 +8,8 @@ the ZMP is the centre of pressure of the normal forces,
 
     x_zmp = sum_i f_n,i x_i / sum_i f_n,i,
 
-over the contact points i of both soles; this is what ``mujoco.mj_contactForce``
+over the contact points i of both soles (the support polygon is their convex
+hull; along x, from the rearmost to the foremost loaded point); this is what ``mujoco.mj_contactForce``
 gives contact by contact (a test checks that they agree). MuJoCo fills the
 sensors in C after every step, so reading them is a few array operations.
 """
@@ -27,6 +28,8 @@ MAX_CONTACTS = 8
 FIELDS = 7
 """Values per contact: found, force (3), pos (3)."""
 NORMAL, POS_X = 1, 4
+LOADED = 1e-3
+"""A contact point with more normal force than this [N] is part of the support polygon."""
 
 
 class ContactReading(NamedTuple):
@@ -37,15 +40,19 @@ class ContactReading(NamedTuple):
         normal_force: total normal force [N].
         foot_force: (2,) normal force on the right and left sole [N].
         other_contact: True if any geom other than a sole touches the floor.
+        support_min, support_max: x extent of the sole contact points carrying load (the support polygon's
+            extent along x) [m]; NaN without contact.
     """
 
     zmp_x: float
     normal_force: float
     foot_force: np.ndarray
     other_contact: bool
+    support_min: float
+    support_max: float
 
 
-NO_CONTACT = ContactReading(float("nan"), 0.0, np.zeros(2), False)
+NO_CONTACT = ContactReading(float("nan"), 0.0, np.zeros(2), False, float("nan"), float("nan"))
 
 
 class FootContactSensor:
@@ -73,6 +80,10 @@ class FootContactSensor:
         normal = contacts[:, NORMAL]
         foot_force = normal.reshape(2, MAX_CONTACTS).sum(axis=1)
         total = float(foot_force[0] + foot_force[1])
-        other = s[self._all] > s[self._found[0]] + s[self._found[1]]
-        zmp = float(normal @ contacts[:, POS_X]) / total if total > 1e-6 else float("nan")
-        return ContactReading(zmp, total, foot_force, bool(other))
+        other = bool(s[self._all] > s[self._found[0]] + s[self._found[1]])
+        if total <= 1e-6:
+            return ContactReading(float("nan"), total, foot_force, other, float("nan"), float("nan"))
+        x = contacts[:, POS_X]
+        loaded = x[normal > LOADED]
+        low, high = (float(loaded.min()), float(loaded.max())) if loaded.size else (float("nan"), float("nan"))
+        return ContactReading(float(normal @ x) / total, total, foot_force, other, low, high)

@@ -190,7 +190,7 @@ class ResidualGaitEnv(gym.Env):
     support), ``zmp_error`` (their difference, NaN in flight),
     ``support_phase`` (``"single"`` / ``"double"``), ``support_progress``
     (fraction of the current single or double support elapsed),
-    ``support_min`` / ``support_max`` (x extent of the soles in contact [m]), ``phase``,
+    ``support_min`` / ``support_max`` (x extent of the loaded contact points: the support polygon [m]), ``phase``,
     ``step_index``, ``time`` [s], ``base_velocity`` [m/s], ``commanded_speed``
     [m/s], the ``reward_<name>`` terms and ``termination_reason``.
 
@@ -374,7 +374,6 @@ class ResidualGaitEnv(gym.Env):
 
     def _ids(self) -> None:
         m = self.model
-        self._sole_ids = tuple(mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, g) for g in names.FOOT_GEOMS)
         self._ankle_site_ids = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, s) for s in names.ANKLE_SITES]
         # Hinges and slides only: qpos and qvel share addresses, and the six leg joints are contiguous,
         # so slices give views instead of copies.
@@ -385,8 +384,6 @@ class ResidualGaitEnv(gym.Env):
         root = [m.jnt_qposadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, j)] for j in names.ROOT_JOINTS]
         self._root_x, self._root_z, self._root_pitch = root
         self._home = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_KEY, names.HOME_KEYFRAME)
-        self._sole_id_array = np.array(self._sole_ids)
-        self._sole_half = self.model.geom_size[self._sole_id_array]
 
     # ----------------------------------------------------------------- reset
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> tuple[np.ndarray, dict]:
@@ -553,20 +550,6 @@ class ResidualGaitEnv(gym.Env):
             return "body_contact"
         return "none"
 
-    def _support_extent(self, reading: ContactReading) -> tuple[float, float]:
-        """x extent of the soles carrying load [m] (NaN if none)."""
-        low, high = math.inf, -math.inf
-        for foot, geom in enumerate(self._sole_ids):
-            if reading.foot_force[foot] > CONTACT_FORCE_MIN:
-                centre = self.data.geom_xpos[geom, 0]
-                rot = self.data.geom_xmat[geom]  # row-major 3x3: [0] = R_xx, [2] = R_xz
-                half = self._sole_half[foot]
-                reach = abs(rot[0]) * half[0] + abs(rot[2]) * half[2]
-                low, high = min(low, centre - reach), max(high, centre + reach)
-        if low > high:
-            return float("nan"), float("nan")
-        return float(low), float(high)
-
     def _zmp_terms(self, nominal: NominalTick, reading: ContactReading) -> ZmpTerms:
         """Measured and desired ZMP, the desired one mapped onto the actual feet."""
         ankles = self.data.site_xpos[self._ankle_site_ids, 0]
@@ -633,7 +616,6 @@ class ResidualGaitEnv(gym.Env):
         self, nominal: NominalTick, reading: ContactReading, zmp: ZmpTerms, terms: dict[str, float], reason: str
     ) -> dict[str, Any]:
         assert self._generator is not None
-        support_min, support_max = self._support_extent(reading) if reason == "none" else (float("nan"),) * 2
         step = nominal.step
         return {
             "time": self.data.time,
@@ -644,8 +626,8 @@ class ResidualGaitEnv(gym.Env):
             "zmp_measured": zmp.measured,
             "zmp_desired": zmp.desired,
             "zmp_error": zmp.error,
-            "support_min": support_min,
-            "support_max": support_max,
+            "support_min": reading.support_min,
+            "support_max": reading.support_max,
             "base_velocity": float(self.data.qvel[self._root_x]),
             "commanded_speed": nominal.commanded_speed,
             "termination_reason": reason,

@@ -38,3 +38,15 @@ def test_body_contact_detected():
     env.data.qpos[1] = 0.1  # hip 10 cm above the floor: torso and thighs hit it
     mujoco.mj_forward(env.model, env.data)
     assert env._sensor.read(env.data).other_contact
+
+
+def test_support_extent_spans_loaded_contacts():
+    """Standing flat on both feet, the support extent runs from heel to toe of the soles."""
+    env = ResidualGaitEnv(start="rest")
+    env.reset(seed=0)
+    for _ in range(20):
+        env.step(np.zeros(6))
+    reading = env._sensor.read(env.data)
+    robot = env.robot
+    assert reading.support_min == pytest.approx(-robot.ankle_to_heel, abs=5e-3)
+    assert reading.support_max == pytest.approx(robot.ankle_to_toe, abs=5e-3)
