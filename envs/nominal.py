@@ -35,6 +35,7 @@ class NominalTick:
         support_progress: fraction of the current single or double support elapsed, [0, 1].
         commanded_speed: the step's length / period [m/s] (0 while standing).
         q, qd: (6,) joint targets [rad] and velocities [rad/s] (read-only).
+        servo: (6,) servo position targets q + feedforward * qd [rad] (read-only).
         hip: (2,) planned hip (x, z) [m] (read-only).
         ankles: (2, 2) planned (x, z) of the right and left ankle [m] (read-only).
     """
@@ -52,6 +53,7 @@ class NominalTick:
     commanded_speed: float
     q: np.ndarray
     qd: np.ndarray
+    servo: np.ndarray
     hip: np.ndarray
     ankles: np.ndarray
 
@@ -63,12 +65,16 @@ class NominalTrajectory:
         generator: the walk's pattern generator.
         robot: link lengths for IK.
         control_dt: control period [s].
+        feedforward: (6,) velocity feed-forward of the servos, kv / kp [s].
     """
 
-    def __init__(self, generator: WalkingPatternGenerator, robot: RobotParams, control_dt: float) -> None:
+    def __init__(
+        self, generator: WalkingPatternGenerator, robot: RobotParams, control_dt: float, feedforward: np.ndarray
+    ) -> None:
         self.generator = generator
         self.robot = robot
         self.control_dt = control_dt
+        self.feedforward = feedforward
         self._first = 0
         self._ticks: list[NominalTick] = []  # ticks [_first, _first + len(_ticks))
 
@@ -88,9 +94,10 @@ class NominalTrajectory:
         last = max(tick + 1, math.ceil(end / dt - 1e-9))
         s = gen.sample(dt * np.arange(tick, last))
         q, qd = joint_targets(s, self.robot)
+        servo = q + self.feedforward * qd
         hip = np.stack([s.body_x, s.body_z], axis=-1)
         ankles = np.stack([s.ankle_x, s.ankle_z], axis=-1)  # (n, foot, xz)
-        for array in (q, qd, hip, ankles):
+        for array in (q, qd, servo, hip, ankles):
             array.setflags(write=False)
         if step < 0:
             progress, speed = np.zeros(len(s.time)), 0.0
@@ -105,9 +112,9 @@ class NominalTrajectory:
             speed = command.speed
         columns = zip(s.step.tolist(), s.phase.tolist(), s.double_support.tolist(), s.stance.tolist(),
                       s.body_x.tolist(), s.body_xd.tolist(), s.zmp.tolist(), s.rear.tolist(), s.front.tolist(),
-                      progress.tolist(), q, qd, hip, ankles)  # fmt: skip
+                      progress.tolist(), q, qd, servo, hip, ankles)  # fmt: skip
         self._ticks = [
-            NominalTick(k, ph, ds, st, bx, bxd, z, r, f, pr, speed, qi, qdi, h, a)
-            for k, ph, ds, st, bx, bxd, z, r, f, pr, qi, qdi, h, a in columns
+            NominalTick(k, ph, ds, st, bx, bxd, z, r, f, pr, speed, qi, qdi, sv, h, a)
+            for k, ph, ds, st, bx, bxd, z, r, f, pr, qi, qdi, sv, h, a in columns
         ]
         self._first = tick

@@ -391,7 +391,7 @@ class ResidualGaitEnv(gym.Env):
         super().reset(seed=seed)
         steps = self._fixed_steps if self._fixed_steps is not None else sample_walk(self.np_random)
         self._generator = self._make_generator(list(steps))
-        self._nominal = NominalTrajectory(self._generator, self.robot, self.control_dt)
+        self._nominal = NominalTrajectory(self._generator, self.robot, self.control_dt, self._feedforward)
         self._tick = 0
         self._randomize_physics()
         mujoco.mj_resetData(self.model, self.data)
@@ -518,7 +518,7 @@ class ResidualGaitEnv(gym.Env):
         ``(kv / kp) qd_nom`` turns the servo damping into damping of the
         velocity error.
         """
-        self.data.act[:] = nominal.q + self._feedforward * nominal.qd + residual
+        self.data.act[:] = nominal.servo + residual  # servo = q_nom + (kv / kp) qd_nom
         self.data.ctrl[:] = nominal.qd
 
     # -------------------------------------------------------------- physics

@@ -144,7 +144,7 @@ def bench_env(steps: int = 2000) -> dict[str, float]:
     shares = {k: v / total for k, v in timer.total.items()}
     shares["other"] = 1.0 - sum(shares.values())
     breakdown = {f"breakdown_{k}_us": share * env_step_us for k, share in shares.items()}
-    traj_eval_us = breakdown["breakdown_planner_us"] / 2  # at() runs twice per control step: servo targets, then obs
+    traj_eval_us = breakdown["breakdown_planner_us"]  # one NominalTrajectory.at per control step, replans included
     return {
         "mj_step_us": mj_step_us,
         "env_step_us": env_step_us,
