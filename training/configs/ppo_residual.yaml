@@ -1,18 +1,19 @@
-# PPO residual policy on ResidualGait-v0: the config of the shipped policy.
+# PPO residual policy on ResidualGait-v0: the config of the shipped policy (training/pretrained/ppo_task_residual).
 # Plain YAML; `resgait train --config FILE` reads it and command-line flags override it.
 env_id: ResidualGait-v0
 env_kwargs:
   model: proposed
   scenario: random
-  action_mode: task         # hip and ankle offsets through IK; at 200k steps: eval RMSE 8.4 cm, joint mode 11.6 cm
+  action_mode: task         # hip and ankle offsets through IK; joint residuals learned far less (README, "Training")
   task_residual_scale: 0.03
+  action_filter: 0.7       # low-pass residuals: time constant ~30 ms at 100 Hz
   zmp_sigma: 0.08          # the kernel width matches the physics error scale (~10 cm RMS at zero action)
   zmp_weight: 1.0
   tracking_weight: 0.3
   tracking_body_sigma: 0.1 # the residual may move the hip a few cm off the plan to fix the ZMP
   pitch_weight: 0.3
   action_weight: 0.05
-  smoothness_weight: 0.05
+  smoothness_weight: 0.2
   alive_weight: 0.5
 seed: 0
 total_timesteps: 2000000
