@@ -54,6 +54,7 @@ class StepPlan:
         zmp: (3, 2) rows [offset, slope] of the planned ZMP.
         durations: the 3 interval durations [s].
         time_constant: T [1/s].
+        end_state: CoM x [m], xdot [m/s] and planned ZMP [m] at the step's end.
     """
 
     index: int
@@ -65,6 +66,7 @@ class StepPlan:
     zmp: np.ndarray
     durations: tuple[float, float, float]
     time_constant: float
+    end_state: tuple[float, float, float]
 
     @property
     def end_time(self) -> float:
@@ -244,8 +246,7 @@ class WalkingPatternGenerator:
         feet = command.length * np.arange(-1, 4)
         x, v = 0.0, command.speed
         for _ in range(60):
-            s = np.concatenate([[x, v, 0.0], feet])
-            end = _com_state(gains.com[2] @ s, gains.time_constant, gains.durations[2])
+            end = gains.step_end @ np.concatenate([[x, v, 0.0], feet])
             x, v = end[0] - command.length, end[1]  # re-centre on the next stance foot
         return x, v
 
@@ -258,9 +259,7 @@ class WalkingPatternGenerator:
                 x0 += self._footprint(0)
                 zmp0 = self._footprint(0)
             else:
-                prev = self._plans[-1]
-                x0, v0, _ = _com_state(prev.com[2], prev.time_constant, prev.durations[2])
-                zmp0 = float(prev.zmp[2] @ [1.0, prev.durations[2]])
+                x0, v0, zmp0 = self._plans[-1].end_state
             gains = self._gains(j)
             s = self._inputs(j, x0, v0, zmp0)
             start = self._time0 if j == 0 else self._plans[-1].end_time
@@ -275,6 +274,7 @@ class WalkingPatternGenerator:
                     zmp=gains.zmp[:3] @ s,
                     durations=gains.durations[:3],  # type: ignore[arg-type]
                     time_constant=gains.time_constant,
+                    end_state=tuple((gains.step_end @ s).tolist()),  # type: ignore[arg-type]
                 )
             )
         return self._plans[k]

@@ -59,12 +59,16 @@ class HorizonGains:
             ``[V, W, p_0, ..., p_5]``.
         zmp: shape (7, 2, 8). ``zmp[j] @ s`` is the planned ZMP's
             ``[offset, slope]`` in interval j [m, m/s].
+        step_end: shape (3, 8). ``step_end @ s`` is the CoM position [m],
+            velocity [m/s] and planned ZMP [m] at the end of the committed
+            step (end of DS1): the next replan's initial state.
     """
 
     durations: tuple[float, ...]
     time_constant: float
     com: np.ndarray
     zmp: np.ndarray
+    step_end: np.ndarray
 
 
 def _unit(index: int, n: int = N_INPUTS) -> np.ndarray:
@@ -203,6 +207,12 @@ def horizon_gains(
         else:
             zmp_gain[j] = zmp[:2]
     durations = tuple(float(d) for d, _, _ in intervals)
-    com.setflags(write=False)
-    zmp_gain.setflags(write=False)
-    return HorizonGains(durations, big_t, com, zmp_gain)
+    ds1 = durations[2]
+    grow, decay = np.exp(big_t * ds1), np.exp(-big_t * ds1)
+    poly = evaluation_rows(ds1)[:2]  # value and first-derivative rows at the end of DS1
+    x_row = np.concatenate([[grow, decay], poly[0]])
+    v_row = np.concatenate([[big_t * grow, -big_t * decay], poly[1]])
+    step_end = np.stack([x_row @ com[2], v_row @ com[2], zmp_gain[2, 0] + ds1 * zmp_gain[2, 1]])
+    for array in (com, zmp_gain, step_end):
+        array.setflags(write=False)
+    return HorizonGains(durations, big_t, com, zmp_gain, step_end)
