@@ -11,7 +11,7 @@ belong to starts, so the gait stays online.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -20,8 +20,7 @@ from pattern.joints import joint_targets
 from pattern.params import RobotParams
 
 
-@dataclass(frozen=True)
-class NominalTick:
+class NominalTick(NamedTuple):
     """The nominal gait at one control tick.
 
     Attributes:

@@ -24,6 +24,7 @@ Starts.
 
 from __future__ import annotations
 
+import bisect
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -151,6 +152,7 @@ class WalkingPatternGenerator:
         self.start = start
         self._commands: list[StepCommand] = []
         self._plans: list[StepPlan] = []
+        self._plan_starts: list[float] = []  # start time of each planned step, for bisection
         self._end_time: float | None = None
         for command in steps:
             self.append_step(command)
@@ -263,6 +265,7 @@ class WalkingPatternGenerator:
             gains = self._gains(j)
             s = self._inputs(j, x0, v0, zmp0)
             start = self._time0 if j == 0 else self._plans[-1].end_time
+            self._plan_starts.append(start)
             self._plans.append(
                 StepPlan(
                     index=j,
@@ -290,18 +293,17 @@ class WalkingPatternGenerator:
         """Index of the step running at time ``t`` (-1 while standing before a rest start)."""
         if t < self._time0:
             return -1
-        k = 0
-        while self.plan(k).end_time <= t:
-            k += 1
-        return k
+        while not self._plans or self._plans[-1].end_time <= t:
+            self.plan(len(self._plans))  # plan ahead until the step containing t exists
+        return bisect.bisect_right(self._plan_starts, t) - 1
 
     # ------------------------------------------------------------ sampling
     def sample(self, times: np.ndarray | float) -> GaitSample:
         """The nominal gait at ``times`` [s] (scalar or 1-D, any order)."""
         t = np.atleast_1d(np.asarray(times, dtype=float))
-        last = self.step_at(float(t.max())) if t.size else -1
-        starts = np.array([self.plan(k).start_time for k in range(last + 1)])
-        steps = np.searchsorted(starts, t, side="right") - 1  # -1 before the first step
+        if t.size:
+            self.step_at(float(t.max()))  # plans every step the times reach
+        steps = np.searchsorted(self._plan_starts, t, side="right") - 1  # -1 before the first step
         out = _empty_sample(t, self.robot.hip_height)
         for k in np.unique(steps):
             mask = steps == k

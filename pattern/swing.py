@@ -21,11 +21,15 @@ LIFT = np.array([0.0, 0.0, 0.0, 64.0, -192.0, 192.0, -64.0])
 """Coefficients in s of 64 s^3 (1 - s)^3 (0 at the ends, 1 at s = 1/2)."""
 
 
-def _poly_derivatives(coef: np.ndarray, s: np.ndarray, duration: float) -> tuple[np.ndarray, ...]:
-    p = np.polynomial.polynomial
-    d1 = p.polyder(coef)
-    d2 = p.polyder(coef, 2)
-    return p.polyval(s, coef), p.polyval(s, d1) / duration, p.polyval(s, d2) / duration**2
+_P = np.polynomial.polynomial
+_MIN_JERK_AND_DERIVATIVES = (MIN_JERK, _P.polyder(MIN_JERK), _P.polyder(MIN_JERK, 2))
+_LIFT_AND_DERIVATIVES = (LIFT, _P.polyder(LIFT), _P.polyder(LIFT, 2))
+
+
+def _poly_derivatives(coefs: tuple[np.ndarray, ...], s: np.ndarray, duration: float) -> tuple[np.ndarray, ...]:
+    """Value and time derivatives of a polynomial in s = t / duration, from (c, c', c'') in s."""
+    c, d1, d2 = coefs
+    return _P.polyval(s, c), _P.polyval(s, d1) / duration, _P.polyval(s, d2) / duration**2
 
 
 def swing_x(
@@ -43,7 +47,7 @@ def swing_x(
         (x [m], xdot [m/s], xddot [m/s^2]), each shaped like ``t``.
     """
     s = np.clip(np.asarray(t, dtype=float) / duration, 0.0, 1.0)
-    blend, dblend, ddblend = _poly_derivatives(MIN_JERK, s, duration)
+    blend, dblend, ddblend = _poly_derivatives(_MIN_JERK_AND_DERIVATIVES, s, duration)
     span = end - start
     return start + span * blend, span * dblend, span * ddblend
 
@@ -63,6 +67,6 @@ def swing_z(
         (z [m], zdot [m/s], zddot [m/s^2]), each shaped like ``t``.
     """
     s = np.clip(np.asarray(t, dtype=float) / duration, 0.0, 1.0)
-    lift, dlift, ddlift = _poly_derivatives(LIFT, s, duration)
+    lift, dlift, ddlift = _poly_derivatives(_LIFT_AND_DERIVATIVES, s, duration)
     rise = peak_height - ankle_height
     return ankle_height + rise * lift, rise * dlift, rise * ddlift

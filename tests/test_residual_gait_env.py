@@ -234,7 +234,7 @@ def test_task_residual_clamps_unreachable_leg():
     tick = env._current
     far = tick.ankles.copy()
     far[0, 0] = tick.hip[0] + 0.65  # right ankle already near the edge of reach
-    stretched = type(tick)(**{**tick.__dict__, "ankles": far})
+    stretched = tick._replace(ankles=far)
     action = np.array([0.0, 0.0, 1.0, 0.0, 0.0, 1.0])  # right ankle 10 cm further, left ankle 10 cm up
     residual, clamped = env._task_residual(stretched, action)
     assert clamped
