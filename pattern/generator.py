@@ -34,6 +34,7 @@ from pattern.errors import InvalidParameterError, require_range
 from pattern.horizon import N_INPUTS, HorizonGains, horizon_gains
 from pattern.models import CoMModel, make_model
 from pattern.params import GaitParams, RobotParams, StepCommand
+from pattern.polynomial import evaluation_rows
 from pattern.swing import swing_x, swing_z
 
 STARTS = ("walking", "rest")
@@ -349,15 +350,8 @@ def _com_state(coef: np.ndarray, big_t: float, tau: np.ndarray | float) -> np.nd
     tau = np.asarray(tau, dtype=float)
     grow = coef[..., 0] * np.exp(big_t * tau)
     decay = coef[..., 1] * np.exp(-big_t * tau)
-    p = coef[..., 2:]
-    k = np.arange(p.shape[-1])
-    tk = tau[..., None] ** k
-    tk1 = np.where(k >= 1, tau[..., None] ** np.maximum(k - 1, 0), 0.0)
-    tk2 = np.where(k >= 2, tau[..., None] ** np.maximum(k - 2, 0), 0.0)
-    x = grow + decay + np.sum(p * tk, axis=-1)
-    xd = big_t * (grow - decay) + np.sum(p * k * tk1, axis=-1)
-    xdd = big_t**2 * (grow + decay) + np.sum(p * k * (k - 1) * tk2, axis=-1)
-    return np.stack([x, xd, xdd])
+    poly = np.einsum("...ij,...j->i...", evaluation_rows(tau), coef[..., 2:])  # value, 1st, 2nd derivative
+    return np.stack([grow + decay, big_t * (grow - decay), big_t**2 * (grow + decay)]) + poly
 
 
 def _empty_sample(t: np.ndarray, hip_height: float) -> GaitSample:
