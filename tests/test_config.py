@@ -28,3 +28,14 @@ def test_missing_file():
     """A missing config file is a clear error."""
     with pytest.raises(ValueError, match="does not exist"):
         load_config("/nonexistent.yaml")
+
+
+def test_experiment_configs_load_and_build_envs():
+    """Every committed experiment config is valid and its env arguments build the env."""
+    from envs.residual_gait import ResidualGaitEnv
+
+    paths = sorted((DEFAULT_CONFIG.parent / "experiments").glob("*.yaml"))
+    assert paths
+    for path in paths:
+        config = load_config(path)
+        ResidualGaitEnv(**config["env_kwargs"])
