@@ -10,6 +10,7 @@ belong to starts, so the gait stays online.
 
 from __future__ import annotations
 
+import itertools
 import math
 from typing import NamedTuple
 
@@ -111,9 +112,6 @@ class NominalTrajectory:
             speed = command.speed
         columns = zip(s.step.tolist(), s.phase.tolist(), s.double_support.tolist(), s.stance.tolist(),
                       s.body_x.tolist(), s.body_xd.tolist(), s.zmp.tolist(), s.rear.tolist(), s.front.tolist(),
-                      progress.tolist(), q, qd, servo, hip, ankles)  # fmt: skip
-        self._ticks = [
-            NominalTick(k, ph, ds, st, bx, bxd, z, r, f, pr, speed, qi, qdi, sv, h, a)
-            for k, ph, ds, st, bx, bxd, z, r, f, pr, qi, qdi, sv, h, a in columns
-        ]
+                      progress.tolist(), itertools.repeat(speed), q, qd, servo, hip, ankles)  # fmt: skip
+        self._ticks = list(map(NominalTick._make, columns))
         self._first = tick

@@ -306,15 +306,19 @@ class WalkingPatternGenerator:
             self.step_at(float(t.max()))  # plans every step the times reach
         steps = np.searchsorted(self._plan_starts, t, side="right") - 1  # -1 before the first step
         out = _empty_sample(t, self.robot.hip_height)
-        for k in np.unique(steps):
-            mask = steps == k
+        groups = (
+            [(int(steps[0]), slice(None))]
+            if steps[0] == steps[-1] and (steps == steps[0]).all()
+            else [(int(k), steps == k) for k in np.unique(steps)]
+        )  # one step (the env's case): slices, not masks
+        for k, mask in groups:
             if k < 0:
                 _fill_standing(out, mask, self._footprint(0), self.robot.ankle_height)
             else:
-                self._fill_step(out, mask, self.plan(int(k)))
+                self._fill_step(out, mask, self.plan(k))
         return out
 
-    def _fill_step(self, out: GaitSample, mask: np.ndarray, plan: StepPlan) -> None:
+    def _fill_step(self, out: GaitSample, mask: np.ndarray | slice, plan: StepPlan) -> None:
         tau = out.time[mask] - plan.start_time
         t_ss = plan.command.single_support
         prev, stance, nxt = plan.footprints
@@ -337,11 +341,10 @@ class WalkingPatternGenerator:
         h0 = self.robot.ankle_height
         sx, sxd, sxdd = swing_x(tau, prev, nxt, t_ss)
         sz, szd, szdd = swing_z(tau, h0, self.gait.swing_height, t_ss)
-        idx = np.flatnonzero(mask)
-        out.ankle_x[idx, plan.stance] = stance
-        out.ankle_z[idx, plan.stance] = h0
+        out.ankle_x[mask, plan.stance] = stance
+        out.ankle_z[mask, plan.stance] = h0
         for name, value in (("x", sx), ("xd", sxd), ("xdd", sxdd), ("z", sz), ("zd", szd), ("zdd", szdd)):
-            getattr(out, f"ankle_{name}")[idx, swing] = value
+            getattr(out, f"ankle_{name}")[mask, swing] = value
 
 
 def _com_state(coef: np.ndarray, big_t: float, tau: np.ndarray | float) -> np.ndarray:
@@ -379,7 +382,7 @@ def _empty_sample(t: np.ndarray, hip_height: float) -> GaitSample:
     )
 
 
-def _fill_standing(out: GaitSample, mask: np.ndarray, foot_x: float, ankle_height: float) -> None:
+def _fill_standing(out: GaitSample, mask: np.ndarray | slice, foot_x: float, ankle_height: float) -> None:
     out.step[mask] = -1
     out.body_x[mask] = foot_x
     out.zmp[mask] = foot_x

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from pattern.generator import LEFT, RIGHT, GaitSample
+from pattern.generator import GaitSample
 from pattern.kinematics import leg_ik, leg_ik_velocity
 from pattern.params import RobotParams
 
@@ -23,13 +23,12 @@ def joint_targets(sample: GaitSample, robot: RobotParams) -> tuple[np.ndarray, n
     Raises:
         UnreachableError: the plan asks for an ankle out of the leg's reach.
     """
-    hip = np.stack([sample.body_x, sample.body_z], axis=-1)
-    hip_velocity = np.stack([sample.body_xd, np.zeros_like(sample.body_xd)], axis=-1)
-    q, qdot = [], []
-    for foot in (RIGHT, LEFT):
-        ankle = np.stack([sample.ankle_x[:, foot], sample.ankle_z[:, foot]], axis=-1)
-        ankle_velocity = np.stack([sample.ankle_xd[:, foot], sample.ankle_zd[:, foot]], axis=-1)
-        angles = leg_ik(hip, ankle, robot)
-        q.append(angles)
-        qdot.append(leg_ik_velocity(angles, hip_velocity, ankle_velocity, robot))
-    return np.concatenate(q, axis=-1), np.concatenate(qdot, axis=-1)
+    n = sample.body_x.shape[0]
+    hip = np.broadcast_to(np.stack([sample.body_x, sample.body_z], axis=-1)[:, None, :], (n, 2, 2))
+    hip_velocity = np.zeros((n, 2, 2))
+    hip_velocity[..., 0] = sample.body_xd[:, None]
+    ankle = np.stack([sample.ankle_x, sample.ankle_z], axis=-1)  # (n, foot, xz), feet in RIGHT, LEFT order
+    ankle_velocity = np.stack([sample.ankle_xd, sample.ankle_zd], axis=-1)
+    q = leg_ik(hip, ankle, robot)  # (n, foot, joint): both legs in one call
+    qd = leg_ik_velocity(q, hip_velocity, ankle_velocity, robot)
+    return q.reshape(n, 6), qd.reshape(n, 6)
