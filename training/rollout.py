@@ -19,7 +19,7 @@ def make_eval_env(policy: Policy, scenario: str, render: bool = False, overrides
     """The env the policy was trained in, on ``scenario``, with ``overrides`` applied."""
     kwargs = {**policy.env_kwargs, **(overrides or {}), "scenario": scenario}
     if render:
-        kwargs.update(render_mode="rgb_array", width=480, height=360)
+        kwargs.update(render_mode="rgb_array", width=320, height=240)
     return gym.make(envs.ENV_ID, **kwargs)
 
 
