@@ -3,7 +3,16 @@
 import numpy as np
 import pytest
 
-from training.metrics import PHASE_BINS, Episode, phase_bin, phase_profile_cm, rms_cm, summarize, support_margin_cm
+from training.metrics import (
+    PHASE_BINS,
+    Episode,
+    edge_fraction,
+    phase_bin,
+    phase_profile_cm,
+    rms_cm,
+    summarize,
+    support_margin_cm,
+)
 
 
 def _episode(error, ds=None, progress=None, fell=False, n=None):
@@ -37,6 +46,13 @@ def test_support_margin_sign():
     low, high = np.array([-0.1, -0.1]), np.array([0.2, 0.2])
     assert support_margin_cm(np.array([0.0, 0.15]), low, high) == pytest.approx(5.0)
     assert support_margin_cm(np.array([0.25, 0.0]), low, high) == pytest.approx(-5.0)
+
+
+def test_edge_fraction_counts_samples_at_the_edge():
+    """Two of four samples sit within 5 mm of an edge; NaN (flight) samples are left out."""
+    zmp = np.array([0.0, 0.198, -0.097, 0.1, np.nan])
+    low, high = np.full(5, -0.1), np.full(5, 0.2)
+    assert edge_fraction(zmp, low, high) == pytest.approx(0.5)
 
 
 def test_phase_bins_cover_ss_then_ds():

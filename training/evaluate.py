@@ -20,6 +20,7 @@ TABLE_KEYS = (
     ("zmp_rmse_ds_cm", "DS", "{:6.2f}"),
     ("max_abs_zmp_err_cm", "max|e|", "{:6.2f}"),
     ("min_support_margin_cm", "margin", "{:6.2f}"),
+    ("edge_fraction", "edge", "{:5.2f}"),
     ("fall_rate", "falls", "{:5.2f}"),
     ("mean_speed", "v", "{:5.2f}"),
     ("commanded_speed", "v_cmd", "{:5.2f}"),
@@ -92,7 +93,11 @@ def evaluate(
 def format_table(results: dict[str, Any]) -> str:
     """One row per scenario and policy; lengths in cm, speeds in m/s."""
     header = f"{'scenario':<14} {'policy':<22} " + " ".join(f"{label:>6}" for _, label, _ in TABLE_KEYS)
-    lines = ["ZMP error in cm (RMSE whole / SS / DS, max), support margin in cm, speeds in m/s", header]
+    lines = [
+        "ZMP error in cm (RMSE whole / SS / DS, max), support margin in cm, edge = fraction of contact time with "
+        "the centre of pressure within 5 mm of the support edge (tipping), speeds in m/s",
+        header,
+    ]
     for scenario, by_policy in results["scenarios"].items():
         for name, metrics in by_policy.items():
             cells = " ".join(f"{fmt.format(metrics[key]):>6}" for key, _, fmt in TABLE_KEYS)

@@ -59,6 +59,21 @@ def support_margin_cm(zmp: np.ndarray, low: np.ndarray, high: np.ndarray) -> flo
     return float(100.0 * finite.min()) if finite.size else float("nan")
 
 
+EDGE_MARGIN = 0.005
+"""A centre of pressure closer than this to the support polygon's edge [m] counts as the foot tipping."""
+
+
+def edge_fraction(zmp: np.ndarray, low: np.ndarray, high: np.ndarray) -> float:
+    """Fraction of the samples in contact whose centre of pressure is within EDGE_MARGIN of the support edge.
+
+    The measured centre of pressure never leaves the support polygon, so its minimum margin is 0 whenever the
+    foot tips even once; this fraction says how often it does.
+    """
+    margin = np.minimum(zmp - low, high - zmp)
+    finite = margin[np.isfinite(margin)]
+    return float(np.mean(finite < EDGE_MARGIN)) if finite.size else float("nan")
+
+
 def phase_bin(double_support: np.ndarray, progress: np.ndarray) -> np.ndarray:
     """Phase-profile bin of each sample: 0-7 across single support, 8-9 across double support."""
     ss = np.minimum((progress * SS_BINS).astype(int), SS_BINS - 1)
@@ -91,6 +106,7 @@ def summarize(episodes: Sequence[Episode]) -> dict[str, object]:
         "zmp_rmse_ds_cm": rms_cm(err[ds]),
         "max_abs_zmp_err_cm": float(100.0 * np.max(np.abs(err[finite]))) if finite.any() else float("nan"),
         "min_support_margin_cm": support_margin_cm(cat["zmp_measured"], cat["support_min"], cat["support_max"]),
+        "edge_fraction": edge_fraction(cat["zmp_measured"], cat["support_min"], cat["support_max"]),
         "fall_rate": float(np.mean([e.fell for e in episodes])),
         "mean_speed": float(sum(e.distance for e in episodes) / duration) if duration > 0 else float("nan"),
         "commanded_speed": float(np.mean(cat["commanded_speed"])),
