@@ -14,7 +14,6 @@ ACTUATORS = JOINTS
 """Actuators are named after their joints."""
 
 TORSO = "torso"
-FOOT_BODIES = tuple(f"{side}_foot" for side in SIDES)
 FOOT_GEOMS = tuple(f"{side}_sole" for side in SIDES)
 ANKLE_SITES = tuple(f"{side}_ankle" for side in SIDES)
 FLOOR = "floor"

@@ -283,13 +283,6 @@ class WalkingPatternGenerator:
             )
         return self._plans[k]
 
-    def full_horizon(self, k: int) -> tuple[HorizonGains, np.ndarray]:
-        """The gains and inputs of the replan at step ``k`` (all 7 intervals), for plotting and tests."""
-        plan = self.plan(k)
-        x0, v0, _ = _com_state(plan.com[0], plan.time_constant, 0.0)
-        zmp0 = float(plan.zmp[0, 0])
-        return self._gains(k), self._inputs(k, x0, v0, zmp0)
-
     def step_at(self, t: float) -> int:
         """Index of the step running at time ``t`` (-1 while standing before a rest start)."""
         if t < self._time0:

@@ -10,7 +10,7 @@ from gymnasium.utils.env_checker import check_env as gym_check_env
 from stable_baselines3.common.env_checker import check_env as sb3_check_env
 
 import envs
-from envs.residual_gait import OBS_LAYOUT, OBS_SIZE, OBS_SLICES, REWARD_TERMS, ResidualGaitEnv
+from envs.residual_gait import OBS_LAYOUT, OBS_SIZE, OBS_SLICES, REWARD_TERMS, TERMINATION_REASONS, ResidualGaitEnv
 from pattern.models import MODEL_NAMES
 
 
@@ -111,6 +111,7 @@ def test_random_actions_no_warnings_or_nan():
         for _ in range(400):
             obs, reward, term, trunc, info = env.step(env.action_space.sample())
             assert np.all(np.isfinite(obs)) and np.isfinite(reward)
+            assert info["termination_reason"] in TERMINATION_REASONS
             assert info["termination_reason"] not in ("mujoco_warning", "non_finite_state"), info
             if term or trunc:
                 break
@@ -251,3 +252,15 @@ def test_action_filter_low_passes_the_residual():
     np.testing.assert_allclose(obs[OBS_SLICES["previous_action"]], 0.5)
     obs, *_ = env.step(ones)
     np.testing.assert_allclose(obs[OBS_SLICES["previous_action"]], 0.75)
+
+
+def test_diverged_physics_ends_the_episode_and_says_why():
+    """A blown-up state makes MuJoCo warn (and reset silently); the env terminates and names the warning."""
+    env = ResidualGaitEnv(scenario="paper-40-0.8")
+    env.reset(seed=0)
+    env.data.qvel[4] = 1e12  # right knee spinning absurdly fast
+    obs, reward, terminated, truncated, info = env.step(np.zeros(6))
+    assert terminated and not truncated
+    assert info["termination_reason"] in ("non_finite_state", "mujoco_warning")
+    assert info["mujoco_warning"].startswith("mjWARN_")
+    assert np.all(np.isfinite(obs)) and reward == 0.0
