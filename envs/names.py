@@ -16,6 +16,8 @@ ACTUATORS = JOINTS
 TORSO = "torso"
 FOOT_GEOMS = tuple(f"{side}_sole" for side in SIDES)
 ANKLE_SITES = tuple(f"{side}_ankle" for side in SIDES)
+ANKLE_SENSORS = tuple(f"{side}_ankle_position" for side in SIDES)
+"""framepos sensors of the ankle sites, world (x, y, z) [m]."""
 FLOOR = "floor"
 TRACKING_CAMERA = "track"
 HOME_KEYFRAME = "home"

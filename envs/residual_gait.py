@@ -374,7 +374,10 @@ class ResidualGaitEnv(gym.Env):
 
     def _ids(self) -> None:
         m = self.model
-        self._ankle_site_ids = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, s) for s in names.ANKLE_SITES]
+        # Actual ankle x from the framepos sensors (sensordata is filled by every mj_step and mj_forward).
+        self._ankle_x_sensor = tuple(
+            int(m.sensor_adr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SENSOR, name)]) for name in names.ANKLE_SENSORS
+        )
         # Hinges and slides only: qpos and qvel share addresses, and the six leg joints are contiguous,
         # so slices give views instead of copies.
         assert m.nq == m.nv
@@ -552,17 +555,18 @@ class ResidualGaitEnv(gym.Env):
 
     def _zmp_terms(self, nominal: NominalTick, reading: ContactReading) -> ZmpTerms:
         """Measured and desired ZMP, the desired one mapped onto the actual feet."""
-        ankles = self.data.site_xpos[self._ankle_site_ids, 0]
+        sensors = self.data.sensordata
+        ankles = (float(sensors[self._ankle_x_sensor[0]]), float(sensors[self._ankle_x_sensor[1]]))
         stance = nominal.stance
         rear, front = nominal.rear, nominal.front
         if nominal.step < 0:  # standing before a rest start
-            desired = float(ankles.mean()) + nominal.zmp - rear
+            desired = 0.5 * (ankles[0] + ankles[1]) + nominal.zmp - rear
         elif nominal.double_support and front - rear > 1e-6:
             fraction = (nominal.zmp - rear) / (front - rear)
-            desired = float(ankles[stance] + fraction * (ankles[1 - stance] - ankles[stance]))
+            desired = ankles[stance] + fraction * (ankles[1 - stance] - ankles[stance])
         else:
-            desired = float(ankles[stance]) + nominal.zmp - rear
-        return ZmpTerms(reading.zmp_x, desired, reading.zmp_x - desired, float(ankles[stance]))
+            desired = ankles[stance] + nominal.zmp - rear
+        return ZmpTerms(reading.zmp_x, desired, reading.zmp_x - desired, ankles[stance])
 
     # ---------------------------------------------------------------- reward
     def _reward_terms(self, nominal: NominalTick, zmp: ZmpTerms, action: np.ndarray) -> dict[str, float]:
