@@ -74,6 +74,19 @@ ZMP_ERROR_MEMORY = 0.9
 """Per-step decay of the recent-ZMP-error average in the observation."""
 
 
+class PhysicsState(NamedTuple):
+    """The MuJoCo state of one control step as plain floats, read once and shared by reward and observation.
+
+    Attributes:
+        qpos, qvel: all positions and velocities (root x, z, pitch, then the six joints).
+        joint_error: (6) joint angles minus q_nom [rad].
+    """
+
+    qpos: list[float]
+    qvel: list[float]
+    joint_error: list[float]
+
+
 class ZmpTerms(NamedTuple):
     """ZMP quantities of one control step, world x [m].
 
@@ -418,7 +431,7 @@ class ResidualGaitEnv(gym.Env):
         self._zmp_error_recent = 0.0
         reading = self._sensor.read(self.data)
         zmp = self._zmp_terms(nominal, reading)
-        obs = self._observation(nominal, reading, zmp)
+        obs = self._observation(nominal, self._physics_state(nominal), reading, zmp)
         info = self._info(nominal, reading, zmp, dict.fromkeys(REWARD_TERMS, 0.0), "none")
         if self.render_mode == "human":
             self.render()
@@ -468,14 +481,16 @@ class ResidualGaitEnv(gym.Env):
             reading = NO_CONTACT
             zmp = ZmpTerms(float("nan"), float("nan"), float("nan"), 0.0)
             terms = dict.fromkeys(REWARD_TERMS, 0.0)
-            obs = np.nan_to_num(self._observation(nominal, reading, zmp), nan=0.0, posinf=0.0, neginf=0.0)
+            obs = self._observation(nominal, self._physics_state(nominal), reading, zmp)
+            obs = np.nan_to_num(obs, nan=0.0, posinf=0.0, neginf=0.0)
         else:
             reading = self._sensor.read(self.data)
             zmp = self._zmp_terms(nominal, reading)
-            terms = self._reward_terms(nominal, zmp, action)
+            state = self._physics_state(nominal)
+            terms = self._reward_terms(nominal, state, zmp, action)
             reason = self._fall_reason(reading)
             self._previous_action = action
-            obs = self._observation(nominal, reading, zmp)
+            obs = self._observation(nominal, state, reading, zmp)
         reward = terms["zmp"] + terms["tracking"] + terms["pitch"] + terms["action"] + terms["smoothness"]
         reward += terms["alive"]
         terminated = reason != "none"
@@ -569,13 +584,20 @@ class ResidualGaitEnv(gym.Env):
         return ZmpTerms(reading.zmp_x, desired, reading.zmp_x - desired, ankles[stance])
 
     # ---------------------------------------------------------------- reward
-    def _reward_terms(self, nominal: NominalTick, zmp: ZmpTerms, action: np.ndarray) -> dict[str, float]:
+    def _physics_state(self, nominal: NominalTick) -> PhysicsState:
+        qpos, qvel = self.data.qpos.tolist(), self.data.qvel.tolist()  # plain floats: cheaper than numpy scalars
+        error = [a - b for a, b in zip(qpos[self._qpos_joints], nominal.q.tolist())]
+        return PhysicsState(qpos, qvel, error)
+
+    def _reward_terms(
+        self, nominal: NominalTick, state: PhysicsState, zmp: ZmpTerms, action: np.ndarray
+    ) -> dict[str, float]:
         """The named reward terms (see the class docstring); plain-float arithmetic on 6-vectors."""
         w, s = self.weights, self.sigmas
-        qpos = self.data.qpos.tolist()
+        qpos = state.qpos
         error = zmp.error
         zmp_term = w["zmp"] * math.exp(-((error / s["zmp"]) ** 2)) if math.isfinite(error) else 0.0
-        joint_sq = sum((a - b) ** 2 for a, b in zip(qpos[self._qpos_joints], nominal.q.tolist()))
+        joint_sq = sum(e * e for e in state.joint_error)
         body_err = qpos[self._root_x] - nominal.body_x
         track = joint_sq / s["joint"] ** 2 + body_err**2 / s["body"] ** 2
         pitch = qpos[self._root_pitch]
@@ -590,12 +612,13 @@ class ResidualGaitEnv(gym.Env):
         }
 
     # ----------------------------------------------------------- observation
-    def _observation(self, nominal: NominalTick, reading: ContactReading, zmp: ZmpTerms) -> np.ndarray:
+    def _observation(
+        self, nominal: NominalTick, state: PhysicsState, reading: ContactReading, zmp: ZmpTerms
+    ) -> np.ndarray:
         """The observation, assembled in ``OBS_LAYOUT`` order as one new float32 array (never a view)."""
         assert self._generator is not None
-        qpos, qvel = self.data.qpos.tolist(), self.data.qvel.tolist()  # plain floats: cheaper than numpy scalars
+        qpos, qvel = state.qpos, state.qvel
         joints = self._qpos_joints
-        q, q_nom = qpos[joints], nominal.q.tolist()
         phase = 2 * math.pi * nominal.phase
         if math.isfinite(zmp.error):
             self._zmp_error_recent = ZMP_ERROR_MEMORY * self._zmp_error_recent + (1 - ZMP_ERROR_MEMORY) * zmp.error
@@ -603,10 +626,10 @@ class ResidualGaitEnv(gym.Env):
         x, z, pitch = self._root_x, self._root_z, self._root_pitch
         values = [
             math.cos(phase), math.sin(phase), float(nominal.double_support), float(nominal.stance),
-            *q, *qvel[joints], *q_nom, *nominal.qd.tolist(),
+            *qpos[joints], *qvel[joints], *nominal.q.tolist(), *nominal.qd.tolist(),
             qpos[pitch], qvel[pitch], qpos[z], qvel[x], qvel[z],
             qpos[x] - nominal.body_x, qvel[x] - nominal.body_xd,
-            *[a - b for a, b in zip(q, q_nom)],
+            *state.joint_error,
             zmp.measured - zmp.stance_x if math.isfinite(zmp.measured) else 0.0,
             zmp.desired - zmp.stance_x,
             self._zmp_error_recent,
