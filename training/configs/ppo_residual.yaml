@@ -7,7 +7,7 @@ env_kwargs:
   action_mode: task         # hip and ankle offsets through IK; joint residuals learned far less (README, "Training")
   task_residual_scale: 0.03
   action_filter: 0.7       # low-pass residuals: time constant ~30 ms at 100 Hz
-  zmp_sigma: 0.08          # the kernel width matches the physics error scale (~10 cm RMS at zero action)
+  zmp_sigma: 0.12          # wide kernel: keeps a gradient at the 10-15 cm double-support errors
   zmp_weight: 1.0
   tracking_weight: 0.3
   tracking_body_sigma: 0.1 # the residual may move the hip a few cm off the plan to fix the ZMP

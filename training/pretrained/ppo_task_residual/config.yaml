@@ -5,7 +5,7 @@ env_kwargs:
   action_mode: task
   task_residual_scale: 0.03
   action_filter: 0.7
-  zmp_sigma: 0.08
+  zmp_sigma: 0.12
   zmp_weight: 1.0
   tracking_weight: 0.3
   tracking_body_sigma: 0.1
