@@ -95,7 +95,7 @@ def bench_env(steps: int = 2000) -> dict[str, float]:
     """env.step at zero action against raw mj_step, with a breakdown of the step's cost."""
     env = ResidualGaitEnv(scenario="paper-40-0.8")
     zero = np.zeros(6)
-    mj_step_us = raw_mj_step_us(env.model, env.data, snapshots(env, 300, zero), env.frame_skip)
+    states = snapshots(env, 300, zero)
 
     def run_steps() -> float:
         env.reset(seed=0)
@@ -109,7 +109,11 @@ def bench_env(steps: int = 2000) -> dict[str, float]:
                 env.reset(seed=0)
         return total / n * 1e6
 
-    env_step_us = float(np.median([run_steps() for _ in range(5)]))
+    # Raw physics and env steps are timed in alternating blocks, so that a slow spell of the machine hits both.
+    pairs = [(raw_mj_step_us(env.model, env.data, states, env.frame_skip), run_steps()) for _ in range(7)]
+    mj_step_us = float(np.median([raw for raw, _ in pairs]))
+    env_step_us = float(np.median([step for _, step in pairs]))
+    efficiency = float(np.median([env.frame_skip * raw / step for raw, step in pairs]))
 
     # Breakdown: wrap the pieces of env.step in timers (this run is slower; only its shares are used).
     timer = _Timer()
@@ -149,7 +153,7 @@ def bench_env(steps: int = 2000) -> dict[str, float]:
         "mj_step_us": mj_step_us,
         "env_step_us": env_step_us,
         "frame_skip": env.frame_skip,
-        "env_efficiency": env.frame_skip * mj_step_us / env_step_us,
+        "env_efficiency": efficiency,
         "traj_eval_us": traj_eval_us,
         "traj_eval_per_mj_step": traj_eval_us / mj_step_us,
         **breakdown,
@@ -182,7 +186,7 @@ def _walker_efficiency(steps: int = 3000) -> float:
     env = gym.make("Walker2d-v5")
     inner = env.unwrapped
     zero = np.zeros(env.action_space.shape)
-    mj_us = raw_mj_step_us(inner.model, inner.data, snapshots(env, 300, zero), inner.frame_skip)
+    states = snapshots(env, 300, zero)
 
     def run_steps() -> float:
         inner.reset(seed=0)
@@ -195,8 +199,8 @@ def _walker_efficiency(steps: int = 3000) -> float:
                 inner.reset(seed=0)
         return total / steps * 1e6
 
-    step_us = float(np.median([run_steps() for _ in range(3)]))
-    return inner.frame_skip * mj_us / step_us
+    pairs = [(raw_mj_step_us(inner.model, inner.data, states, inner.frame_skip), run_steps()) for _ in range(7)]
+    return float(np.median([inner.frame_skip * raw / step for raw, step in pairs]))
 
 
 def _ppo_fps(env_id: str, kwargs: dict, timesteps: int) -> float:
