@@ -195,17 +195,20 @@ class ResidualGaitEnv(gym.Env):
     the ``TimeLimit`` of ``max_episode_steps=1500`` (15 s) ends it.
 
     ## Info
-    ``zmp_measured`` (centre of pressure of the foot-floor contact normal
-    forces, as ``mujoco.mj_contactForce`` gives them, world x [m], NaN in
-    flight), ``zmp_desired``
-    (the planned ZMP mapped onto the actual feet: offset from the support ankle
-    in single support, the same fraction between the actual ankles in double
-    support), ``zmp_error`` (their difference, NaN in flight),
-    ``support_phase`` (``"single"`` / ``"double"``), ``support_progress``
-    (fraction of the current single or double support elapsed),
-    ``support_min`` / ``support_max`` (x extent of the loaded contact points: the support polygon [m]), ``phase``,
-    ``step_index``, ``time`` [s], ``base_velocity`` [m/s], ``commanded_speed``
-    [m/s], the ``reward_<name>`` terms and ``termination_reason``.
+    * ``zmp_measured``: centre of pressure of the foot-floor contact normal
+      forces (as ``mujoco.mj_contactForce`` gives them), world x [m]; NaN in flight.
+    * ``zmp_desired``: the planned ZMP mapped onto the actual feet (offset from
+      the support ankle in single support, the same fraction between the
+      actual ankles in double support) [m]; ``zmp_error``: their difference.
+    * ``support_phase`` (``"single"`` / ``"double"``), ``support_progress``
+      (fraction of the current support phase elapsed), ``support_min`` /
+      ``support_max`` (x extent of the loaded contact points: the support
+      polygon [m]), ``phase``, ``step_index``, ``time`` [s].
+    * ``base_velocity`` and ``commanded_speed`` [m/s].
+    * ``reward_<name>`` for every reward term.
+    * ``termination_reason``; ``mujoco_warning`` (the warning's name) when the
+      physics diverged; ``walk_complete``; ``ik_clamped`` (task mode: a leg's
+      offset target was out of reach).
 
     ## Arguments
     | argument | default | meaning |
