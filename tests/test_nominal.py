@@ -1,0 +1,49 @@
+"""envs.nominal: the per-walking-step evaluation at control ticks."""
+
+import numpy as np
+import pytest
+
+from envs.nominal import NominalTrajectory
+from pattern import RobotParams, WalkingPatternGenerator, get_scenario, joint_targets
+
+ROBOT = RobotParams()
+
+
+def _trajectory():
+    sc = get_scenario("paper-50-0.6")
+    gen = WalkingPatternGenerator(ROBOT, "proposed", sc.steps, initial_step_length=sc.initial_step_length)
+    return gen, NominalTrajectory(gen, ROBOT, 0.01, np.full(6, 0.02))
+
+
+def test_ticks_equal_direct_sampling():
+    """Every tick holds what sampling the generator at k * dt gives, with the servo feed-forward applied."""
+    gen, nominal = _trajectory()
+    ticks = [nominal.at(k) for k in range(150)]
+    sample = gen.sample(0.01 * np.arange(150))
+    q, qd = joint_targets(sample, ROBOT)
+    np.testing.assert_allclose([t.body_x for t in ticks], sample.body_x, atol=1e-12)
+    np.testing.assert_allclose([t.zmp for t in ticks], sample.zmp, atol=1e-12)
+    np.testing.assert_allclose(np.array([t.q for t in ticks]), q, atol=1e-12)
+    np.testing.assert_allclose(np.array([t.servo for t in ticks]), q + 0.02 * qd, atol=1e-12)
+    assert [t.step for t in ticks] == sample.step.tolist()
+
+
+def test_one_evaluation_per_walking_step():
+    """The trajectory is evaluated once per walking step, right when the step starts."""
+    gen, nominal = _trajectory()
+    calls = []
+    original = nominal._evaluate_step_of
+    nominal._evaluate_step_of = lambda tick: (calls.append(tick), original(tick))
+    for k in range(int(gen.end_time / 0.01)):
+        nominal.at(k)
+    starts = [round(gen.plan(i).start_time / 0.01) for i in range(len(gen.commands))]
+    assert calls == starts
+
+
+def test_support_progress_runs_zero_to_one():
+    """Support progress rises through each single and double support."""
+    _, nominal = _trajectory()
+    ticks = [nominal.at(k) for k in range(70)]  # step 0: 0.6 s SS then 0.1 s DS
+    progress = [t.support_progress for t in ticks]
+    assert progress[0] == 0.0 and progress[59] == pytest.approx(59 / 60)
+    assert ticks[60].double_support and progress[60] == pytest.approx(0.0)
