@@ -19,7 +19,6 @@ from __future__ import annotations
 from typing import NamedTuple
 
 import mujoco
-import numpy as np
 
 from envs import names
 
@@ -38,7 +37,7 @@ class ContactReading(NamedTuple):
     Attributes:
         zmp_x: centre of pressure of all foot-floor normal forces, world x [m]; NaN when no foot touches the floor.
         normal_force: total normal force [N].
-        foot_force: (2,) normal force on the right and left sole [N].
+        foot_force: normal force on the right and left sole [N].
         other_contact: True if any geom other than a sole touches the floor.
         support_min, support_max: x extent of the sole contact points carrying load (the support polygon's
             extent along x) [m]; NaN without contact.
@@ -46,13 +45,13 @@ class ContactReading(NamedTuple):
 
     zmp_x: float
     normal_force: float
-    foot_force: np.ndarray
+    foot_force: tuple[float, float]
     other_contact: bool
     support_min: float
     support_max: float
 
 
-NO_CONTACT = ContactReading(float("nan"), 0.0, np.zeros(2), False, float("nan"), float("nan"))
+NO_CONTACT = ContactReading(float("nan"), 0.0, (0.0, 0.0), False, float("nan"), float("nan"))
 
 
 class FootContactSensor:
@@ -74,16 +73,20 @@ class FootContactSensor:
         self._all = address(names.ROBOT_FLOOR_SENSOR)
 
     def read(self, data: mujoco.MjData) -> ContactReading:
-        """Contact forces of the current state (valid after ``mj_step`` or ``mj_forward``)."""
+        """Contact forces of the current state (valid after ``mj_step`` or ``mj_forward``).
+
+        Plain-float arithmetic over the 2 x 8 contact slots (unused slots are all zeros): cheaper than numpy
+        calls on arrays this small.
+        """
         s = data.sensordata
-        contacts = s[self._soles].reshape(2 * MAX_CONTACTS, FIELDS)  # right's rows, then left's; unused rows are 0
-        normal = contacts[:, NORMAL]
-        foot_force = normal.reshape(2, MAX_CONTACTS).sum(axis=1)
-        total = float(foot_force[0] + foot_force[1])
+        values = s[self._soles].tolist()  # right's 8 slots, then left's, FIELDS values each
+        normal, x = values[NORMAL::FIELDS], values[POS_X::FIELDS]
+        right, left = sum(normal[:MAX_CONTACTS]), sum(normal[MAX_CONTACTS:])
+        total = right + left
         other = bool(s[self._all] > s[self._found[0]] + s[self._found[1]])
         if total <= 1e-6:
-            return ContactReading(float("nan"), total, foot_force, other, float("nan"), float("nan"))
-        x = contacts[:, POS_X]
-        loaded = x[normal > LOADED]
-        low, high = (float(loaded.min()), float(loaded.max())) if loaded.size else (float("nan"), float("nan"))
-        return ContactReading(float(normal @ x) / total, total, foot_force, other, low, high)
+            return ContactReading(float("nan"), total, (right, left), other, float("nan"), float("nan"))
+        loaded = [xi for fi, xi in zip(normal, x) if fi > LOADED]
+        low, high = (min(loaded), max(loaded)) if loaded else (float("nan"), float("nan"))
+        zmp = sum(fi * xi for fi, xi in zip(normal, x)) / total
+        return ContactReading(zmp, total, (right, left), other, low, high)
