@@ -25,8 +25,10 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import mujoco
+import numpy as np
 
 from envs import names
+from pattern.kinematics import leg_ik
 from pattern.params import RobotParams
 
 ASSETS = Path(__file__).parent / "assets"
@@ -163,10 +165,6 @@ def biped_xml(robot: RobotParams | None = None, gains: ActuatorGains | None = No
 
 
 def _home_qpos(robot: RobotParams, joints_only: bool = False) -> str:
-    import numpy as np
-
-    from pattern.kinematics import leg_ik
-
     leg = leg_ik(np.array([0.0, robot.hip_height]), np.array([0.0, robot.ankle_height]), robot)
     joints = list(leg) * 2
     values = joints if joints_only else [0.0, robot.hip_height, 0.0, *joints]

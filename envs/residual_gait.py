@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from types import SimpleNamespace
 from typing import Any, NamedTuple
 
 import gymnasium as gym
@@ -57,8 +56,6 @@ for _name, _size in OBS_LAYOUT:
     OBS_SLICES[_name] = slice(_start, _start + _size)
     _start += _size
 OBS_SIZE = _start
-OBS_INDEX = SimpleNamespace(**{name: sl.start for name, sl in OBS_SLICES.items()})
-"""First index of each observation block, by name: ``OBS_INDEX.torso_pitch``."""
 
 ACTION_MODES = ("joint", "task")
 REWARD_TERMS = ("zmp", "tracking", "pitch", "action", "smoothness", "alive")

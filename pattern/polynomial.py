@@ -27,11 +27,6 @@ def shift_matrix(offset: float, scale: float, n: int = N_COEF) -> np.ndarray:
     return s
 
 
-def powers(tau: float | np.ndarray, n: int = N_COEF) -> np.ndarray:
-    """Rows [tau^0, ..., tau^(n-1)], shape (..., n)."""
-    return np.asarray(tau, dtype=float)[..., None] ** np.arange(n)
-
-
 def evaluation_rows(tau: float | np.ndarray, n: int = N_COEF) -> np.ndarray:
     """Rows that evaluate value, 1st and 2nd derivative at ``tau``: shape (..., 3, n)."""
     tau = np.asarray(tau, dtype=float)[..., None]
