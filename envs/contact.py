@@ -11,7 +11,8 @@ the ZMP is the centre of pressure of the normal forces,
 over the contact points i of both soles (the support polygon is their convex
 hull; along x, from the rearmost to the foremost loaded point); this is what ``mujoco.mj_contactForce``
 gives contact by contact (a test checks that they agree). MuJoCo fills the
-sensors in C after every step, so reading them is a few array operations.
+sensors in C after every step; the env copies ``sensordata`` to a list once per
+step and this module reads it with plain-float arithmetic.
 """
 
 from __future__ import annotations
@@ -22,8 +23,8 @@ import mujoco
 
 from envs import names
 
-MAX_CONTACTS = 8
-"""Contacts per sole a sensor reports (a box on a plane makes at most 4)."""
+MAX_CONTACTS = 4
+"""Contacts per sole a sensor reports: MuJoCo's box-plane collision makes at most 4."""
 FIELDS = 7
 """Values per contact: found, force (3), pos (3)."""
 NORMAL, POS_X = 1, 4
@@ -67,23 +68,29 @@ class FootContactSensor:
 
         right, left = (address(n) for n in names.SOLE_CONTACT_SENSORS)
         if left != right + MAX_CONTACTS * FIELDS:
-            raise ValueError("the sole contact sensors must be adjacent, right then left, with num=8")
+            raise ValueError(f"the sole contact sensors must be adjacent, right then left, with num={MAX_CONTACTS}")
         self._soles = slice(right, right + 2 * MAX_CONTACTS * FIELDS)
         self._found = (right, left)
         self._all = address(names.ROBOT_FLOOR_SENSOR)
 
-    def read(self, data: mujoco.MjData) -> ContactReading:
-        """Contact forces of the current state (valid after ``mj_step`` or ``mj_forward``).
+    def read(self, sensordata: list[float]) -> ContactReading:
+        """Contact forces of the current state, from ``data.sensordata.tolist()`` after ``mj_step`` or ``mj_forward``.
 
-        Plain-float arithmetic over the 2 x 8 contact slots (unused slots are all zeros): cheaper than numpy
+        Plain-float arithmetic over the 2 x 4 contact slots (unused slots are all zeros): cheaper than numpy
         calls on arrays this small.
+
+        Raises:
+            RuntimeError: a sole has more contacts than the sensor reports.
         """
-        s = data.sensordata
-        values = s[self._soles].tolist()  # right's 8 slots, then left's, FIELDS values each
+        s = sensordata
+        found_right, found_left = s[self._found[0]], s[self._found[1]]
+        if found_right > MAX_CONTACTS or found_left > MAX_CONTACTS:
+            raise RuntimeError(f"a sole has more than {MAX_CONTACTS} floor contacts; the sensor misses some")
+        values = s[self._soles]  # right's slots, then left's, FIELDS values each
         normal, x = values[NORMAL::FIELDS], values[POS_X::FIELDS]
         right, left = sum(normal[:MAX_CONTACTS]), sum(normal[MAX_CONTACTS:])
         total = right + left
-        other = bool(s[self._all] > s[self._found[0]] + s[self._found[1]])
+        other = s[self._all] > found_right + found_left
         if total <= 1e-6:
             return ContactReading(float("nan"), total, (right, left), other, float("nan"), float("nan"))
         loaded = [xi for fi, xi in zip(normal, x) if fi > LOADED]

@@ -16,6 +16,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from pattern.arrays import stack_last
 from pattern.generator import WalkingPatternGenerator
 from pattern.joints import joint_targets
 from pattern.params import RobotParams
@@ -34,10 +35,10 @@ class NominalTick(NamedTuple):
         rear, front: planned rear and front ankle x [m].
         support_progress: fraction of the current single or double support elapsed, [0, 1].
         commanded_speed: the step's length / period [m/s] (0 while standing).
-        q, qd: (6,) joint targets [rad] and velocities [rad/s] (read-only).
-        servo: (6,) servo position targets q + feedforward * qd [rad] (read-only).
-        hip: (2,) planned hip (x, z) [m] (read-only).
-        ankles: (2, 2) planned (x, z) of the right and left ankle [m] (read-only).
+        q, qd: 6 joint targets [rad] and velocities [rad/s].
+        servo: 6 servo position targets q + feedforward * qd [rad].
+
+    Plain floats in tuples: the env's per-step arithmetic on them is cheaper than on small numpy arrays.
     """
 
     step: int
@@ -51,11 +52,9 @@ class NominalTick(NamedTuple):
     front: float
     support_progress: float
     commanded_speed: float
-    q: np.ndarray
-    qd: np.ndarray
-    servo: np.ndarray
-    hip: np.ndarray
-    ankles: np.ndarray
+    q: tuple[float, ...]
+    qd: tuple[float, ...]
+    servo: tuple[float, ...]
 
 
 class NominalTrajectory:
@@ -77,6 +76,8 @@ class NominalTrajectory:
         self.feedforward = feedforward
         self._first = 0
         self._ticks: list[NominalTick] = []  # ticks [_first, _first + len(_ticks))
+        self._hip = np.zeros((0, 2))
+        self._ankles = np.zeros((0, 2, 2))
 
     def at(self, tick: int) -> NominalTick:
         """The nominal gait at tick ``tick``, evaluating its walking step first if needed."""
@@ -85,6 +86,13 @@ class NominalTrajectory:
             self._evaluate_step_of(tick)
             i = 0
         return self._ticks[i]
+
+    def task_space(self, tick: int) -> tuple[np.ndarray, np.ndarray]:
+        """Planned hip (x, z) and (right, left) ankle (x, z) [m] at tick ``tick``, as read-only (2,) and (2, 2) arrays.
+
+        ``tick`` must be the tick of the last :meth:`at` call or another tick of its walking step.
+        """
+        return self._hip[tick - self._first], self._ankles[tick - self._first]
 
     def _evaluate_step_of(self, tick: int) -> None:
         dt = self.control_dt
@@ -95,10 +103,10 @@ class NominalTrajectory:
         s = gen.sample(dt * np.arange(tick, last))
         q, qd = joint_targets(s, self.robot)
         servo = q + self.feedforward * qd
-        hip = np.stack([s.body_x, s.body_z], axis=-1)
-        ankles = np.stack([s.ankle_x, s.ankle_z], axis=-1)  # (n, foot, xz)
-        for array in (q, qd, servo, hip, ankles):
-            array.setflags(write=False)
+        self._hip = stack_last(s.body_x, s.body_z)
+        self._ankles = stack_last(s.ankle_x, s.ankle_z)  # (n, foot, xz)
+        self._hip.setflags(write=False)
+        self._ankles.setflags(write=False)
         if step < 0:
             progress, speed = np.zeros(len(s.time)), 0.0
         else:
@@ -112,6 +120,7 @@ class NominalTrajectory:
             speed = command.speed
         columns = zip(s.step.tolist(), s.phase.tolist(), s.double_support.tolist(), s.stance.tolist(),
                       s.body_x.tolist(), s.body_xd.tolist(), s.zmp.tolist(), s.rear.tolist(), s.front.tolist(),
-                      progress.tolist(), itertools.repeat(speed), q, qd, servo, hip, ankles)  # fmt: skip
+                      progress.tolist(), itertools.repeat(speed),
+                      *(map(tuple, a.tolist()) for a in (q, qd, servo)))  # fmt: skip
         self._ticks = list(map(NominalTick._make, columns))
         self._first = tick

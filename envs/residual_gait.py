@@ -334,12 +334,13 @@ class ResidualGaitEnv(gym.Env):
         gains = ActuatorGains()
         self._feedforward = np.array([gains.kv[i] / gains.kp[i] for i in range(3)] * 2)
         self._sensor = FootContactSensor(self.model)
+        self._bind_data_views()
 
         self.action_space = spaces.Box(-1.0, 1.0, shape=(6,), dtype=np.float32)
         self.observation_space = spaces.Box(-np.inf, np.inf, shape=(OBS_SIZE,), dtype=np.float32)
 
-        self._previous_action = np.zeros(6)
-        self._applied_action = np.zeros(6)
+        self._previous_action = [0.0] * 6
+        self._applied_action = [0.0] * 6
         self._zmp_error_recent = 0.0
         self._generator: WalkingPatternGenerator | None = None
         self._nominal: NominalTrajectory | None = None
@@ -401,6 +402,13 @@ class ResidualGaitEnv(gym.Env):
         self._root_x, self._root_z, self._root_pitch = root
         self._home = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_KEY, names.HOME_KEYFRAME)
 
+    def _bind_data_views(self) -> None:
+        """Keep numpy views of the MjData arrays read or written every step (they share MuJoCo's memory)."""
+        d = self.data
+        self._qpos, self._qvel, self._act, self._ctrl = d.qpos, d.qvel, d.act, d.ctrl
+        self._sensordata = d.sensordata
+        self._warning_counts = d.warning.number
+
     # ----------------------------------------------------------------- reset
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> tuple[np.ndarray, dict]:
         """Start a new walk. ``options`` is unused."""
@@ -423,16 +431,18 @@ class ResidualGaitEnv(gym.Env):
         noise = self.reset_noise_scale
         self.data.qpos[self._qpos_joints] += self.np_random.uniform(-noise, noise, 6)
         self.data.qvel[self._qvel_joints] += self.np_random.uniform(-noise, noise, 6)
-        self._set_servo_targets(nominal, np.zeros(6))
+        self._set_servo_targets(nominal, [0.0] * 6)
         mujoco.mj_forward(self.model, self.data)
-        self._warnings = self.data.warning.number.copy()
-        self._previous_action = np.zeros(6)
-        self._applied_action = np.zeros(6)
+        self._warnings = self._warning_counts.tolist()
+        self._previous_action = [0.0] * 6
+        self._applied_action = [0.0] * 6
         self._zmp_error_recent = 0.0
-        reading = self._sensor.read(self.data)
-        zmp = self._zmp_terms(nominal, reading)
-        obs = self._observation(nominal, self._physics_state(nominal), reading, zmp)
-        info = self._info(nominal, reading, zmp, dict.fromkeys(REWARD_TERMS, 0.0), "none")
+        sensors = self._sensordata.tolist()
+        reading = self._sensor.read(sensors)
+        zmp = self._zmp_terms(nominal, sensors, reading)
+        state = self._physics_state(nominal)
+        obs = self._observation(nominal, state, reading, zmp)
+        info = self._info(nominal, state, reading, zmp, dict.fromkeys(REWARD_TERMS, 0.0), "none")
         if self.render_mode == "human":
             self.render()
         return obs, info
@@ -456,46 +466,47 @@ class ResidualGaitEnv(gym.Env):
         """Advance one control step (``frame_skip`` physics steps)."""
         if self._generator is None:
             raise RuntimeError("call reset() before step()")
-        action = np.asarray(action, dtype=np.float64)
-        if action.shape != (6,):
-            raise InvalidParameterError(f"action has shape {action.shape}; valid shape is (6,) with values in [-1, 1]")
-        if not math.isfinite(action.sum()):
-            raise InvalidParameterError("action contains NaN or inf; valid values are finite, in [-1, 1]")
-        action = action.clip(-1.0, 1.0)
-
+        action_values = self._checked_action(action)
         current = self._current
-        smoothing = self.action_filter
-        applied = action if smoothing == 0.0 else smoothing * self._applied_action + (1.0 - smoothing) * action
+        f = self.action_filter
+        applied = (
+            action_values
+            if f == 0.0
+            else [f * before + (1.0 - f) * now for before, now in zip(self._applied_action, action_values)]
+        )
         self._applied_action = applied
         if self.action_mode == "joint":
-            residual, clamped = self.residual_scale * applied, False
+            scale = self.residual_scale
+            residual, clamped = [scale * a for a in applied], False
         else:
-            residual, clamped = self._task_residual(current, applied)
+            hip, ankles = self._nominal.task_space(self._tick)
+            residual, clamped = self._task_residual(current.q, hip, ankles, applied)
         self._set_servo_targets(current, residual)
-        mujoco.mj_step(self.model, self.data, nstep=self.frame_skip)
+        mujoco.mj_step(self.model, self.data, self.frame_skip)
         self._tick += 1
         nominal = self._current = self._nominal.at(self._tick)
 
         reason, warning = self._physics_failure()
+        state = self._physics_state(nominal)
         if reason != "none":
             reading = NO_CONTACT
             zmp = ZmpTerms(float("nan"), float("nan"), float("nan"), 0.0)
             terms = dict.fromkeys(REWARD_TERMS, 0.0)
-            obs = self._observation(nominal, self._physics_state(nominal), reading, zmp)
+            obs = self._observation(nominal, state, reading, zmp)
             obs = np.nan_to_num(obs, nan=0.0, posinf=0.0, neginf=0.0)
         else:
-            reading = self._sensor.read(self.data)
-            zmp = self._zmp_terms(nominal, reading)
-            state = self._physics_state(nominal)
-            terms = self._reward_terms(nominal, state, zmp, action)
-            reason = self._fall_reason(reading)
-            self._previous_action = action
+            sensors = self._sensordata.tolist()
+            reading = self._sensor.read(sensors)
+            zmp = self._zmp_terms(nominal, sensors, reading)
+            terms = self._reward_terms(nominal, state, zmp, action_values)
+            reason = self._fall_reason(state, reading)
+            self._previous_action = action_values
             obs = self._observation(nominal, state, reading, zmp)
         reward = terms["zmp"] + terms["tracking"] + terms["pitch"] + terms["action"] + terms["smoothness"]
         reward += terms["alive"]
         terminated = reason != "none"
         walk_complete = self.data.time >= self._generator.end_time - 1e-9
-        info = self._info(nominal, reading, zmp, terms, reason)
+        info = self._info(nominal, state, reading, zmp, terms, reason)
         info["walk_complete"] = walk_complete
         info["ik_clamped"] = clamped
         if warning:
@@ -504,28 +515,48 @@ class ResidualGaitEnv(gym.Env):
             self.render()
         return obs, reward, terminated, walk_complete and not terminated, info
 
-    def _task_residual(self, nominal: NominalTick, action: np.ndarray) -> tuple[np.ndarray, bool]:
+    @staticmethod
+    def _checked_action(action: np.ndarray) -> list[float]:
+        """The action as 6 plain floats clipped to [-1, 1]; ``ValueError`` for a wrong shape or non-finite values."""
+        array = np.asarray(action, dtype=np.float64)
+        if array.shape != (6,):
+            raise InvalidParameterError(f"action has shape {array.shape}; valid shape is (6,) with values in [-1, 1]")
+        values = array.tolist()
+        if not all(map(math.isfinite, values)):
+            raise InvalidParameterError("action contains NaN or inf; valid values are finite, in [-1, 1]")
+        if min(values) < -1.0 or max(values) > 1.0:
+            values = [min(1.0, max(-1.0, v)) for v in values]
+        return values
+
+    def _task_residual(
+        self, q_nom: Sequence[float], hip: np.ndarray, ankles: np.ndarray, action: list[float]
+    ) -> tuple[list[float], bool]:
         """Joint residual of task-space offsets: IK(offset plan) - q_nom, both legs in one IK call.
 
-        Returns the (6,) residual [rad] and whether a leg was out of reach (its residual is then 0).
+        Args:
+            q_nom: the 6 nominal joint targets [rad].
+            hip, ankles: planned hip (x, z) and (right, left) ankle (x, z) [m].
+            action: the 6 applied actions.
+
+        Returns the 6 residuals [rad] and whether a leg was out of reach (its residual is then 0).
         """
-        if not action.any():
-            return np.zeros(6), False  # exactly the nominal targets
-        offset = self.task_residual_scale * action
-        hip = nominal.hip + offset[:2]
-        ankles = nominal.ankles + offset[2:].reshape(2, 2)
+        if not any(action):
+            return [0.0] * 6, False  # exactly the nominal targets
+        offset = self.task_residual_scale * np.array(action)
+        hip = hip + offset[:2]
+        ankles = ankles + offset[2:].reshape(2, 2)
+        q = np.array(q_nom)
         try:
-            return leg_ik(np.stack([hip, hip]), ankles, self.robot).ravel() - nominal.q, False
+            return (leg_ik(np.stack([hip, hip]), ankles, self.robot).ravel() - q).tolist(), False
         except UnreachableError:
             residual = np.zeros(6)
             for foot in range(2):
+                leg = slice(3 * foot, 3 * foot + 3)
                 try:
-                    residual[3 * foot : 3 * foot + 3] = (
-                        leg_ik(hip, ankles[foot], self.robot) - nominal.q[3 * foot : 3 * foot + 3]
-                    )
+                    residual[leg] = leg_ik(hip, ankles[foot], self.robot) - q[leg]
                 except UnreachableError:
                     pass  # this leg keeps its nominal target
-            return residual, True
+            return residual.tolist(), True
 
     def _set_servo_targets(self, nominal: NominalTick, residual: np.ndarray) -> None:
         """Servo position targets ``q_nom + residual`` (plus velocity feed-forward), ramping at ``qd_nom``.
@@ -536,8 +567,8 @@ class ResidualGaitEnv(gym.Env):
         ``(kv / kp) qd_nom`` turns the servo damping into damping of the
         velocity error.
         """
-        self.data.act[:] = nominal.servo + residual  # servo = q_nom + (kv / kp) qd_nom
-        self.data.ctrl[:] = nominal.qd
+        self._act[:] = [s + r for s, r in zip(nominal.servo, residual)]  # servo = q_nom + (kv / kp) qd_nom
+        self._ctrl[:] = nominal.qd
 
     # -------------------------------------------------------------- physics
     def _physics_failure(self) -> tuple[str, str]:
@@ -549,29 +580,28 @@ class ResidualGaitEnv(gym.Env):
         signal. Bad positions or velocities give ``non_finite_state``, other
         warnings (bad qacc, full contact buffer, ...) ``mujoco_warning``.
         """
-        counts = self.data.warning.number
-        if not (counts > self._warnings).any():
+        counts = self._warning_counts.tolist()
+        if counts == self._warnings:
             return "none", ""
-        first = mujoco.mjtWarning(int(np.argmax(counts > self._warnings)))
-        self._warnings = counts.copy()
+        first = mujoco.mjtWarning(next(i for i, (now, old) in enumerate(zip(counts, self._warnings)) if now > old))
+        self._warnings = counts
         if first in (mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_BADQVEL):
             return "non_finite_state", first.name
         return "mujoco_warning", first.name
 
-    def _fall_reason(self, reading: ContactReading) -> str:
-        z = self.data.qpos[self._root_z]
+    def _fall_reason(self, state: PhysicsState, reading: ContactReading) -> str:
+        z = state.qpos[self._root_z]
         if not TORSO_HEIGHT_RANGE[0] <= z <= TORSO_HEIGHT_RANGE[1]:
             return "torso_height"
-        if abs(self.data.qpos[self._root_pitch]) > TORSO_PITCH_LIMIT:
+        if abs(state.qpos[self._root_pitch]) > TORSO_PITCH_LIMIT:
             return "torso_pitch"
         if reading.other_contact:
             return "body_contact"
         return "none"
 
-    def _zmp_terms(self, nominal: NominalTick, reading: ContactReading) -> ZmpTerms:
-        """Measured and desired ZMP, the desired one mapped onto the actual feet."""
-        sensors = self.data.sensordata
-        ankles = (float(sensors[self._ankle_x_sensor[0]]), float(sensors[self._ankle_x_sensor[1]]))
+    def _zmp_terms(self, nominal: NominalTick, sensors: list[float], reading: ContactReading) -> ZmpTerms:
+        """Measured and desired ZMP, the desired one mapped onto the actual feet (``sensors``: the sensordata)."""
+        ankles = (sensors[self._ankle_x_sensor[0]], sensors[self._ankle_x_sensor[1]])
         stance = nominal.stance
         rear, front = nominal.rear, nominal.front
         if nominal.step < 0:  # standing before a rest start
@@ -585,12 +615,12 @@ class ResidualGaitEnv(gym.Env):
 
     # ---------------------------------------------------------------- reward
     def _physics_state(self, nominal: NominalTick) -> PhysicsState:
-        qpos, qvel = self.data.qpos.tolist(), self.data.qvel.tolist()  # plain floats: cheaper than numpy scalars
-        error = [a - b for a, b in zip(qpos[self._qpos_joints], nominal.q.tolist())]
+        qpos, qvel = self._qpos.tolist(), self._qvel.tolist()  # plain floats: cheaper than numpy scalars
+        error = [a - b for a, b in zip(qpos[self._qpos_joints], nominal.q)]
         return PhysicsState(qpos, qvel, error)
 
     def _reward_terms(
-        self, nominal: NominalTick, state: PhysicsState, zmp: ZmpTerms, action: np.ndarray
+        self, nominal: NominalTick, state: PhysicsState, zmp: ZmpTerms, action: list[float]
     ) -> dict[str, float]:
         """The named reward terms (see the class docstring); plain-float arithmetic on 6-vectors."""
         w, s = self.weights, self.sigmas
@@ -601,7 +631,7 @@ class ResidualGaitEnv(gym.Env):
         body_err = qpos[self._root_x] - nominal.body_x
         track = joint_sq / s["joint"] ** 2 + body_err**2 / s["body"] ** 2
         pitch = qpos[self._root_pitch]
-        now, before = action.tolist(), self._previous_action.tolist()
+        now, before = action, self._previous_action
         return {
             "zmp": zmp_term,
             "tracking": w["tracking"] * math.exp(-track),
@@ -626,7 +656,7 @@ class ResidualGaitEnv(gym.Env):
         x, z, pitch = self._root_x, self._root_z, self._root_pitch
         values = [
             math.cos(phase), math.sin(phase), float(nominal.double_support), float(nominal.stance),
-            *qpos[joints], *qvel[joints], *nominal.q.tolist(), *nominal.qd.tolist(),
+            *qpos[joints], *qvel[joints], *nominal.q, *nominal.qd,
             qpos[pitch], qvel[pitch], qpos[z], qvel[x], qvel[z],
             qpos[x] - nominal.body_x, qvel[x] - nominal.body_xd,
             *state.joint_error,
@@ -635,12 +665,18 @@ class ResidualGaitEnv(gym.Env):
             self._zmp_error_recent,
             float(reading.foot_force[0] > CONTACT_FORCE_MIN), float(reading.foot_force[1] > CONTACT_FORCE_MIN),
             upcoming.length, upcoming.single_support, upcoming.double_support,
-            *self._applied_action.tolist(),
+            *self._applied_action,
         ]  # fmt: skip
         return np.array(values, dtype=np.float32)
 
     def _info(
-        self, nominal: NominalTick, reading: ContactReading, zmp: ZmpTerms, terms: dict[str, float], reason: str
+        self,
+        nominal: NominalTick,
+        state: PhysicsState,
+        reading: ContactReading,
+        zmp: ZmpTerms,
+        terms: dict[str, float],
+        reason: str,
     ) -> dict[str, Any]:
         assert self._generator is not None
         step = nominal.step
@@ -655,7 +691,7 @@ class ResidualGaitEnv(gym.Env):
             "zmp_error": zmp.error,
             "support_min": reading.support_min,
             "support_max": reading.support_max,
-            "base_velocity": float(self.data.qvel[self._root_x]),
+            "base_velocity": state.qvel[self._root_x],
             "commanded_speed": nominal.commanded_speed,
             "termination_reason": reason,
             "reward_zmp": terms["zmp"],
@@ -698,4 +734,10 @@ class ResidualGaitEnv(gym.Env):
         state["_renderer"] = None  # GL contexts do not pickle; they are recreated on demand
         state["_scene_option"] = None
         state["_viewer"] = None
+        for view in ("_qpos", "_qvel", "_act", "_ctrl", "_sensordata", "_warning_counts"):
+            del state[view]  # views of self.data: rebound to the unpickled data
         return state
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        self.__dict__.update(state)
+        self._bind_data_views()

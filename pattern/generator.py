@@ -26,16 +26,17 @@ from __future__ import annotations
 
 import bisect
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 
 import numpy as np
 
+from pattern.arrays import stack_last
 from pattern.errors import InvalidParameterError, require_range
 from pattern.horizon import N_INPUTS, HorizonGains, horizon_gains
 from pattern.models import CoMModel, make_model
 from pattern.params import GaitParams, RobotParams, StepCommand
 from pattern.polynomial import evaluation_rows
-from pattern.swing import swing_x, swing_z
+from pattern.swing import swing_profiles, swing_x_from_profiles, swing_z_from_profiles
 
 STARTS = ("walking", "rest")
 RIGHT, LEFT = 0, 1
@@ -294,50 +295,64 @@ class WalkingPatternGenerator:
     # ------------------------------------------------------------ sampling
     def sample(self, times: np.ndarray | float) -> GaitSample:
         """The nominal gait at ``times`` [s] (scalar or 1-D, any order)."""
-        t = np.atleast_1d(np.asarray(times, dtype=float))
-        if t.size:
-            self.step_at(float(t.max()))  # plans every step the times reach
+        t = np.array(times, dtype=float, ndmin=1)
+        if t.size == 0:
+            return self._sample_step(-1, t)  # empty arrays of the right shapes
+        self.step_at(float(t.max()))  # plans every step the times reach
         steps = np.searchsorted(self._plan_starts, t, side="right") - 1  # -1 before the first step
-        out = _empty_sample(t, self.robot.hip_height)
-        groups = (
-            [(int(steps[0]), slice(None))]
-            if steps[0] == steps[-1] and (steps == steps[0]).all()
-            else [(int(k), steps == k) for k in np.unique(steps)]
-        )  # one step (the env's case): slices, not masks
-        for k, mask in groups:
-            if k < 0:
-                _fill_standing(out, mask, self._footprint(0), self.robot.ankle_height)
-            else:
-                self._fill_step(out, mask, self.plan(k))
-        return out
+        if steps[0] == steps[-1] and (steps == steps[0]).all():
+            return self._sample_step(int(steps[0]), t)  # one step: the env's case
+        masks = [(int(k), steps == k) for k in np.unique(steps)]
+        return _merge(t, [(mask, self._sample_step(k, t[mask])) for k, mask in masks])
 
-    def _fill_step(self, out: GaitSample, mask: np.ndarray | slice, plan: StepPlan) -> None:
-        tau = out.time[mask] - plan.start_time
+    def _sample_step(self, k: int, t: np.ndarray) -> GaitSample:
+        """The gait at times ``t`` that all fall in step ``k`` (-1: standing before a rest start)."""
+        n = t.shape[0]
+        h0 = self.robot.ankle_height
+        if k < 0:
+            return _standing_sample(t, self._footprint(0), self.robot.hip_height, h0)
+        plan = self.plan(k)
+        tau = t - plan.start_time
         t_ss = plan.command.single_support
         prev, stance, nxt = plan.footprints
-        swing = 1 - plan.stance
-        out.step[mask] = plan.index
-        out.phase[mask] = tau / plan.command.period
-        out.stance[mask] = plan.stance
         ds = tau >= t_ss
-        out.double_support[mask] = ds
         # CoM and planned ZMP, interval by interval.
         edges = np.cumsum((0.0,) + plan.durations)
-        interval = np.clip(np.searchsorted(edges, tau, side="right") - 1, 0, 2)
+        interval = np.searchsorted(edges[1:3], tau, side="right")  # 0, 1, 2; before 0 and after the end clamp
         local = tau - edges[interval]
         x, xd, xdd = _com_state(plan.com[interval], plan.time_constant, local)
-        out.body_x[mask], out.body_xd[mask], out.body_xdd[mask] = x, xd, xdd
-        out.zmp[mask] = plan.zmp[interval, 0] + plan.zmp[interval, 1] * local
-        out.rear[mask] = stance
-        out.front[mask] = np.where(ds, nxt, stance)
+        zmp = plan.zmp[interval]
         # Ankles: stance fixed; swing moves over SS and is down at f_(k+1) in DS.
-        h0 = self.robot.ankle_height
-        sx, sxd, sxdd = swing_x(tau, prev, nxt, t_ss)
-        sz, szd, szdd = swing_z(tau, h0, self.gait.swing_height, t_ss)
-        out.ankle_x[mask, plan.stance] = stance
-        out.ankle_z[mask, plan.stance] = h0
-        for name, value in (("x", sx), ("xd", sxd), ("xdd", sxdd), ("z", sz), ("zd", szd), ("zdd", szdd)):
-            getattr(out, f"ankle_{name}")[mask, swing] = value
+        profiles = swing_profiles(tau, t_ss)
+        sx, sxd, sxdd = swing_x_from_profiles(profiles, prev, nxt)
+        sz, szd, szdd = swing_z_from_profiles(profiles, h0, self.gait.swing_height)
+        zeros = np.zeros(n)
+        return GaitSample(
+            time=t,
+            step=np.full(n, k),
+            phase=tau / plan.command.period,
+            double_support=ds,
+            stance=np.full(n, plan.stance),
+            body_x=x,
+            body_xd=xd,
+            body_xdd=xdd,
+            body_z=np.full(n, self.robot.hip_height),
+            ankle_x=_feet(plan.stance, np.full(n, stance), sx),
+            ankle_xd=_feet(plan.stance, zeros, sxd),
+            ankle_xdd=_feet(plan.stance, zeros, sxdd),
+            ankle_z=_feet(plan.stance, np.full(n, h0), sz),
+            ankle_zd=_feet(plan.stance, zeros, szd),
+            ankle_zdd=_feet(plan.stance, zeros, szdd),
+            zmp=zmp[:, 0] + zmp[:, 1] * local,
+            rear=np.full(n, stance),
+            front=np.where(ds, nxt, stance),
+        )
+
+
+def _feet(stance: int, stance_values: np.ndarray, swing_values: np.ndarray) -> np.ndarray:
+    """(n, 2) per-foot array (RIGHT, LEFT) from the stance and swing foot's values."""
+    pair = (stance_values, swing_values) if stance == RIGHT else (swing_values, stance_values)
+    return stack_last(*pair)
 
 
 def _com_state(coef: np.ndarray, big_t: float, tau: np.ndarray | float) -> np.ndarray:
@@ -346,40 +361,32 @@ def _com_state(coef: np.ndarray, big_t: float, tau: np.ndarray | float) -> np.nd
     tau = np.asarray(tau, dtype=float)
     grow = coef[..., 0] * np.exp(big_t * tau)
     decay = coef[..., 1] * np.exp(-big_t * tau)
-    poly = np.einsum("...ij,...j->i...", evaluation_rows(tau), coef[..., 2:])  # value, 1st, 2nd derivative
-    return np.stack([grow + decay, big_t * (grow - decay), big_t**2 * (grow + decay)]) + poly
+    state = np.einsum("...ij,...j->i...", evaluation_rows(tau), coef[..., 2:])  # polynomial part
+    state[0] += grow + decay
+    state[1] += big_t * (grow - decay)
+    state[2] += big_t**2 * (grow + decay)
+    return state
 
 
-def _empty_sample(t: np.ndarray, hip_height: float) -> GaitSample:
+def _standing_sample(t: np.ndarray, foot_x: float, hip_height: float, ankle_height: float) -> GaitSample:
+    """Standing before a rest start: both ankles and the body above footprint 0, nothing moving."""
     n = t.shape[0]
-    zeros = np.zeros(n)
     return GaitSample(
-        time=t.copy(),
-        step=np.zeros(n, dtype=int),
-        phase=zeros.copy(),
-        double_support=np.ones(n, dtype=bool),
-        stance=np.zeros(n, dtype=int),
-        body_x=zeros.copy(),
-        body_xd=zeros.copy(),
-        body_xdd=zeros.copy(),
-        body_z=np.full(n, hip_height),
-        ankle_x=np.zeros((n, 2)),
-        ankle_xd=np.zeros((n, 2)),
-        ankle_xdd=np.zeros((n, 2)),
-        ankle_z=np.zeros((n, 2)),
-        ankle_zd=np.zeros((n, 2)),
-        ankle_zdd=np.zeros((n, 2)),
-        zmp=zeros.copy(),
-        rear=zeros.copy(),
-        front=zeros.copy(),
-    )
+        time=t, step=np.full(n, -1), phase=np.zeros(n), double_support=np.ones(n, dtype=bool),
+        stance=np.zeros(n, dtype=int), body_x=np.full(n, foot_x), body_xd=np.zeros(n), body_xdd=np.zeros(n),
+        body_z=np.full(n, hip_height), ankle_x=np.full((n, 2), foot_x), ankle_xd=np.zeros((n, 2)),
+        ankle_xdd=np.zeros((n, 2)), ankle_z=np.full((n, 2), ankle_height), ankle_zd=np.zeros((n, 2)),
+        ankle_zdd=np.zeros((n, 2)), zmp=np.full(n, foot_x), rear=np.full(n, foot_x), front=np.full(n, foot_x),
+    )  # fmt: skip
 
 
-def _fill_standing(out: GaitSample, mask: np.ndarray | slice, foot_x: float, ankle_height: float) -> None:
-    out.step[mask] = -1
-    out.body_x[mask] = foot_x
-    out.zmp[mask] = foot_x
-    out.rear[mask] = foot_x
-    out.front[mask] = foot_x
-    out.ankle_x[mask] = foot_x
-    out.ankle_z[mask] = ankle_height
+def _merge(t: np.ndarray, parts: list[tuple[np.ndarray, GaitSample]]) -> GaitSample:
+    """One sample at times ``t`` from per-step samples, each with the mask of the times it covers."""
+    first = parts[0][1]
+    merged = {}
+    for field in fields(GaitSample):
+        like = getattr(first, field.name)
+        merged[field.name] = np.empty(t.shape + like.shape[1:], dtype=like.dtype)
+        for mask, part in parts:
+            merged[field.name][mask] = getattr(part, field.name)
+    return GaitSample(**merged)

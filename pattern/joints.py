@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from pattern.arrays import stack_last
 from pattern.generator import GaitSample
 from pattern.kinematics import leg_ik, leg_ik_velocity
 from pattern.params import RobotParams
@@ -24,11 +25,10 @@ def joint_targets(sample: GaitSample, robot: RobotParams) -> tuple[np.ndarray, n
         UnreachableError: the plan asks for an ankle out of the leg's reach.
     """
     n = sample.body_x.shape[0]
-    hip = np.broadcast_to(np.stack([sample.body_x, sample.body_z], axis=-1)[:, None, :], (n, 2, 2))
-    hip_velocity = np.zeros((n, 2, 2))
-    hip_velocity[..., 0] = sample.body_xd[:, None]
-    ankle = np.stack([sample.ankle_x, sample.ankle_z], axis=-1)  # (n, foot, xz), feet in RIGHT, LEFT order
-    ankle_velocity = np.stack([sample.ankle_xd, sample.ankle_zd], axis=-1)
+    hip = stack_last(sample.body_x, sample.body_z)[:, None, :]  # (n, 1, xz): the same hip for both legs
+    hip_velocity = stack_last(sample.body_xd, np.zeros(n))[:, None, :]
+    ankle = stack_last(sample.ankle_x, sample.ankle_z)  # (n, foot, xz), feet in RIGHT, LEFT order
+    ankle_velocity = stack_last(sample.ankle_xd, sample.ankle_zd)
     q = leg_ik(hip, ankle, robot)  # (n, foot, joint): both legs in one call
     qd = leg_ik_velocity(q, hip_velocity, ankle_velocity, robot)
     return q.reshape(n, 6), qd.reshape(n, 6)

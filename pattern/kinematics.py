@@ -24,6 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from pattern.arrays import stack_last
 from pattern.errors import UnreachableError
 from pattern.params import RobotParams
 
@@ -67,7 +68,7 @@ def leg_ik(hip: np.ndarray, ankle: np.ndarray, robot: RobotParams) -> np.ndarray
     knee = np.arccos(cos_knee)
     direction = np.arctan2(-d[..., 0], -d[..., 1])  # pitch of the hip-to-ankle line
     thigh = direction - np.arctan2(l2 * np.sin(knee), l1 + l2 * np.cos(knee))
-    return np.stack([thigh, knee, -(thigh + knee)], axis=-1)
+    return stack_last(thigh, knee, -(thigh + knee))
 
 
 def leg_ik_velocity(
@@ -94,7 +95,7 @@ def leg_ik_velocity(
     det = j11 * j22 - j12 * j21
     thigh_rate = (j22 * rel[..., 0] - j12 * rel[..., 1]) / det
     shank_rate = (-j21 * rel[..., 0] + j11 * rel[..., 1]) / det
-    return np.stack([thigh_rate, shank_rate - thigh_rate, -shank_rate], axis=-1)
+    return stack_last(thigh_rate, shank_rate - thigh_rate, -shank_rate)
 
 
 @dataclass(frozen=True)

@@ -29,9 +29,11 @@ def shift_matrix(offset: float, scale: float, n: int = N_COEF) -> np.ndarray:
 
 def evaluation_rows(tau: float | np.ndarray, n: int = N_COEF) -> np.ndarray:
     """Rows that evaluate value, 1st and 2nd derivative at ``tau``: shape (..., 3, n)."""
-    tau = np.asarray(tau, dtype=float)[..., None]
+    tau = np.asarray(tau, dtype=float)
     k = np.arange(n)
-    value = tau**k
-    first = np.where(k >= 1, k * tau ** np.maximum(k - 1, 0), 0.0)
-    second = np.where(k >= 2, k * (k - 1) * tau ** np.maximum(k - 2, 0), 0.0)
-    return np.stack([value, first, second], axis=-2)
+    rows = np.zeros(tau.shape + (3, n))
+    value = rows[..., 0, :]
+    value[...] = tau[..., None] ** k
+    rows[..., 1, 1:] = k[1:] * value[..., :-1]  # k tau^(k-1)
+    rows[..., 2, 2:] = k[2:] * (k[2:] - 1) * value[..., :-2]  # k (k-1) tau^(k-2)
+    return rows

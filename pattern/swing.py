@@ -22,14 +22,27 @@ LIFT = np.array([0.0, 0.0, 0.0, 64.0, -192.0, 192.0, -64.0])
 
 
 _P = np.polynomial.polynomial
-_MIN_JERK_AND_DERIVATIVES = (MIN_JERK, _P.polyder(MIN_JERK), _P.polyder(MIN_JERK, 2))
-_LIFT_AND_DERIVATIVES = (LIFT, _P.polyder(LIFT), _P.polyder(LIFT, 2))
+_PROFILES = np.zeros((LIFT.size, 6))
+"""Columns: the blend and its 1st and 2nd derivative in s, then the same for the lift, as coefficients in s."""
+for _i, _c in enumerate((MIN_JERK, _P.polyder(MIN_JERK), _P.polyder(MIN_JERK, 2),
+                         LIFT, _P.polyder(LIFT), _P.polyder(LIFT, 2))):  # fmt: skip
+    _PROFILES[: _c.size, _i] = _c
+_POWERS = np.arange(LIFT.size)
 
 
-def _poly_derivatives(coefs: tuple[np.ndarray, ...], s: np.ndarray, duration: float) -> tuple[np.ndarray, ...]:
-    """Value and time derivatives of a polynomial in s = t / duration, from (c, c', c'') in s."""
-    c, d1, d2 = coefs
-    return _P.polyval(s, c), _P.polyval(s, d1) / duration, _P.polyval(s, d2) / duration**2
+def swing_profiles(t: np.ndarray | float, duration: float) -> np.ndarray:
+    """Blend and lift with their time derivatives at time ``t`` since lift-off, in one matrix product.
+
+    Args:
+        t: time since the start of single support [s], clipped to [0, duration].
+        duration: T_ss [s].
+
+    Returns:
+        (..., 6): blend, d/dt blend [1/s], d2/dt2 blend [1/s^2], then lift and its derivatives.
+    """
+    s = np.minimum(np.maximum(np.asarray(t, dtype=float) / duration, 0.0), 1.0)
+    scale = np.array([1.0, 1.0 / duration, 1.0 / duration**2] * 2)
+    return (s[..., None] ** _POWERS @ _PROFILES) * scale
 
 
 def swing_x(
@@ -46,10 +59,7 @@ def swing_x(
     Returns:
         (x [m], xdot [m/s], xddot [m/s^2]), each shaped like ``t``.
     """
-    s = np.clip(np.asarray(t, dtype=float) / duration, 0.0, 1.0)
-    blend, dblend, ddblend = _poly_derivatives(_MIN_JERK_AND_DERIVATIVES, s, duration)
-    span = end - start
-    return start + span * blend, span * dblend, span * ddblend
+    return swing_x_from_profiles(swing_profiles(t, duration), start, end)
 
 
 def swing_z(
@@ -66,7 +76,18 @@ def swing_z(
     Returns:
         (z [m], zdot [m/s], zddot [m/s^2]), each shaped like ``t``.
     """
-    s = np.clip(np.asarray(t, dtype=float) / duration, 0.0, 1.0)
-    lift, dlift, ddlift = _poly_derivatives(_LIFT_AND_DERIVATIVES, s, duration)
+    return swing_z_from_profiles(swing_profiles(t, duration), ankle_height, peak_height)
+
+
+def swing_x_from_profiles(profiles: np.ndarray, start: float, end: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`swing_x` from :func:`swing_profiles` (to share one evaluation between x and z)."""
+    span = end - start
+    return start + span * profiles[..., 0], span * profiles[..., 1], span * profiles[..., 2]
+
+
+def swing_z_from_profiles(
+    profiles: np.ndarray, ankle_height: float, peak_height: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`swing_z` from :func:`swing_profiles`."""
     rise = peak_height - ankle_height
-    return ankle_height + rise * lift, rise * dlift, rise * ddlift
+    return ankle_height + rise * profiles[..., 3], rise * profiles[..., 4], rise * profiles[..., 5]

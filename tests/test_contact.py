@@ -20,7 +20,7 @@ def test_sensor_cop_matches_mj_contact_force():
         for i in range(data.ncon):
             mujoco.mj_contactForce(env.model, data, i, wrench)
             forces.append((wrench[0], data.contact[i].pos[0]))
-        reading = env._sensor.read(data)
+        reading = env._sensor.read(data.sensordata.tolist())
         if forces:
             f, x = np.array(forces).T
             assert reading.normal_force == pytest.approx(f.sum())
@@ -37,7 +37,7 @@ def test_body_contact_detected():
     env.reset(seed=0)
     env.data.qpos[1] = 0.1  # hip 10 cm above the floor: torso and thighs hit it
     mujoco.mj_forward(env.model, env.data)
-    assert env._sensor.read(env.data).other_contact
+    assert env._sensor.read(env.data.sensordata.tolist()).other_contact
 
 
 def test_support_extent_spans_loaded_contacts():
@@ -46,7 +46,7 @@ def test_support_extent_spans_loaded_contacts():
     env.reset(seed=0)
     for _ in range(20):
         env.step(np.zeros(6))
-    reading = env._sensor.read(env.data)
+    reading = env._sensor.read(env.data.sensordata.tolist())
     robot = env.robot
     assert reading.support_min == pytest.approx(-robot.ankle_to_heel, abs=5e-3)
     assert reading.support_max == pytest.approx(robot.ankle_to_toe, abs=5e-3)

@@ -232,12 +232,11 @@ def test_task_residual_clamps_unreachable_leg():
     """A leg whose offset target is out of reach keeps its nominal target; the other leg still moves."""
     env = ResidualGaitEnv(scenario="paper-40-0.8", action_mode="task", task_residual_scale=0.1)
     env.reset(seed=0)
-    tick = env._current
-    far = tick.ankles.copy()
-    far[0, 0] = tick.hip[0] + 0.65  # right ankle already near the edge of reach
-    stretched = tick._replace(ankles=far)
-    action = np.array([0.0, 0.0, 1.0, 0.0, 0.0, 1.0])  # right ankle 10 cm further, left ankle 10 cm up
-    residual, clamped = env._task_residual(stretched, action)
+    hip, ankles = env._nominal.task_space(0)
+    far = ankles.copy()
+    far[0, 0] = hip[0] + 0.65  # right ankle already near the edge of reach
+    action = [0.0, 0.0, 1.0, 0.0, 0.0, 1.0]  # right ankle 10 cm further, left ankle 10 cm up
+    residual, clamped = env._task_residual(env._current.q, hip, far, action)
     assert clamped
     np.testing.assert_array_equal(residual[:3], 0.0)
     assert np.abs(residual[3:]).max() > 0.01
