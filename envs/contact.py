@@ -17,6 +17,7 @@ step and this module reads it with plain-float arithmetic.
 
 from __future__ import annotations
 
+from operator import mul
 from typing import NamedTuple
 
 import mujoco
@@ -95,5 +96,5 @@ class FootContactSensor:
             return ContactReading(float("nan"), total, (right, left), other, float("nan"), float("nan"))
         loaded = [xi for fi, xi in zip(normal, x) if fi > LOADED]
         low, high = (min(loaded), max(loaded)) if loaded else (float("nan"), float("nan"))
-        zmp = sum(fi * xi for fi, xi in zip(normal, x)) / total
+        zmp = sum(map(mul, normal, x)) / total
         return ContactReading(zmp, total, (right, left), other, low, high)

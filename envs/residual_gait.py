@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from operator import add, mul, sub
 from typing import Any, NamedTuple
 
 import gymnasium as gym
@@ -547,7 +548,7 @@ class ResidualGaitEnv(gym.Env):
         ankles = ankles + offset[2:].reshape(2, 2)
         q = np.array(q_nom)
         try:
-            return (leg_ik(np.stack([hip, hip]), ankles, self.robot).ravel() - q).tolist(), False
+            return (leg_ik(hip, ankles, self.robot).ravel() - q).tolist(), False  # the hip broadcasts to both legs
         except UnreachableError:
             residual = np.zeros(6)
             for foot in range(2):
@@ -567,7 +568,7 @@ class ResidualGaitEnv(gym.Env):
         ``(kv / kp) qd_nom`` turns the servo damping into damping of the
         velocity error.
         """
-        self._act[:] = [s + r for s, r in zip(nominal.servo, residual)]  # servo = q_nom + (kv / kp) qd_nom
+        self._act[:] = list(map(add, nominal.servo, residual))  # servo = q_nom + (kv / kp) qd_nom
         self._ctrl[:] = nominal.qd
 
     # -------------------------------------------------------------- physics
@@ -616,7 +617,7 @@ class ResidualGaitEnv(gym.Env):
     # ---------------------------------------------------------------- reward
     def _physics_state(self, nominal: NominalTick) -> PhysicsState:
         qpos, qvel = self._qpos.tolist(), self._qvel.tolist()  # plain floats: cheaper than numpy scalars
-        error = [a - b for a, b in zip(qpos[self._qpos_joints], nominal.q)]
+        error = list(map(sub, qpos[self._qpos_joints], nominal.q))
         return PhysicsState(qpos, qvel, error)
 
     def _reward_terms(
@@ -627,17 +628,17 @@ class ResidualGaitEnv(gym.Env):
         qpos = state.qpos
         error = zmp.error
         zmp_term = w["zmp"] * math.exp(-((error / s["zmp"]) ** 2)) if math.isfinite(error) else 0.0
-        joint_sq = sum(e * e for e in state.joint_error)
+        joint_sq = sum(map(mul, state.joint_error, state.joint_error))
         body_err = qpos[self._root_x] - nominal.body_x
         track = joint_sq / s["joint"] ** 2 + body_err**2 / s["body"] ** 2
         pitch = qpos[self._root_pitch]
-        now, before = action, self._previous_action
+        change = list(map(sub, action, self._previous_action))
         return {
             "zmp": zmp_term,
             "tracking": w["tracking"] * math.exp(-track),
             "pitch": w["pitch"] * math.exp(-((pitch / s["pitch"]) ** 2)),
-            "action": -w["action"] * sum(a * a for a in now) / 6.0,
-            "smoothness": -w["smoothness"] * sum((a - b) ** 2 for a, b in zip(now, before)) / 24.0,
+            "action": -w["action"] * sum(map(mul, action, action)) / 6.0,
+            "smoothness": -w["smoothness"] * sum(map(mul, change, change)) / 24.0,
             "alive": w["alive"],
         }
 

@@ -30,6 +30,7 @@ from pattern.params import RobotParams
 
 KNEE_MIN = np.radians(1.0)
 """Smallest knee flexion IK accepts [rad]; a straighter knee counts as unreachable."""
+_COS_KNEE_MIN = float(np.cos(KNEE_MIN))
 
 
 def _direction(pitch: np.ndarray) -> np.ndarray:
@@ -54,19 +55,19 @@ def leg_ik(hip: np.ndarray, ankle: np.ndarray, robot: RobotParams) -> np.ndarray
             |l1 - l2|.
     """
     l1, l2 = robot.thigh_length, robot.shank_length
-    d = np.asarray(ankle, dtype=float) - np.asarray(hip, dtype=float)
-    dist2 = np.sum(d**2, axis=-1)
+    d = np.subtract(ankle, hip, dtype=float)
+    dx, dz = d[..., 0], d[..., 1]
+    dist2 = dx * dx + dz * dz
     cos_knee = (dist2 - l1**2 - l2**2) / (2 * l1 * l2)
-    limit = np.cos(KNEE_MIN)
-    bad = ~(np.abs(cos_knee) <= limit)  # also catches NaN
-    if np.any(bad):
+    limit = _COS_KNEE_MIN
+    if not (np.abs(cos_knee) <= limit).all():  # also catches NaN
         worst = float(np.sqrt(np.max(np.where(np.isfinite(dist2), dist2, np.inf))))
         raise UnreachableError(
             f"ankle target out of reach: hip-ankle distance up to {worst:.4f} m, valid range "
             f"[{abs(l1 - l2):.4f}, {np.sqrt(l1**2 + l2**2 + 2 * l1 * l2 * limit):.4f}] m"
         )
     knee = np.arccos(cos_knee)
-    direction = np.arctan2(-d[..., 0], -d[..., 1])  # pitch of the hip-to-ankle line
+    direction = np.arctan2(-dx, -dz)  # pitch of the hip-to-ankle line
     thigh = direction - np.arctan2(l2 * np.sin(knee), l1 + l2 * np.cos(knee))
     return stack_last(thigh, knee, -(thigh + knee))
 
