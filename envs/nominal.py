@@ -21,6 +21,10 @@ from pattern.generator import WalkingPatternGenerator
 from pattern.joints import joint_targets
 from pattern.params import RobotParams
 
+TICK_TOLERANCE = 1e-9
+"""A tick this close [s] to a step's start belongs to that step (step start times are sums of durations, so they
+carry rounding errors; without the tolerance a tick could fall a hair before its step and get evaluated alone)."""
+
 
 class NominalTick(NamedTuple):
     """The nominal gait at one control tick.
@@ -97,10 +101,10 @@ class NominalTrajectory:
     def _evaluate_step_of(self, tick: int) -> None:
         dt = self.control_dt
         gen = self.generator
-        step = gen.step_at(tick * dt)
+        step = gen.step_at(tick * dt + TICK_TOLERANCE)
         end = gen.start_time if step < 0 else gen.plan(step).end_time
-        last = max(tick + 1, math.ceil(end / dt - 1e-9))
-        s = gen.sample(dt * np.arange(tick, last))
+        last = max(tick + 1, math.ceil((end - TICK_TOLERANCE) / dt))
+        s = gen.sample_step(step, dt * np.arange(tick, last))
         q, qd = joint_targets(s, self.robot)
         servo = q + self.feedforward * qd
         self._hip = stack_last(s.body_x, s.body_z)

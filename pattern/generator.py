@@ -297,22 +297,26 @@ class WalkingPatternGenerator:
         """The nominal gait at ``times`` [s] (scalar or 1-D, any order)."""
         t = np.array(times, dtype=float, ndmin=1)
         if t.size == 0:
-            return self._sample_step(-1, t)  # empty arrays of the right shapes
+            return self.sample_step(-1, t)  # empty arrays of the right shapes
         self.step_at(float(t.max()))  # plans every step the times reach
         steps = np.searchsorted(self._plan_starts, t, side="right") - 1  # -1 before the first step
         if steps[0] == steps[-1] and (steps == steps[0]).all():
-            return self._sample_step(int(steps[0]), t)  # one step: the env's case
+            return self.sample_step(int(steps[0]), t)
         masks = [(int(k), steps == k) for k in np.unique(steps)]
-        return _merge(t, [(mask, self._sample_step(k, t[mask])) for k, mask in masks])
+        return _merge(t, [(mask, self.sample_step(k, t[mask])) for k, mask in masks])
 
-    def _sample_step(self, k: int, t: np.ndarray) -> GaitSample:
-        """The gait at times ``t`` that all fall in step ``k`` (-1: standing before a rest start)."""
+    def sample_step(self, k: int, times: np.ndarray) -> GaitSample:
+        """The gait of step ``k`` (-1: standing before a rest start) at ``times`` [s], 1-D, that fall in that step.
+
+        Times a rounding error before the step's start count as its start; :meth:`sample` picks the step itself.
+        """
+        t = np.array(times, dtype=float, ndmin=1)
         n = t.shape[0]
         h0 = self.robot.ankle_height
         if k < 0:
             return _standing_sample(t, self._footprint(0), self.robot.hip_height, h0)
         plan = self.plan(k)
-        tau = t - plan.start_time
+        tau = np.maximum(t - plan.start_time, 0.0)
         t_ss = plan.command.single_support
         prev, stance, nxt = plan.footprints
         ds = tau >= t_ss

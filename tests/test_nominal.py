@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from envs.nominal import NominalTrajectory
-from pattern import RobotParams, WalkingPatternGenerator, get_scenario, joint_targets
+from pattern import RobotParams, StepCommand, WalkingPatternGenerator, get_scenario, joint_targets
 
 ROBOT = RobotParams()
 
@@ -47,3 +47,15 @@ def test_support_progress_runs_zero_to_one():
     progress = [t.support_progress for t in ticks]
     assert progress[0] == 0.0 and progress[59] == pytest.approx(59 / 60)
     assert ticks[60].double_support and progress[60] == pytest.approx(0.0)
+
+
+def test_step_start_rounding_does_not_split_steps():
+    """Start times summed over 40 steps carry rounding errors; each step is still evaluated once, whole."""
+    steps = [StepCommand(0.4, 0.8, 0.1)] * 40
+    nominal = NominalTrajectory(WalkingPatternGenerator(ROBOT, "proposed", steps), ROBOT, 0.01, np.zeros(6))
+    sizes = []
+    original = nominal._evaluate_step_of
+    nominal._evaluate_step_of = lambda tick: (original(tick), sizes.append(len(nominal._ticks)))
+    ticks = [nominal.at(k) for k in range(3600)]
+    assert sizes == [90] * 40
+    assert [t.step for t in ticks[::90]] == list(range(40))  # the tick at a step's start is that step's first

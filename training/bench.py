@@ -17,6 +17,7 @@ import mujoco
 import numpy as np
 
 import envs
+from envs.nominal import NominalTrajectory
 from envs.residual_gait import ResidualGaitEnv
 from pattern.generator import WalkingPatternGenerator
 from pattern.params import RobotParams, StepCommand
@@ -91,29 +92,39 @@ def _restore(data: mujoco.MjData, state: tuple[np.ndarray, ...]) -> None:
     data.qpos[:], data.qvel[:], data.act[:], data.ctrl[:], data.qacc_warmstart[:] = state
 
 
+def paired_step_costs(env: gym.Env, steps: int, blocks: int = 7) -> tuple[float, float, float]:
+    """Raw ``mj_step`` [us], ``env.step`` at zero action [us] and their efficiency, timed in alternating blocks.
+
+    Raw physics and env steps alternate block by block, so a slow spell of the machine hits both; the efficiency
+    ``frame_skip * mj_step_us / env_step_us`` is the median of the per-block ratios.
+    """
+    inner = env.unwrapped
+    zero = np.zeros(env.action_space.shape)
+    states = snapshots(env, 300, zero)
+
+    def run_steps() -> float:
+        inner.reset(seed=0)
+        total = 0.0
+        for _ in range(steps):
+            start = time.perf_counter()
+            _, _, term, trunc, _ = inner.step(zero)
+            total += time.perf_counter() - start
+            if term or trunc:
+                inner.reset(seed=0)
+        return total / steps * 1e6
+
+    pairs = [(raw_mj_step_us(inner.model, inner.data, states, inner.frame_skip), run_steps()) for _ in range(blocks)]
+    mj_step_us = float(np.median([raw for raw, _ in pairs]))
+    env_step_us = float(np.median([step for _, step in pairs]))
+    efficiency = float(np.median([inner.frame_skip * raw / step for raw, step in pairs]))
+    return mj_step_us, env_step_us, efficiency
+
+
 def bench_env(steps: int = 2000) -> dict[str, float]:
     """env.step at zero action against raw mj_step, with a breakdown of the step's cost."""
     env = ResidualGaitEnv(scenario="paper-40-0.8")
     zero = np.zeros(6)
-    states = snapshots(env, 300, zero)
-
-    def run_steps() -> float:
-        env.reset(seed=0)
-        total, n = 0.0, 0
-        while n < steps:
-            start = time.perf_counter()
-            _, _, term, trunc, _ = env.step(zero)
-            total += time.perf_counter() - start
-            n += 1
-            if term or trunc:
-                env.reset(seed=0)
-        return total / n * 1e6
-
-    # Raw physics and env steps are timed in alternating blocks, so that a slow spell of the machine hits both.
-    pairs = [(raw_mj_step_us(env.model, env.data, states, env.frame_skip), run_steps()) for _ in range(7)]
-    mj_step_us = float(np.median([raw for raw, _ in pairs]))
-    env_step_us = float(np.median([step for _, step in pairs]))
-    efficiency = float(np.median([env.frame_skip * raw / step for raw, step in pairs]))
+    mj_step_us, env_step_us, efficiency = paired_step_costs(env, steps)
 
     # Breakdown: wrap the pieces of env.step in timers (this run is slower; only its shares are used).
     timer = _Timer()
@@ -181,41 +192,60 @@ def bench_replan(mj_step_us: float) -> dict[str, float]:
     return {"replan_us": replan_us, "replan_per_mj_step": replan_us / mj_step_us, "replan_cold_us": cold_us}
 
 
-def _walker_efficiency(steps: int = 3000) -> float:
-    """Walker2d-v5's env.step at zero action against its own raw mj_step, measured as for our env."""
+def bench_traj_eval(mj_step_us: float) -> dict[str, float]:
+    """The nominal evaluation per control tick in isolation: a long walk's steps evaluated back to back.
+
+    Measured like ``replan_us`` (replans included); ``traj_eval_us`` is the same work inside env.step, where it
+    runs with caches cooled by the physics.
+    """
+    robot = RobotParams()
+    commands = [StepCommand(0.4, 0.8, 0.1)] * 40
+    feedforward = np.full(6, 0.02)
+
+    def build() -> NominalTrajectory:
+        return NominalTrajectory(WalkingPatternGenerator(robot, "proposed", commands), robot, 0.01, feedforward)
+
+    ticks = int(build().generator.end_time / 0.01)
+
+    def one_walk() -> None:
+        nominal = build()
+        for k in range(ticks):
+            nominal.at(k)
+
+    one_walk()  # warm-up: the first walk also solves the horizon gains for these timings
+    per_tick = (_median_us(one_walk, repeats=5, number=1) - _median_us(build, repeats=5, number=5)) / ticks
+    return {"traj_eval_isolated_us": per_tick, "traj_eval_isolated_per_mj_step": per_tick / mj_step_us}
+
+
+def bench_walker2d(steps: int = 3000) -> dict[str, float]:
+    """Walker2d-v5 measured as our env is: the outside reference for ``env_efficiency``."""
     env = gym.make("Walker2d-v5")
-    inner = env.unwrapped
-    zero = np.zeros(env.action_space.shape)
-    states = snapshots(env, 300, zero)
-
-    def run_steps() -> float:
-        inner.reset(seed=0)
-        total = 0.0
-        for _ in range(steps):
-            start = time.perf_counter()
-            _, _, term, _, _ = inner.step(zero)
-            total += time.perf_counter() - start
-            if term:
-                inner.reset(seed=0)
-        return total / steps * 1e6
-
-    pairs = [(raw_mj_step_us(inner.model, inner.data, states, inner.frame_skip), run_steps()) for _ in range(7)]
-    return float(np.median([inner.frame_skip * raw / step for raw, step in pairs]))
+    mj_step_us, env_step_us, efficiency = paired_step_costs(env, steps)
+    return {
+        "walker2d_mj_step_us": mj_step_us,
+        "walker2d_env_step_us": env_step_us,
+        "walker2d_frame_skip": env.unwrapped.frame_skip,
+        "walker2d_env_efficiency": efficiency,
+    }
 
 
-def _ppo_fps(env_id: str, kwargs: dict, timesteps: int) -> float:
+def _ppo_fps(env_id: str, kwargs: dict, timesteps: int) -> tuple[float, float]:
+    """Steps/s of a short PPO run, and the share of its wall time spent stepping the envs."""
     from stable_baselines3 import PPO
     from stable_baselines3.common.env_util import make_vec_env
     from stable_baselines3.common.vec_env import VecNormalize
 
-    venv = VecNormalize(make_vec_env(env_id, n_envs=2, seed=0, env_kwargs=kwargs))
+    steps = make_vec_env(env_id, n_envs=2, seed=0, env_kwargs=kwargs)
+    timer = _Timer()
+    steps.step_wait = timer.wrap("env", steps.step_wait)  # type: ignore[method-assign]
+    venv = VecNormalize(steps)
     model = PPO("MlpPolicy", venv, n_steps=1024, batch_size=256, n_epochs=10, seed=0, device="cpu",
                 policy_kwargs={"net_arch": [256, 256]})  # fmt: skip
     start = time.perf_counter()
     model.learn(timesteps)
-    fps = timesteps / (time.perf_counter() - start)
+    wall = time.perf_counter() - start
     venv.close()
-    return fps
+    return timesteps / wall, timer.total["env"] / wall
 
 
 def _vec_scaling(steps: int = 2000) -> dict[str, float]:
@@ -243,12 +273,14 @@ def run_bench(quick: bool = False) -> dict[str, Any]:
     """Every measurement; ``quick`` shortens the PPO runs (for tests)."""
     results: dict[str, Any] = bench_env(steps=500 if quick else 2000)
     results.update(bench_replan(results["mj_step_us"]))
+    results.update(bench_traj_eval(results["mj_step_us"]))
     ppo_steps = 2048 if quick else 16384
-    ours = _ppo_fps(envs.ENV_ID, {}, ppo_steps)
-    walker = _ppo_fps("Walker2d-v5", {}, ppo_steps)
+    ours, ours_env_share = _ppo_fps(envs.ENV_ID, {}, ppo_steps)
+    walker, walker_env_share = _ppo_fps("Walker2d-v5", {}, ppo_steps)
     results.update(ppo_fps=ours, walker2d_ppo_fps=walker, ppo_fps_ratio=ours / walker)
+    results.update(ppo_env_share=ours_env_share, walker2d_ppo_env_share=walker_env_share)
     results["vec_scaling"] = _vec_scaling(500 if quick else 2000)
-    results["walker2d_env_efficiency"] = _walker_efficiency(500 if quick else 3000)
+    results.update(bench_walker2d(500 if quick else 3000))
     return results
 
 
