@@ -248,11 +248,12 @@ class WalkingPatternGenerator:
         """CoM (x - stance ankle, velocity) at SS start of an endless walk of ``command`` steps."""
         gains = horizon_gains(self.model, (command.single_support,) * 3, (command.double_support,) * 3)
         feet = command.length * np.arange(-1, 4)
-        x, v = 0.0, command.speed
-        for _ in range(60):
-            end = gains.step_end @ np.concatenate([[x, v, 0.0], feet])
-            x, v = end[0] - command.length, end[1]  # re-centre on the next stance foot
-        return x, v
+        # One step maps (x, v) to M (x, v) + c, re-centred on the next stance foot; the periodic state is its
+        # fixed point (the map contracts: the planner converges to the periodic gait).
+        transition = gains.step_end[:2, :2]
+        offset = gains.step_end[:2, 3:] @ feet - (command.length, 0.0)  # the initial ZMP input is 0
+        x, v = np.linalg.solve(np.eye(2) - transition, offset)
+        return float(x), float(v)
 
     def plan(self, k: int) -> StepPlan:
         """The committed plan of step ``k``, computing earlier steps' plans first as needed."""

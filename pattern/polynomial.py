@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import math
+from functools import cache
+
 import numpy as np
 
 DEGREE = 5
@@ -19,12 +22,20 @@ def derivative_matrix(n: int = N_COEF) -> np.ndarray:
 
 
 def shift_matrix(offset: float, scale: float, n: int = N_COEF) -> np.ndarray:
-    """Matrix S with ``(S @ c)(tau) = c(offset + scale * tau)``."""
-    s = np.zeros((n, n))
-    for j in range(n):  # column j: (offset + scale tau)^j expanded
-        row = np.polynomial.polynomial.polypow([offset, scale], j)
-        s[: len(row), j] = row
-    return s
+    """Matrix S with ``(S @ c)(tau) = c(offset + scale * tau)``.
+
+    Column j is (offset + scale tau)^j expanded by the binomial theorem: S[i, j] = C(j, i) offset^(j-i) scale^i.
+    """
+    i, j = np.indices((n, n))
+    upper = j >= i
+    powers = np.where(upper, j - i, 0)
+    return np.where(upper, _binomials(n) * float(offset) ** powers * float(scale) ** i, 0.0)
+
+
+@cache
+def _binomials(n: int) -> np.ndarray:
+    """C(j, i) at [i, j] (0 for i > j)."""
+    return np.array([[math.comb(j, i) for j in range(n)] for i in range(n)], dtype=float)
 
 
 def evaluation_rows(tau: float | np.ndarray, n: int = N_COEF) -> np.ndarray:
