@@ -248,6 +248,22 @@ def _ppo_fps(env_id: str, kwargs: dict, timesteps: int) -> tuple[float, float]:
     return timesteps / wall, timer.total["env"] / wall
 
 
+def bench_ppo(timesteps: int, pairs: int) -> dict[str, float]:
+    """PPO on our env against PPO on Walker2d-v5 with the same settings, in alternating pairs of short runs.
+
+    The ratio is the median of the per-pair ratios, so a slow spell of the machine hits both envs of a pair.
+    """
+    runs = [(_ppo_fps(envs.ENV_ID, {}, timesteps), _ppo_fps("Walker2d-v5", {}, timesteps)) for _ in range(pairs)]
+    ours, walker = [r[0] for r in runs], [r[1] for r in runs]
+    return {
+        "ppo_fps": float(np.median([fps for fps, _ in ours])),
+        "walker2d_ppo_fps": float(np.median([fps for fps, _ in walker])),
+        "ppo_fps_ratio": float(np.median([a[0] / b[0] for a, b in runs])),
+        "ppo_env_share": float(np.median([share for _, share in ours])),
+        "walker2d_ppo_env_share": float(np.median([share for _, share in walker])),
+    }
+
+
 def _vec_scaling(steps: int = 2000) -> dict[str, float]:
     from stable_baselines3.common.env_util import make_vec_env
     from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
@@ -274,11 +290,7 @@ def run_bench(quick: bool = False) -> dict[str, Any]:
     results: dict[str, Any] = bench_env(steps=500 if quick else 2000)
     results.update(bench_replan(results["mj_step_us"]))
     results.update(bench_traj_eval(results["mj_step_us"]))
-    ppo_steps = 2048 if quick else 16384
-    ours, ours_env_share = _ppo_fps(envs.ENV_ID, {}, ppo_steps)
-    walker, walker_env_share = _ppo_fps("Walker2d-v5", {}, ppo_steps)
-    results.update(ppo_fps=ours, walker2d_ppo_fps=walker, ppo_fps_ratio=ours / walker)
-    results.update(ppo_env_share=ours_env_share, walker2d_ppo_env_share=walker_env_share)
+    results.update(bench_ppo(timesteps=2048 if quick else 8192, pairs=1 if quick else 3))
     results["vec_scaling"] = _vec_scaling(500 if quick else 2000)
     results.update(bench_walker2d(500 if quick else 3000))
     return results

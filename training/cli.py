@@ -7,7 +7,12 @@ Heavy libraries (MuJoCo, torch) are imported inside each subcommand, so
 from __future__ import annotations
 
 import argparse
+import os
 import sys
+
+if "DISPLAY" not in os.environ and "WAYLAND_DISPLAY" not in os.environ:
+    # Headless machine: MuJoCo's renderer (evaluate --video) needs an offscreen GL backend, chosen before import.
+    os.environ.setdefault("MUJOCO_GL", "egl")
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -1,0 +1,106 @@
+"""Rewrite the README's result tables from the JSON files the README's commands write.
+
+``python -m training.readme_tables`` replaces the text between ``<!-- name -->`` and ``<!-- /name -->`` for the
+models, shipped-policy and bench tables. The prose around them is written by hand from the same files.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+from pathlib import Path
+from typing import Any
+
+from training.bench import TARGETS
+
+ROOT = Path(__file__).resolve().parent.parent
+README = ROOT / "README.md"
+MODELS_JSON = ROOT / "training/results/models_physics/models_physics.json"
+SHIPPED_JSON = ROOT / "training/pretrained/ppo_task_residual/eval.json"
+SHIPPED_DR_JSON = ROOT / "training/pretrained/ppo_task_residual/eval_random_dr.json"
+BENCH_JSON = ROOT / "training/results/bench.json"
+MODELS = ("one_mass", "three_mass", "proposed")
+
+
+def _load(path: Path) -> dict[str, Any]:
+    return json.loads(path.read_text())
+
+
+def _rmse_cell(r: dict[str, float]) -> str:
+    return f"{r['zmp_rmse_cm']:.1f} ({r['zmp_rmse_ss_cm']:.1f} / {r['zmp_rmse_ds_cm']:.1f})"
+
+
+def models_table(results: dict[str, Any]) -> str:
+    """One row per scenario: each model's RMSE (SS / DS), foot tipping and falls."""
+    head = " | ".join(f"{m} RMSE (SS / DS)" for m in MODELS)
+    lines = [
+        f"| scenario | {head} | foot tipping (one / three / proposed) | falls (any model) |",
+        "|---|---|---|---|---|---|",
+    ]
+    for scenario, by_model in results["scenarios"].items():
+        rows = [by_model[f"baseline_{m}"] for m in MODELS]
+        rmse = " | ".join(_rmse_cell(r) for r in rows)
+        tipping = " / ".join(f"{r['edge_fraction']:.0%}" for r in rows)
+        falls = max(r["fall_rate"] for r in rows)
+        lines.append(f"| {scenario} | {rmse} | {tipping} | {'none' if falls == 0 else f'{falls:.0%}'} |")
+    return "\n".join(lines)
+
+
+def shipped_table(paper: dict[str, Any], random_dr: dict[str, Any]) -> str:
+    """Baseline and residual rows per scenario, and the RMSE reductions."""
+    lines = [
+        "| scenario | policy | RMSE [cm] | SS | DS | max abs [cm] | foot tipping | falls | speed / commanded [m/s] "
+        "| mean abs action |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    scenarios = {**paper["scenarios"], "random + DR": random_dr["scenarios"]["random"]}
+    reductions = []
+    for scenario, by_policy in scenarios.items():
+        for name, r in by_policy.items():
+            rmse = f"{r['zmp_rmse_cm']:.2f} | {r['zmp_rmse_ss_cm']:.2f} | {r['zmp_rmse_ds_cm']:.2f}"
+            lines.append(
+                f"| {scenario} | {name} | {rmse} | {r['max_abs_zmp_err_cm']:.1f} | {r['edge_fraction']:.0%} "
+                f"| {r['fall_rate']:.0%} | {r['mean_speed']:.2f} / {r['commanded_speed']:.2f} "
+                f"| {r['mean_abs_action']:.3f} |"
+            )
+        base, residual = by_policy["baseline"]["zmp_rmse_cm"], by_policy["residual"]["zmp_rmse_cm"]
+        reductions.append(f"{scenario} {1 - residual / base:.0%}")
+    lines += ["", f"RMSE reduction against the zero residual: {', '.join(reductions)}."]
+    return "\n".join(lines)
+
+
+def bench_table(results: dict[str, Any]) -> str:
+    """Every bench key with its target, if it has one."""
+    lines = ["| key | value | target |", "|---|---|---|"]
+    for key, value in results.items():
+        if isinstance(value, dict):
+            lines += [f"| {key}.{sub} | {v:.0f} | |" for sub, v in value.items()]
+            continue
+        target = ""
+        if key in TARGETS:
+            op, bound = TARGETS[key]
+            met = value >= bound if op == ">=" else value <= bound
+            target = f"{op} {bound:g}: {'met' if met else '**missed**'}"
+        lines.append(f"| {key} | {value:.3g} | {target} |")
+    return "\n".join(lines)
+
+
+def replace_section(text: str, name: str, body: str) -> str:
+    """``text`` with the part between ``<!-- name -->`` and ``<!-- /name -->`` replaced by ``body``."""
+    pattern = re.compile(rf"(<!-- {re.escape(name)} -->\n).*?(\n<!-- /{re.escape(name)} -->)", re.DOTALL)
+    if not pattern.search(text):
+        raise ValueError(f"README has no <!-- {name} --> section")
+    return pattern.sub(lambda m: m.group(1) + body + m.group(2), text)
+
+
+def main() -> None:
+    text = README.read_text()
+    text = replace_section(text, "models-table", models_table(_load(MODELS_JSON)))
+    text = replace_section(text, "shipped-table", shipped_table(_load(SHIPPED_JSON), _load(SHIPPED_DR_JSON)))
+    text = replace_section(text, "bench-table", bench_table(_load(BENCH_JSON)))
+    README.write_text(text)
+    print(f"rewrote the tables in {README}")
+
+
+if __name__ == "__main__":
+    main()
