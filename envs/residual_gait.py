@@ -20,7 +20,7 @@ from envs.random_walk import sample_walk
 from pattern.errors import InvalidParameterError, UnreachableError, require_range
 from pattern.generator import STARTS, WalkingPatternGenerator
 from pattern.joints import joint_targets
-from pattern.kinematics import leg_ik
+from pattern.kinematics import leg_ik_point
 from pattern.models import MODEL_NAMES
 from pattern.params import GaitParams, RobotParams, StepCommand
 from pattern.scenarios import PAPER_SCENARIOS
@@ -532,7 +532,7 @@ class ResidualGaitEnv(gym.Env):
     def _task_residual(
         self, q_nom: Sequence[float], hip: np.ndarray, ankles: np.ndarray, action: list[float]
     ) -> tuple[list[float], bool]:
-        """Joint residual of task-space offsets: IK(offset plan) - q_nom, both legs in one IK call.
+        """Joint residual of task-space offsets: IK(offset plan) - q_nom, one leg at a time in plain floats.
 
         Args:
             q_nom: the 6 nominal joint targets [rad].
@@ -543,21 +543,20 @@ class ResidualGaitEnv(gym.Env):
         """
         if not any(action):
             return [0.0] * 6, False  # exactly the nominal targets
-        offset = self.task_residual_scale * np.array(action)
-        hip = hip + offset[:2]
-        ankles = ankles + offset[2:].reshape(2, 2)
-        q = np.array(q_nom)
-        try:
-            return (leg_ik(hip, ankles, self.robot).ravel() - q).tolist(), False  # the hip broadcasts to both legs
-        except UnreachableError:
-            residual = np.zeros(6)
-            for foot in range(2):
-                leg = slice(3 * foot, 3 * foot + 3)
-                try:
-                    residual[leg] = leg_ik(hip, ankles[foot], self.robot) - q[leg]
-                except UnreachableError:
-                    pass  # this leg keeps its nominal target
-            return residual.tolist(), True
+        scale = self.task_residual_scale
+        hx, hz = hip.tolist()
+        target_hip = (hx + scale * action[0], hz + scale * action[1])
+        residual: list[float] = []
+        clamped = False
+        for foot, (ax, az) in enumerate(ankles.tolist()):
+            nominal = q_nom[3 * foot : 3 * foot + 3]
+            ankle = (ax + scale * action[2 + 2 * foot], az + scale * action[3 + 2 * foot])
+            try:
+                angles = leg_ik_point(target_hip, ankle, self.robot)
+            except UnreachableError:
+                angles, clamped = tuple(nominal), True  # this leg keeps its nominal target
+            residual += map(sub, angles, nominal)
+        return residual, clamped
 
     def _set_servo_targets(self, nominal: NominalTick, residual: np.ndarray) -> None:
         """Servo position targets ``q_nom + residual`` (plus velocity feed-forward), ramping at ``qd_nom``.

@@ -20,6 +20,7 @@ paper's theta_1..theta_6.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -59,17 +60,43 @@ def leg_ik(hip: np.ndarray, ankle: np.ndarray, robot: RobotParams) -> np.ndarray
     dx, dz = d[..., 0], d[..., 1]
     dist2 = dx * dx + dz * dz
     cos_knee = (dist2 - l1**2 - l2**2) / (2 * l1 * l2)
-    limit = _COS_KNEE_MIN
-    if not (np.abs(cos_knee) <= limit).all():  # also catches NaN
-        worst = float(np.sqrt(np.max(np.where(np.isfinite(dist2), dist2, np.inf))))
-        raise UnreachableError(
-            f"ankle target out of reach: hip-ankle distance up to {worst:.4f} m, valid range "
-            f"[{abs(l1 - l2):.4f}, {np.sqrt(l1**2 + l2**2 + 2 * l1 * l2 * limit):.4f}] m"
-        )
+    if not (np.abs(cos_knee) <= _COS_KNEE_MIN).all():  # also catches NaN
+        raise _unreachable(float(np.sqrt(np.max(np.where(np.isfinite(dist2), dist2, np.inf)))), robot)
     knee = np.arccos(cos_knee)
     direction = np.arctan2(-dx, -dz)  # pitch of the hip-to-ankle line
     thigh = direction - np.arctan2(l2 * np.sin(knee), l1 + l2 * np.cos(knee))
     return stack_last(thigh, knee, -(thigh + knee))
+
+
+def leg_ik_point(
+    hip: tuple[float, float], ankle: tuple[float, float], robot: RobotParams
+) -> tuple[float, float, float]:
+    """:func:`leg_ik` for one pose in plain floats: (hip, knee, ankle) angles [rad].
+
+    The env's task-space residual runs IK at every control step; on one pose, ``math`` is about ten times faster
+    than numpy. A test checks that both functions agree.
+
+    Raises:
+        UnreachableError: as :func:`leg_ik`.
+    """
+    l1, l2 = robot.thigh_length, robot.shank_length
+    dx, dz = ankle[0] - hip[0], ankle[1] - hip[1]
+    dist2 = dx * dx + dz * dz
+    cos_knee = (dist2 - l1**2 - l2**2) / (2 * l1 * l2)
+    if not abs(cos_knee) <= _COS_KNEE_MIN:  # also catches NaN
+        raise _unreachable(math.sqrt(dist2) if math.isfinite(dist2) else math.inf, robot)
+    knee = math.acos(cos_knee)
+    thigh = math.atan2(-dx, -dz) - math.atan2(l2 * math.sin(knee), l1 + l2 * math.cos(knee))
+    return thigh, knee, -(thigh + knee)
+
+
+def _unreachable(distance: float, robot: RobotParams) -> UnreachableError:
+    l1, l2 = robot.thigh_length, robot.shank_length
+    longest = math.sqrt(l1**2 + l2**2 + 2 * l1 * l2 * _COS_KNEE_MIN)
+    return UnreachableError(
+        f"ankle target out of reach: hip-ankle distance up to {distance:.4f} m, valid range "
+        f"[{abs(l1 - l2):.4f}, {longest:.4f}] m"
+    )
 
 
 def leg_ik_velocity(

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from pattern.errors import UnreachableError
-from pattern.kinematics import leg_fk, leg_ik, leg_ik_velocity
+from pattern.kinematics import leg_fk, leg_ik, leg_ik_point, leg_ik_velocity
 from pattern.params import RobotParams
 
 ROBOT = RobotParams()
@@ -21,6 +21,19 @@ def test_fk_of_ik_is_identity():
     np.testing.assert_allclose(pose.foot_pitch, 0.0, atol=1e-12)
     assert np.all(q[:, 1] > 0)  # knee flexed forward
     assert np.all(pose.knee[:, 0] > hip[:, 0] + (ankle[:, 0] - hip[:, 0]) * 0.5 - 1e-9)
+
+
+def test_single_pose_ik_matches_array_ik():
+    """leg_ik_point (plain floats) gives leg_ik's angles, and refuses the same targets."""
+    rng = np.random.default_rng(2)
+    hip = np.column_stack([rng.uniform(-0.3, 0.3, 200), rng.uniform(0.55, 0.65, 200)])
+    ankle = np.column_stack([rng.uniform(-0.3, 0.3, 200), rng.uniform(0.12, 0.2, 200)])
+    expected = leg_ik(hip, ankle, ROBOT)
+    got = [leg_ik_point(tuple(h), tuple(a), ROBOT) for h, a in zip(hip.tolist(), ankle.tolist())]
+    np.testing.assert_allclose(got, expected, atol=1e-12)
+    for target in ((0.7, 0.12), (0.0, 0.6), (float("nan"), 0.12)):
+        with pytest.raises(UnreachableError, match="out of reach"):
+            leg_ik_point((0.0, 0.6), target, ROBOT)
 
 
 def test_unreachable_target_raises():

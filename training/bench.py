@@ -92,22 +92,26 @@ def _restore(data: mujoco.MjData, state: tuple[np.ndarray, ...]) -> None:
     data.qpos[:], data.qvel[:], data.act[:], data.ctrl[:], data.qacc_warmstart[:] = state
 
 
-def paired_step_costs(env: gym.Env, steps: int, blocks: int = 7) -> tuple[float, float, float]:
-    """Raw ``mj_step`` [us], ``env.step`` at zero action [us] and their efficiency, timed in alternating blocks.
+def paired_step_costs(
+    env: gym.Env, steps: int, blocks: int = 7, action: np.ndarray | None = None
+) -> tuple[float, float, float]:
+    """Raw ``mj_step`` [us], ``env.step`` [us] and their efficiency, timed in alternating blocks.
+
+    ``action`` (default zero) is applied at every step, and the raw physics is timed on states of that walk.
 
     Raw physics and env steps alternate block by block, so a slow spell of the machine hits both; the efficiency
     ``frame_skip * mj_step_us / env_step_us`` is the median of the per-block ratios.
     """
     inner = env.unwrapped
-    zero = np.zeros(env.action_space.shape)
-    states = snapshots(env, 300, zero)
+    action = np.zeros(env.action_space.shape) if action is None else action
+    states = snapshots(env, 300, action)
 
     def run_steps() -> float:
         inner.reset(seed=0)
         total = 0.0
         for _ in range(steps):
             start = time.perf_counter()
-            _, _, term, trunc, _ = inner.step(zero)
+            _, _, term, trunc, _ = inner.step(action)
             total += time.perf_counter() - start
             if term or trunc:
                 inner.reset(seed=0)
@@ -160,6 +164,9 @@ def bench_env(steps: int = 2000) -> dict[str, float]:
     shares["other"] = 1.0 - sum(shares.values())
     breakdown = {f"breakdown_{k}_us": share * env_step_us for k, share in shares.items()}
     traj_eval_us = breakdown["breakdown_planner_us"]  # one NominalTrajectory.at per control step, replans included
+    # The shipped policy's settings: task-space residuals (IK every step) at a constant non-zero action.
+    task_env = ResidualGaitEnv(scenario="paper-40-0.8", action_mode="task", action_filter=0.7)
+    _, task_step_us, task_efficiency = paired_step_costs(task_env, steps, blocks=3, action=np.full(6, 0.2))
     return {
         "mj_step_us": mj_step_us,
         "env_step_us": env_step_us,
@@ -168,6 +175,8 @@ def bench_env(steps: int = 2000) -> dict[str, float]:
         "traj_eval_us": traj_eval_us,
         "traj_eval_per_mj_step": traj_eval_us / mj_step_us,
         **breakdown,
+        "env_step_task_us": task_step_us,
+        "env_efficiency_task": task_efficiency,
     }
 
 
