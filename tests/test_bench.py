@@ -2,7 +2,7 @@
 
 import pytest
 
-from training.bench import bench_env, bench_replan, format_table, run_bench
+from training.bench import bench_env, bench_replan, bench_traj_eval, format_table, run_bench
 
 
 def test_env_bench_smoke():
@@ -12,9 +12,17 @@ def test_env_bench_smoke():
     assert 0 < result["env_efficiency"] < 2
     parts = [v for k, v in result.items() if k.startswith("breakdown_")]
     assert sum(parts) == pytest.approx(result["env_step_us"])
-    replan = bench_replan(result["mj_step_us"])
+    assert result["env_step_task_us"] > 0 and 0 < result["env_efficiency_task"] < 2
+
+    def raw_mj_step() -> float:
+        return result["mj_step_us"]
+
+    replan = bench_replan(raw_mj_step)
     assert replan["replan_us"] > 0 and replan["replan_cold_us"] > replan["replan_us"]
-    assert "env_efficiency" in format_table({**result, **replan})
+    assert replan["replan_per_mj_step"] == pytest.approx(replan["replan_us"] / result["mj_step_us"], rel=0.5)
+    traj = bench_traj_eval(raw_mj_step)
+    assert traj["traj_eval_isolated_us"] > 0
+    assert "env_efficiency" in format_table({**result, **replan, **traj})
 
 
 @pytest.mark.slow

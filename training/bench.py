@@ -180,7 +180,17 @@ def bench_env(steps: int = 2000) -> dict[str, float]:
     }
 
 
-def bench_replan(mj_step_us: float) -> dict[str, float]:
+def _paired_with_physics(measure: Callable[[], float], raw_mj_step: Callable[[], float], pairs: int = 5) -> tuple:
+    """Median of ``measure()`` [us] and of its ratio to a raw ``mj_step`` timed right after it, over ``pairs``."""
+    values, ratios = [], []
+    for _ in range(pairs):
+        value = measure()
+        values.append(value)
+        ratios.append(value / raw_mj_step())
+    return float(np.median(values)), float(np.median(ratios))
+
+
+def bench_replan(raw_mj_step: Callable[[], float]) -> dict[str, float]:
     """One receding-horizon replan (factorisation reused), and a cold one that builds the gains."""
     robot = RobotParams()
     commands = [StepCommand(0.3, 0.7, 0.1)] * 400
@@ -190,18 +200,21 @@ def bench_replan(mj_step_us: float) -> dict[str, float]:
         for k in range(399):
             gen.plan(k)
 
-    walk_us = _median_us(one_walk, repeats=5, number=1)
-    build_us = _median_us(lambda: WalkingPatternGenerator(robot, "proposed", commands), repeats=5, number=5)
-    replan_us = (walk_us - build_us) / 399
+    def replan_us() -> float:
+        walk_us = _median_us(one_walk, repeats=3, number=1)
+        build_us = _median_us(lambda: WalkingPatternGenerator(robot, "proposed", commands), repeats=3, number=5)
+        return (walk_us - build_us) / 399
+
+    replan, per_mj_step = _paired_with_physics(replan_us, raw_mj_step)
     from pattern.horizon import horizon_gains
     from pattern.models import make_model
 
     model = make_model("proposed", robot)
     cold_us = _median_us(lambda: horizon_gains.__wrapped__(model, (0.7, 0.7, 0.7), (0.1, 0.1, 0.1)), number=20)
-    return {"replan_us": replan_us, "replan_per_mj_step": replan_us / mj_step_us, "replan_cold_us": cold_us}
+    return {"replan_us": replan, "replan_per_mj_step": per_mj_step, "replan_cold_us": cold_us}
 
 
-def bench_traj_eval(mj_step_us: float) -> dict[str, float]:
+def bench_traj_eval(raw_mj_step: Callable[[], float]) -> dict[str, float]:
     """The nominal evaluation per control tick in isolation: a long walk's steps evaluated back to back.
 
     Measured like ``replan_us`` (replans included); ``traj_eval_us`` is the same work inside env.step, where it
@@ -221,9 +234,12 @@ def bench_traj_eval(mj_step_us: float) -> dict[str, float]:
         for k in range(ticks):
             nominal.at(k)
 
+    def per_tick_us() -> float:
+        return (_median_us(one_walk, repeats=3, number=1) - _median_us(build, repeats=3, number=5)) / ticks
+
     one_walk()  # warm-up: the first walk also solves the horizon gains for these timings
-    per_tick = (_median_us(one_walk, repeats=5, number=1) - _median_us(build, repeats=5, number=5)) / ticks
-    return {"traj_eval_isolated_us": per_tick, "traj_eval_isolated_per_mj_step": per_tick / mj_step_us}
+    per_tick, per_mj_step = _paired_with_physics(per_tick_us, raw_mj_step)
+    return {"traj_eval_isolated_us": per_tick, "traj_eval_isolated_per_mj_step": per_mj_step}
 
 
 def bench_walker2d(steps: int = 3000) -> dict[str, float]:
@@ -297,8 +313,14 @@ def _vec_scaling(steps: int = 2000) -> dict[str, float]:
 def run_bench(quick: bool = False) -> dict[str, Any]:
     """Every measurement; ``quick`` shortens the PPO runs (for tests)."""
     results: dict[str, Any] = bench_env(steps=500 if quick else 2000)
-    results.update(bench_replan(results["mj_step_us"]))
-    results.update(bench_traj_eval(results["mj_step_us"]))
+    env = ResidualGaitEnv(scenario="paper-40-0.8")
+    states = snapshots(env, 300, np.zeros(6))
+
+    def raw_mj_step() -> float:
+        return raw_mj_step_us(env.model, env.data, states, env.frame_skip)
+
+    results.update(bench_replan(raw_mj_step))
+    results.update(bench_traj_eval(raw_mj_step))
     results.update(bench_ppo(timesteps=2048 if quick else 8192, pairs=1 if quick else 3))
     results["vec_scaling"] = _vec_scaling(500 if quick else 2000)
     results.update(bench_walker2d(500 if quick else 3000))

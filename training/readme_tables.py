@@ -87,10 +87,10 @@ def bench_table(results: dict[str, Any]) -> str:
 
 def replace_section(text: str, name: str, body: str) -> str:
     """``text`` with the part between ``<!-- name -->`` and ``<!-- /name -->`` replaced by ``body``."""
-    pattern = re.compile(rf"(<!-- {re.escape(name)} -->\n).*?(\n<!-- /{re.escape(name)} -->)", re.DOTALL)
+    pattern = re.compile(rf"(<!-- {re.escape(name)} -->\n).*?(<!-- /{re.escape(name)} -->)", re.DOTALL)
     if not pattern.search(text):
         raise ValueError(f"README has no <!-- {name} --> section")
-    return pattern.sub(lambda m: m.group(1) + body + m.group(2), text)
+    return pattern.sub(lambda m: m.group(1) + body + "\n" + m.group(2), text)
 
 
 def main() -> None:
