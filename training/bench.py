@@ -180,7 +180,9 @@ def bench_env(steps: int = 2000) -> dict[str, float]:
     }
 
 
-def _paired_with_physics(measure: Callable[[], float], raw_mj_step: Callable[[], float], pairs: int = 5) -> tuple:
+def _paired_with_physics(
+    measure: Callable[[], float], raw_mj_step: Callable[[], float], pairs: int = 5
+) -> tuple[float, float]:
     """Median of ``measure()`` [us] and of its ratio to a raw ``mj_step`` timed right after it, over ``pairs``."""
     values, ratios = [], []
     for _ in range(pairs):
