@@ -11,14 +11,12 @@ the ZMP is the centre of pressure of the normal forces,
 over the contact points i of both soles (the support polygon is their convex
 hull; along x, from the rearmost to the foremost loaded point); this is what ``mujoco.mj_contactForce``
 gives contact by contact (a test checks that they agree). MuJoCo fills the
-sensors in C after every step; the env copies ``sensordata`` to a list once per
-step and this module reads it with plain-float arithmetic.
+sensors in C after every step. This module holds their layout in
+``sensordata``; :func:`envs.step_kernels.measure` computes the centre of
+pressure from them, compiled, as part of each control step.
 """
 
 from __future__ import annotations
-
-from operator import mul
-from typing import NamedTuple
 
 import mujoco
 
@@ -33,31 +31,13 @@ LOADED = 1e-3
 """A contact point with more normal force than this [N] is part of the support polygon."""
 
 
-class ContactReading(NamedTuple):
-    """Foot-floor contact at one instant.
+class ContactSensorLayout:
+    """Where the scene's contact sensors are in ``sensordata``.
 
     Attributes:
-        zmp_x: centre of pressure of all foot-floor normal forces, world x [m]; NaN when no foot touches the floor.
-        normal_force: total normal force [N].
-        foot_force: normal force on the right and left sole [N].
-        other_contact: True if any geom other than a sole touches the floor.
-        support_min, support_max: x extent of the sole contact points carrying load (the support polygon's
-            extent along x) [m]; NaN without contact.
-    """
-
-    zmp_x: float
-    normal_force: float
-    foot_force: tuple[float, float]
-    other_contact: bool
-    support_min: float
-    support_max: float
-
-
-NO_CONTACT = ContactReading(float("nan"), 0.0, (0.0, 0.0), False, float("nan"), float("nan"))
-
-
-class FootContactSensor:
-    """Reads the centre of pressure from the scene's contact sensors.
+        soles: address of the right sole's sensor; the left one's follows it, ``MAX_CONTACTS`` slots of
+            ``FIELDS`` values each per sole.
+        robot_floor: address of the counter of all robot-floor contacts.
 
     Args:
         model: the compiled scene.
@@ -70,31 +50,5 @@ class FootContactSensor:
         right, left = (address(n) for n in names.SOLE_CONTACT_SENSORS)
         if left != right + MAX_CONTACTS * FIELDS:
             raise ValueError(f"the sole contact sensors must be adjacent, right then left, with num={MAX_CONTACTS}")
-        self._soles = slice(right, right + 2 * MAX_CONTACTS * FIELDS)
-        self._found = (right, left)
-        self._all = address(names.ROBOT_FLOOR_SENSOR)
-
-    def read(self, sensordata: list[float]) -> ContactReading:
-        """Contact forces of the current state, from ``data.sensordata.tolist()`` after ``mj_step`` or ``mj_forward``.
-
-        Plain-float arithmetic over the 2 x 4 contact slots (unused slots are all zeros): cheaper than numpy
-        calls on arrays this small.
-
-        Raises:
-            RuntimeError: a sole has more contacts than the sensor reports.
-        """
-        s = sensordata
-        found_right, found_left = s[self._found[0]], s[self._found[1]]
-        if found_right > MAX_CONTACTS or found_left > MAX_CONTACTS:
-            raise RuntimeError(f"a sole has more than {MAX_CONTACTS} floor contacts; the sensor misses some")
-        values = s[self._soles]  # right's slots, then left's, FIELDS values each
-        normal, x = values[NORMAL::FIELDS], values[POS_X::FIELDS]
-        right, left = sum(normal[:MAX_CONTACTS]), sum(normal[MAX_CONTACTS:])
-        total = right + left
-        other = s[self._all] > found_right + found_left
-        if total <= 1e-6:
-            return ContactReading(float("nan"), total, (right, left), other, float("nan"), float("nan"))
-        loaded = [xi for fi, xi in zip(normal, x) if fi > LOADED]
-        low, high = (min(loaded), max(loaded)) if loaded else (float("nan"), float("nan"))
-        zmp = sum(map(mul, normal, x)) / total
-        return ContactReading(zmp, total, (right, left), other, low, high)
+        self.soles = right
+        self.robot_floor = address(names.ROBOT_FLOOR_SENSOR)

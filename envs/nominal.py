@@ -3,20 +3,18 @@
 The planner replans at the start of every walking step (see
 :mod:`pattern.generator`). Right after a replan, the new step's body, ankle
 and joint trajectories are evaluated at all of its control ticks in one
-vectorised call; each control step then only reads a prepared
-:class:`NominalTick`. Step commands can still change until the step they
-belong to starts, so the gait stays online.
+vectorised call, into a table with a row per tick and the columns below; each
+control step then only reads its row. Step commands can still change until
+the step they belong to starts, so the gait stays online.
 """
 
 from __future__ import annotations
 
-import itertools
 import math
 from typing import NamedTuple
 
 import numpy as np
 
-from pattern.arrays import stack_last
 from pattern.generator import WalkingPatternGenerator
 from pattern.joints import joint_targets
 from pattern.params import RobotParams
@@ -24,6 +22,12 @@ from pattern.params import RobotParams
 TICK_TOLERANCE = 1e-9
 """A tick this close [s] to a step's start belongs to that step (step start times are sums of durations, so they
 carry rounding errors; without the tolerance a tick could fall a hair before its step and get evaluated alone)."""
+
+# Columns of a row (see NominalTick for their meaning); Q, QD, SERVO start 6 columns each, HIP 2 (x, z) and
+# ANKLES 4 (right x, z, left x, z).
+STEP, PHASE, DOUBLE_SUPPORT, STANCE, BODY_X, BODY_XD, ZMP, REAR, FRONT, SUPPORT_PROGRESS, COMMANDED_SPEED = range(11)
+Q, QD, SERVO, HIP, ANKLES = 11, 17, 23, 29, 31
+WIDTH = 35
 
 
 class NominalTick(NamedTuple):
@@ -42,7 +46,6 @@ class NominalTick(NamedTuple):
         q, qd: 6 joint targets [rad] and velocities [rad/s].
         servo: 6 servo position targets q + feedforward * qd [rad].
 
-    Plain floats in tuples: the env's per-step arithmetic on them is cheaper than on small numpy arrays.
     """
 
     step: int
@@ -59,6 +62,13 @@ class NominalTick(NamedTuple):
     q: tuple[float, ...]
     qd: tuple[float, ...]
     servo: tuple[float, ...]
+
+    @classmethod
+    def from_row(cls, row: np.ndarray) -> NominalTick:
+        """The tick of one table row."""
+        v = row.tolist()
+        return cls(int(v[STEP]), *v[PHASE:DOUBLE_SUPPORT], bool(v[DOUBLE_SUPPORT]), int(v[STANCE]),
+                   *v[BODY_X:Q], tuple(v[Q:QD]), tuple(v[QD:SERVO]), tuple(v[SERVO:HIP]))  # fmt: skip
 
 
 class NominalTrajectory:
@@ -79,24 +89,27 @@ class NominalTrajectory:
         self.control_dt = control_dt
         self.feedforward = feedforward
         self._first = 0
-        self._ticks: list[NominalTick] = []  # ticks [_first, _first + len(_ticks))
-        self._hip = np.zeros((0, 2))
-        self._ankles = np.zeros((0, 2, 2))
+        self._table = np.zeros((0, WIDTH))  # rows of ticks [_first, _first + len(_table))
 
-    def at(self, tick: int) -> NominalTick:
-        """The nominal gait at tick ``tick``, evaluating its walking step first if needed."""
+    def row(self, tick: int) -> np.ndarray:
+        """The read-only (WIDTH,) table row of tick ``tick``, evaluating its walking step first if needed."""
         i = tick - self._first
-        if not 0 <= i < len(self._ticks):
+        if not 0 <= i < len(self._table):
             self._evaluate_step_of(tick)
             i = 0
-        return self._ticks[i]
+        return self._table[i]
+
+    def at(self, tick: int) -> NominalTick:
+        """The nominal gait at tick ``tick`` as a :class:`NominalTick`."""
+        return NominalTick.from_row(self.row(tick))
 
     def task_space(self, tick: int) -> tuple[np.ndarray, np.ndarray]:
         """Planned hip (x, z) and (right, left) ankle (x, z) [m] at tick ``tick``, as read-only (2,) and (2, 2) arrays.
 
-        ``tick`` must be the tick of the last :meth:`at` call or another tick of its walking step.
+        ``tick`` must be the tick of the last :meth:`row` call or another tick of its walking step.
         """
-        return self._hip[tick - self._first], self._ankles[tick - self._first]
+        row = self._table[tick - self._first]
+        return row[HIP : HIP + 2], row[ANKLES : ANKLES + 4].reshape(2, 2)
 
     def _evaluate_step_of(self, tick: int) -> None:
         dt = self.control_dt
@@ -106,25 +119,27 @@ class NominalTrajectory:
         last = max(tick + 1, math.ceil((end - TICK_TOLERANCE) / dt))
         s = gen.sample_step(step, dt * np.arange(tick, last))
         q, qd = joint_targets(s, self.robot)
-        servo = q + self.feedforward * qd
-        self._hip = stack_last(s.body_x, s.body_z)
-        self._ankles = stack_last(s.ankle_x, s.ankle_z)  # (n, foot, xz)
-        self._hip.setflags(write=False)
-        self._ankles.setflags(write=False)
+        table = np.empty((len(s.time), WIDTH))
+        table[:, STEP], table[:, PHASE], table[:, DOUBLE_SUPPORT], table[:, STANCE] = (
+            s.step, s.phase, s.double_support, s.stance
+        )
+        table[:, BODY_X], table[:, BODY_XD], table[:, ZMP], table[:, REAR], table[:, FRONT] = (
+            s.body_x, s.body_xd, s.zmp, s.rear, s.front
+        )
         if step < 0:
-            progress, speed = np.zeros(len(s.time)), 0.0
+            table[:, SUPPORT_PROGRESS] = table[:, COMMANDED_SPEED] = 0.0
         else:
             command = gen.plan(step).command
             elapsed = s.phase * command.period
-            progress = np.where(
+            table[:, SUPPORT_PROGRESS] = np.where(
                 s.double_support,
                 (elapsed - command.single_support) / command.double_support,
                 elapsed / command.single_support,
             ).clip(0.0, 1.0)
-            speed = command.speed
-        columns = zip(s.step.tolist(), s.phase.tolist(), s.double_support.tolist(), s.stance.tolist(),
-                      s.body_x.tolist(), s.body_xd.tolist(), s.zmp.tolist(), s.rear.tolist(), s.front.tolist(),
-                      progress.tolist(), itertools.repeat(speed),
-                      *(map(tuple, a.tolist()) for a in (q, qd, servo)))  # fmt: skip
-        self._ticks = list(map(NominalTick._make, columns))
+            table[:, COMMANDED_SPEED] = command.speed
+        table[:, Q:QD], table[:, QD:SERVO], table[:, SERVO:HIP] = q, qd, q + self.feedforward * qd
+        table[:, HIP], table[:, HIP + 1] = s.body_x, s.body_z
+        table[:, ANKLES : ANKLES + 4] = np.stack([s.ankle_x, s.ankle_z], axis=-1).reshape(-1, 4)  # (foot, xz)
+        table.setflags(write=False)
+        self._table = table
         self._first = tick

@@ -2,25 +2,23 @@
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
-from operator import add, mul, sub
-from typing import Any, NamedTuple
+from typing import Any
 
 import gymnasium as gym
 import mujoco
 import numpy as np
 from gymnasium import spaces
 
-from envs import names
-from envs.contact import NO_CONTACT, ContactReading, FootContactSensor
+from envs import names, step_kernels
+from envs.contact import MAX_CONTACTS, ContactSensorLayout
 from envs.mjcf import ActuatorGains, load_model
-from envs.nominal import NominalTick, NominalTrajectory
+from envs.nominal import STEP, NominalTrajectory
 from envs.random_walk import sample_walk
-from pattern.errors import InvalidParameterError, UnreachableError, require_range
+from envs.step_kernels import OUT_COMMANDED_SPEED, OUT_DOUBLE_SUPPORT, OUT_PHASE, OUT_STEP, OUT_SUPPORT_PROGRESS
+from pattern.errors import InvalidParameterError, require_range
 from pattern.generator import STARTS, WalkingPatternGenerator
 from pattern.joints import joint_targets
-from pattern.kinematics import leg_ik_point
 from pattern.models import MODEL_NAMES
 from pattern.params import GaitParams, RobotParams, StepCommand
 from pattern.scenarios import PAPER_SCENARIOS
@@ -70,35 +68,6 @@ CONTACT_FORCE_MIN = 1.0
 """A sole with less normal force [N] counts as not in contact."""
 ZMP_ERROR_MEMORY = 0.9
 """Per-step decay of the recent-ZMP-error average in the observation."""
-
-
-class PhysicsState(NamedTuple):
-    """The MuJoCo state of one control step as plain floats, read once and shared by reward and observation.
-
-    Attributes:
-        qpos, qvel: all positions and velocities (root x, z, pitch, then the six joints).
-        joint_error: (6) joint angles minus q_nom [rad].
-    """
-
-    qpos: list[float]
-    qvel: list[float]
-    joint_error: list[float]
-
-
-class ZmpTerms(NamedTuple):
-    """ZMP quantities of one control step, world x [m].
-
-    Attributes:
-        measured: centre of pressure of the foot-floor contact forces (NaN in flight).
-        desired: the planned ZMP mapped onto the actual feet.
-        error: measured - desired.
-        stance_x: actual x of the stance (rear) ankle.
-    """
-
-    measured: float
-    desired: float
-    error: float
-    stance_x: float
 
 
 class ResidualGaitEnv(gym.Env):
@@ -334,15 +303,16 @@ class ResidualGaitEnv(gym.Env):
         }
         gains = ActuatorGains()
         self._feedforward = np.array([gains.kv[i] / gains.kp[i] for i in range(3)] * 2)
-        self._sensor = FootContactSensor(self.model)
+        self._params = self._kernel_params()
         self._bind_data_views()
 
         self.action_space = spaces.Box(-1.0, 1.0, shape=(6,), dtype=np.float32)
         self.observation_space = spaces.Box(-np.inf, np.inf, shape=(OBS_SIZE,), dtype=np.float32)
 
-        self._previous_action = [0.0] * 6
-        self._applied_action = [0.0] * 6
-        self._zmp_error_recent = 0.0
+        # Buffers of the compiled step (envs.step_kernels): carried state, this step's results and observation.
+        self._state = np.zeros(step_kernels.N_STATE)
+        self._out = np.zeros(step_kernels.N_OUT)
+        self._obs = np.zeros(OBS_SIZE, dtype=np.float32)
         self._generator: WalkingPatternGenerator | None = None
         self._nominal: NominalTrajectory | None = None
         self._tick = 0
@@ -389,19 +359,45 @@ class ResidualGaitEnv(gym.Env):
 
     def _ids(self) -> None:
         m = self.model
-        # Actual ankle x from the framepos sensors (sensordata is filled by every mj_step and mj_forward).
-        self._ankle_x_sensor = tuple(
-            int(m.sensor_adr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SENSOR, name)]) for name in names.ANKLE_SENSORS
-        )
-        # Hinges and slides only: qpos and qvel share addresses, and the six leg joints are contiguous,
-        # so slices give views instead of copies.
+        # Hinges and slides only: qpos and qvel share addresses, and the six leg joints are contiguous.
         assert m.nq == m.nv
         joints = [int(m.jnt_qposadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, j)]) for j in names.JOINTS]
         assert joints == list(range(joints[0], joints[0] + 6))
         self._qpos_joints = self._qvel_joints = slice(joints[0], joints[0] + 6)
-        root = [m.jnt_qposadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, j)] for j in names.ROOT_JOINTS]
+        root = [int(m.jnt_qposadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, j)]) for j in names.ROOT_JOINTS]
         self._root_x, self._root_z, self._root_pitch = root
         self._home = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_KEY, names.HOME_KEYFRAME)
+        # Actual ankle x from the framepos sensors (sensordata is filled by every mj_step and mj_forward).
+        ankle_x = [int(m.sensor_adr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SENSOR, n)]) for n in names.ANKLE_SENSORS]
+        contact = ContactSensorLayout(m)
+        k = step_kernels
+        addresses = np.zeros(k.N_ADDRESSES, dtype=np.int64)
+        addresses[[k.ROOT_X, k.ROOT_Z, k.ROOT_PITCH, k.JOINT0]] = *root, joints[0]
+        addresses[[k.SOLES, k.ROBOT_FLOOR]] = contact.soles, contact.robot_floor
+        addresses[[k.RIGHT_ANKLE_X, k.LEFT_ANKLE_X]] = ankle_x
+        addresses.setflags(write=False)
+        self._addresses = addresses
+
+    def _kernel_params(self) -> np.ndarray:
+        """The env's constants in the layout of ``envs.step_kernels``."""
+        k = step_kernels
+        params = np.zeros(k.N_PARAMS)
+        w, s = self.weights, self.sigmas
+        task = self.action_mode == "task"
+        values = {
+            k.W_ZMP: w["zmp"], k.W_TRACKING: w["tracking"], k.W_PITCH: w["pitch"], k.W_ACTION: w["action"],
+            k.W_SMOOTHNESS: w["smoothness"], k.W_ALIVE: w["alive"], k.SIGMA_ZMP: s["zmp"],
+            k.SIGMA_JOINT: s["joint"], k.SIGMA_BODY: s["body"], k.SIGMA_PITCH: s["pitch"],
+            k.ACTION_FILTER: self.action_filter, k.TASK_MODE: float(task),
+            k.RESIDUAL_SCALE: self.task_residual_scale if task else self.residual_scale,
+            k.THIGH: self.robot.thigh_length, k.SHANK: self.robot.shank_length,
+            k.HEIGHT_MIN: TORSO_HEIGHT_RANGE[0], k.HEIGHT_MAX: TORSO_HEIGHT_RANGE[1], k.PITCH_LIMIT: TORSO_PITCH_LIMIT,
+            k.CONTACT_FORCE_MIN: CONTACT_FORCE_MIN, k.ZMP_ERROR_MEMORY: ZMP_ERROR_MEMORY,
+        }  # fmt: skip
+        for index, value in values.items():
+            params[index] = value
+        params.setflags(write=False)
+        return params
 
     def _bind_data_views(self) -> None:
         """Keep numpy views of the MjData arrays read or written every step (they share MuJoCo's memory)."""
@@ -420,7 +416,8 @@ class ResidualGaitEnv(gym.Env):
         self._tick = 0
         self._randomize_physics()
         mujoco.mj_resetData(self.model, self.data)
-        nominal = self._current = self._nominal.at(0)
+        nominal = self._nominal.at(0)
+        row = self._row = self._nominal.row(0)
         if self.start == "rest":
             mujoco.mj_resetDataKeyframe(self.model, self.data, self._home)
         else:
@@ -432,21 +429,17 @@ class ResidualGaitEnv(gym.Env):
         noise = self.reset_noise_scale
         self.data.qpos[self._qpos_joints] += self.np_random.uniform(-noise, noise, 6)
         self.data.qvel[self._qvel_joints] += self.np_random.uniform(-noise, noise, 6)
-        self._set_servo_targets(nominal, [0.0] * 6)
+        self._state[:] = 0.0
+        step_kernels.command_servos(np.zeros(6), row, self._params, self._state, self._act, self._ctrl)
         mujoco.mj_forward(self.model, self.data)
         self._warnings = self._warning_counts.tolist()
-        self._previous_action = [0.0] * 6
-        self._applied_action = [0.0] * 6
-        self._zmp_error_recent = 0.0
-        sensors = self._sensordata.tolist()
-        reading = self._sensor.read(sensors)
-        zmp = self._zmp_terms(nominal, sensors, reading)
-        state = self._physics_state(nominal)
-        obs = self._observation(nominal, state, reading, zmp)
-        info = self._info(nominal, state, reading, zmp, dict.fromkeys(REWARD_TERMS, 0.0), "none")
+        self._measure(failed=False)
+        info = self._info("none")
+        for term in REWARD_TERMS:
+            info[f"reward_{term}"] = 0.0
         if self.render_mode == "human":
             self.render()
-        return obs, info
+        return self._obs.copy(), info
 
     def _randomize_physics(self) -> None:
         for key, value in self._nominal_physics.items():
@@ -467,108 +460,46 @@ class ResidualGaitEnv(gym.Env):
         """Advance one control step (``frame_skip`` physics steps)."""
         if self._generator is None:
             raise RuntimeError("call reset() before step()")
-        action_values = self._checked_action(action)
-        current = self._current
-        f = self.action_filter
-        applied = (
-            action_values
-            if f == 0.0
-            else [f * before + (1.0 - f) * now for before, now in zip(self._applied_action, action_values)]
-        )
-        self._applied_action = applied
-        if self.action_mode == "joint":
-            scale = self.residual_scale
-            residual, clamped = [scale * a for a in applied], False
-        else:
-            hip, ankles = self._nominal.task_space(self._tick)
-            residual, clamped = self._task_residual(current.q, hip, ankles, applied)
-        self._set_servo_targets(current, residual)
+        values = np.asarray(action, dtype=np.float64)
+        if values.shape != (6,):
+            raise InvalidParameterError(f"action has shape {values.shape}; valid shape is (6,) with values in [-1, 1]")
+        status = step_kernels.command_servos(values, self._row, self._params, self._state, self._act, self._ctrl)
+        if status == step_kernels.NON_FINITE_ACTION:
+            raise InvalidParameterError("action contains NaN or inf; valid values are finite, in [-1, 1]")
         mujoco.mj_step(self.model, self.data, self.frame_skip)
         self._tick += 1
-        nominal = self._current = self._nominal.at(self._tick)
-
+        self._row = self._nominal.row(self._tick)
         reason, warning = self._physics_failure()
-        state = self._physics_state(nominal)
-        if reason != "none":
-            reading = NO_CONTACT
-            zmp = ZmpTerms(float("nan"), float("nan"), float("nan"), 0.0)
-            terms = dict.fromkeys(REWARD_TERMS, 0.0)
-            obs = self._observation(nominal, state, reading, zmp)
-            obs = np.nan_to_num(obs, nan=0.0, posinf=0.0, neginf=0.0)
-        else:
-            sensors = self._sensordata.tolist()
-            reading = self._sensor.read(sensors)
-            zmp = self._zmp_terms(nominal, sensors, reading)
-            terms = self._reward_terms(nominal, state, zmp, action_values)
-            reason = self._fall_reason(state, reading)
-            self._previous_action = action_values
-            obs = self._observation(nominal, state, reading, zmp)
-        reward = terms["zmp"] + terms["tracking"] + terms["pitch"] + terms["action"] + terms["smoothness"]
-        reward += terms["alive"]
+        out = self._measure(failed=reason != "none")
+        if reason == "none":
+            reason = TERMINATION_REASONS[int(out[step_kernels.FALL])]
         terminated = reason != "none"
         walk_complete = self.data.time >= self._generator.end_time - 1e-9
-        info = self._info(nominal, state, reading, zmp, terms, reason)
+        info = self._info(reason)
         info["walk_complete"] = walk_complete
-        info["ik_clamped"] = clamped
+        info["ik_clamped"] = status == step_kernels.IK_CLAMPED
         if warning:
             info["mujoco_warning"] = warning
         if self.render_mode == "human":
             self.render()
-        return obs, reward, terminated, walk_complete and not terminated, info
+        return self._obs.copy(), out[step_kernels.REWARD], terminated, walk_complete and not terminated, info
 
-    @staticmethod
-    def _checked_action(action: np.ndarray) -> list[float]:
-        """The action as 6 plain floats clipped to [-1, 1]; ``ValueError`` for a wrong shape or non-finite values."""
-        array = np.asarray(action, dtype=np.float64)
-        if array.shape != (6,):
-            raise InvalidParameterError(f"action has shape {array.shape}; valid shape is (6,) with values in [-1, 1]")
-        values = array.tolist()
-        if not all(map(math.isfinite, values)):
-            raise InvalidParameterError("action contains NaN or inf; valid values are finite, in [-1, 1]")
-        if min(values) < -1.0 or max(values) > 1.0:
-            values = [min(1.0, max(-1.0, v)) for v in values]
-        return values
+    def _measure(self, failed: bool) -> list[float]:
+        """Contact, ZMP, reward terms and observation of the current MuJoCo state at the current nominal row.
 
-    def _task_residual(
-        self, q_nom: Sequence[float], hip: np.ndarray, ankles: np.ndarray, action: list[float]
-    ) -> tuple[list[float], bool]:
-        """Joint residual of task-space offsets: IK(offset plan) - q_nom, one leg at a time in plain floats.
-
-        Args:
-            q_nom: the 6 nominal joint targets [rad].
-            hip, ankles: planned hip (x, z) and (right, left) ankle (x, z) [m].
-            action: the 6 applied actions.
-
-        Returns the 6 residuals [rad] and whether a leg was out of reach (its residual is then 0).
+        Fills ``self._obs`` and ``self._out`` (``envs.step_kernels.measure``) and returns ``self._out`` as floats.
         """
-        if not any(action):
-            return [0.0] * 6, False  # exactly the nominal targets
-        scale = self.task_residual_scale
-        hx, hz = hip.tolist()
-        target_hip = (hx + scale * action[0], hz + scale * action[1])
-        residual: list[float] = []
-        clamped = False
-        for foot, (ax, az) in enumerate(ankles.tolist()):
-            nominal = q_nom[3 * foot : 3 * foot + 3]
-            ankle = (ax + scale * action[2 + 2 * foot], az + scale * action[3 + 2 * foot])
-            try:
-                angles = leg_ik_point(target_hip, ankle, self.robot)
-            except UnreachableError:
-                angles, clamped = tuple(nominal), True  # this leg keeps its nominal target
-            residual += map(sub, angles, nominal)
-        return residual, clamped
-
-    def _set_servo_targets(self, nominal: NominalTick, residual: np.ndarray) -> None:
-        """Servo position targets ``q_nom + residual`` (plus velocity feed-forward), ramping at ``qd_nom``.
-
-        The actuators are MuJoCo ``intvelocity`` servos: the activation is the
-        position target and the control its rate, so within a control step the
-        target moves with the plan's velocity instead of jumping at 100 Hz.
-        ``(kv / kp) qd_nom`` turns the servo damping into damping of the
-        velocity error.
-        """
-        self._act[:] = list(map(add, nominal.servo, residual))  # servo = q_nom + (kv / kp) qd_nom
-        self._ctrl[:] = nominal.qd
+        assert self._generator is not None
+        upcoming = self._generator.command(max(int(self._row[STEP]), 0) + 1)
+        status = step_kernels.measure(
+            self._qpos, self._qvel, self._sensordata, self._row,
+            float(upcoming.length), float(upcoming.single_support), float(upcoming.double_support),
+            self._params, self._addresses, self._state, failed, self._obs, self._out,
+        )  # fmt: skip
+        if status == step_kernels.TOO_MANY_CONTACTS:
+            raise RuntimeError(f"a sole has more than {MAX_CONTACTS} floor contacts; the sensor misses some")
+        self._values = self._out.tolist()
+        return self._values
 
     # -------------------------------------------------------------- physics
     def _physics_failure(self) -> tuple[str, str]:
@@ -589,117 +520,31 @@ class ResidualGaitEnv(gym.Env):
             return "non_finite_state", first.name
         return "mujoco_warning", first.name
 
-    def _fall_reason(self, state: PhysicsState, reading: ContactReading) -> str:
-        z = state.qpos[self._root_z]
-        if not TORSO_HEIGHT_RANGE[0] <= z <= TORSO_HEIGHT_RANGE[1]:
-            return "torso_height"
-        if abs(state.qpos[self._root_pitch]) > TORSO_PITCH_LIMIT:
-            return "torso_pitch"
-        if reading.other_contact:
-            return "body_contact"
-        return "none"
-
-    def _zmp_terms(self, nominal: NominalTick, sensors: list[float], reading: ContactReading) -> ZmpTerms:
-        """Measured and desired ZMP, the desired one mapped onto the actual feet (``sensors``: the sensordata)."""
-        ankles = (sensors[self._ankle_x_sensor[0]], sensors[self._ankle_x_sensor[1]])
-        stance = nominal.stance
-        rear, front = nominal.rear, nominal.front
-        if nominal.step < 0:  # standing before a rest start
-            desired = 0.5 * (ankles[0] + ankles[1]) + nominal.zmp - rear
-        elif nominal.double_support and front - rear > 1e-6:
-            fraction = (nominal.zmp - rear) / (front - rear)
-            desired = ankles[stance] + fraction * (ankles[1 - stance] - ankles[stance])
-        else:
-            desired = ankles[stance] + nominal.zmp - rear
-        return ZmpTerms(reading.zmp_x, desired, reading.zmp_x - desired, ankles[stance])
-
-    # ---------------------------------------------------------------- reward
-    def _physics_state(self, nominal: NominalTick) -> PhysicsState:
-        qpos, qvel = self._qpos.tolist(), self._qvel.tolist()  # plain floats: cheaper than numpy scalars
-        error = list(map(sub, qpos[self._qpos_joints], nominal.q))
-        return PhysicsState(qpos, qvel, error)
-
-    def _reward_terms(
-        self, nominal: NominalTick, state: PhysicsState, zmp: ZmpTerms, action: list[float]
-    ) -> dict[str, float]:
-        """The named reward terms (see the class docstring); plain-float arithmetic on 6-vectors."""
-        w, s = self.weights, self.sigmas
-        qpos = state.qpos
-        error = zmp.error
-        zmp_term = w["zmp"] * math.exp(-((error / s["zmp"]) ** 2)) if math.isfinite(error) else 0.0
-        joint_sq = sum(map(mul, state.joint_error, state.joint_error))
-        body_err = qpos[self._root_x] - nominal.body_x
-        track = joint_sq / s["joint"] ** 2 + body_err**2 / s["body"] ** 2
-        pitch = qpos[self._root_pitch]
-        change = list(map(sub, action, self._previous_action))
-        return {
-            "zmp": zmp_term,
-            "tracking": w["tracking"] * math.exp(-track),
-            "pitch": w["pitch"] * math.exp(-((pitch / s["pitch"]) ** 2)),
-            "action": -w["action"] * sum(map(mul, action, action)) / 6.0,
-            "smoothness": -w["smoothness"] * sum(map(mul, change, change)) / 24.0,
-            "alive": w["alive"],
-        }
-
-    # ----------------------------------------------------------- observation
-    def _observation(
-        self, nominal: NominalTick, state: PhysicsState, reading: ContactReading, zmp: ZmpTerms
-    ) -> np.ndarray:
-        """The observation, assembled in ``OBS_LAYOUT`` order as one new float32 array (never a view)."""
-        assert self._generator is not None
-        qpos, qvel = state.qpos, state.qvel
-        joints = self._qpos_joints
-        phase = 2 * math.pi * nominal.phase
-        if math.isfinite(zmp.error):
-            self._zmp_error_recent = ZMP_ERROR_MEMORY * self._zmp_error_recent + (1 - ZMP_ERROR_MEMORY) * zmp.error
-        upcoming = self._generator.command(max(nominal.step, 0) + 1)
-        x, z, pitch = self._root_x, self._root_z, self._root_pitch
-        values = [
-            math.cos(phase), math.sin(phase), float(nominal.double_support), float(nominal.stance),
-            *qpos[joints], *qvel[joints], *nominal.q, *nominal.qd,
-            qpos[pitch], qvel[pitch], qpos[z], qvel[x], qvel[z],
-            qpos[x] - nominal.body_x, qvel[x] - nominal.body_xd,
-            *state.joint_error,
-            zmp.measured - zmp.stance_x if math.isfinite(zmp.measured) else 0.0,
-            zmp.desired - zmp.stance_x,
-            self._zmp_error_recent,
-            float(reading.foot_force[0] > CONTACT_FORCE_MIN), float(reading.foot_force[1] > CONTACT_FORCE_MIN),
-            upcoming.length, upcoming.single_support, upcoming.double_support,
-            *self._applied_action,
-        ]  # fmt: skip
-        return np.array(values, dtype=np.float32)
-
-    def _info(
-        self,
-        nominal: NominalTick,
-        state: PhysicsState,
-        reading: ContactReading,
-        zmp: ZmpTerms,
-        terms: dict[str, float],
-        reason: str,
-    ) -> dict[str, Any]:
-        assert self._generator is not None
-        step = nominal.step
+    # ------------------------------------------------------------------ info
+    def _info(self, reason: str) -> dict[str, Any]:
+        """The info dict of the last :meth:`_measure` (see the class docstring)."""
+        k = step_kernels
+        v = self._values
         return {
             "time": self.data.time,
-            "step_index": step,
-            "phase": nominal.phase,
-            "support_phase": "double" if nominal.double_support else "single",
-            "support_progress": nominal.support_progress,
-            "zmp_measured": zmp.measured,
-            "zmp_desired": zmp.desired,
-            "zmp_error": zmp.error,
-            "support_min": reading.support_min,
-            "support_max": reading.support_max,
-            "base_velocity": state.qvel[self._root_x],
-            "commanded_speed": nominal.commanded_speed,
+            "step_index": int(v[OUT_STEP]),
+            "phase": v[OUT_PHASE],
+            "support_phase": "double" if v[OUT_DOUBLE_SUPPORT] else "single",
+            "support_progress": v[OUT_SUPPORT_PROGRESS],
+            "zmp_measured": v[k.ZMP_MEASURED],
+            "zmp_desired": v[k.ZMP_DESIRED],
+            "zmp_error": v[k.ZMP_ERROR],
+            "support_min": v[k.SUPPORT_MIN],
+            "support_max": v[k.SUPPORT_MAX],
+            "base_velocity": v[k.BASE_VELOCITY],
+            "commanded_speed": v[OUT_COMMANDED_SPEED],
             "termination_reason": reason,
-            "reward_zmp": terms["zmp"],
-            "reward_tracking": terms["tracking"],
-            "reward_pitch": terms["pitch"],
-            "reward_action": terms["action"],
-            "reward_smoothness": terms["smoothness"],
-            "reward_alive": terms["alive"],
+            "reward_zmp": v[k.REWARD_ZMP],
+            "reward_tracking": v[k.REWARD_TRACKING],
+            "reward_pitch": v[k.REWARD_PITCH],
+            "reward_action": v[k.REWARD_ACTION],
+            "reward_smoothness": v[k.REWARD_SMOOTHNESS],
+            "reward_alive": v[k.REWARD_ALIVE],
         }
 
     # ------------------------------------------------------------- rendering

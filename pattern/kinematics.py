@@ -73,21 +73,35 @@ def leg_ik_point(
 ) -> tuple[float, float, float]:
     """:func:`leg_ik` for one pose in plain floats: (hip, knee, ankle) angles [rad].
 
-    The env's task-space residual runs IK at every control step; on one pose, ``math`` is about ten times faster
-    than numpy. A test checks that both functions agree.
+    On one pose, ``math`` is about ten times faster than numpy. A test checks that both functions agree.
 
     Raises:
         UnreachableError: as :func:`leg_ik`.
     """
-    l1, l2 = robot.thigh_length, robot.shank_length
     dx, dz = ankle[0] - hip[0], ankle[1] - hip[1]
-    dist2 = dx * dx + dz * dz
-    cos_knee = (dist2 - l1**2 - l2**2) / (2 * l1 * l2)
-    if not abs(cos_knee) <= _COS_KNEE_MIN:  # also catches NaN
+    angles = planar_leg_ik(dx, dz, robot.thigh_length, robot.shank_length)
+    if math.isnan(angles[0]):
+        dist2 = dx * dx + dz * dz
         raise _unreachable(math.sqrt(dist2) if math.isfinite(dist2) else math.inf, robot)
+    return angles
+
+
+def planar_leg_ik(dx: float, dz: float, thigh: float, shank: float) -> tuple[float, float, float]:
+    """(hip, knee, ankle) angles [rad] for the ankle at (dx, dz) [m] from the hip, foot flat; NaNs out of reach.
+
+    Args:
+        dx, dz: ankle minus hip position [m].
+        thigh, shank: link lengths [m].
+
+    Only ``math`` on floats and no exceptions, so that numba compiles this same function for the env's
+    per-step task-space residual (:mod:`envs.step_kernels`).
+    """
+    cos_knee = (dx * dx + dz * dz - thigh**2 - shank**2) / (2 * thigh * shank)
+    if not abs(cos_knee) <= _COS_KNEE_MIN:  # also catches NaN
+        return math.nan, math.nan, math.nan
     knee = math.acos(cos_knee)
-    thigh = math.atan2(-dx, -dz) - math.atan2(l2 * math.sin(knee), l1 + l2 * math.cos(knee))
-    return thigh, knee, -(thigh + knee)
+    hip = math.atan2(-dx, -dz) - math.atan2(shank * math.sin(knee), thigh + shank * math.cos(knee))
+    return hip, knee, -(hip + knee)
 
 
 def _unreachable(distance: float, robot: RobotParams) -> UnreachableError:

@@ -55,7 +55,7 @@ def test_step_start_rounding_does_not_split_steps():
     nominal = NominalTrajectory(WalkingPatternGenerator(ROBOT, "proposed", steps), ROBOT, 0.01, np.zeros(6))
     sizes = []
     original = nominal._evaluate_step_of
-    nominal._evaluate_step_of = lambda tick: (original(tick), sizes.append(len(nominal._ticks)))
+    nominal._evaluate_step_of = lambda tick: (original(tick), sizes.append(len(nominal._table)))
     ticks = [nominal.at(k) for k in range(3600)]
     assert sizes == [90] * 40
     assert [t.step for t in ticks[::90]] == list(range(40))  # the tick at a step's start is that step's first

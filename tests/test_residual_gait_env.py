@@ -10,7 +10,9 @@ from gymnasium.utils.env_checker import check_env as gym_check_env
 from stable_baselines3.common.env_checker import check_env as sb3_check_env
 
 import envs
+from envs import nominal, step_kernels
 from envs.residual_gait import OBS_LAYOUT, OBS_SIZE, OBS_SLICES, REWARD_TERMS, TERMINATION_REASONS, ResidualGaitEnv
+from pattern.kinematics import leg_ik_point
 from pattern.models import MODEL_NAMES
 
 
@@ -228,18 +230,52 @@ def test_rgb_array_render():
     env.close()
 
 
+def _servo_targets(env, row, action):
+    """act and ctrl that step_kernels.command_servos writes for ``action`` at nominal ``row``, and its status."""
+    act, ctrl = np.zeros(6), np.zeros(6)
+    status = step_kernels.command_servos(np.asarray(action, float), row, env._params, np.zeros(step_kernels.N_STATE),
+                                         act, ctrl)  # fmt: skip
+    return act, ctrl, status
+
+
+def test_servo_targets_are_nominal_plus_residual():
+    """Joint mode: servo_nom + scale * a; task mode: servo_nom + IK(offset plan) - q_nom, as leg_ik_point gives."""
+    joint = ResidualGaitEnv(scenario="paper-40-0.8", residual_scale=0.1)
+    joint.reset(seed=0)
+    row = joint._nominal.row(0)
+    action = np.array([0.3, -0.2, 0.1, 0.5, -1.0, 0.0])
+    act, ctrl, status = _servo_targets(joint, row, action)
+    tick = joint._nominal.at(0)
+    np.testing.assert_array_equal(act, np.add(tick.servo, 0.1 * action))
+    np.testing.assert_array_equal(ctrl, tick.qd)
+    assert status == step_kernels.OK
+
+    task = ResidualGaitEnv(scenario="paper-40-0.8", action_mode="task", task_residual_scale=0.03)
+    task.reset(seed=0)
+    row, tick = task._nominal.row(0), task._nominal.at(0)
+    act, _, status = _servo_targets(task, row, action)
+    hip, ankles = task._nominal.task_space(0)
+    target_hip = (hip[0] + 0.03 * action[0], hip[1] + 0.03 * action[1])
+    for foot in range(2):
+        ankle = (ankles[foot, 0] + 0.03 * action[2 + 2 * foot], ankles[foot, 1] + 0.03 * action[3 + 2 * foot])
+        expected = np.add(tick.servo[3 * foot : 3 * foot + 3],
+                          np.subtract(leg_ik_point(target_hip, ankle, task.robot), tick.q[3 * foot : 3 * foot + 3]))
+        np.testing.assert_allclose(act[3 * foot : 3 * foot + 3], expected, atol=1e-12)  # fmt: skip
+    assert status == step_kernels.OK
+
+
 def test_task_residual_clamps_unreachable_leg():
     """A leg whose offset target is out of reach keeps its nominal target; the other leg still moves."""
     env = ResidualGaitEnv(scenario="paper-40-0.8", action_mode="task", task_residual_scale=0.1)
     env.reset(seed=0)
-    hip, ankles = env._nominal.task_space(0)
-    far = ankles.copy()
-    far[0, 0] = hip[0] + 0.65  # right ankle already near the edge of reach
+    row = env._nominal.row(0).copy()
+    row[nominal.ANKLES] = row[nominal.HIP] + 0.65  # right ankle already near the edge of reach
     action = [0.0, 0.0, 1.0, 0.0, 0.0, 1.0]  # right ankle 10 cm further, left ankle 10 cm up
-    residual, clamped = env._task_residual(env._current.q, hip, far, action)
-    assert clamped
-    np.testing.assert_array_equal(residual[:3], 0.0)
-    assert np.abs(residual[3:]).max() > 0.01
+    act, _, status = _servo_targets(env, row, action)
+    assert status == step_kernels.IK_CLAMPED
+    servo = row[nominal.SERVO : nominal.SERVO + 6]
+    np.testing.assert_array_equal(act[:3], servo[:3])
+    assert np.abs(act[3:] - servo[3:]).max() > 0.01
 
 
 def test_action_filter_low_passes_the_residual():

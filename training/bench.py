@@ -17,6 +17,7 @@ import mujoco
 import numpy as np
 
 import envs
+from envs import step_kernels
 from envs.nominal import NominalTrajectory
 from envs.residual_gait import ResidualGaitEnv
 from pattern.generator import WalkingPatternGenerator
@@ -131,39 +132,33 @@ def bench_env(steps: int = 2000) -> dict[str, float]:
     mj_step_us, env_step_us, efficiency = paired_step_costs(env, steps)
 
     # Breakdown: wrap the pieces of env.step in timers (this run is slower; only its shares are used).
+    # "measure" is one compiled call: contact sensors and ZMP, reward terms, fall checks and observation.
     timer = _Timer()
-    env.reset(seed=0)
-    nominal_at = type(env._nominal).at
-    original_step = mujoco.mj_step
-    original_read = env._sensor.read
-    original_zmp = env._zmp_terms
-    original_obs, original_reward, original_info = env._observation, env._reward_terms, env._info
-    mujoco.mj_step = timer.wrap("physics", original_step)
-    env._sensor.read = timer.wrap("contact_zmp", original_read)
-    env._zmp_terms = timer.wrap("contact_zmp", original_zmp)
-    env._observation = timer.wrap("observation_reward", original_obs)
-    env._reward_terms = timer.wrap("observation_reward", original_reward)
-    env._info = timer.wrap("observation_reward", original_info)
-    type(env._nominal).at = timer.wrap("planner", nominal_at)
+    wrapped = {
+        (mujoco, "mj_step"): "physics",
+        (NominalTrajectory, "row"): "planner",
+        (step_kernels, "command_servos"): "action_servos",
+        (step_kernels, "measure"): "measure",
+    }
+    originals = {key: getattr(*key) for key in wrapped}
+    for (owner, name), label in wrapped.items():
+        setattr(owner, name, timer.wrap(label, originals[owner, name]))
     try:
-        start = time.perf_counter()
-        n = 0
         env.reset(seed=0)
         timer.total.clear()
-        while n < steps:
+        start = time.perf_counter()
+        for _ in range(steps):
             _, _, term, trunc, _ = env.step(zero)
-            n += 1
             if term or trunc:
                 env.reset(seed=0)
         total = time.perf_counter() - start
     finally:
-        mujoco.mj_step = original_step
-        type(env._nominal).at = nominal_at
-        del env._sensor.read, env._zmp_terms, env._observation, env._reward_terms, env._info
+        for (owner, name), original in originals.items():
+            setattr(owner, name, original)
     shares = {k: v / total for k, v in timer.total.items()}
     shares["other"] = 1.0 - sum(shares.values())
     breakdown = {f"breakdown_{k}_us": share * env_step_us for k, share in shares.items()}
-    traj_eval_us = breakdown["breakdown_planner_us"]  # one NominalTrajectory.at per control step, replans included
+    traj_eval_us = breakdown["breakdown_planner_us"]  # one NominalTrajectory.row per control step, replans included
     # The shipped policy's settings: task-space residuals (IK every step) at a constant non-zero action.
     task_env = ResidualGaitEnv(scenario="paper-40-0.8", action_mode="task", action_filter=0.7)
     _, task_step_us, task_efficiency = paired_step_costs(task_env, steps, blocks=3, action=np.full(6, 0.2))

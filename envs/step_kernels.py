@@ -1,0 +1,254 @@
+"""The per-control-step arithmetic of ``ResidualGaitEnv``, compiled with numba.
+
+``env.step`` runs two compiled calls around ``mujoco.mj_step``:
+
+* :func:`command_servos`: checks and filters the action, turns it into a
+  joint residual (directly, or through the planner's IK in task mode) and
+  writes the servo targets into MuJoCo's ``act`` and ``ctrl``;
+* :func:`measure`: reads the contact sensors (measured ZMP), maps the planned
+  ZMP onto the actual feet, computes the reward terms and the fall checks,
+  and writes the observation.
+
+The formulas are the ones the env's class docstring documents; each block
+below names the part it implements. Everything is plain loops over small
+float64 arrays, the arrays are laid out by the index constants of this module
+and of :mod:`envs.nominal`, and nothing allocates. The same work in Python
+took about 25 us per step, next to 80-90 us of physics; compiled it takes a
+few (``resgait bench``).
+
+The functions compile on first use, about 1.5 s once per process. They are
+deliberately not cached on disk: numba's cache only notices edits to this
+file, not to the layouts and the IK it compiles in from other modules.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+from envs import nominal as nom
+from envs.contact import FIELDS, LOADED, MAX_CONTACTS, NORMAL, POS_X
+from pattern.kinematics import planar_leg_ik
+
+leg_ik = numba.njit(planar_leg_ik)
+"""pattern.kinematics.planar_leg_ik, compiled."""
+
+# ---------------------------------------------------------------- parameters
+# params: one float64 array of the env's constants, set at construction.
+(W_ZMP, W_TRACKING, W_PITCH, W_ACTION, W_SMOOTHNESS, W_ALIVE, SIGMA_ZMP, SIGMA_JOINT, SIGMA_BODY, SIGMA_PITCH,
+ ACTION_FILTER, RESIDUAL_SCALE, TASK_MODE, THIGH, SHANK, HEIGHT_MIN, HEIGHT_MAX, PITCH_LIMIT, CONTACT_FORCE_MIN,
+ ZMP_ERROR_MEMORY) = range(20)  # fmt: skip
+N_PARAMS = 20
+
+# addresses: int64 array of MuJoCo indices: qpos/qvel of the root (x, z, pitch) and of the first leg joint
+# (the six are contiguous), sensordata of the right sole's contact sensor (the left one follows it), of the
+# robot-floor contact counter and of the ankles' framepos x.
+ROOT_X, ROOT_Z, ROOT_PITCH, JOINT0, SOLES, ROBOT_FLOOR, RIGHT_ANKLE_X, LEFT_ANKLE_X = range(8)
+N_ADDRESSES = 8
+
+# state: float64 array carried from step to step.
+APPLIED = 0  # 6: the applied (filtered) action
+PREVIOUS = 6  # 6: the previous step's clipped action, for the smoothness term
+ACTION = 12  # 6: this step's clipped action
+ZMP_ERROR_RECENT = 18  # exponential average of the ZMP error [m]
+N_STATE = 19
+
+# out: float64 array of this step's results, read into info.
+(REWARD, REWARD_ZMP, REWARD_TRACKING, REWARD_PITCH, REWARD_ACTION, REWARD_SMOOTHNESS, REWARD_ALIVE, ZMP_MEASURED,
+ ZMP_DESIRED, ZMP_ERROR, SUPPORT_MIN, SUPPORT_MAX, BASE_VELOCITY, OUT_STEP, OUT_PHASE, OUT_DOUBLE_SUPPORT,
+ OUT_SUPPORT_PROGRESS, OUT_COMMANDED_SPEED, FALL, BODY_CONTACT, NORMAL_FORCE) = range(21)  # fmt: skip
+N_OUT = 21
+FALL_NONE, FALL_HEIGHT, FALL_PITCH, FALL_BODY_CONTACT = range(4)
+"""Codes in ``out[FALL]``: indices of the env's TERMINATION_REASONS."""
+
+# Return codes.
+OK = 0
+NON_FINITE_ACTION = 1  # command_servos: nothing was changed
+IK_CLAMPED = 2  # command_servos: a leg's task-space target was out of reach; it kept its nominal target
+TOO_MANY_CONTACTS = 3  # measure: a sole has more contacts than the sensor reports
+
+
+@numba.njit
+def any_nonzero(values: np.ndarray) -> bool:
+    """True if an entry is not 0."""
+    for v in values:
+        if v != 0.0:
+            return True
+    return False
+
+
+@numba.njit
+def command_servos(action: np.ndarray, row: np.ndarray, params: np.ndarray, state: np.ndarray,
+                   act: np.ndarray, ctrl: np.ndarray) -> int:  # fmt: skip
+    """Servo targets ``act = servo_nom + residual`` and ``ctrl = qd_nom`` for ``action`` (6,) at nominal ``row``.
+
+    Clips the action to [-1, 1] into ``state[ACTION:]``, low-passes it into ``state[APPLIED:]`` and maps the
+    applied action to the joint residual (joint mode: ``scale * a`` [rad]; task mode: hip and ankle offsets of
+    ``scale * a`` [m] through IK, a leg out of reach keeping its nominal target). Returns a return code.
+    """
+    for i in range(6):
+        if not math.isfinite(action[i]):
+            return NON_FINITE_ACTION
+    f = params[ACTION_FILTER]
+    for i in range(6):
+        a = min(1.0, max(-1.0, action[i]))
+        state[ACTION + i] = a
+        state[APPLIED + i] = a if f == 0.0 else f * state[APPLIED + i] + (1.0 - f) * a
+    scale = params[RESIDUAL_SCALE]
+    joint_scale = 0.0 if params[TASK_MODE] else scale
+    for i in range(6):
+        ctrl[i] = row[nom.QD + i]
+        act[i] = row[nom.SERVO + i] + joint_scale * state[APPLIED + i]
+    if not params[TASK_MODE]:
+        return OK
+    if not any_nonzero(state[APPLIED : APPLIED + 6]):
+        return OK  # a zero action gives exactly the nominal targets
+    status = OK
+    hip_x = row[nom.HIP] + scale * state[APPLIED]
+    hip_z = row[nom.HIP + 1] + scale * state[APPLIED + 1]
+    for foot in range(2):
+        ankle_x = row[nom.ANKLES + 2 * foot] + scale * state[APPLIED + 2 + 2 * foot]
+        ankle_z = row[nom.ANKLES + 2 * foot + 1] + scale * state[APPLIED + 3 + 2 * foot]
+        angles = leg_ik(ankle_x - hip_x, ankle_z - hip_z, params[THIGH], params[SHANK])
+        if math.isnan(angles[0]):
+            status = IK_CLAMPED  # this leg keeps its nominal target
+            continue
+        for j in range(3):
+            i = 3 * foot + j
+            act[i] = row[nom.SERVO + i] + (angles[j] - row[nom.Q + i])
+    return status
+
+
+@numba.njit
+def measure(qpos: np.ndarray, qvel: np.ndarray, sensordata: np.ndarray, row: np.ndarray,
+            upcoming_length: float, upcoming_single: float, upcoming_double: float,
+            params: np.ndarray, addresses: np.ndarray, state: np.ndarray, failed: bool,
+            obs: np.ndarray, out: np.ndarray) -> int:  # fmt: skip
+    """Contact, ZMP, reward terms, fall check and observation of the state after the physics step.
+
+    Args:
+        qpos, qvel, sensordata: MuJoCo's arrays.
+        row: the nominal row of this tick.
+        upcoming_length, upcoming_single, upcoming_double: the next step's command [m], [s], [s].
+        params, addresses, state: the arrays laid out above.
+        failed: the physics diverged: no contact is read, the reward terms are 0, the state's actions are kept
+            and non-finite observation entries become 0.
+        obs: (55,) float32 observation, written in ``OBS_LAYOUT`` order.
+        out: (N_OUT,) results.
+
+    Returns a return code.
+    """
+    # ---- contact sensors: centre of pressure of the sole normal forces (envs.contact)
+    nan = math.nan
+    zmp_measured, right, left, low, high = nan, 0.0, 0.0, nan, nan
+    other_contact = False
+    if not failed:
+        base = addresses[SOLES]
+        found_right, found_left = sensordata[base], sensordata[base + MAX_CONTACTS * FIELDS]
+        if found_right > MAX_CONTACTS or found_left > MAX_CONTACTS:
+            return TOO_MANY_CONTACTS
+        moment = 0.0
+        for slot in range(2 * MAX_CONTACTS):
+            normal = sensordata[base + slot * FIELDS + NORMAL]
+            x = sensordata[base + slot * FIELDS + POS_X]
+            if slot < MAX_CONTACTS:
+                right += normal
+            else:
+                left += normal
+            moment += normal * x
+            if normal > LOADED:
+                low = x if math.isnan(low) else min(low, x)
+                high = x if math.isnan(high) else max(high, x)
+        total = right + left
+        other_contact = sensordata[addresses[ROBOT_FLOOR]] > found_right + found_left
+        if total > 1e-6:
+            zmp_measured = moment / total
+        else:
+            low, high = nan, nan
+
+    # ---- desired ZMP: the plan's ZMP mapped onto the actual feet
+    right_x, left_x = sensordata[addresses[RIGHT_ANKLE_X]], sensordata[addresses[LEFT_ANKLE_X]]
+    stance_x, swing_x = (right_x, left_x) if row[nom.STANCE] == 0.0 else (left_x, right_x)
+    rear, front, zmp_plan = row[nom.REAR], row[nom.FRONT], row[nom.ZMP]
+    if row[nom.STEP] < 0:  # standing before a rest start
+        zmp_desired = 0.5 * (right_x + left_x) + zmp_plan - rear
+    elif row[nom.DOUBLE_SUPPORT] != 0.0 and front - rear > 1e-6:
+        zmp_desired = stance_x + (zmp_plan - rear) / (front - rear) * (swing_x - stance_x)
+    else:
+        zmp_desired = stance_x + zmp_plan - rear
+    if failed:
+        zmp_desired, stance_x = nan, 0.0
+    zmp_error = zmp_measured - zmp_desired
+
+    # ---- reward terms
+    x, z, pitch, j0 = addresses[ROOT_X], addresses[ROOT_Z], addresses[ROOT_PITCH], addresses[JOINT0]
+    joint_sq = 0.0
+    for i in range(6):
+        error = qpos[j0 + i] - row[nom.Q + i]
+        joint_sq += error * error
+    action_sq, change_sq = 0.0, 0.0
+    for i in range(6):
+        a = state[ACTION + i]
+        change = a - state[PREVIOUS + i]
+        action_sq += a * a
+        change_sq += change * change
+    if failed:
+        for k in range(REWARD, REWARD_ALIVE + 1):
+            out[k] = 0.0
+    else:
+        s_zmp, s_pitch = params[SIGMA_ZMP], params[SIGMA_PITCH]
+        body_error = qpos[x] - row[nom.BODY_X]
+        track = joint_sq / params[SIGMA_JOINT] ** 2 + body_error**2 / params[SIGMA_BODY] ** 2
+        out[REWARD_ZMP] = params[W_ZMP] * math.exp(-((zmp_error / s_zmp) ** 2)) if math.isfinite(zmp_error) else 0.0
+        out[REWARD_TRACKING] = params[W_TRACKING] * math.exp(-track)
+        out[REWARD_PITCH] = params[W_PITCH] * math.exp(-((qpos[pitch] / s_pitch) ** 2))
+        out[REWARD_ACTION] = -params[W_ACTION] * action_sq / 6.0
+        out[REWARD_SMOOTHNESS] = -params[W_SMOOTHNESS] * change_sq / 24.0
+        out[REWARD_ALIVE] = params[W_ALIVE]
+        reward = out[REWARD_ZMP] + out[REWARD_TRACKING] + out[REWARD_PITCH] + out[REWARD_ACTION]
+        out[REWARD] = reward + out[REWARD_SMOOTHNESS] + out[REWARD_ALIVE]
+        for i in range(6):
+            state[PREVIOUS + i] = state[ACTION + i]
+
+    # ---- falls (TERMINATION_REASONS order)
+    fall = FALL_NONE
+    if not params[HEIGHT_MIN] <= qpos[z] <= params[HEIGHT_MAX]:
+        fall = FALL_HEIGHT
+    elif abs(qpos[pitch]) > params[PITCH_LIMIT]:
+        fall = FALL_PITCH
+    elif other_contact:
+        fall = FALL_BODY_CONTACT
+
+    # ---- observation (OBS_LAYOUT)
+    if math.isfinite(zmp_error):
+        memory = params[ZMP_ERROR_MEMORY]
+        state[ZMP_ERROR_RECENT] = memory * state[ZMP_ERROR_RECENT] + (1 - memory) * zmp_error
+    phase = 2 * math.pi * row[nom.PHASE]
+    obs[0], obs[1], obs[2], obs[3] = math.cos(phase), math.sin(phase), row[nom.DOUBLE_SUPPORT], row[nom.STANCE]
+    for i in range(6):
+        obs[4 + i] = qpos[j0 + i]
+        obs[10 + i] = qvel[j0 + i]
+        obs[16 + i] = row[nom.Q + i]
+        obs[22 + i] = row[nom.QD + i]
+        obs[35 + i] = qpos[j0 + i] - row[nom.Q + i]
+        obs[49 + i] = state[APPLIED + i]
+    obs[28], obs[29], obs[30], obs[31], obs[32] = qpos[pitch], qvel[pitch], qpos[z], qvel[x], qvel[z]
+    obs[33], obs[34] = qpos[x] - row[nom.BODY_X], qvel[x] - row[nom.BODY_XD]
+    obs[41] = zmp_measured - stance_x if math.isfinite(zmp_measured) else 0.0
+    obs[42], obs[43] = zmp_desired - stance_x, state[ZMP_ERROR_RECENT]
+    obs[44] = 1.0 if right > params[CONTACT_FORCE_MIN] else 0.0
+    obs[45] = 1.0 if left > params[CONTACT_FORCE_MIN] else 0.0
+    obs[46], obs[47], obs[48] = upcoming_length, upcoming_single, upcoming_double
+    if failed:
+        for i in range(obs.shape[0]):
+            if not math.isfinite(obs[i]):
+                obs[i] = 0.0
+
+    out[ZMP_MEASURED], out[ZMP_DESIRED], out[ZMP_ERROR] = zmp_measured, zmp_desired, zmp_error
+    out[SUPPORT_MIN], out[SUPPORT_MAX], out[BASE_VELOCITY] = low, high, qvel[x]
+    out[OUT_STEP], out[OUT_PHASE], out[OUT_DOUBLE_SUPPORT] = row[nom.STEP], row[nom.PHASE], row[nom.DOUBLE_SUPPORT]
+    out[OUT_SUPPORT_PROGRESS], out[OUT_COMMANDED_SPEED] = row[nom.SUPPORT_PROGRESS], row[nom.COMMANDED_SPEED]
+    out[FALL], out[BODY_CONTACT], out[NORMAL_FORCE] = fall, other_contact, right + left
+    return OK
