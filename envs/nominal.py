@@ -139,7 +139,7 @@ class NominalTrajectory:
             table[:, COMMANDED_SPEED] = command.speed
         table[:, Q:QD], table[:, QD:SERVO], table[:, SERVO:HIP] = q, qd, q + self.feedforward * qd
         table[:, HIP], table[:, HIP + 1] = s.body_x, s.body_z
-        table[:, ANKLES : ANKLES + 4] = np.stack([s.ankle_x, s.ankle_z], axis=-1).reshape(-1, 4)  # (foot, xz)
+        table[:, ANKLES : ANKLES + 4 : 2], table[:, ANKLES + 1 : ANKLES + 4 : 2] = s.ankle_x, s.ankle_z  # (foot, xz)
         table.setflags(write=False)
         self._table = table
         self._first = tick

@@ -30,13 +30,12 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
-from pattern.arrays import stack_last
 from pattern.errors import InvalidParameterError, require_range
 from pattern.horizon import N_INPUTS, HorizonGains, horizon_gains
 from pattern.models import CoMModel, make_model
 from pattern.params import GaitParams, RobotParams, StepCommand
 from pattern.polynomial import evaluation_rows
-from pattern.swing import swing_profiles, swing_x_from_profiles, swing_z_from_profiles
+from pattern.swing import swing_profiles, swing_states
 
 STARTS = ("walking", "rest")
 RIGHT, LEFT = 0, 1
@@ -322,16 +321,16 @@ class WalkingPatternGenerator:
         prev, stance, nxt = plan.footprints
         ds = tau >= t_ss
         # CoM and planned ZMP, interval by interval.
-        edges = np.cumsum((0.0,) + plan.durations)
-        interval = np.searchsorted(edges[1:3], tau, side="right")  # 0, 1, 2; before 0 and after the end clamp
-        local = tau - edges[interval]
+        ss1, ds1 = plan.durations[:2]
+        interval = np.searchsorted((ss1, ss1 + ds1), tau, side="right")  # 0, 1, 2; before 0 and after the end clamp
+        local = tau - np.array((0.0, ss1, ss1 + ds1))[interval]
         x, xd, xdd = _com_state(plan.com[interval], plan.time_constant, local)
         zmp = plan.zmp[interval]
         # Ankles: stance fixed; swing moves over SS and is down at f_(k+1) in DS.
-        profiles = swing_profiles(tau, t_ss)
-        sx, sxd, sxdd = swing_x_from_profiles(profiles, prev, nxt)
-        sz, szd, szdd = swing_z_from_profiles(profiles, h0, self.gait.swing_height)
-        zeros = np.zeros(n)
+        # feet[:, i, foot]: (x, xd, xdd, z, zd, zdd) of each foot.
+        feet = np.empty((n, 6, 2))
+        feet[:, :, plan.stance] = (stance, 0.0, 0.0, h0, 0.0, 0.0)
+        feet[:, :, 1 - plan.stance] = swing_states(swing_profiles(tau, t_ss), prev, nxt, h0, self.gait.swing_height)
         return GaitSample(
             time=t,
             step=np.full(n, k),
@@ -342,22 +341,16 @@ class WalkingPatternGenerator:
             body_xd=xd,
             body_xdd=xdd,
             body_z=np.full(n, self.robot.hip_height),
-            ankle_x=_feet(plan.stance, np.full(n, stance), sx),
-            ankle_xd=_feet(plan.stance, zeros, sxd),
-            ankle_xdd=_feet(plan.stance, zeros, sxdd),
-            ankle_z=_feet(plan.stance, np.full(n, h0), sz),
-            ankle_zd=_feet(plan.stance, zeros, szd),
-            ankle_zdd=_feet(plan.stance, zeros, szdd),
+            ankle_x=feet[:, 0],
+            ankle_xd=feet[:, 1],
+            ankle_xdd=feet[:, 2],
+            ankle_z=feet[:, 3],
+            ankle_zd=feet[:, 4],
+            ankle_zdd=feet[:, 5],
             zmp=zmp[:, 0] + zmp[:, 1] * local,
             rear=np.full(n, stance),
             front=np.where(ds, nxt, stance),
         )
-
-
-def _feet(stance: int, stance_values: np.ndarray, swing_values: np.ndarray) -> np.ndarray:
-    """(n, 2) per-foot array (RIGHT, LEFT) from the stance and swing foot's values."""
-    pair = (stance_values, swing_values) if stance == RIGHT else (swing_values, stance_values)
-    return stack_last(*pair)
 
 
 def _com_state(coef: np.ndarray, big_t: float, tau: np.ndarray | float) -> np.ndarray:

@@ -39,12 +39,18 @@ def _binomials(n: int) -> np.ndarray:
 
 
 def evaluation_rows(tau: float | np.ndarray, n: int = N_COEF) -> np.ndarray:
-    """Rows that evaluate value, 1st and 2nd derivative at ``tau``: shape (..., 3, n)."""
-    tau = np.asarray(tau, dtype=float)
-    k = np.arange(n)
-    rows = np.zeros(tau.shape + (3, n))
-    value = rows[..., 0, :]
-    value[...] = tau[..., None] ** k
-    rows[..., 1, 1:] = k[1:] * value[..., :-1]  # k tau^(k-1)
-    rows[..., 2, 2:] = k[2:] * (k[2:] - 1) * value[..., :-2]  # k (k-1) tau^(k-2)
-    return rows
+    """Rows that evaluate value, 1st and 2nd derivative at ``tau``: shape (..., 3, n).
+
+    Row i, column j is d^i/dtau^i tau^j = j! / (j - i)! tau^(j - i) (0 for j < i), from one table of powers.
+    """
+    factors, exponents = _derivative_factors(n)
+    powers = np.asarray(tau, dtype=float)[..., None] ** np.arange(n)
+    return factors * powers[..., exponents]
+
+
+@cache
+def _derivative_factors(n: int) -> tuple[np.ndarray, np.ndarray]:
+    """j! / (j - i)! (0 for j < i) and max(j - i, 0) at [i, j], i = 0, 1, 2."""
+    i, j = np.indices((3, n))
+    factors = np.where(j >= i, [[math.perm(jj, ii) for jj in range(n)] for ii in range(3)], 0).astype(float)
+    return factors, np.maximum(j - i, 0)

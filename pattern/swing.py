@@ -59,7 +59,8 @@ def swing_x(
     Returns:
         (x [m], xdot [m/s], xddot [m/s^2]), each shaped like ``t``.
     """
-    return swing_x_from_profiles(swing_profiles(t, duration), start, end)
+    states = swing_states(swing_profiles(t, duration), start, end, 0.0, 0.0)
+    return states[..., 0], states[..., 1], states[..., 2]
 
 
 def swing_z(
@@ -76,18 +77,17 @@ def swing_z(
     Returns:
         (z [m], zdot [m/s], zddot [m/s^2]), each shaped like ``t``.
     """
-    return swing_z_from_profiles(swing_profiles(t, duration), ankle_height, peak_height)
+    states = swing_states(swing_profiles(t, duration), 0.0, 0.0, ankle_height, peak_height)
+    return states[..., 3], states[..., 4], states[..., 5]
 
 
-def swing_x_from_profiles(profiles: np.ndarray, start: float, end: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """:func:`swing_x` from :func:`swing_profiles` (to share one evaluation between x and z)."""
-    span = end - start
-    return start + span * profiles[..., 0], span * profiles[..., 1], span * profiles[..., 2]
+def swing_states(profiles: np.ndarray, start: float, end: float, ankle_height: float, peak_height: float) -> np.ndarray:
+    """Swing ankle (x, xdot, xddot, z, zdot, zddot) from :func:`swing_profiles`, in one multiply-add: (..., 6).
 
-
-def swing_z_from_profiles(
-    profiles: np.ndarray, ankle_height: float, peak_height: float
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """:func:`swing_z` from :func:`swing_profiles`."""
-    rise = peak_height - ankle_height
-    return ankle_height + rise * profiles[..., 3], rise * profiles[..., 4], rise * profiles[..., 5]
+    Args:
+        profiles: (..., 6) from :func:`swing_profiles`.
+        start, end: ankle x at lift-off and touchdown [m].
+        ankle_height, peak_height: h0 and h_max [m].
+    """
+    span, rise = end - start, peak_height - ankle_height
+    return profiles * np.array([span, span, span, rise, rise, rise]) + np.array([start, 0, 0, ankle_height, 0, 0])

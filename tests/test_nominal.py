@@ -59,3 +59,4 @@ def test_step_start_rounding_does_not_split_steps():
     ticks = [nominal.at(k) for k in range(3600)]
     assert sizes == [90] * 40
     assert [t.step for t in ticks[::90]] == list(range(40))  # the tick at a step's start is that step's first
+
