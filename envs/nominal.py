@@ -1,11 +1,13 @@
 """The nominal gait at the env's control ticks, evaluated one walking step at a time.
 
 The planner replans at the start of every walking step (see
-:mod:`pattern.generator`). Right after a replan, the new step's body, ankle
-and joint trajectories are evaluated at all of its control ticks in one
-vectorised call, into a table with a row per tick and the columns below; each
-control step then only reads its row. Step commands can still change until
-the step they belong to starts, so the gait stays online.
+:mod:`pattern.generator`). Right after a replan, the new step's body and ankle
+trajectories are evaluated at all of its control ticks in one vectorised call,
+into a table with a row per tick and the columns below. Each control step then
+reads its row and maps it to joints with the planner's IK (:meth:`joints`,
+compiled with numba: the same functions as :func:`pattern.joints.joint_targets`,
+on one tick). Step commands can still change until the step they belong to
+starts, so the gait stays online.
 """
 
 from __future__ import annotations
@@ -13,21 +15,52 @@ from __future__ import annotations
 import math
 from typing import NamedTuple
 
+import numba
 import numpy as np
 
+from pattern.errors import UnreachableError
 from pattern.generator import WalkingPatternGenerator
-from pattern.joints import joint_targets
+from pattern.kinematics import leg_ik_rates, planar_leg_ik
 from pattern.params import RobotParams
 
 TICK_TOLERANCE = 1e-9
 """A tick this close [s] to a step's start belongs to that step (step start times are sums of durations, so they
 carry rounding errors; without the tolerance a tick could fall a hair before its step and get evaluated alone)."""
 
-# Columns of a row (see NominalTick for their meaning); Q, QD, SERVO start 6 columns each, HIP 2 (x, z) and
-# ANKLES 4 (right x, z, left x, z).
+# Columns of a row (see NominalTick for their meaning); ANKLES and ANKLE_RATES start 4 columns each
+# (right x, z, left x, z) [m], [m/s].
 STEP, PHASE, DOUBLE_SUPPORT, STANCE, BODY_X, BODY_XD, ZMP, REAR, FRONT, SUPPORT_PROGRESS, COMMANDED_SPEED = range(11)
-Q, QD, SERVO, HIP, ANKLES = 11, 17, 23, 29, 31
-WIDTH = 35
+BODY_Z, ANKLES, ANKLE_RATES = 11, 12, 16
+WIDTH = 20
+
+# Joint vectors (18,) of one tick: q [rad], qd [rad/s] and servo targets [rad], 6 each.
+Q, QD, SERVO = 0, 6, 12
+N_JOINT_VALUES = 18
+
+leg_ik = numba.njit(planar_leg_ik)
+"""pattern.kinematics.planar_leg_ik, compiled."""
+_leg_ik_rates = numba.njit(leg_ik_rates)
+
+
+@numba.njit
+def tick_joints(row: np.ndarray, thigh: float, shank: float, feedforward: np.ndarray, joints: np.ndarray) -> bool:
+    """Joint angles, rates and servo targets ``q + feedforward * qd`` of one row into ``joints`` (18,).
+
+    Returns False if an ankle is out of the leg's reach.
+    """
+    for foot in range(2):
+        dx = row[ANKLES + 2 * foot] - row[BODY_X]
+        dz = row[ANKLES + 2 * foot + 1] - row[BODY_Z]
+        hip, knee, ankle = leg_ik(dx, dz, thigh, shank)
+        if math.isnan(hip):
+            return False
+        rel_x = row[ANKLE_RATES + 2 * foot] - row[BODY_XD]  # the hip moves horizontally
+        rates = _leg_ik_rates(hip, knee, rel_x, row[ANKLE_RATES + 2 * foot + 1], thigh, shank)
+        joints[Q + 3 * foot], joints[Q + 3 * foot + 1], joints[Q + 3 * foot + 2] = hip, knee, ankle
+        joints[QD + 3 * foot], joints[QD + 3 * foot + 1], joints[QD + 3 * foot + 2] = rates
+    for i in range(6):
+        joints[SERVO + i] = joints[Q + i] + feedforward[i] * joints[QD + i]
+    return True
 
 
 class NominalTick(NamedTuple):
@@ -64,11 +97,11 @@ class NominalTick(NamedTuple):
     servo: tuple[float, ...]
 
     @classmethod
-    def from_row(cls, row: np.ndarray) -> NominalTick:
-        """The tick of one table row."""
-        v = row.tolist()
+    def from_row(cls, row: np.ndarray, joints: np.ndarray) -> NominalTick:
+        """The tick of one table row and its joint vector."""
+        v, j = row.tolist(), joints.tolist()
         return cls(int(v[STEP]), *v[PHASE:DOUBLE_SUPPORT], bool(v[DOUBLE_SUPPORT]), int(v[STANCE]),
-                   *v[BODY_X:Q], tuple(v[Q:QD]), tuple(v[QD:SERVO]), tuple(v[SERVO:HIP]))  # fmt: skip
+                   *v[BODY_X:BODY_Z], tuple(j[Q:QD]), tuple(j[QD:SERVO]), tuple(j[SERVO:]))  # fmt: skip
 
 
 class NominalTrajectory:
@@ -88,6 +121,7 @@ class NominalTrajectory:
         self.robot = robot
         self.control_dt = control_dt
         self.feedforward = feedforward
+        self._thigh, self._shank = robot.thigh_length, robot.shank_length
         self._first = 0
         self._table = np.zeros((0, WIDTH))  # rows of ticks [_first, _first + len(_table))
 
@@ -99,17 +133,26 @@ class NominalTrajectory:
             i = 0
         return self._table[i]
 
+    def joints(self, row: np.ndarray, out: np.ndarray) -> None:
+        """Joint angles, rates and servo targets (18,) of a row into ``out``; ``UnreachableError`` out of reach."""
+        if not tick_joints(row, self._thigh, self._shank, self.feedforward, out):
+            raise UnreachableError(f"the plan puts an ankle out of the leg's reach at phase {row[PHASE]:.3f} of "
+                                   f"step {int(row[STEP])}")  # fmt: skip
+
     def at(self, tick: int) -> NominalTick:
         """The nominal gait at tick ``tick`` as a :class:`NominalTick`."""
-        return NominalTick.from_row(self.row(tick))
+        row = self.row(tick)
+        joints = np.empty(N_JOINT_VALUES)
+        self.joints(row, joints)
+        return NominalTick.from_row(row, joints)
 
     def task_space(self, tick: int) -> tuple[np.ndarray, np.ndarray]:
-        """Planned hip (x, z) and (right, left) ankle (x, z) [m] at tick ``tick``, as read-only (2,) and (2, 2) arrays.
+        """Planned hip (x, z) and (right, left) ankle (x, z) [m] at tick ``tick``, as (2,) and (2, 2) arrays.
 
         ``tick`` must be the tick of the last :meth:`row` call or another tick of its walking step.
         """
         row = self._table[tick - self._first]
-        return row[HIP : HIP + 2], row[ANKLES : ANKLES + 4].reshape(2, 2)
+        return row[[BODY_X, BODY_Z]], row[ANKLES : ANKLES + 4].reshape(2, 2)
 
     def _evaluate_step_of(self, tick: int) -> None:
         dt = self.control_dt
@@ -118,7 +161,6 @@ class NominalTrajectory:
         end = gen.start_time if step < 0 else gen.plan(step).end_time
         last = max(tick + 1, math.ceil((end - TICK_TOLERANCE) / dt))
         s = gen.sample_step(step, dt * np.arange(tick, last))
-        q, qd = joint_targets(s, self.robot)
         table = np.empty((len(s.time), WIDTH))
         table[:, STEP], table[:, PHASE], table[:, DOUBLE_SUPPORT], table[:, STANCE] = (
             s.step, s.phase, s.double_support, s.stance
@@ -137,9 +179,11 @@ class NominalTrajectory:
                 elapsed / command.single_support,
             ).clip(0.0, 1.0)
             table[:, COMMANDED_SPEED] = command.speed
-        table[:, Q:QD], table[:, QD:SERVO], table[:, SERVO:HIP] = q, qd, q + self.feedforward * qd
-        table[:, HIP], table[:, HIP + 1] = s.body_x, s.body_z
-        table[:, ANKLES : ANKLES + 4 : 2], table[:, ANKLES + 1 : ANKLES + 4 : 2] = s.ankle_x, s.ankle_z  # (foot, xz)
+        table[:, BODY_Z] = s.body_z
+        table[:, ANKLES : ANKLES + 4 : 2], table[:, ANKLES + 1 : ANKLES + 4 : 2] = s.ankle_x, s.ankle_z
+        table[:, ANKLE_RATES : ANKLE_RATES + 4 : 2], table[:, ANKLE_RATES + 1 : ANKLE_RATES + 4 : 2] = (
+            s.ankle_xd, s.ankle_zd
+        )
         table.setflags(write=False)
         self._table = table
         self._first = tick

@@ -13,7 +13,7 @@ from gymnasium import spaces
 from envs import names, step_kernels
 from envs.contact import MAX_CONTACTS, ContactSensorLayout
 from envs.mjcf import ActuatorGains, load_model
-from envs.nominal import STEP, NominalTrajectory
+from envs.nominal import N_JOINT_VALUES, STEP, NominalTrajectory
 from envs.random_walk import sample_walk
 from envs.step_kernels import OUT_COMMANDED_SPEED, OUT_DOUBLE_SUPPORT, OUT_PHASE, OUT_STEP, OUT_SUPPORT_PROGRESS
 from pattern.errors import InvalidParameterError, require_range
@@ -311,6 +311,7 @@ class ResidualGaitEnv(gym.Env):
 
         # Buffers of the compiled step (envs.step_kernels): carried state, this step's results and observation.
         self._state = np.zeros(step_kernels.N_STATE)
+        self._joints = np.zeros(N_JOINT_VALUES)  # nominal q, qd and servo targets of the current tick
         self._out = np.zeros(step_kernels.N_OUT)
         self._obs = np.zeros(OBS_SIZE, dtype=np.float32)
         self._generator: WalkingPatternGenerator | None = None
@@ -396,6 +397,7 @@ class ResidualGaitEnv(gym.Env):
         }  # fmt: skip
         for index, value in values.items():
             params[index] = value
+        params[k.FEEDFORWARD : k.FEEDFORWARD + 6] = self._feedforward
         params.setflags(write=False)
         return params
 
@@ -418,6 +420,7 @@ class ResidualGaitEnv(gym.Env):
         mujoco.mj_resetData(self.model, self.data)
         nominal = self._nominal.at(0)
         row = self._row = self._nominal.row(0)
+        self._nominal.joints(row, self._joints)
         if self.start == "rest":
             mujoco.mj_resetDataKeyframe(self.model, self.data, self._home)
         else:
@@ -430,7 +433,7 @@ class ResidualGaitEnv(gym.Env):
         self.data.qpos[self._qpos_joints] += self.np_random.uniform(-noise, noise, 6)
         self.data.qvel[self._qvel_joints] += self.np_random.uniform(-noise, noise, 6)
         self._state[:] = 0.0
-        step_kernels.command_servos(np.zeros(6), row, self._params, self._state, self._act, self._ctrl)
+        step_kernels.command_servos(np.zeros(6), row, self._joints, self._params, self._state, self._act, self._ctrl)
         mujoco.mj_forward(self.model, self.data)
         self._warnings = self._warning_counts.tolist()
         self._measure(failed=False)
@@ -463,7 +466,9 @@ class ResidualGaitEnv(gym.Env):
         values = np.asarray(action, dtype=np.float64)
         if values.shape != (6,):
             raise InvalidParameterError(f"action has shape {values.shape}; valid shape is (6,) with values in [-1, 1]")
-        status = step_kernels.command_servos(values, self._row, self._params, self._state, self._act, self._ctrl)
+        status = step_kernels.command_servos(
+            values, self._row, self._joints, self._params, self._state, self._act, self._ctrl
+        )
         if status == step_kernels.NON_FINITE_ACTION:
             raise InvalidParameterError("action contains NaN or inf; valid values are finite, in [-1, 1]")
         mujoco.mj_step(self.model, self.data, self.frame_skip)
@@ -485,19 +490,22 @@ class ResidualGaitEnv(gym.Env):
         return self._obs.copy(), out[step_kernels.REWARD], terminated, walk_complete and not terminated, info
 
     def _measure(self, failed: bool) -> list[float]:
-        """Contact, ZMP, reward terms and observation of the current MuJoCo state at the current nominal row.
+        """Nominal joints, contact, ZMP, reward terms and observation of the current MuJoCo state at the current row.
 
-        Fills ``self._obs`` and ``self._out`` (``envs.step_kernels.measure``) and returns ``self._out`` as floats.
+        Fills ``self._joints``, ``self._obs`` and ``self._out`` (``envs.step_kernels.measure``) and returns
+        ``self._out`` as floats.
         """
         assert self._generator is not None
         upcoming = self._generator.command(max(int(self._row[STEP]), 0) + 1)
         status = step_kernels.measure(
-            self._qpos, self._qvel, self._sensordata, self._row,
+            self._qpos, self._qvel, self._sensordata, self._row, self._joints,
             float(upcoming.length), float(upcoming.single_support), float(upcoming.double_support),
             self._params, self._addresses, self._state, failed, self._obs, self._out,
         )  # fmt: skip
         if status == step_kernels.TOO_MANY_CONTACTS:
             raise RuntimeError(f"a sole has more than {MAX_CONTACTS} floor contacts; the sensor misses some")
+        if status == step_kernels.NOMINAL_UNREACHABLE:
+            self._nominal.joints(self._row, self._joints)  # raises UnreachableError with the details
         self._values = self._out.tolist()
         return self._values
 

@@ -30,17 +30,15 @@ import numpy as np
 
 from envs import nominal as nom
 from envs.contact import FIELDS, LOADED, MAX_CONTACTS, NORMAL, POS_X
-from pattern.kinematics import planar_leg_ik
-
-leg_ik = numba.njit(planar_leg_ik)
-"""pattern.kinematics.planar_leg_ik, compiled."""
+from envs.nominal import leg_ik, tick_joints
 
 # ---------------------------------------------------------------- parameters
 # params: one float64 array of the env's constants, set at construction.
 (W_ZMP, W_TRACKING, W_PITCH, W_ACTION, W_SMOOTHNESS, W_ALIVE, SIGMA_ZMP, SIGMA_JOINT, SIGMA_BODY, SIGMA_PITCH,
  ACTION_FILTER, RESIDUAL_SCALE, TASK_MODE, THIGH, SHANK, HEIGHT_MIN, HEIGHT_MAX, PITCH_LIMIT, CONTACT_FORCE_MIN,
  ZMP_ERROR_MEMORY) = range(20)  # fmt: skip
-N_PARAMS = 20
+FEEDFORWARD = 20  # 6: the servos' velocity feed-forward kv / kp [s]
+N_PARAMS = 26
 
 # addresses: int64 array of MuJoCo indices: qpos/qvel of the root (x, z, pitch) and of the first leg joint
 # (the six are contiguous), sensordata of the right sole's contact sensor (the left one follows it), of the
@@ -68,6 +66,7 @@ OK = 0
 NON_FINITE_ACTION = 1  # command_servos: nothing was changed
 IK_CLAMPED = 2  # command_servos: a leg's task-space target was out of reach; it kept its nominal target
 TOO_MANY_CONTACTS = 3  # measure: a sole has more contacts than the sensor reports
+NOMINAL_UNREACHABLE = 4  # measure: the plan puts an ankle out of the leg's reach
 
 
 @numba.njit
@@ -80,9 +79,10 @@ def any_nonzero(values: np.ndarray) -> bool:
 
 
 @numba.njit
-def command_servos(action: np.ndarray, row: np.ndarray, params: np.ndarray, state: np.ndarray,
+def command_servos(action: np.ndarray, row: np.ndarray, joints: np.ndarray, params: np.ndarray, state: np.ndarray,
                    act: np.ndarray, ctrl: np.ndarray) -> int:  # fmt: skip
-    """Servo targets ``act = servo_nom + residual`` and ``ctrl = qd_nom`` for ``action`` (6,) at nominal ``row``.
+    """Servo targets ``act = servo_nom + residual`` and ``ctrl = qd_nom`` for ``action`` (6,) at nominal ``row``
+    with nominal ``joints`` (:func:`envs.nominal.tick_joints`).
 
     Clips the action to [-1, 1] into ``state[ACTION:]``, low-passes it into ``state[APPLIED:]`` and maps the
     applied action to the joint residual (joint mode: ``scale * a`` [rad]; task mode: hip and ankle offsets of
@@ -99,15 +99,15 @@ def command_servos(action: np.ndarray, row: np.ndarray, params: np.ndarray, stat
     scale = params[RESIDUAL_SCALE]
     joint_scale = 0.0 if params[TASK_MODE] else scale
     for i in range(6):
-        ctrl[i] = row[nom.QD + i]
-        act[i] = row[nom.SERVO + i] + joint_scale * state[APPLIED + i]
+        ctrl[i] = joints[nom.QD + i]
+        act[i] = joints[nom.SERVO + i] + joint_scale * state[APPLIED + i]
     if not params[TASK_MODE]:
         return OK
     if not any_nonzero(state[APPLIED : APPLIED + 6]):
         return OK  # a zero action gives exactly the nominal targets
     status = OK
-    hip_x = row[nom.HIP] + scale * state[APPLIED]
-    hip_z = row[nom.HIP + 1] + scale * state[APPLIED + 1]
+    hip_x = row[nom.BODY_X] + scale * state[APPLIED]
+    hip_z = row[nom.BODY_Z] + scale * state[APPLIED + 1]
     for foot in range(2):
         ankle_x = row[nom.ANKLES + 2 * foot] + scale * state[APPLIED + 2 + 2 * foot]
         ankle_z = row[nom.ANKLES + 2 * foot + 1] + scale * state[APPLIED + 3 + 2 * foot]
@@ -117,20 +117,22 @@ def command_servos(action: np.ndarray, row: np.ndarray, params: np.ndarray, stat
             continue
         for j in range(3):
             i = 3 * foot + j
-            act[i] = row[nom.SERVO + i] + (angles[j] - row[nom.Q + i])
+            act[i] = joints[nom.SERVO + i] + (angles[j] - joints[nom.Q + i])
     return status
 
 
 @numba.njit
-def measure(qpos: np.ndarray, qvel: np.ndarray, sensordata: np.ndarray, row: np.ndarray,
+def measure(qpos: np.ndarray, qvel: np.ndarray, sensordata: np.ndarray, row: np.ndarray, joints: np.ndarray,
             upcoming_length: float, upcoming_single: float, upcoming_double: float,
             params: np.ndarray, addresses: np.ndarray, state: np.ndarray, failed: bool,
             obs: np.ndarray, out: np.ndarray) -> int:  # fmt: skip
-    """Contact, ZMP, reward terms, fall check and observation of the state after the physics step.
+    """Nominal joints, contact, ZMP, reward terms, fall check and observation of the state after the physics step.
 
     Args:
         qpos, qvel, sensordata: MuJoCo's arrays.
         row: the nominal row of this tick.
+        joints: (18,) written: the nominal joints of ``row`` (:func:`envs.nominal.tick_joints`), which the next
+            :func:`command_servos` uses.
         upcoming_length, upcoming_single, upcoming_double: the next step's command [m], [s], [s].
         params, addresses, state: the arrays laid out above.
         failed: the physics diverged: no contact is read, the reward terms are 0, the state's actions are kept
@@ -140,6 +142,10 @@ def measure(qpos: np.ndarray, qvel: np.ndarray, sensordata: np.ndarray, row: np.
 
     Returns a return code.
     """
+    feedforward = params[FEEDFORWARD : FEEDFORWARD + 6]
+    if not tick_joints(row, params[THIGH], params[SHANK], feedforward, joints):
+        return NOMINAL_UNREACHABLE
+
     # ---- contact sensors: centre of pressure of the sole normal forces (envs.contact)
     nan = math.nan
     zmp_measured, right, left, low, high = nan, 0.0, 0.0, nan, nan
@@ -186,7 +192,7 @@ def measure(qpos: np.ndarray, qvel: np.ndarray, sensordata: np.ndarray, row: np.
     x, z, pitch, j0 = addresses[ROOT_X], addresses[ROOT_Z], addresses[ROOT_PITCH], addresses[JOINT0]
     joint_sq = 0.0
     for i in range(6):
-        error = qpos[j0 + i] - row[nom.Q + i]
+        error = qpos[j0 + i] - joints[nom.Q + i]
         joint_sq += error * error
     action_sq, change_sq = 0.0, 0.0
     for i in range(6):
@@ -230,9 +236,9 @@ def measure(qpos: np.ndarray, qvel: np.ndarray, sensordata: np.ndarray, row: np.
     for i in range(6):
         obs[4 + i] = qpos[j0 + i]
         obs[10 + i] = qvel[j0 + i]
-        obs[16 + i] = row[nom.Q + i]
-        obs[22 + i] = row[nom.QD + i]
-        obs[35 + i] = qpos[j0 + i] - row[nom.Q + i]
+        obs[16 + i] = joints[nom.Q + i]
+        obs[22 + i] = joints[nom.QD + i]
+        obs[35 + i] = qpos[j0 + i] - joints[nom.Q + i]
         obs[49 + i] = state[APPLIED + i]
     obs[28], obs[29], obs[30], obs[31], obs[32] = qpos[pitch], qvel[pitch], qpos[z], qvel[x], qvel[z]
     obs[33], obs[34] = qpos[x] - row[nom.BODY_X], qvel[x] - row[nom.BODY_XD]

@@ -4,9 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from pattern.arrays import stack_last
 from pattern.generator import GaitSample
-from pattern.kinematics import leg_ik, leg_ik_velocity
+from pattern.kinematics import leg_ik_offsets, leg_ik_rates
 from pattern.params import RobotParams
 
 
@@ -25,10 +24,14 @@ def joint_targets(sample: GaitSample, robot: RobotParams) -> tuple[np.ndarray, n
         UnreachableError: the plan asks for an ankle out of the leg's reach.
     """
     n = sample.body_x.shape[0]
-    hip = stack_last(sample.body_x, sample.body_z)[:, None, :]  # (n, 1, xz): the same hip for both legs
-    hip_velocity = stack_last(sample.body_xd, np.zeros(n))[:, None, :]
-    ankle = stack_last(sample.ankle_x, sample.ankle_z)  # (n, foot, xz), feet in RIGHT, LEFT order
-    ankle_velocity = stack_last(sample.ankle_xd, sample.ankle_zd)
-    q = leg_ik(hip, ankle, robot)  # (n, foot, joint): both legs in one call
-    qd = leg_ik_velocity(q, hip_velocity, ankle_velocity, robot)
+    # (n, foot) arrays: both legs in one call, the same hip for both.
+    dx = sample.ankle_x - sample.body_x[:, None]
+    dz = sample.ankle_z - sample.body_z[:, None]
+    q, qd = np.empty((n, 2, 3)), np.empty((n, 2, 3))
+    q[..., 0], q[..., 1], q[..., 2] = angles = leg_ik_offsets(dx, dz, robot)
+    hip_angle, knee_angle, _ = angles
+    qd[..., 0], qd[..., 1], qd[..., 2] = leg_ik_rates(
+        hip_angle, knee_angle, sample.ankle_xd - sample.body_xd[:, None], sample.ankle_zd,
+        robot.thigh_length, robot.shank_length,
+    )  # fmt: skip  # the hip moves horizontally
     return q.reshape(n, 6), qd.reshape(n, 6)

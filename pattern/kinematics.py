@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -55,9 +56,13 @@ def leg_ik(hip: np.ndarray, ankle: np.ndarray, robot: RobotParams) -> np.ndarray
             the knee flexed by at least :data:`KNEE_MIN`, or closer than
             |l1 - l2|.
     """
-    l1, l2 = robot.thigh_length, robot.shank_length
     d = np.subtract(ankle, hip, dtype=float)
-    dx, dz = d[..., 0], d[..., 1]
+    return stack_last(*leg_ik_offsets(d[..., 0], d[..., 1], robot))
+
+
+def leg_ik_offsets(dx: np.ndarray, dz: np.ndarray, robot: RobotParams) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`leg_ik` from the ankle's offsets from the hip, dx and dz [m]: (hip, knee, ankle) angle arrays [rad]."""
+    l1, l2 = robot.thigh_length, robot.shank_length
     dist2 = dx * dx + dz * dz
     cos_knee = (dist2 - l1**2 - l2**2) / (2 * l1 * l2)
     if not (np.abs(cos_knee) <= _COS_KNEE_MIN).all():  # also catches NaN
@@ -65,7 +70,7 @@ def leg_ik(hip: np.ndarray, ankle: np.ndarray, robot: RobotParams) -> np.ndarray
     knee = np.arccos(cos_knee)
     direction = np.arctan2(-dx, -dz)  # pitch of the hip-to-ankle line
     thigh = direction - np.arctan2(l2 * np.sin(knee), l1 + l2 * np.cos(knee))
-    return stack_last(thigh, knee, -(thigh + knee))
+    return thigh, knee, -(thigh + knee)
 
 
 def leg_ik_point(
@@ -127,17 +132,30 @@ def leg_ik_velocity(
     Returns:
         (..., 3) joint velocities [rad/s].
     """
-    l1, l2 = robot.thigh_length, robot.shank_length
-    thigh = angles[..., 0]
-    shank = angles[..., 0] + angles[..., 1]
     rel = np.asarray(ankle_velocity, dtype=float) - np.asarray(hip_velocity, dtype=float)
+    rates = leg_ik_rates(angles[..., 0], angles[..., 1], rel[..., 0], rel[..., 1], robot.thigh_length,
+                         robot.shank_length)  # fmt: skip
+    return stack_last(*rates)
+
+
+def leg_ik_rates(
+    hip: Any, knee: Any, rel_x: Any, rel_z: Any, l1: float, l2: float
+) -> tuple[Any, Any, Any]:
+    """:func:`leg_ik_velocity` from the hip and knee angles [rad], the ankle's velocity relative to the hip
+    (rel_x, rel_z) [m/s] and the thigh and shank lengths l1, l2 [m]: (hip, knee, ankle) rates [rad/s].
+
+    Arrays or floats alike; numba compiles this same function for the env's per-tick nominal joints
+    (:mod:`envs.step_kernels`).
+    """
+    thigh = hip
+    shank = hip + knee
     # d = l1 u(thigh) + l2 u(shank), u(phi) = (-sin, -cos), du/dphi = (-cos, sin).
     j11, j21 = -l1 * np.cos(thigh), l1 * np.sin(thigh)
     j12, j22 = -l2 * np.cos(shank), l2 * np.sin(shank)
     det = j11 * j22 - j12 * j21
-    thigh_rate = (j22 * rel[..., 0] - j12 * rel[..., 1]) / det
-    shank_rate = (-j21 * rel[..., 0] + j11 * rel[..., 1]) / det
-    return stack_last(thigh_rate, shank_rate - thigh_rate, -shank_rate)
+    thigh_rate = (j22 * rel_x - j12 * rel_z) / det
+    shank_rate = (-j21 * rel_x + j11 * rel_z) / det
+    return thigh_rate, shank_rate - thigh_rate, -shank_rate
 
 
 @dataclass(frozen=True)

@@ -60,3 +60,15 @@ def test_step_start_rounding_does_not_split_steps():
     assert sizes == [90] * 40
     assert [t.step for t in ticks[::90]] == list(range(40))  # the tick at a step's start is that step's first
 
+
+
+def test_joints_of_an_unreachable_row_raise():
+    """A row whose ankle is out of the leg's reach raises instead of giving NaN targets."""
+    from envs import nominal as layout
+    from pattern.errors import UnreachableError
+
+    _, nominal = _trajectory()
+    row = nominal.row(0).copy()
+    row[layout.ANKLES] = row[layout.BODY_X] + 2.0
+    with pytest.raises(UnreachableError, match="out of the leg's reach"):
+        nominal.joints(row, np.empty(layout.N_JOINT_VALUES))

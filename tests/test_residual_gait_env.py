@@ -230,11 +230,14 @@ def test_rgb_array_render():
     env.close()
 
 
-def _servo_targets(env, row, action):
+def _servo_targets(env, row, action, joints=None):
     """act and ctrl that step_kernels.command_servos writes for ``action`` at nominal ``row``, and its status."""
+    if joints is None:
+        joints = np.empty(nominal.N_JOINT_VALUES)
+        env._nominal.joints(row, joints)
     act, ctrl = np.zeros(6), np.zeros(6)
-    status = step_kernels.command_servos(np.asarray(action, float), row, env._params, np.zeros(step_kernels.N_STATE),
-                                         act, ctrl)  # fmt: skip
+    status = step_kernels.command_servos(np.asarray(action, float), row, joints, env._params,
+                                         np.zeros(step_kernels.N_STATE), act, ctrl)  # fmt: skip
     return act, ctrl, status
 
 
@@ -268,12 +271,14 @@ def test_task_residual_clamps_unreachable_leg():
     """A leg whose offset target is out of reach keeps its nominal target; the other leg still moves."""
     env = ResidualGaitEnv(scenario="paper-40-0.8", action_mode="task", task_residual_scale=0.1)
     env.reset(seed=0)
+    joints = np.empty(nominal.N_JOINT_VALUES)
+    env._nominal.joints(env._nominal.row(0), joints)
     row = env._nominal.row(0).copy()
-    row[nominal.ANKLES] = row[nominal.HIP] + 0.65  # right ankle already near the edge of reach
+    row[nominal.ANKLES] = row[nominal.BODY_X] + 0.65  # right ankle already near the edge of reach
     action = [0.0, 0.0, 1.0, 0.0, 0.0, 1.0]  # right ankle 10 cm further, left ankle 10 cm up
-    act, _, status = _servo_targets(env, row, action)
+    act, _, status = _servo_targets(env, row, action, joints)
     assert status == step_kernels.IK_CLAMPED
-    servo = row[nominal.SERVO : nominal.SERVO + 6]
+    servo = joints[nominal.SERVO : nominal.SERVO + 6]
     np.testing.assert_array_equal(act[:3], servo[:3])
     assert np.abs(act[3:] - servo[3:]).max() > 0.01
 

@@ -14,12 +14,13 @@ from typing import Any
 
 import gymnasium as gym
 import mujoco
+import numba
 import numpy as np
 
 import envs
 from envs import step_kernels
-from envs.nominal import NominalTrajectory
-from envs.residual_gait import ResidualGaitEnv
+from envs.nominal import N_JOINT_VALUES, NominalTrajectory, tick_joints
+from envs.residual_gait import OBS_SIZE, ResidualGaitEnv
 from pattern.generator import WalkingPatternGenerator
 from pattern.params import RobotParams, StepCommand
 from training.output import write_json
@@ -44,10 +45,11 @@ def _median_us(fn: Callable[[], Any], repeats: int = 5, number: int = 200) -> fl
 
 
 class _Timer:
-    """Accumulates the time spent in wrapped callables."""
+    """Accumulates the time spent in wrapped callables, and how many calls it timed."""
 
     def __init__(self) -> None:
         self.total: dict[str, float] = {}
+        self.calls: dict[str, int] = {}
 
     def wrap(self, name: str, fn: Callable) -> Callable:
         def timed(*args: Any, **kwargs: Any) -> Any:
@@ -56,8 +58,28 @@ class _Timer:
                 return fn(*args, **kwargs)
             finally:
                 self.total[name] = self.total.get(name, 0.0) + time.perf_counter() - start
+                self.calls[name] = self.calls.get(name, 0) + 1
 
         return timed
+
+    @staticmethod
+    def overhead(n: int = 20000) -> tuple[float, float]:
+        """What wrapping adds to one call [s]: inside the timed window, and in all (measured on a no-op)."""
+
+        def noop() -> None:
+            return None
+
+        probe = _Timer()
+        wrapped = probe.wrap("noop", noop)
+        start = time.perf_counter()
+        for _ in range(n):
+            noop()
+        bare = time.perf_counter() - start
+        start = time.perf_counter()
+        for _ in range(n):
+            wrapped()
+        full = time.perf_counter() - start
+        return max(probe.total["noop"] - bare, 0.0) / n, max(full - bare, 0.0) / n
 
 
 def snapshots(env: gym.Env, n: int, action: np.ndarray) -> list[tuple[np.ndarray, ...]]:
@@ -131,8 +153,9 @@ def bench_env(steps: int = 2000) -> dict[str, float]:
     zero = np.zeros(6)
     mj_step_us, env_step_us, efficiency = paired_step_costs(env, steps)
 
-    # Breakdown: wrap the pieces of env.step in timers (this run is slower; only its shares are used).
-    # "measure" is one compiled call: contact sensors and ZMP, reward terms, fall checks and observation.
+    # Breakdown: wrap the pieces of env.step in timers (this run is slower; only its shares are used, with the
+    # timers' own cost taken out). "measure" is one compiled call: the nominal joints of the tick, contact sensors
+    # and ZMP, reward terms, fall checks and observation.
     timer = _Timer()
     wrapped = {
         (mujoco, "mj_step"): "physics",
@@ -155,10 +178,14 @@ def bench_env(steps: int = 2000) -> dict[str, float]:
     finally:
         for (owner, name), original in originals.items():
             setattr(owner, name, original)
-    shares = {k: v / total for k, v in timer.total.items()}
+    inside, full = _Timer.overhead()
+    total -= full * sum(timer.calls.values())
+    shares = {k: (v - inside * timer.calls[k]) / total for k, v in timer.total.items()}
     shares["other"] = 1.0 - sum(shares.values())
     breakdown = {f"breakdown_{k}_us": share * env_step_us for k, share in shares.items()}
-    traj_eval_us = breakdown["breakdown_planner_us"]  # one NominalTrajectory.row per control step, replans included
+    # Per tick: the walking steps' evaluation and the row lookups (replans included), plus the tick's IK, which runs
+    # compiled inside "measure" and is timed on its own.
+    traj_eval_us = breakdown["breakdown_planner_us"] + _tick_joints_us()
     # The shipped policy's settings: task-space residuals (IK every step) at a constant non-zero action.
     task_env = ResidualGaitEnv(scenario="paper-40-0.8", action_mode="task", action_filter=0.7)
     _, task_step_us, task_efficiency = paired_step_costs(task_env, steps, blocks=3, action=np.full(6, 0.2))
@@ -173,6 +200,22 @@ def bench_env(steps: int = 2000) -> dict[str, float]:
         "env_step_task_us": task_step_us,
         "env_efficiency_task": task_efficiency,
     }
+
+
+@numba.njit
+def _tick_joints_loop(row: np.ndarray, params: np.ndarray, joints: np.ndarray, n: int) -> None:
+    feedforward = params[step_kernels.FEEDFORWARD : step_kernels.FEEDFORWARD + 6]
+    for _ in range(n):
+        tick_joints(row, params[step_kernels.THIGH], params[step_kernels.SHANK], feedforward, joints)
+
+
+def _tick_joints_us(n: int = 100_000) -> float:
+    """One compiled :func:`envs.nominal.tick_joints` call, as ``measure`` makes it [us]."""
+    env = ResidualGaitEnv(scenario="paper-40-0.8")
+    env.reset(seed=0)
+    row, joints = env._nominal.row(0), np.empty(N_JOINT_VALUES)
+    _tick_joints_loop(row, env._params, joints, 1)  # compile
+    return _median_us(lambda: _tick_joints_loop(row, env._params, joints, n), number=1) / n
 
 
 def _paired_with_physics(
@@ -212,7 +255,8 @@ def bench_replan(raw_mj_step: Callable[[], float]) -> dict[str, float]:
 
 
 def bench_traj_eval(raw_mj_step: Callable[[], float]) -> dict[str, float]:
-    """The nominal evaluation per control tick in isolation: a long walk's steps evaluated back to back.
+    """The nominal evaluation per control tick in isolation: a long walk's steps evaluated back to back, plus the
+    tick's compiled IK.
 
     Measured like ``replan_us`` (replans included); ``traj_eval_us`` is the same work inside env.step, where it
     runs with caches cooled by the physics.
@@ -229,10 +273,13 @@ def bench_traj_eval(raw_mj_step: Callable[[], float]) -> dict[str, float]:
     def one_walk() -> None:
         nominal = build()
         for k in range(ticks):
-            nominal.at(k)
+            nominal.row(k)
+
+    tick_joints_us = _tick_joints_us()  # the tick's IK, compiled inside env.step's "measure"
 
     def per_tick_us() -> float:
-        return (_median_us(one_walk, repeats=3, number=1) - _median_us(build, repeats=3, number=5)) / ticks
+        walk_us = _median_us(one_walk, repeats=3, number=1) - _median_us(build, repeats=3, number=5)
+        return walk_us / ticks + tick_joints_us
 
     one_walk()  # warm-up: the first walk also solves the horizon gains for these timings
     per_tick, per_mj_step = _paired_with_physics(per_tick_us, raw_mj_step)
@@ -251,7 +298,29 @@ def bench_walker2d(steps: int = 3000) -> dict[str, float]:
     }
 
 
-def _ppo_fps(env_id: str, kwargs: dict, timesteps: int) -> tuple[float, float]:
+class _ZeroCostEnv(gym.Env):
+    """An env whose step costs next to nothing, with the observation and action sizes of another env.
+
+    PPO on it measures PPO's own cost for those sizes: what a free env would reach.
+    """
+
+    def __init__(self, observation_size: int, action_size: int, episode_steps: int = 1000) -> None:
+        self.observation_space = gym.spaces.Box(-np.inf, np.inf, (observation_size,), np.float32)
+        self.action_space = gym.spaces.Box(-1.0, 1.0, (action_size,), np.float32)
+        self._zeros = np.zeros(observation_size, dtype=np.float32)
+        self._episode_steps, self._t = episode_steps, 0
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None) -> tuple[np.ndarray, dict]:
+        super().reset(seed=seed)
+        self._t = 0
+        return self._zeros.copy(), {}
+
+    def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict]:
+        self._t += 1
+        return self._zeros.copy(), 0.0, False, self._t >= self._episode_steps, {}
+
+
+def _ppo_fps(env_id: str | Callable[[], gym.Env], kwargs: dict, timesteps: int) -> tuple[float, float]:
     """Steps/s of a short PPO run, and the share of its wall time spent stepping the envs."""
     from stable_baselines3 import PPO
     from stable_baselines3.common.env_util import make_vec_env
@@ -274,8 +343,16 @@ def bench_ppo(timesteps: int, pairs: int) -> dict[str, float]:
     """PPO on our env against PPO on Walker2d-v5 with the same settings, in alternating pairs of short runs.
 
     The ratio is the median of the per-pair ratios, so a slow spell of the machine hits both envs of a pair.
+    ``ppo_fps_ratio_free_envs`` is the same ratio for two zero-cost envs with the two envs' observation and action
+    sizes: PPO's own cost grows with the observation size (ours has 55 entries, Walker2d's 17), so this is the
+    ratio our env would reach if its step cost nothing.
     """
+
+    def free(observation_size: int) -> Callable[[], gym.Env]:
+        return lambda: _ZeroCostEnv(observation_size, 6)
+
     runs = [(_ppo_fps(envs.ENV_ID, {}, timesteps), _ppo_fps("Walker2d-v5", {}, timesteps)) for _ in range(pairs)]
+    free_runs = [(_ppo_fps(free(OBS_SIZE), {}, timesteps), _ppo_fps(free(17), {}, timesteps)) for _ in range(pairs)]
     ours, walker = [r[0] for r in runs], [r[1] for r in runs]
     return {
         "ppo_fps": float(np.median([fps for fps, _ in ours])),
@@ -283,6 +360,7 @@ def bench_ppo(timesteps: int, pairs: int) -> dict[str, float]:
         "ppo_fps_ratio": float(np.median([a[0] / b[0] for a, b in runs])),
         "ppo_env_share": float(np.median([share for _, share in ours])),
         "walker2d_ppo_env_share": float(np.median([share for _, share in walker])),
+        "ppo_fps_ratio_free_envs": float(np.median([a[0] / b[0] for a, b in free_runs])),
     }
 
 
