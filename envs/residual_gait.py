@@ -303,6 +303,7 @@ class ResidualGaitEnv(gym.Env):
         }
         gains = ActuatorGains()
         self._feedforward = np.array([gains.kv[i] / gains.kp[i] for i in range(3)] * 2)
+        self._feedforward.setflags(write=False)  # typed as the kernels' slice of params: one compiled variant
         self._params = self._kernel_params()
         self._bind_data_views()
 

@@ -5,16 +5,17 @@
 * :func:`command_servos`: checks and filters the action, turns it into a
   joint residual (directly, or through the planner's IK in task mode) and
   writes the servo targets into MuJoCo's ``act`` and ``ctrl``;
-* :func:`measure`: reads the contact sensors (measured ZMP), maps the planned
-  ZMP onto the actual feet, computes the reward terms and the fall checks,
-  and writes the observation.
+* :func:`measure`: maps the tick's nominal row to joints
+  (:func:`envs.nominal.tick_joints`), reads the contact sensors (measured
+  ZMP), maps the planned ZMP onto the actual feet, computes the reward terms
+  and the fall checks, and writes the observation.
 
 The formulas are the ones the env's class docstring documents; each block
 below names the part it implements. Everything is plain loops over small
 float64 arrays, the arrays are laid out by the index constants of this module
 and of :mod:`envs.nominal`, and nothing allocates. The same work in Python
-took about 25 us per step, next to 80-90 us of physics; compiled it takes a
-few (``resgait bench``).
+took about 25 us per step, next to 80-90 us of physics; compiled it takes
+about 3 us (``resgait bench``).
 
 The functions compile on first use, about 1.5 s once per process. They are
 deliberately not cached on disk: numba's cache only notices edits to this
