@@ -14,6 +14,7 @@ from envs import names, step_kernels
 from envs.contact import MAX_CONTACTS, ContactSensorLayout
 from envs.mjcf import ActuatorGains, load_model
 from envs.nominal import N_JOINT_VALUES, STEP, NominalTrajectory
+from envs.observation import OBS_LAYOUT, OBS_SIZE, OBS_SLICES
 from envs.random_walk import sample_walk
 from envs.step_kernels import OUT_COMMANDED_SPEED, OUT_DOUBLE_SUPPORT, OUT_PHASE, OUT_STEP, OUT_SUPPORT_PROGRESS
 from pattern.errors import InvalidParameterError, require_range
@@ -23,38 +24,7 @@ from pattern.models import MODEL_NAMES
 from pattern.params import GaitParams, RobotParams, StepCommand
 from pattern.scenarios import PAPER_SCENARIOS
 
-OBS_LAYOUT: tuple[tuple[str, int], ...] = (
-    ("phase_cos", 1),
-    ("phase_sin", 1),
-    ("double_support", 1),
-    ("stance_is_left", 1),
-    ("joint_pos", 6),
-    ("joint_vel", 6),
-    ("nominal_pos", 6),
-    ("nominal_vel", 6),
-    ("torso_pitch", 1),
-    ("torso_pitch_rate", 1),
-    ("torso_height", 1),
-    ("base_vel_x", 1),
-    ("base_vel_z", 1),
-    ("body_x_error", 1),
-    ("body_vel_error", 1),
-    ("joint_error", 6),
-    ("zmp_measured", 1),
-    ("zmp_desired", 1),
-    ("zmp_error_recent", 1),
-    ("foot_contact", 2),
-    ("next_step", 3),
-    ("previous_action", 6),
-)
-"""Observation blocks in order: (name, size). The class docstring's table documents them."""
-
-OBS_SLICES: dict[str, slice] = {}
-_start = 0
-for _name, _size in OBS_LAYOUT:
-    OBS_SLICES[_name] = slice(_start, _start + _size)
-    _start += _size
-OBS_SIZE = _start
+__all__ = ["OBS_LAYOUT", "OBS_SIZE", "OBS_SLICES", "REWARD_TERMS", "TERMINATION_REASONS", "ResidualGaitEnv"]
 
 ACTION_MODES = ("joint", "task")
 REWARD_TERMS = ("zmp", "tracking", "pitch", "action", "smoothness", "alive")
@@ -315,6 +285,8 @@ class ResidualGaitEnv(gym.Env):
         self._joints = np.zeros(N_JOINT_VALUES)  # nominal q, qd and servo targets of the current tick
         self._out = np.zeros(step_kernels.N_OUT)
         self._obs = np.zeros(OBS_SIZE, dtype=np.float32)
+        self._values: list[float] = []  # self._out as floats, for info
+        self._row = np.zeros(0)  # the nominal row of the current tick
         self._generator: WalkingPatternGenerator | None = None
         self._nominal: NominalTrajectory | None = None
         self._tick = 0

@@ -17,7 +17,7 @@ and of :mod:`envs.nominal`, and nothing allocates. The same work in Python
 took about 25 us per step, next to 80-90 us of physics; compiled it takes
 about 3 us (``resgait bench``).
 
-The functions compile on first use, about 1.5 s once per process. They are
+The functions compile on first use, about 2 s once per process. They are
 deliberately not cached on disk: numba's cache only notices edits to this
 file, not to the layouts and the IK it compiles in from other modules.
 """
@@ -30,6 +30,7 @@ import numba
 import numpy as np
 
 from envs import nominal as nom
+from envs import observation as ob
 from envs.contact import FIELDS, LOADED, MAX_CONTACTS, NORMAL, POS_X
 from envs.nominal import leg_ik, tick_joints
 
@@ -88,6 +89,10 @@ def command_servos(action: np.ndarray, row: np.ndarray, joints: np.ndarray, para
     Clips the action to [-1, 1] into ``state[ACTION:]``, low-passes it into ``state[APPLIED:]`` and maps the
     applied action to the joint residual (joint mode: ``scale * a`` [rad]; task mode: hip and ankle offsets of
     ``scale * a`` [m] through IK, a leg out of reach keeping its nominal target). Returns a return code.
+
+    The actuators are MuJoCo ``intvelocity`` servos: the activation ``act`` is the position target and the control
+    its rate, so within a control step the target moves with the plan's velocity instead of jumping at 100 Hz.
+    ``servo_nom = q_nom + (kv / kp) qd_nom`` turns the servo damping into damping of the velocity error.
     """
     for i in range(6):
         if not math.isfinite(action[i]):
@@ -138,7 +143,7 @@ def measure(qpos: np.ndarray, qvel: np.ndarray, sensordata: np.ndarray, row: np.
         params, addresses, state: the arrays laid out above.
         failed: the physics diverged: no contact is read, the reward terms are 0, the state's actions are kept
             and non-finite observation entries become 0.
-        obs: (55,) float32 observation, written in ``OBS_LAYOUT`` order.
+        obs: (55,) float32 observation, written in :mod:`envs.observation`'s layout.
         out: (N_OUT,) results.
 
     Returns a return code.
@@ -146,116 +151,151 @@ def measure(qpos: np.ndarray, qvel: np.ndarray, sensordata: np.ndarray, row: np.
     feedforward = params[FEEDFORWARD : FEEDFORWARD + 6]
     if not tick_joints(row, params[THIGH], params[SHANK], feedforward, joints):
         return NOMINAL_UNREACHABLE
-
-    # ---- contact sensors: centre of pressure of the sole normal forces (envs.contact)
     nan = math.nan
-    zmp_measured, right, left, low, high = nan, 0.0, 0.0, nan, nan
-    other_contact = False
-    if not failed:
-        base = addresses[SOLES]
-        found_right, found_left = sensordata[base], sensordata[base + MAX_CONTACTS * FIELDS]
-        if found_right > MAX_CONTACTS or found_left > MAX_CONTACTS:
-            return TOO_MANY_CONTACTS
-        moment = 0.0
-        for slot in range(2 * MAX_CONTACTS):
-            normal = sensordata[base + slot * FIELDS + NORMAL]
-            x = sensordata[base + slot * FIELDS + POS_X]
-            if slot < MAX_CONTACTS:
-                right += normal
-            else:
-                left += normal
-            moment += normal * x
-            if normal > LOADED:
-                low = x if math.isnan(low) else min(low, x)
-                high = x if math.isnan(high) else max(high, x)
-        total = right + left
-        other_contact = sensordata[addresses[ROBOT_FLOOR]] > found_right + found_left
-        if total > 1e-6:
-            zmp_measured = moment / total
-        else:
-            low, high = nan, nan
-
-    # ---- desired ZMP: the plan's ZMP mapped onto the actual feet
-    right_x, left_x = sensordata[addresses[RIGHT_ANKLE_X]], sensordata[addresses[LEFT_ANKLE_X]]
-    stance_x, swing_x = (right_x, left_x) if row[nom.STANCE] == 0.0 else (left_x, right_x)
-    rear, front, zmp_plan = row[nom.REAR], row[nom.FRONT], row[nom.ZMP]
-    if row[nom.STEP] < 0:  # standing before a rest start
-        zmp_desired = 0.5 * (right_x + left_x) + zmp_plan - rear
-    elif row[nom.DOUBLE_SUPPORT] != 0.0 and front - rear > 1e-6:
-        zmp_desired = stance_x + (zmp_plan - rear) / (front - rear) * (swing_x - stance_x)
-    else:
-        zmp_desired = stance_x + zmp_plan - rear
     if failed:
+        zmp_measured, right, left, low, high, other_contact = nan, 0.0, 0.0, nan, nan, False
         zmp_desired, stance_x = nan, 0.0
+    else:
+        found_ok, zmp_measured, right, left, low, high, other_contact = contact_reading(sensordata, addresses)
+        if not found_ok:
+            return TOO_MANY_CONTACTS
+        zmp_desired, stance_x = desired_zmp(sensordata, addresses, row)
     zmp_error = zmp_measured - zmp_desired
-
-    # ---- reward terms
-    x, z, pitch, j0 = addresses[ROOT_X], addresses[ROOT_Z], addresses[ROOT_PITCH], addresses[JOINT0]
-    joint_sq = 0.0
-    for i in range(6):
-        error = qpos[j0 + i] - joints[nom.Q + i]
-        joint_sq += error * error
-    action_sq, change_sq = 0.0, 0.0
-    for i in range(6):
-        a = state[ACTION + i]
-        change = a - state[PREVIOUS + i]
-        action_sq += a * a
-        change_sq += change * change
     if failed:
         for k in range(REWARD, REWARD_ALIVE + 1):
             out[k] = 0.0
     else:
-        s_zmp, s_pitch = params[SIGMA_ZMP], params[SIGMA_PITCH]
-        body_error = qpos[x] - row[nom.BODY_X]
-        track = joint_sq / params[SIGMA_JOINT] ** 2 + body_error**2 / params[SIGMA_BODY] ** 2
-        out[REWARD_ZMP] = params[W_ZMP] * math.exp(-((zmp_error / s_zmp) ** 2)) if math.isfinite(zmp_error) else 0.0
-        out[REWARD_TRACKING] = params[W_TRACKING] * math.exp(-track)
-        out[REWARD_PITCH] = params[W_PITCH] * math.exp(-((qpos[pitch] / s_pitch) ** 2))
-        out[REWARD_ACTION] = -params[W_ACTION] * action_sq / 6.0
-        out[REWARD_SMOOTHNESS] = -params[W_SMOOTHNESS] * change_sq / 24.0
-        out[REWARD_ALIVE] = params[W_ALIVE]
-        reward = out[REWARD_ZMP] + out[REWARD_TRACKING] + out[REWARD_PITCH] + out[REWARD_ACTION]
-        out[REWARD] = reward + out[REWARD_SMOOTHNESS] + out[REWARD_ALIVE]
+        reward_terms(qpos, row, joints, params, addresses, state, zmp_error, out)
         for i in range(6):
             state[PREVIOUS + i] = state[ACTION + i]
-
-    # ---- falls (TERMINATION_REASONS order)
-    fall = FALL_NONE
-    if not params[HEIGHT_MIN] <= qpos[z] <= params[HEIGHT_MAX]:
-        fall = FALL_HEIGHT
-    elif abs(qpos[pitch]) > params[PITCH_LIMIT]:
-        fall = FALL_PITCH
-    elif other_contact:
-        fall = FALL_BODY_CONTACT
-
-    # ---- observation (OBS_LAYOUT)
     if math.isfinite(zmp_error):
         memory = params[ZMP_ERROR_MEMORY]
         state[ZMP_ERROR_RECENT] = memory * state[ZMP_ERROR_RECENT] + (1 - memory) * zmp_error
-    phase = 2 * math.pi * row[nom.PHASE]
-    obs[0], obs[1], obs[2], obs[3] = math.cos(phase), math.sin(phase), row[nom.DOUBLE_SUPPORT], row[nom.STANCE]
-    for i in range(6):
-        obs[4 + i] = qpos[j0 + i]
-        obs[10 + i] = qvel[j0 + i]
-        obs[16 + i] = joints[nom.Q + i]
-        obs[22 + i] = joints[nom.QD + i]
-        obs[35 + i] = qpos[j0 + i] - joints[nom.Q + i]
-        obs[49 + i] = state[APPLIED + i]
-    obs[28], obs[29], obs[30], obs[31], obs[32] = qpos[pitch], qvel[pitch], qpos[z], qvel[x], qvel[z]
-    obs[33], obs[34] = qpos[x] - row[nom.BODY_X], qvel[x] - row[nom.BODY_XD]
-    obs[41] = zmp_measured - stance_x if math.isfinite(zmp_measured) else 0.0
-    obs[42], obs[43] = zmp_desired - stance_x, state[ZMP_ERROR_RECENT]
-    obs[44] = 1.0 if right > params[CONTACT_FORCE_MIN] else 0.0
-    obs[45] = 1.0 if left > params[CONTACT_FORCE_MIN] else 0.0
-    obs[46], obs[47], obs[48] = upcoming_length, upcoming_single, upcoming_double
+    fill_observation(qpos, qvel, row, joints, params, addresses, state, obs)
+    obs[ob.ZMP_MEASURED] = zmp_measured - stance_x if math.isfinite(zmp_measured) else 0.0
+    obs[ob.ZMP_DESIRED] = zmp_desired - stance_x
+    obs[ob.FOOT_CONTACT] = 1.0 if right > params[CONTACT_FORCE_MIN] else 0.0
+    obs[ob.FOOT_CONTACT + 1] = 1.0 if left > params[CONTACT_FORCE_MIN] else 0.0
+    obs[ob.NEXT_STEP], obs[ob.NEXT_STEP + 1], obs[ob.NEXT_STEP + 2] = upcoming_length, upcoming_single, upcoming_double
     if failed:
         for i in range(obs.shape[0]):
             if not math.isfinite(obs[i]):
                 obs[i] = 0.0
 
     out[ZMP_MEASURED], out[ZMP_DESIRED], out[ZMP_ERROR] = zmp_measured, zmp_desired, zmp_error
-    out[SUPPORT_MIN], out[SUPPORT_MAX], out[BASE_VELOCITY] = low, high, qvel[x]
+    out[SUPPORT_MIN], out[SUPPORT_MAX], out[BASE_VELOCITY] = low, high, qvel[addresses[ROOT_X]]
     out[OUT_STEP], out[OUT_PHASE], out[OUT_DOUBLE_SUPPORT] = row[nom.STEP], row[nom.PHASE], row[nom.DOUBLE_SUPPORT]
     out[OUT_SUPPORT_PROGRESS], out[OUT_COMMANDED_SPEED] = row[nom.SUPPORT_PROGRESS], row[nom.COMMANDED_SPEED]
-    out[FALL], out[BODY_CONTACT], out[NORMAL_FORCE] = fall, other_contact, right + left
+    out[FALL] = fall_code(qpos, params, addresses, other_contact)
+    out[BODY_CONTACT], out[NORMAL_FORCE] = other_contact, right + left
     return OK
+
+
+@numba.njit
+def contact_reading(sensordata: np.ndarray, addresses: np.ndarray) -> tuple[bool, float, float, float, float, float,
+                                                                             bool]:  # fmt: skip
+    """The soles' contact sensors (:mod:`envs.contact`): (all contacts reported, measured ZMP x [m], right and left
+    normal force [N], x extent of the loaded contact points [m], another body touches the floor).
+
+    The measured ZMP is the centre of pressure sum f_n x / sum f_n of all sole contacts, NaN without contact; the
+    extent is NaN without contact.
+    """
+    nan = math.nan
+    base = addresses[SOLES]
+    found_right, found_left = sensordata[base], sensordata[base + MAX_CONTACTS * FIELDS]
+    other_contact = sensordata[addresses[ROBOT_FLOOR]] > found_right + found_left
+    if found_right > MAX_CONTACTS or found_left > MAX_CONTACTS:
+        return False, nan, 0.0, 0.0, nan, nan, other_contact
+    right, left, moment, low, high = 0.0, 0.0, 0.0, nan, nan
+    for slot in range(2 * MAX_CONTACTS):
+        normal = sensordata[base + slot * FIELDS + NORMAL]
+        x = sensordata[base + slot * FIELDS + POS_X]
+        if slot < MAX_CONTACTS:
+            right += normal
+        else:
+            left += normal
+        moment += normal * x
+        if normal > LOADED:
+            low = x if math.isnan(low) else min(low, x)
+            high = x if math.isnan(high) else max(high, x)
+    total = right + left
+    if total > 1e-6:
+        return True, moment / total, right, left, low, high, other_contact
+    return True, nan, right, left, nan, nan, other_contact
+
+
+@numba.njit
+def desired_zmp(sensordata: np.ndarray, addresses: np.ndarray, row: np.ndarray) -> tuple[float, float]:
+    """The plan's ZMP mapped onto the actual feet, and the actual stance ankle's x [m].
+
+    Single support: the plan's offset from the stance ankle, from the actual stance ankle; double support: the
+    same fraction of the way between the actual ankles; standing before a rest start: from their midpoint.
+    """
+    right_x, left_x = sensordata[addresses[RIGHT_ANKLE_X]], sensordata[addresses[LEFT_ANKLE_X]]
+    stance_x, swing_x = (right_x, left_x) if row[nom.STANCE] == 0.0 else (left_x, right_x)
+    rear, front, zmp_plan = row[nom.REAR], row[nom.FRONT], row[nom.ZMP]
+    if row[nom.STEP] < 0:
+        return 0.5 * (right_x + left_x) + zmp_plan - rear, stance_x
+    if row[nom.DOUBLE_SUPPORT] != 0.0 and front - rear > 1e-6:
+        return stance_x + (zmp_plan - rear) / (front - rear) * (swing_x - stance_x), stance_x
+    return stance_x + zmp_plan - rear, stance_x
+
+
+@numba.njit
+def reward_terms(qpos: np.ndarray, row: np.ndarray, joints: np.ndarray, params: np.ndarray, addresses: np.ndarray,
+                 state: np.ndarray, zmp_error: float, out: np.ndarray) -> None:  # fmt: skip
+    """The reward terms and their sum into ``out`` (the formulas of the env's class docstring)."""
+    j0, pitch = addresses[JOINT0], qpos[addresses[ROOT_PITCH]]
+    joint_sq, action_sq, change_sq = 0.0, 0.0, 0.0
+    for i in range(6):
+        error = qpos[j0 + i] - joints[nom.Q + i]
+        joint_sq += error * error
+    for i in range(6):
+        a = state[ACTION + i]
+        change = a - state[PREVIOUS + i]
+        action_sq += a * a
+        change_sq += change * change
+    s_zmp, s_pitch = params[SIGMA_ZMP], params[SIGMA_PITCH]
+    body_error = qpos[addresses[ROOT_X]] - row[nom.BODY_X]
+    track = joint_sq / params[SIGMA_JOINT] ** 2 + body_error**2 / params[SIGMA_BODY] ** 2
+    out[REWARD_ZMP] = params[W_ZMP] * math.exp(-((zmp_error / s_zmp) ** 2)) if math.isfinite(zmp_error) else 0.0
+    out[REWARD_TRACKING] = params[W_TRACKING] * math.exp(-track)
+    out[REWARD_PITCH] = params[W_PITCH] * math.exp(-((pitch / s_pitch) ** 2))
+    out[REWARD_ACTION] = -params[W_ACTION] * action_sq / 6.0
+    out[REWARD_SMOOTHNESS] = -params[W_SMOOTHNESS] * change_sq / 24.0
+    out[REWARD_ALIVE] = params[W_ALIVE]
+    reward = out[REWARD_ZMP] + out[REWARD_TRACKING] + out[REWARD_PITCH] + out[REWARD_ACTION]
+    out[REWARD] = reward + out[REWARD_SMOOTHNESS] + out[REWARD_ALIVE]
+
+
+@numba.njit
+def fall_code(qpos: np.ndarray, params: np.ndarray, addresses: np.ndarray, other_contact: bool) -> int:
+    """FALL_NONE, or why the robot fell (hip height, torso pitch, a body other than a sole on the floor)."""
+    if not params[HEIGHT_MIN] <= qpos[addresses[ROOT_Z]] <= params[HEIGHT_MAX]:
+        return FALL_HEIGHT
+    if abs(qpos[addresses[ROOT_PITCH]]) > params[PITCH_LIMIT]:
+        return FALL_PITCH
+    if other_contact:
+        return FALL_BODY_CONTACT
+    return FALL_NONE
+
+
+@numba.njit
+def fill_observation(qpos: np.ndarray, qvel: np.ndarray, row: np.ndarray, joints: np.ndarray, params: np.ndarray,
+                     addresses: np.ndarray, state: np.ndarray, obs: np.ndarray) -> None:  # fmt: skip
+    """The observation's blocks of phase, joints, torso, body errors, recent ZMP error and previous action."""
+    x, z, pitch, j0 = addresses[ROOT_X], addresses[ROOT_Z], addresses[ROOT_PITCH], addresses[JOINT0]
+    phase = 2 * math.pi * row[nom.PHASE]
+    obs[ob.PHASE_COS], obs[ob.PHASE_SIN] = math.cos(phase), math.sin(phase)
+    obs[ob.DOUBLE_SUPPORT], obs[ob.STANCE_IS_LEFT] = row[nom.DOUBLE_SUPPORT], row[nom.STANCE]
+    for i in range(6):
+        obs[ob.JOINT_POS + i] = qpos[j0 + i]
+        obs[ob.JOINT_VEL + i] = qvel[j0 + i]
+        obs[ob.NOMINAL_POS + i] = joints[nom.Q + i]
+        obs[ob.NOMINAL_VEL + i] = joints[nom.QD + i]
+        obs[ob.JOINT_ERROR + i] = qpos[j0 + i] - joints[nom.Q + i]
+        obs[ob.PREVIOUS_ACTION + i] = state[APPLIED + i]
+    obs[ob.TORSO_PITCH], obs[ob.TORSO_PITCH_RATE], obs[ob.TORSO_HEIGHT] = qpos[pitch], qvel[pitch], qpos[z]
+    obs[ob.BASE_VEL_X], obs[ob.BASE_VEL_Z] = qvel[x], qvel[z]
+    obs[ob.BODY_X_ERROR], obs[ob.BODY_VEL_ERROR] = qpos[x] - row[nom.BODY_X], qvel[x] - row[nom.BODY_XD]
+    obs[ob.ZMP_ERROR_RECENT] = state[ZMP_ERROR_RECENT]
