@@ -12,6 +12,7 @@ def test_env_bench_smoke():
     assert 0 < result["env_efficiency"] < 2
     parts = [v for k, v in result.items() if k.startswith("breakdown_")]
     assert sum(parts) == pytest.approx(result["env_step_us"])
+    assert result["traj_eval_us"] > result["breakdown_planner_us"] > 0  # plus the tick's compiled IK
     assert result["env_step_task_us"] > 0 and 0 < result["env_efficiency_task"] < 2
 
     def raw_mj_step() -> float:

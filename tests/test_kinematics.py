@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from pattern.errors import UnreachableError
-from pattern.kinematics import leg_fk, leg_ik, leg_ik_point, leg_ik_velocity
+from pattern.kinematics import leg_fk, leg_ik, leg_ik_point, leg_ik_rates, leg_ik_velocity, planar_leg_ik
 from pattern.params import RobotParams
 
 ROBOT = RobotParams()
@@ -56,6 +56,18 @@ def test_ik_velocity_matches_finite_difference():
         q, np.column_stack([np.full_like(t, 0.3), 0 * t]), np.column_stack([0.2 * np.cos(t), 0.1 * t]), ROBOT
     )
     np.testing.assert_allclose(np.gradient(q, t, axis=0)[5:-5], qd[5:-5], atol=1e-5)
+
+
+def test_single_pose_functions_match_the_vectorised_ones():
+    """planar_leg_ik and leg_ik_rates on floats (what numba compiles for the env) give leg_ik's and
+    leg_ik_velocity's values."""
+    l1, l2 = ROBOT.thigh_length, ROBOT.shank_length
+    hip, ankle = np.array([0.05, 0.6]), np.array([0.2, 0.15])
+    q = leg_ik(hip, ankle, ROBOT)
+    np.testing.assert_allclose(planar_leg_ik(0.15, -0.45, l1, l2), q, atol=1e-12)
+    qd = leg_ik_velocity(q, np.array([0.4, 0.0]), np.array([0.9, 0.3]), ROBOT)
+    np.testing.assert_allclose(leg_ik_rates(float(q[0]), float(q[1]), 0.5, 0.3, l1, l2), qd, atol=1e-12)
+    assert all(np.isnan(planar_leg_ik(2.0, 0.0, l1, l2)))  # out of reach
 
 
 def test_standing_pose_geometry():
