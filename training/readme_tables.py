@@ -81,7 +81,8 @@ def bench_table(results: dict[str, Any]) -> str:
             op, bound = TARGETS[key]
             met = value >= bound if op == ">=" else value <= bound
             target = f"{op} {bound:g}: {'met' if met else '**missed**'}"
-        lines.append(f"| {key} | {value:.3g} | {target} |")
+        shown = str(value) if isinstance(value, int) else f"{value:.0f}" if abs(value) >= 100 else f"{value:#.3g}"
+        lines.append(f"| {key} | {shown} | {target} |")
     return "\n".join(lines)
 
 
