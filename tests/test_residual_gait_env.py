@@ -12,6 +12,7 @@ from stable_baselines3.common.env_checker import check_env as sb3_check_env
 import envs
 from envs import nominal, step_kernels
 from envs.residual_gait import OBS_LAYOUT, OBS_SIZE, OBS_SLICES, REWARD_TERMS, TERMINATION_REASONS, ResidualGaitEnv
+from pattern.errors import UnreachableError
 from pattern.kinematics import leg_ik_point
 from pattern.models import MODEL_NAMES
 
@@ -304,3 +305,14 @@ def test_diverged_physics_ends_the_episode_and_says_why():
     assert info["termination_reason"] in ("non_finite_state", "mujoco_warning")
     assert info["mujoco_warning"].startswith("mjWARN_")
     assert np.all(np.isfinite(obs)) and reward == 0.0
+
+
+def test_unreachable_nominal_row_raises_not_nan():
+    """If a tick's plan put an ankle out of reach, the step raises UnreachableError instead of commanding NaN."""
+    env = ResidualGaitEnv(scenario="paper-40-0.8")
+    env.reset(seed=0)
+    row = env._row.copy()
+    row[nominal.ANKLES] = row[nominal.BODY_X] + 2.0
+    env._row = row
+    with pytest.raises(UnreachableError, match="out of the leg's reach"):
+        env._measure(failed=False)
