@@ -146,14 +146,6 @@ class NominalTrajectory:
         self.joints(row, joints)
         return NominalTick.from_row(row, joints)
 
-    def task_space(self, tick: int) -> tuple[np.ndarray, np.ndarray]:
-        """Planned hip (x, z) and (right, left) ankle (x, z) [m] at tick ``tick``, as (2,) and (2, 2) arrays.
-
-        ``tick`` must be the tick of the last :meth:`row` call or another tick of its walking step.
-        """
-        row = self._table[tick - self._first]
-        return row[[BODY_X, BODY_Z]], row[ANKLES : ANKLES + 4].reshape(2, 2)
-
     def _evaluate_step_of(self, tick: int) -> None:
         dt = self.control_dt
         gen = self.generator

@@ -13,7 +13,7 @@ from gymnasium import spaces
 from envs import names, step_kernels
 from envs.contact import MAX_CONTACTS, ContactSensorLayout
 from envs.mjcf import ActuatorGains, load_model
-from envs.nominal import N_JOINT_VALUES, STEP, NominalTrajectory
+from envs.nominal import N_JOINT_VALUES, STEP, NominalTick, NominalTrajectory
 from envs.observation import OBS_LAYOUT, OBS_SIZE, OBS_SLICES
 from envs.random_walk import sample_walk
 from envs.step_kernels import OUT_COMMANDED_SPEED, OUT_DOUBLE_SUPPORT, OUT_PHASE, OUT_STEP, OUT_SUPPORT_PROGRESS
@@ -391,9 +391,9 @@ class ResidualGaitEnv(gym.Env):
         self._tick = 0
         self._randomize_physics()
         mujoco.mj_resetData(self.model, self.data)
-        nominal = self._nominal.at(0)
         row = self._row = self._nominal.row(0)
         self._nominal.joints(row, self._joints)
+        nominal = NominalTick.from_row(row, self._joints)
         if self.start == "rest":
             mujoco.mj_resetDataKeyframe(self.model, self.data, self._home)
         else:

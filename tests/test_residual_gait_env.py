@@ -258,7 +258,7 @@ def test_servo_targets_are_nominal_plus_residual():
     task.reset(seed=0)
     row, tick = task._nominal.row(0), task._nominal.at(0)
     act, _, status = _servo_targets(task, row, action)
-    hip, ankles = task._nominal.task_space(0)
+    hip, ankles = row[[nominal.BODY_X, nominal.BODY_Z]], row[nominal.ANKLES : nominal.ANKLES + 4].reshape(2, 2)
     target_hip = (hip[0] + 0.03 * action[0], hip[1] + 0.03 * action[1])
     for foot in range(2):
         ankle = (ankles[foot, 0] + 0.03 * action[2 + 2 * foot], ankles[foot, 1] + 0.03 * action[3 + 2 * foot])
