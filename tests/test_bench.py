@@ -31,5 +31,5 @@ def test_full_bench_quick_mode():
     """resgait bench --quick: every key of the issue, PPO on both envs."""
     result = run_bench(quick=True)
     for key in ("mj_step_us", "env_step_us", "env_efficiency", "replan_us", "replan_per_mj_step", "traj_eval_us",
-                "ppo_fps", "vec_scaling", "walker2d_env_efficiency"):  # fmt: skip
+                "ppo_fps", "vec_scaling", "walker2d_env_efficiency", "kernel_compile_s"):  # fmt: skip
         assert key in result

@@ -8,6 +8,8 @@ against PPO on Gymnasium's Walker2d-v5 with the same settings.
 
 from __future__ import annotations
 
+import subprocess
+import sys
 import time
 from collections.abc import Callable
 from typing import Any
@@ -385,6 +387,21 @@ def _vec_scaling(steps: int = 2000) -> dict[str, float]:
     return out
 
 
+_FIRST_RESET = """
+import time
+from envs.residual_gait import ResidualGaitEnv
+env = ResidualGaitEnv(scenario="paper-40-0.8")
+start = time.perf_counter(); env.reset(seed=0); first = time.perf_counter() - start
+start = time.perf_counter(); env.reset(seed=0); print(first - (time.perf_counter() - start))
+"""
+
+
+def kernel_compile_s() -> float:
+    """What the first reset of a fresh process costs over a second one [s]: compiling ``envs.step_kernels``."""
+    done = subprocess.run([sys.executable, "-c", _FIRST_RESET], capture_output=True, text=True, check=True)
+    return float(done.stdout.split()[-1])
+
+
 def run_bench(quick: bool = False) -> dict[str, Any]:
     """Every measurement; ``quick`` shortens the PPO runs (for tests)."""
     results: dict[str, Any] = bench_env(steps=500 if quick else 2000)
@@ -399,6 +416,7 @@ def run_bench(quick: bool = False) -> dict[str, Any]:
     results.update(bench_ppo(timesteps=2048 if quick else 8192, pairs=1 if quick else 3))
     results["vec_scaling"] = _vec_scaling(500 if quick else 2000)
     results.update(bench_walker2d(500 if quick else 3000))
+    results["kernel_compile_s"] = kernel_compile_s()
     return results
 
 
