@@ -13,9 +13,9 @@
 The formulas are the ones the env's class docstring documents; each block
 below names the part it implements. Everything is plain loops over small
 float64 arrays, the arrays are laid out by the index constants of this module
-and of :mod:`envs.nominal`, and nothing allocates. The same work in Python
-took about 25 us per step, next to 80-90 us of physics; compiled it takes
-about 3 us (``resgait bench``).
+and of :mod:`envs.nominal`, and nothing allocates. Compiled, the two calls
+take about 2.5 us per step next to 80-90 us of physics (``resgait bench``:
+``breakdown_action_servos_us`` and ``breakdown_measure_us``).
 
 The functions compile on first use, about 2 s once per process. They are
 deliberately not cached on disk: numba's cache only notices edits to this
