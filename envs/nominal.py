@@ -39,7 +39,8 @@ N_JOINT_VALUES = 18
 
 leg_ik = numba.njit(planar_leg_ik)
 """pattern.kinematics.planar_leg_ik, compiled."""
-_leg_ik_rates = numba.njit(leg_ik_rates)
+leg_ik_rates_compiled = numba.njit(leg_ik_rates)
+"""pattern.kinematics.leg_ik_rates, compiled."""
 
 
 @numba.njit
@@ -55,7 +56,7 @@ def tick_joints(row: np.ndarray, thigh: float, shank: float, feedforward: np.nda
         if math.isnan(hip):
             return False
         rel_x = row[ANKLE_RATES + 2 * foot] - row[BODY_XD]  # the hip moves horizontally
-        rates = _leg_ik_rates(hip, knee, rel_x, row[ANKLE_RATES + 2 * foot + 1], thigh, shank)
+        rates = leg_ik_rates_compiled(hip, knee, rel_x, row[ANKLE_RATES + 2 * foot + 1], thigh, shank)
         joints[Q + 3 * foot], joints[Q + 3 * foot + 1], joints[Q + 3 * foot + 2] = hip, knee, ankle
         joints[QD + 3 * foot], joints[QD + 3 * foot + 1], joints[QD + 3 * foot + 2] = rates
     for i in range(6):

@@ -15,6 +15,7 @@ from envs.contact import MAX_CONTACTS, ContactSensorLayout
 from envs.mjcf import ActuatorGains, load_model
 from envs.nominal import N_JOINT_VALUES, STEP, NominalTick, NominalTrajectory
 from envs.observation import OBS_LAYOUT, OBS_SIZE, OBS_SLICES
+from envs.plan_kernels import compiled_corrector
 from envs.random_walk import sample_walk
 from envs.step_kernels import OUT_COMMANDED_SPEED, OUT_DOUBLE_SUPPORT, OUT_PHASE, OUT_STEP, OUT_SUPPORT_PROGRESS
 from pattern.errors import InvalidParameterError, require_range
@@ -22,6 +23,7 @@ from pattern.generator import STARTS, WalkingPatternGenerator
 from pattern.joints import joint_targets
 from pattern.models import MODEL_NAMES
 from pattern.params import GaitParams, RobotParams, StepCommand
+from pattern.plan_correction import CORRECTIONS
 from pattern.scenarios import PAPER_SCENARIOS
 
 __all__ = ["OBS_LAYOUT", "OBS_SIZE", "OBS_SLICES", "REWARD_TERMS", "TERMINATION_REASONS", "ResidualGaitEnv"]
@@ -152,6 +154,7 @@ class ResidualGaitEnv(gym.Env):
     |---|---|---|
     | model | "proposed" | CoM model of the planner: "one_mass", "three_mass", "proposed" |
     | scenario | "random" | "random" (``envs.random_walk``), a paper name ("paper-40-0.8", ...), or steps |
+    | plan_correction | "none" | "none", or "multibody": each replan corrected by its multibody ZMP (see below) |
     | start | "walking" | "walking" or "rest" |
     | rest_duration | 0.5 | standing time before a rest start [s] |
     | action_mode | "joint" | "joint" or "task" (see Action Space) |
@@ -181,6 +184,7 @@ class ResidualGaitEnv(gym.Env):
         self,
         model: str = "proposed",
         scenario: str | Sequence[StepCommand | Sequence[float]] = "random",
+        plan_correction: str = "none",
         start: str = "walking",
         rest_duration: float = 0.5,
         action_mode: str = "joint",
@@ -208,6 +212,10 @@ class ResidualGaitEnv(gym.Env):
             raise InvalidParameterError(f"model={model!r} is unknown; valid models are {', '.join(MODEL_NAMES)}")
         if start not in STARTS:
             raise InvalidParameterError(f"start={start!r} is unknown; valid starts are {', '.join(STARTS)}")
+        if plan_correction not in CORRECTIONS:
+            raise InvalidParameterError(
+                f"plan_correction={plan_correction!r} is unknown; valid values are {', '.join(CORRECTIONS)}"
+            )
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise InvalidParameterError(f"render_mode={render_mode!r} is unknown; valid modes are human, rgb_array")
         if not isinstance(frame_skip, (int, np.integer)) or not 1 <= frame_skip <= 100:
@@ -233,6 +241,8 @@ class ResidualGaitEnv(gym.Env):
         self.robot = RobotParams()
         self.gait = GaitParams()
         self.planner_model = model
+        self.plan_correction = plan_correction
+        self._corrector = compiled_corrector(self.robot, self.gait) if plan_correction == "multibody" else None
         self.start = start
         self.rest_duration = float(rest_duration) if start == "rest" else 0.0
         self.action_mode = action_mode
@@ -329,6 +339,7 @@ class ResidualGaitEnv(gym.Env):
         return WalkingPatternGenerator(
             self.robot, self.planner_model, steps, gait=self.gait, start=self.start,
             initial_step_length=initial, rest_duration=self.rest_duration,
+            plan_correction=self._corrector or "none",
         )  # fmt: skip
 
     def _ids(self) -> None:

@@ -20,6 +20,11 @@ Starts.
   the last footprint behind the stance foot is ``initial_step_length`` back.
 * ``"rest"``: both ankles at x = 0 and the CoM at rest above them; the robot
   stands for ``rest_duration`` and then takes the commanded steps.
+
+Plan correction. With ``plan_correction="multibody"`` every replan is
+corrected by its own multibody ZMP (:mod:`pattern.plan_correction`): the
+committed step is then the corrected one, and the next replan starts from its
+end state.
 """
 
 from __future__ import annotations
@@ -31,13 +36,16 @@ from dataclasses import dataclass, fields
 import numpy as np
 
 from pattern.errors import InvalidParameterError, require_range
-from pattern.horizon import N_INPUTS, HorizonGains, horizon_gains
+from pattern.horizon import N_INPUTS, HorizonGains, com_state, horizon_gains
 from pattern.models import CoMModel, make_model
 from pattern.params import GaitParams, RobotParams, StepCommand
-from pattern.polynomial import evaluation_rows
+from pattern.plan_correction import CORRECTIONS, PlanCorrector
 from pattern.swing import swing_profiles, swing_states
 
 STARTS = ("walking", "rest")
+PERIODIC_CORRECTED_STEPS = 5
+"""Steps of the corrected step map walked to find a corrected walk's periodic start state (it contracts about
+10-fold per step)."""
 RIGHT, LEFT = 0, 1
 """Foot indices in every (..., 2) ankle array."""
 
@@ -57,6 +65,8 @@ class StepPlan:
         durations: the 3 interval durations [s].
         time_constant: T [1/s].
         end_state: CoM x [m], xdot [m/s] and planned ZMP [m] at the step's end.
+        correction_rms: with a plan correction, the horizon's multibody ZMP error at the correction's nodes [m],
+            before and after each pass (:class:`pattern.plan_correction.Correction`); empty without.
     """
 
     index: int
@@ -69,6 +79,7 @@ class StepPlan:
     durations: tuple[float, float, float]
     time_constant: float
     end_state: tuple[float, float, float]
+    correction_rms: tuple[float, ...] = ()
 
     @property
     def end_time(self) -> float:
@@ -127,6 +138,8 @@ class WalkingPatternGenerator:
         initial_step_length: step length of the walk already under way for
             ``start="walking"`` [m], in [0, 0.6]; defaults to the first command's.
         rest_duration: standing time before the first step for ``start="rest"`` [s], >= 0.
+        plan_correction: ``"none"`` (the reduced model's plan), ``"multibody"`` (corrected by its multibody ZMP,
+            :mod:`pattern.plan_correction`), or a :class:`~pattern.plan_correction.PlanCorrector`.
 
     Raises:
         ValueError: an argument is out of range; the message names it.
@@ -141,10 +154,12 @@ class WalkingPatternGenerator:
         start: str = "walking",
         initial_step_length: float | None = None,
         rest_duration: float = 0.0,
+        plan_correction: str | PlanCorrector = "none",
     ) -> None:
         self.robot = robot
         self.gait = gait or GaitParams()
         self.model = model if isinstance(model, CoMModel) else make_model(model, robot)
+        self.corrector = self._make_corrector(plan_correction)
         if start not in STARTS:
             raise InvalidParameterError(f"start={start!r} is unknown; valid starts are {', '.join(STARTS)}")
         if len(steps) == 0:
@@ -170,6 +185,15 @@ class WalkingPatternGenerator:
             x0, v0 = 0.0, 0.0
             self._time0 = rest_duration
         self._initial_state = (x0, v0, 0.0)
+
+    def _make_corrector(self, plan_correction: str | PlanCorrector) -> PlanCorrector | None:
+        if isinstance(plan_correction, PlanCorrector):
+            return plan_correction
+        if plan_correction not in CORRECTIONS:
+            raise InvalidParameterError(
+                f"plan_correction={plan_correction!r} is unknown; valid values are {', '.join(CORRECTIONS)}"
+            )
+        return PlanCorrector(self.robot, self.gait) if plan_correction == "multibody" else None
 
     # ----------------------------------------------------------------- commands
     @property
@@ -252,6 +276,12 @@ class WalkingPatternGenerator:
         transition = gains.step_end[:2, :2]
         offset = gains.step_end[:2, 3:] @ feet - (command.length, 0.0)  # the initial ZMP input is 0
         x, v = np.linalg.solve(np.eye(2) - transition, offset)
+        if self.corrector is not None:
+            # The corrected step map is not linear: walk it from the plain fixed point until it settles.
+            for _ in range(PERIODIC_CORRECTED_STEPS):
+                s = np.concatenate([[x, v, 0.0], feet])
+                end = gains.step_end @ s + gains.step_end_forcing @ self.corrector(gains, s).forcing
+                x, v = end[0] - command.length, end[1]
         return float(x), float(v)
 
     def plan(self, k: int) -> StepPlan:
@@ -267,6 +297,13 @@ class WalkingPatternGenerator:
             gains = self._gains(j)
             s = self._inputs(j, x0, v0, zmp0)
             start = self._time0 if j == 0 else self._plans[-1].end_time
+            com, zmp, end = gains.com[:3] @ s, gains.zmp[:3] @ s, gains.step_end @ s
+            history: tuple[float, ...] = ()
+            if self.corrector is not None:
+                correction = self.corrector(gains, s)
+                r, history = correction.forcing, correction.rms_history
+                com, zmp = com + gains.com_forcing[:3] @ r, zmp + gains.zmp_forcing[:3] @ r
+                end = end + gains.step_end_forcing @ r
             self._plan_starts.append(start)
             self._plans.append(
                 StepPlan(
@@ -275,11 +312,12 @@ class WalkingPatternGenerator:
                     command=self.command(j),
                     footprints=(self._footprint(j - 1), self._footprint(j), self._footprint(j + 1)),
                     stance=j % 2,
-                    com=gains.com[:3] @ s,
-                    zmp=gains.zmp[:3] @ s,
+                    com=com,
+                    zmp=zmp,
                     durations=gains.durations[:3],  # type: ignore[arg-type]
                     time_constant=gains.time_constant,
-                    end_state=tuple((gains.step_end @ s).tolist()),  # type: ignore[arg-type]
+                    end_state=tuple(end.tolist()),  # type: ignore[arg-type]
+                    correction_rms=history,
                 )
             )
         return self._plans[k]
@@ -324,7 +362,7 @@ class WalkingPatternGenerator:
         ss1, ds1 = plan.durations[:2]
         interval = np.searchsorted((ss1, ss1 + ds1), tau, side="right")  # 0, 1, 2; before 0 and after the end clamp
         local = tau - np.array((0.0, ss1, ss1 + ds1))[interval]
-        x, xd, xdd = _com_state(plan.com[interval], plan.time_constant, local)
+        x, xd, xdd = com_state(plan.com[interval], plan.time_constant, local)
         zmp = plan.zmp[interval]
         # Ankles: stance fixed; swing moves over SS and is down at f_(k+1) in DS.
         # feet[:, i, foot]: (x, xd, xdd, z, zd, zdd) of each foot.
@@ -351,19 +389,6 @@ class WalkingPatternGenerator:
             rear=np.full(n, stance),
             front=np.where(ds, nxt, stance),
         )
-
-
-def _com_state(coef: np.ndarray, big_t: float, tau: np.ndarray | float) -> np.ndarray:
-    """CoM [x, xdot, xddot] from rows [V, W, p0..p5] at local time ``tau``; shape (3, ...)."""
-    coef = np.asarray(coef)
-    tau = np.asarray(tau, dtype=float)
-    grow = coef[..., 0] * np.exp(big_t * tau)
-    decay = coef[..., 1] * np.exp(-big_t * tau)
-    state = np.einsum("...ij,...j->i...", evaluation_rows(tau), coef[..., 2:])  # polynomial part
-    state[0] += grow + decay
-    state[1] += big_t * (grow - decay)
-    state[2] += big_t**2 * (grow + decay)
-    return state
 
 
 def _standing_sample(t: np.ndarray, foot_x: float, hip_height: float, ankle_height: float) -> GaitSample:

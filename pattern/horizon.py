@@ -25,6 +25,15 @@ So for given interval durations and model, the whole solution is one fixed
 matrix times ``s``. :func:`horizon_gains` builds that matrix once (it solves
 the 18 x 18 system for the 8 unit inputs) and caches it; a replan is then a
 single small matrix-vector product.
+
+Forcing. The same solve also gives the plan's response to an extra term
+``r_j(tau)`` added to the model's ZMP in each interval j,
+``zmp = B x - A xddot + q(feet) + r_j(tau)``, with each ``r_j`` a polynomial
+of degree 5 in the interval's local time. The plan stays linear:
+``com[j] @ s + com_forcing[j] @ r`` with ``r`` the 7 x 6 coefficients
+flattened (:data:`N_FORCING`). :mod:`pattern.plan_correction` uses it to put
+the multibody ZMP error into the plan; with ``r = 0`` the plan is the
+reduced model's.
 """
 
 from __future__ import annotations
@@ -43,6 +52,9 @@ N_UNKNOWNS = 18
 N_INPUTS = 8
 X0, V0, ZMP0, F_PREV, F_STANCE, F_NEXT, F_NEXT2, F_NEXT3 = range(N_INPUTS)
 """Indices into the input vector ``s``."""
+N_FORCING = N_INTERVALS * N_COEF
+"""Length of the forcing vector ``r``: interval j's polynomial coefficients are ``r[6 j : 6 j + 6]``."""
+_N_ALL = N_INPUTS + N_FORCING
 
 _D = derivative_matrix()
 _D2 = _D @ _D
@@ -62,6 +74,9 @@ class HorizonGains:
         step_end: shape (3, 8). ``step_end @ s`` is the CoM position [m],
             velocity [m/s] and planned ZMP [m] at the end of the committed
             step (end of DS1): the next replan's initial state.
+        com_forcing, zmp_forcing, step_end_forcing: shapes (7, 8, 42),
+            (7, 2, 42) and (3, 42): the same maps from the forcing vector
+            ``r`` [m] (see the module docstring), added to the maps of ``s``.
     """
 
     durations: tuple[float, ...]
@@ -69,12 +84,20 @@ class HorizonGains:
     com: np.ndarray
     zmp: np.ndarray
     step_end: np.ndarray
+    com_forcing: np.ndarray
+    zmp_forcing: np.ndarray
+    step_end_forcing: np.ndarray
 
 
 def _unit(index: int, n: int = N_INPUTS) -> np.ndarray:
     row = np.zeros(n)
     row[index] = 1.0
     return row
+
+
+def _padded(row: np.ndarray) -> np.ndarray:
+    """A map of ``s`` (last axis 8) extended with zero columns for the forcing ``r``."""
+    return np.concatenate([row, np.zeros(row.shape[:-1] + (N_FORCING,))], axis=-1)
 
 
 def _constant(index: int) -> np.ndarray:
@@ -113,6 +136,19 @@ def _intervals(single: tuple[float, float, float], double: tuple[float, float, f
     ]
 
 
+def com_state(coef: np.ndarray, big_t: float, tau: np.ndarray | float) -> np.ndarray:
+    """CoM [x, xdot, xddot] from rows [V, W, p0..p5] at local time ``tau``; shape (3, ...)."""
+    coef = np.asarray(coef)
+    tau = np.asarray(tau, dtype=float)
+    grow = coef[..., 0] * np.exp(big_t * tau)
+    decay = coef[..., 1] * np.exp(-big_t * tau)
+    state = np.einsum("...ij,...j->i...", evaluation_rows(tau), coef[..., 2:])  # polynomial part
+    state[0] += grow + decay
+    state[1] += big_t * (grow - decay)
+    state[2] += big_t**2 * (grow + decay)
+    return state
+
+
 def particular_operator(model: CoMModel) -> np.ndarray:
     """Matrix P with ``p = P r`` solving ``A p'' - B p = r`` for polynomial ``r``.
 
@@ -145,13 +181,15 @@ def horizon_gains(
     intervals = _intervals(single, double)
     zmp_unknown = N_INTERVALS * 2  # u[14:18] = ZMP offset, slope of SS1a then SS1b
 
-    # Particular solution of each interval: p_j = p_s[j] @ s + p_u[j] @ u.
+    # Particular solution of each interval: p_j = p_s[j] @ [s, r] + p_u[j] @ u.
     p_s, p_u = [], []
     for j, (_, feet, zmp) in enumerate(intervals):
         forcing = model.alpha * feet + model.gamma * (_D2 @ feet)
         if zmp is not None:
             forcing = forcing - zmp
-        p_s.append(p_op @ forcing)
+        extra = np.zeros((N_COEF, N_FORCING))
+        extra[:, N_COEF * j : N_COEF * (j + 1)] = np.eye(N_COEF)  # r_j adds to the model's ZMP, so to q
+        p_s.append(p_op @ np.concatenate([forcing, extra], axis=1))
         pu = np.zeros((N_COEF, N_UNKNOWNS))
         if zmp is None:
             pu[:, zmp_unknown + 2 * j] = -p_op[:, 0]  # -P applied to the unit offset
@@ -174,19 +212,19 @@ def horizon_gains(
         rows_s.append(s_row)
 
     half = single[0] / 2
-    add(_unit(zmp_unknown, N_UNKNOWNS), _unit(ZMP0))  # ZMP(t0) = zmp0
+    add(_unit(zmp_unknown, N_UNKNOWNS), _unit(ZMP0, _N_ALL))  # ZMP(t0) = zmp0
     add(  # offset_a + slope_a * half = offset_b
         _unit(zmp_unknown, N_UNKNOWNS) + half * _unit(zmp_unknown + 1, N_UNKNOWNS) - _unit(zmp_unknown + 2, N_UNKNOWNS),
-        np.zeros(N_INPUTS),
+        np.zeros(_N_ALL),
     )
     add(  # offset_b + slope_b * half = stance ankle
-        _unit(zmp_unknown + 2, N_UNKNOWNS) + half * _unit(zmp_unknown + 3, N_UNKNOWNS), _unit(F_STANCE)
+        _unit(zmp_unknown + 2, N_UNKNOWNS) + half * _unit(zmp_unknown + 3, N_UNKNOWNS), _unit(F_STANCE, _N_ALL)
     )
     u0, s0 = state_rows(0, 0.0)
-    add(u0[0], s0[0] + _unit(X0))
-    add(u0[1], s0[1] + _unit(V0))
+    add(u0[0], s0[0] + _unit(X0, _N_ALL))
+    add(u0[1], s0[1] + _unit(V0, _N_ALL))
     u_end, s_end = state_rows(N_INTERVALS - 1, intervals[-1][0])
-    add(u_end[0], s_end[0] + 0.5 * (_unit(F_NEXT2) + _unit(F_NEXT3)))
+    add(u_end[0], s_end[0] + 0.5 * (_unit(F_NEXT2, _N_ALL) + _unit(F_NEXT3, _N_ALL)))
     for j in range(N_INTERVALS - 1):
         u_a, s_a = state_rows(j, intervals[j][0])
         u_b, s_b = state_rows(j + 1, 0.0)
@@ -195,17 +233,17 @@ def horizon_gains(
 
     system = np.array(rows_u)
     assert system.shape == (N_UNKNOWNS, N_UNKNOWNS)
-    unknowns = np.linalg.solve(system, np.array(rows_s))  # (18, 8): u = unknowns @ s
+    unknowns = np.linalg.solve(system, np.array(rows_s))  # (18, 8 + 42): u = unknowns @ [s, r]
 
-    com = np.zeros((N_INTERVALS, 2 + N_COEF, N_INPUTS))
-    zmp_gain = np.zeros((N_INTERVALS, 2, N_INPUTS))
+    com = np.zeros((N_INTERVALS, 2 + N_COEF, _N_ALL))
+    zmp_gain = np.zeros((N_INTERVALS, 2, _N_ALL))
     for j, (_, _, zmp) in enumerate(intervals):
         com[j, :2] = unknowns[2 * j : 2 * j + 2]
         com[j, 2:] = p_s[j] + p_u[j] @ unknowns
         if zmp is None:
             zmp_gain[j] = unknowns[zmp_unknown + 2 * j : zmp_unknown + 2 * j + 2]
         else:
-            zmp_gain[j] = zmp[:2]
+            zmp_gain[j] = _padded(zmp[:2])
     durations = tuple(float(d) for d, _, _ in intervals)
     ds1 = durations[2]
     grow, decay = np.exp(big_t * ds1), np.exp(-big_t * ds1)
@@ -213,6 +251,9 @@ def horizon_gains(
     x_row = np.concatenate([[grow, decay], poly[0]])
     v_row = np.concatenate([[big_t * grow, -big_t * decay], poly[1]])
     step_end = np.stack([x_row @ com[2], v_row @ com[2], zmp_gain[2, 0] + ds1 * zmp_gain[2, 1]])
-    for array in (com, zmp_gain, step_end):
-        array.setflags(write=False)
-    return HorizonGains(durations, big_t, com, zmp_gain, step_end)
+    parts = [(a[..., :N_INPUTS].copy(), a[..., N_INPUTS:].copy()) for a in (com, zmp_gain, step_end)]
+    for pair in parts:
+        for array in pair:
+            array.setflags(write=False)
+    (com_s, com_r), (zmp_s, zmp_r), (end_s, end_r) = parts
+    return HorizonGains(durations, big_t, com_s, zmp_s, end_s, com_r, zmp_r, end_r)

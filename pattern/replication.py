@@ -15,6 +15,7 @@ from pattern.generator import WalkingPatternGenerator
 from pattern.joints import joint_targets
 from pattern.multibody_zmp import multibody_zmp
 from pattern.params import GaitParams, RobotParams
+from pattern.plan_correction import PlanCorrector
 from pattern.scenarios import Scenario
 
 SAMPLE_PERIOD = 1e-3
@@ -65,13 +66,19 @@ class ZmpComparison:
 
 
 def compare_zmp(
-    scenario: Scenario, model: str, robot: RobotParams | None = None, gait: GaitParams | None = None
+    scenario: Scenario,
+    model: str,
+    robot: RobotParams | None = None,
+    gait: GaitParams | None = None,
+    plan_correction: str | PlanCorrector = "none",
 ) -> ZmpComparison:
-    """Plan ``scenario`` with ``model`` and compare the planned with the multibody ZMP."""
+    """Plan ``scenario`` with ``model`` (and ``plan_correction``, see :class:`WalkingPatternGenerator`) and compare
+    the planned with the multibody ZMP."""
     robot = robot or RobotParams()
     generator = WalkingPatternGenerator(
-        robot, model, scenario.steps, gait=gait, initial_step_length=scenario.initial_step_length
-    )
+        robot, model, scenario.steps, gait=gait, initial_step_length=scenario.initial_step_length,
+        plan_correction=plan_correction,
+    )  # fmt: skip
     # Sample one period beyond each end so the finite differences are central inside the window.
     n = int(round((scenario.duration - scenario.window_start) / SAMPLE_PERIOD)) + 1
     times = scenario.window_start + SAMPLE_PERIOD * np.arange(-2, n + 2)

@@ -3,8 +3,7 @@
 import numpy as np
 import pytest
 
-from pattern.generator import _com_state
-from pattern.horizon import N_INTERVALS, horizon_gains, particular_operator
+from pattern.horizon import N_INTERVALS, com_state, horizon_gains, particular_operator
 from pattern.models import MODEL_NAMES, make_model
 from pattern.params import RobotParams
 from pattern.polynomial import derivative_matrix
@@ -37,18 +36,18 @@ def test_all_18_conditions_hold(name):
     gains, coef, zmp = _plan(name)
     big_t = gains.time_constant
     x0, v0, zmp0 = INPUTS[:3]
-    start = _com_state(coef[0], big_t, 0.0)
+    start = com_state(coef[0], big_t, 0.0)
     assert start[0] == pytest.approx(x0)
     assert start[1] == pytest.approx(v0)
-    end = _com_state(coef[-1], big_t, gains.durations[-1])
+    end = com_state(coef[-1], big_t, gains.durations[-1])
     assert end[0] == pytest.approx(0.5 * (INPUTS[6] + INPUTS[7]))
     half = gains.durations[0]
     assert zmp[0, 0] == pytest.approx(zmp0)
     assert zmp[0, 0] + zmp[0, 1] * half == pytest.approx(zmp[1, 0])
     assert zmp[1, 0] + zmp[1, 1] * half == pytest.approx(INPUTS[4])  # ends at the stance ankle
     for j in range(N_INTERVALS - 1):
-        left = _com_state(coef[j], big_t, gains.durations[j])
-        right = _com_state(coef[j + 1], big_t, 0.0)
+        left = com_state(coef[j], big_t, gains.durations[j])
+        right = com_state(coef[j + 1], big_t, 0.0)
         np.testing.assert_allclose(left[:2], right[:2], atol=1e-9, err_msg=f"boundary {j}")
 
 
@@ -75,7 +74,7 @@ def test_translation_invariance():
     shifted = INPUTS + np.array([1.0, 0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0])
     coef2 = gains.com @ shifted
     tau = np.linspace(0, gains.durations[3], 5)
-    a = _com_state(coef[3], gains.time_constant, tau)
-    b = _com_state(coef2[3], gains.time_constant, tau)
+    a = com_state(coef[3], gains.time_constant, tau)
+    b = com_state(coef2[3], gains.time_constant, tau)
     np.testing.assert_allclose(b[0] - a[0], 1.0, atol=1e-9)
     np.testing.assert_allclose(b[1:], a[1:], atol=1e-9)

@@ -1,0 +1,295 @@
+"""Plans corrected by their own multibody ZMP: the feed-forward fix of the reduced models' error (METHOD.md §8).
+
+The reduced models leave an error ``e(t) = ZMP_multibody(plan) - ZMP_designed``
+(the swing leg's vertical acceleration, the bent-knee legs' CoM). Kajita et
+al. (2003) remove it with a second preview stage driven by the multibody ZMP;
+Takanishi's compensation repeats that until the error stops falling. This
+module does the same inside the receding horizon, in closed form.
+
+Correction. Each replan adds the error to the model as a forcing: in each of
+the horizon's 7 intervals the model's ZMP gets a polynomial ``r_j(tau)``
+(degree 5, :mod:`pattern.horizon`), so the planner solves
+``B x - A xddot + q(feet) + r = zmp_designed`` under its own 18 conditions.
+The body correction ``dx`` therefore solves ``B dx - A d2x = -dr``: the
+model's LIPM with the error as its input (for the one-mass model
+``dx - (z/g) d2x = -e``). The corrected body keeps the closed form, starts
+from the walk's current state, so position and velocity stay continuous
+across replans, and ends at the same X_GF. It works with every reduced model:
+each uses its own A and B.
+
+Iteration. ``r`` starts at 0. Each pass evaluates the horizon's multibody ZMP
+at :data:`NODES` Chebyshev nodes per interval (:func:`node_errors`: the
+planner's IK, then link accelerations in closed form from the body and ankle
+accelerations) and adds the least-squares degree-5 fit of the remaining error,
+interval by interval, to ``r``. It stops after ``iterations`` passes, or as
+soon as a pass does not lower the RMS error at the nodes (that pass is undone).
+
+Readings chosen: the multibody model is the planner's own
+:class:`~pattern.params.RobotParams` (the numbers that also generate the
+MuJoCo model); the designed ZMP of the first single support, which the
+horizon leaves free, is the one the corrected plan solves for.
+
+:func:`node_errors` is plain loops over floats, so numba compiles this same
+function for the env (``envs.plan_kernels``); here it runs as Python.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+
+from pattern.errors import InvalidParameterError, UnreachableError, require_range
+from pattern.horizon import N_FORCING, N_INTERVALS, HorizonGains
+from pattern.kinematics import leg_ik_rates, planar_leg_ik
+from pattern.params import GRAVITY, GaitParams, RobotParams
+from pattern.polynomial import N_COEF, evaluation_rows
+from pattern.swing import swing_profiles
+
+CORRECTIONS = ("none", "multibody")
+"""Accepted ``plan_correction`` names: the reduced model's plan, or that plan corrected by its multibody ZMP."""
+NODES = 8
+"""Chebyshev nodes per interval at which the error is evaluated and fitted."""
+DEFAULT_ITERATIONS = 2
+"""Correction passes per replan, at most. The error at the nodes falls about 9x in the first pass and 1.7x in the
+second; a third gains under 1 % (``resgait replicate`` prints the kinematic error for 1, 2 and 3 passes)."""
+MAX_ITERATIONS = 10
+
+# Interval j of the horizon: the stance foot's footprint, and the other foot's lift-off and touchdown footprints
+# (indices into the five footprints f_prev, f_stance, f_next, f_next2, f_next3). In double support the other foot
+# is down at its touchdown footprint.
+_STANCE = (1, 1, 1, 2, 2, 3, 3)
+_LIFT_OFF = (0, 0, 2, 1, 3, 2, 4)
+_TOUCHDOWN = (2, 2, 2, 3, 3, 4, 4)
+_SINGLE = (True, True, False, True, False, True, False)
+
+# Layout of the robot vector of node_errors.
+(THIGH, SHANK, ANKLE_HEIGHT, HIP_HEIGHT, SWING_RISE, BODY_MASS, THIGH_MASS, SHANK_MASS, FOOT_MASS, THIGH_INERTIA,
+ SHANK_INERTIA, THIGH_COM, SHANK_COM, FOOT_COM_FORWARD, TORSO_COM_ABOVE_HIP, G) = range(16)  # fmt: skip
+N_ROBOT = 16
+
+
+def robot_vector(robot: RobotParams, gait: GaitParams) -> np.ndarray:
+    """The robot and swing constants in the layout :func:`node_errors` reads."""
+    values = np.zeros(N_ROBOT)
+    values[[THIGH, SHANK, ANKLE_HEIGHT, HIP_HEIGHT, SWING_RISE]] = (
+        robot.thigh_length, robot.shank_length, robot.ankle_height, robot.hip_height,
+        gait.swing_height - robot.ankle_height,
+    )  # fmt: skip
+    values[[BODY_MASS, THIGH_MASS, SHANK_MASS, FOOT_MASS, THIGH_INERTIA, SHANK_INERTIA]] = (
+        robot.body_mass, robot.thigh_mass, robot.shank_mass, robot.foot_mass, robot.thigh_inertia, robot.shank_inertia,
+    )  # fmt: skip
+    values[[THIGH_COM, SHANK_COM, FOOT_COM_FORWARD, TORSO_COM_ABOVE_HIP, G]] = (
+        robot.thigh_com_fraction * robot.thigh_length, robot.shank_com_fraction * robot.shank_length,
+        robot.foot_com_forward, robot.torso_com_above_hip, GRAVITY,
+    )  # fmt: skip
+    values.setflags(write=False)
+    return values
+
+
+@dataclass(frozen=True)
+class Nodes:
+    """Where one horizon's error is evaluated, for one set of interval durations (cached by :func:`nodes`).
+
+    Attributes:
+        interval: (n,) interval index of each node.
+        tau: (n,) local time in the interval [s].
+        basis: (n, 3, 8) rows giving body x, xdot, xddot from an interval's ``[V, W, p0..p5]``.
+        swing: (n, 6) the other foot's blend and lift with their time derivatives (``pattern.swing.swing_profiles``);
+            in double support the foot is down (blend 1, lift 0).
+        feet: (n, 3) footprint indices of the stance foot and of the other foot's lift-off and touchdown.
+        fit: (42, n) the least-squares degree-5 fit of node values, interval by interval, as forcing ``r``.
+    """
+
+    interval: np.ndarray
+    tau: np.ndarray
+    basis: np.ndarray
+    swing: np.ndarray
+    feet: np.ndarray
+    fit: np.ndarray
+
+
+@lru_cache(maxsize=256)
+def nodes(durations: tuple[float, ...], time_constant: float) -> Nodes:
+    """The :class:`Nodes` of a horizon with these 7 interval durations [s] and model time constant [1/s]."""
+    unit = 0.5 * (1.0 - np.cos(np.pi * (np.arange(NODES) + 0.5) / NODES))  # Chebyshev nodes on [0, 1]
+    interval = np.repeat(np.arange(N_INTERVALS), NODES)
+    tau = np.concatenate([d * unit for d in durations])
+    grow, decay = np.exp(time_constant * tau), np.exp(-time_constant * tau)
+    basis = np.zeros((tau.size, 3, 2 + N_COEF))
+    basis[:, :, 0] = grow[:, None] * time_constant ** np.arange(3)
+    basis[:, :, 1] = decay[:, None] * (-time_constant) ** np.arange(3)
+    basis[:, :, 2:] = evaluation_rows(tau)
+    swing = np.zeros((tau.size, 6))
+    swing[:, 0] = 1.0  # double support: the other foot is down at its touchdown footprint
+    t_ss = durations[0] + durations[1]
+    lift_off = (0.0, durations[0], None, 0.0, None, 0.0, None)  # time since lift-off at each interval's start
+    steps = (t_ss, t_ss, None, durations[3], None, durations[5], None)
+    for j in range(N_INTERVALS):
+        if _SINGLE[j]:
+            rows = interval == j
+            swing[rows] = swing_profiles(tau[rows] + lift_off[j], steps[j])  # type: ignore[operator, arg-type]
+    feet = np.stack([np.array(index)[interval] for index in (_STANCE, _LIFT_OFF, _TOUCHDOWN)], axis=-1)
+    fit = np.zeros((N_FORCING, tau.size))
+    for j, d in enumerate(durations):
+        vander = (d * unit)[:, None] ** np.arange(N_COEF)
+        fit[N_COEF * j : N_COEF * (j + 1), NODES * j : NODES * (j + 1)] = np.linalg.pinv(vander)
+    for array in (interval, tau, basis, swing, feet, fit):
+        array.setflags(write=False)
+    return Nodes(interval, tau, basis, swing, feet, fit)
+
+
+def node_errors(interval: np.ndarray, tau: np.ndarray, basis: np.ndarray, swing: np.ndarray, feet: np.ndarray,
+                com: np.ndarray, zmp: np.ndarray, footprints: np.ndarray, robot: np.ndarray, out: np.ndarray,
+                ik: Callable = planar_leg_ik, rates: Callable = leg_ik_rates) -> bool:  # fmt: skip
+    """Multibody minus designed ZMP [m] at each node into ``out`` (n,); False if an ankle is out of reach.
+
+    Args:
+        interval, tau, basis, swing, feet: the fields of :class:`Nodes`.
+        com: (7, 8) the plan's ``[V, W, p0..p5]`` per interval.
+        zmp: (7, 2) the plan's designed ZMP ``[offset, slope]`` per interval [m], [m/s].
+        footprints: (5,) ankle x of f_prev, f_stance, f_next, f_next2, f_next3 [m].
+        robot: :func:`robot_vector`.
+        out: (n,) written.
+        ik, rates: :func:`pattern.kinematics.planar_leg_ik` and :func:`~pattern.kinematics.leg_ik_rates`, or their
+            compiled versions.
+
+    The body is upright at constant height and the feet are flat, so only the thigh and shank pitch. With
+    ``d`` the ankle relative to the hip and ``d = l1 u(phi_t) + l2 u(phi_s)``, ``u = (-sin, -cos)``, the link
+    rates are ``J^-1 d'`` and the link accelerations ``J^-1 (d'' + l1 u(phi_t) w_t^2 + l2 u(phi_s) w_s^2)``.
+    """
+    l1, l2, h0, hip_z = robot[THIGH], robot[SHANK], robot[ANKLE_HEIGHT], robot[HIP_HEIGHT]
+    g = robot[G]
+    masses = (robot[THIGH_MASS], robot[SHANK_MASS])
+    for i in range(tau.shape[0]):
+        j = interval[i]
+        x, xd, xdd = 0.0, 0.0, 0.0
+        for c in range(com.shape[1]):
+            x += basis[i, 0, c] * com[j, c]
+            xd += basis[i, 1, c] * com[j, c]
+            xdd += basis[i, 2, c] * com[j, c]
+        body_z = hip_z + robot[TORSO_COM_ABOVE_HIP]
+        numerator = robot[BODY_MASS] * (g * x - xdd * body_z)
+        denominator = robot[BODY_MASS] * g
+        for leg in range(2):
+            if leg == 0:  # the stance foot: still
+                ax, axd, axdd, az, azd, azdd = footprints[feet[i, 0]], 0.0, 0.0, h0, 0.0, 0.0
+            else:
+                start = footprints[feet[i, 1]]
+                span, rise = footprints[feet[i, 2]] - start, robot[SWING_RISE]
+                ax, axd, axdd = start + span * swing[i, 0], span * swing[i, 1], span * swing[i, 2]
+                az, azd, azdd = h0 + rise * swing[i, 3], rise * swing[i, 4], rise * swing[i, 5]
+            hip, knee, _ = ik(ax - x, az - hip_z, l1, l2)
+            if math.isnan(hip):
+                return False
+            w_t, _, neg_w_s = rates(hip, knee, axd - xd, azd, l1, l2)
+            shank = hip + knee
+            ut_x, ut_z, us_x, us_z = -math.sin(hip), -math.cos(hip), -math.sin(shank), -math.cos(shank)
+            w_t2, w_s2 = w_t * w_t, neg_w_s * neg_w_s
+            b_x = axdd - xdd + l1 * ut_x * w_t2 + l2 * us_x * w_s2
+            b_z = azdd + l1 * ut_z * w_t2 + l2 * us_z * w_s2
+            a_t, _, neg_a_s = rates(hip, knee, b_x, b_z, l1, l2)
+            # Tangential (u' = (-cos, sin) = (u_z, -u_x)) and centripetal accelerations of each link.
+            thigh_acc_x, thigh_acc_z = ut_z * a_t - ut_x * w_t2, -ut_x * a_t - ut_z * w_t2
+            shank_acc_x, shank_acc_z = -us_z * neg_a_s - us_x * w_s2, us_x * neg_a_s - us_z * w_s2
+            link = (
+                (x + robot[THIGH_COM] * ut_x, hip_z + robot[THIGH_COM] * ut_z,
+                 xdd + robot[THIGH_COM] * thigh_acc_x, robot[THIGH_COM] * thigh_acc_z, a_t),
+                (x + l1 * ut_x + robot[SHANK_COM] * us_x, hip_z + l1 * ut_z + robot[SHANK_COM] * us_z,
+                 xdd + l1 * thigh_acc_x + robot[SHANK_COM] * shank_acc_x,
+                 l1 * thigh_acc_z + robot[SHANK_COM] * shank_acc_z, -neg_a_s),
+            )  # fmt: skip
+            for k in range(2):
+                cx, cz, cxdd, czdd, pitch_acc = link[k]
+                inertia = robot[THIGH_INERTIA] if k == 0 else robot[SHANK_INERTIA]
+                numerator += masses[k] * ((czdd + g) * cx - cxdd * cz) - inertia * pitch_acc
+                denominator += masses[k] * (czdd + g)
+            foot_x, foot_z = ax + robot[FOOT_COM_FORWARD], az - 0.5 * h0  # the flat foot's CoM
+            numerator += robot[FOOT_MASS] * ((azdd + g) * foot_x - axdd * foot_z)
+            denominator += robot[FOOT_MASS] * (azdd + g)
+        out[i] = numerator / denominator - (zmp[j, 0] + zmp[j, 1] * tau[i])
+    return True
+
+
+@dataclass(frozen=True)
+class Correction:
+    """The forcing that corrects one horizon, and how the error fell.
+
+    Attributes:
+        forcing: (42,) the vector ``r`` of :mod:`pattern.horizon` [m].
+        rms_history: RMS error at the nodes [m] of the plain plan, then after each kept pass.
+    """
+
+    forcing: np.ndarray
+    rms_history: tuple[float, ...]
+
+
+class PlanCorrector:
+    """Corrects receding-horizon plans by their multibody ZMP (see the module docstring).
+
+    Args:
+        robot: the multibody model's parameters.
+        gait: swing height.
+        iterations: at most this many passes per replan, in [1, 10].
+        kernel: :func:`node_errors`, or a compiled version of it with the same arguments.
+
+    Raises:
+        ValueError: ``iterations`` out of range.
+    """
+
+    def __init__(
+        self,
+        robot: RobotParams,
+        gait: GaitParams,
+        iterations: int = DEFAULT_ITERATIONS,
+        kernel: Callable[..., bool] = node_errors,
+    ) -> None:
+        if not isinstance(iterations, (int, np.integer)):
+            raise InvalidParameterError(f"iterations={iterations!r}; valid values are integers in [1, 10]")
+        require_range("iterations", iterations, 1, MAX_ITERATIONS)
+        self.robot, self.gait, self.iterations, self.kernel = robot, gait, int(iterations), kernel
+        self._robot_vector = robot_vector(robot, gait)
+
+    def errors(self, gains: HorizonGains, inputs: np.ndarray, forcing: np.ndarray) -> np.ndarray:
+        """Multibody minus designed ZMP [m] of the horizon's plan with ``forcing`` at the nodes: (7 * NODES,).
+
+        Raises:
+            UnreachableError: the plan puts an ankle out of the leg's reach.
+        """
+        n = nodes(gains.durations, gains.time_constant)
+        com = gains.com @ inputs + gains.com_forcing @ forcing
+        zmp = gains.zmp @ inputs + gains.zmp_forcing @ forcing
+        out = np.empty(n.tau.shape)
+        if not self.kernel(n.interval, n.tau, n.basis, n.swing, n.feet, com, zmp, inputs[3:8], self._robot_vector,
+                           out):  # fmt: skip
+            raise UnreachableError("plan correction: the horizon's plan puts an ankle out of the leg's reach")
+        return out
+
+    def __call__(self, gains: HorizonGains, inputs: np.ndarray) -> Correction:
+        """The forcing that puts one horizon's multibody ZMP on its designed ZMP.
+
+        Args:
+            gains: the horizon's gains.
+            inputs: (8,) the input vector ``s`` of :mod:`pattern.horizon`.
+        """
+        fit = nodes(gains.durations, gains.time_constant).fit
+        forcing = np.zeros(N_FORCING)
+        error = self.errors(gains, inputs, forcing)
+        history = [_rms(error)]
+        for _ in range(self.iterations):
+            trial = forcing + fit @ error
+            trial_error = self.errors(gains, inputs, trial)
+            rms = _rms(trial_error)
+            if rms >= history[-1]:
+                break
+            forcing, error = trial, trial_error
+            history.append(rms)
+        forcing.setflags(write=False)
+        return Correction(forcing, tuple(history))
+
+
+def _rms(values: np.ndarray) -> float:
+    return math.sqrt(float(values @ values) / values.shape[0])
