@@ -154,6 +154,8 @@ def biped_xml(robot: RobotParams | None = None, gains: ActuatorGains | None = No
     <framepos name="torso_position" objtype="site" objname="hip"/>
     <framepos name="right_ankle_position" objtype="site" objname="right_ankle"/>
     <framepos name="left_ankle_position" objtype="site" objname="left_ankle"/>
+    <subtreecom name="{names.COM_POSITION_SENSOR}" body="{names.TORSO}"/>
+    <subtreelinvel name="{names.COM_VELOCITY_SENSOR}" body="{names.TORSO}"/>
   </sensor>
 
   <keyframe>

@@ -25,3 +25,6 @@ SOLE_CONTACT_SENSORS = tuple(f"{side}_sole_floor" for side in SIDES)
 """Contact sensors of each sole against the floor (net force at the centre of pressure)."""
 ROBOT_FLOOR_SENSOR = "robot_floor"
 """Contact sensor counting every robot-floor contact."""
+COM_POSITION_SENSOR = "com_position"
+COM_VELOCITY_SENSOR = "com_velocity"
+"""subtreecom and subtreelinvel sensors of the whole robot: CoM position [m] and velocity [m/s] (x, y, z)."""

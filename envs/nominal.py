@@ -19,8 +19,10 @@ import numba
 import numpy as np
 
 from pattern.errors import UnreachableError
-from pattern.generator import WalkingPatternGenerator
+from pattern.generator import GaitSample, WalkingPatternGenerator
+from pattern.joints import joint_targets
 from pattern.kinematics import leg_ik_rates, planar_leg_ik
+from pattern.multibody_zmp import static_com_x
 from pattern.params import RobotParams
 
 TICK_TOLERANCE = 1e-9
@@ -31,7 +33,8 @@ carry rounding errors; without the tolerance a tick could fall a hair before its
 # (right x, z, left x, z) [m], [m/s].
 STEP, PHASE, DOUBLE_SUPPORT, STANCE, BODY_X, BODY_XD, ZMP, REAR, FRONT, SUPPORT_PROGRESS, COMMANDED_SPEED = range(11)
 BODY_Z, ANKLES, ANKLE_RATES = 11, 12, 16
-WIDTH = 20
+COM_X, COM_XD = 20, 21  # the nominal pose's whole-body CoM x [m] and velocity [m/s] (with com_reference only)
+WIDTH = 22
 
 # Joint vectors (18,) of one tick: q [rad], qd [rad/s] and servo targets [rad], 6 each.
 Q, QD, SERVO = 0, 6, 12
@@ -113,12 +116,19 @@ class NominalTrajectory:
         robot: link lengths for IK.
         control_dt: control period [s].
         feedforward: (6,) velocity feed-forward of the servos, kv / kp [s].
+        com_reference: also fill the COM_X and COM_XD columns (the stabilizer's reference; they are 0 otherwise).
     """
 
     def __init__(
-        self, generator: WalkingPatternGenerator, robot: RobotParams, control_dt: float, feedforward: np.ndarray
+        self,
+        generator: WalkingPatternGenerator,
+        robot: RobotParams,
+        control_dt: float,
+        feedforward: np.ndarray,
+        com_reference: bool = False,
     ) -> None:
         self.generator = generator
+        self.com_reference = com_reference
         self.robot = robot
         self.control_dt = control_dt
         self.feedforward = feedforward
@@ -146,6 +156,15 @@ class NominalTrajectory:
         joints = np.empty(N_JOINT_VALUES)
         self.joints(row, joints)
         return NominalTick.from_row(row, joints)
+
+    def _com_reference(self, sample: GaitSample) -> tuple[np.ndarray, np.ndarray]:
+        """Whole-body CoM x [m] of the nominal poses, and its velocity [m/s]: the hip's plus the difference quotient
+        of the CoM's offset from the hip across the step's ticks."""
+        joints, _ = joint_targets(sample, self.robot)
+        com = static_com_x(np.stack([sample.body_x, sample.body_z], axis=-1), joints, self.robot)
+        offset = com - sample.body_x
+        rate = np.gradient(offset, self.control_dt) if offset.size > 1 else np.zeros(1)
+        return com, sample.body_xd + rate
 
     def _evaluate_step_of(self, tick: int) -> None:
         dt = self.control_dt
@@ -177,6 +196,7 @@ class NominalTrajectory:
         table[:, ANKLE_RATES : ANKLE_RATES + 4 : 2], table[:, ANKLE_RATES + 1 : ANKLE_RATES + 4 : 2] = (
             s.ankle_xd, s.ankle_zd
         )
+        table[:, COM_X], table[:, COM_XD] = self._com_reference(s) if self.com_reference else (0.0, 0.0)
         table.setflags(write=False)
         self._table = table
         self._first = tick

@@ -11,17 +11,20 @@ import numpy as np
 from gymnasium import spaces
 
 from envs import names, step_kernels
+from envs import stabilizer as stab
 from envs.contact import MAX_CONTACTS, ContactSensorLayout
 from envs.mjcf import ActuatorGains, load_model
 from envs.nominal import N_JOINT_VALUES, STEP, NominalTick, NominalTrajectory
 from envs.observation import OBS_LAYOUT, OBS_SIZE, OBS_SLICES
 from envs.plan_kernels import compiled_corrector
 from envs.random_walk import sample_walk
+from envs.stabilizer import N_STATE as N_STABILIZER_STATE
+from envs.stabilizer import STABILIZERS, StabilizerGains, stabilizer_params
 from envs.step_kernels import OUT_COMMANDED_SPEED, OUT_DOUBLE_SUPPORT, OUT_PHASE, OUT_STEP, OUT_SUPPORT_PROGRESS
 from pattern.errors import InvalidParameterError, require_range
 from pattern.generator import STARTS, WalkingPatternGenerator
 from pattern.joints import joint_targets
-from pattern.models import MODEL_NAMES
+from pattern.models import MODEL_NAMES, make_model
 from pattern.params import GaitParams, RobotParams, StepCommand
 from pattern.plan_correction import CORRECTIONS
 from pattern.scenarios import PAPER_SCENARIOS
@@ -185,6 +188,8 @@ class ResidualGaitEnv(gym.Env):
         model: str = "proposed",
         scenario: str | Sequence[StepCommand | Sequence[float]] = "random",
         plan_correction: str = "none",
+        stabilizer: str = "none",
+        stabilizer_gains: dict[str, float] | None = None,
         start: str = "walking",
         rest_duration: float = 0.5,
         action_mode: str = "joint",
@@ -216,6 +221,10 @@ class ResidualGaitEnv(gym.Env):
             raise InvalidParameterError(
                 f"plan_correction={plan_correction!r} is unknown; valid values are {', '.join(CORRECTIONS)}"
             )
+        if stabilizer not in STABILIZERS:
+            valid = ", ".join(STABILIZERS)
+            raise InvalidParameterError(f"stabilizer={stabilizer!r} is unknown; valid values are {valid}")
+        gains_used = StabilizerGains.from_mapping(stabilizer_gains) if stabilizer == "kajita" else None
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise InvalidParameterError(f"render_mode={render_mode!r} is unknown; valid modes are human, rgb_array")
         if not isinstance(frame_skip, (int, np.integer)) or not 1 <= frame_skip <= 100:
@@ -243,6 +252,8 @@ class ResidualGaitEnv(gym.Env):
         self.planner_model = model
         self.plan_correction = plan_correction
         self._corrector = compiled_corrector(self.robot, self.gait) if plan_correction == "multibody" else None
+        self.stabilizer = stabilizer
+        self.stabilizer_gains = gains_used
         self.start = start
         self.rest_duration = float(rest_duration) if start == "rest" else 0.0
         self.action_mode = action_mode
@@ -285,6 +296,10 @@ class ResidualGaitEnv(gym.Env):
         self._feedforward = np.array([gains.kv[i] / gains.kp[i] for i in range(3)] * 2)
         self._feedforward.setflags(write=False)  # typed as the kernels' slice of params: one compiled variant
         self._params = self._kernel_params()
+        self._stabilizer_params = stabilizer_params(
+            gains_used, make_model(model, self.robot).time_constant, self.control_dt, self.robot.ankle_to_heel,
+            self.robot.ankle_to_toe,
+        )  # fmt: skip
         self._bind_data_views()
 
         self.action_space = spaces.Box(-1.0, 1.0, shape=(6,), dtype=np.float32)
@@ -292,6 +307,7 @@ class ResidualGaitEnv(gym.Env):
 
         # Buffers of the compiled step (envs.step_kernels): carried state, this step's results and observation.
         self._state = np.zeros(step_kernels.N_STATE)
+        self._stabilizer_state = np.zeros(N_STABILIZER_STATE)
         self._joints = np.zeros(N_JOINT_VALUES)  # nominal q, qd and servo targets of the current tick
         self._out = np.zeros(step_kernels.N_OUT)
         self._obs = np.zeros(OBS_SIZE, dtype=np.float32)
@@ -353,13 +369,14 @@ class ResidualGaitEnv(gym.Env):
         self._root_x, self._root_z, self._root_pitch = root
         self._home = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_KEY, names.HOME_KEYFRAME)
         # Actual ankle x from the framepos sensors (sensordata is filled by every mj_step and mj_forward).
-        ankle_x = [int(m.sensor_adr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SENSOR, n)]) for n in names.ANKLE_SENSORS]
+        sensor = [int(m.sensor_adr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SENSOR, n)]) for n in
+                  (*names.ANKLE_SENSORS, names.COM_POSITION_SENSOR, names.COM_VELOCITY_SENSOR)]  # fmt: skip
         contact = ContactSensorLayout(m)
         k = step_kernels
         addresses = np.zeros(k.N_ADDRESSES, dtype=np.int64)
         addresses[[k.ROOT_X, k.ROOT_Z, k.ROOT_PITCH, k.JOINT0]] = *root, joints[0]
         addresses[[k.SOLES, k.ROBOT_FLOOR]] = contact.soles, contact.robot_floor
-        addresses[[k.RIGHT_ANKLE_X, k.LEFT_ANKLE_X]] = ankle_x
+        addresses[[k.RIGHT_ANKLE_X, k.LEFT_ANKLE_X, k.COM_X, k.COM_XD]] = sensor
         addresses.setflags(write=False)
         self._addresses = addresses
 
@@ -398,7 +415,9 @@ class ResidualGaitEnv(gym.Env):
         super().reset(seed=seed)
         steps = self._fixed_steps if self._fixed_steps is not None else sample_walk(self.np_random)
         self._generator = self._make_generator(list(steps))
-        self._nominal = NominalTrajectory(self._generator, self.robot, self.control_dt, self._feedforward)
+        self._nominal = NominalTrajectory(
+            self._generator, self.robot, self.control_dt, self._feedforward, com_reference=self.stabilizer != "none"
+        )
         self._tick = 0
         self._randomize_physics()
         mujoco.mj_resetData(self.model, self.data)
@@ -417,7 +436,10 @@ class ResidualGaitEnv(gym.Env):
         self.data.qpos[self._qpos_joints] += self.np_random.uniform(-noise, noise, 6)
         self.data.qvel[self._qvel_joints] += self.np_random.uniform(-noise, noise, 6)
         self._state[:] = 0.0
-        step_kernels.command_servos(np.zeros(6), row, self._joints, self._params, self._state, self._act, self._ctrl)
+        self._stabilizer_state[:] = 0.0
+        step_kernels.command_servos(
+            np.zeros(6), row, self._joints, self._params, self._state, self._stabilizer_state, self._act, self._ctrl
+        )
         mujoco.mj_forward(self.model, self.data)
         self._warnings = self._warning_counts.tolist()
         self._measure(failed=False)
@@ -451,7 +473,7 @@ class ResidualGaitEnv(gym.Env):
         if values.shape != (6,):
             raise InvalidParameterError(f"action has shape {values.shape}; valid shape is (6,) with values in [-1, 1]")
         status = step_kernels.command_servos(
-            values, self._row, self._joints, self._params, self._state, self._act, self._ctrl
+            values, self._row, self._joints, self._params, self._state, self._stabilizer_state, self._act, self._ctrl
         )
         if status == step_kernels.NON_FINITE_ACTION:
             raise InvalidParameterError("action contains NaN or inf; valid values are finite, in [-1, 1]")
@@ -484,7 +506,8 @@ class ResidualGaitEnv(gym.Env):
         status = step_kernels.measure(
             self._qpos, self._qvel, self._sensordata, self._row, self._joints,
             float(upcoming.length), float(upcoming.single_support), float(upcoming.double_support),
-            self._params, self._addresses, self._state, failed, self._obs, self._out,
+            self._params, self._addresses, self._state, failed, self._stabilizer_params, self._stabilizer_state,
+            self._obs, self._out,
         )  # fmt: skip
         if status == step_kernels.TOO_MANY_CONTACTS:
             raise RuntimeError(f"a sole has more than {MAX_CONTACTS} floor contacts; the sensor misses some")
@@ -517,7 +540,7 @@ class ResidualGaitEnv(gym.Env):
         """The info dict of the last :meth:`_measure` (see the class docstring)."""
         k = step_kernels
         v = self._values
-        return {
+        info = {
             "time": self.data.time,
             "step_index": int(v[OUT_STEP]),
             "phase": v[OUT_PHASE],
@@ -538,6 +561,15 @@ class ResidualGaitEnv(gym.Env):
             "reward_smoothness": v[k.REWARD_SMOOTHNESS],
             "reward_alive": v[k.REWARD_ALIVE],
         }
+        if self.stabilizer != "none":
+            st = self._stabilizer_state.tolist()
+            info["stabilizer_zmp_command"] = st[stab.ZMP_COMMAND]
+            for key, index in (("foot_cop", stab.COP), ("foot_cop_desired", stab.COP_DESIRED),
+                               ("foot_force", stab.FORCE), ("foot_force_desired", stab.FORCE_DESIRED),
+                               ("ankle_correction", stab.ANKLE_PITCH)):  # fmt: skip
+                info[key] = (st[index], st[index + 1])
+            info["height_correction"] = st[stab.HEIGHT]
+        return info
 
     # ------------------------------------------------------------- rendering
     def render(self) -> np.ndarray | None:

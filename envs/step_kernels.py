@@ -31,6 +31,7 @@ import numpy as np
 
 from envs import nominal as nom
 from envs import observation as ob
+from envs import stabilizer as stab
 from envs.contact import FIELDS, LOADED, MAX_CONTACTS, NORMAL, POS_X
 from envs.nominal import leg_ik, tick_joints
 
@@ -44,9 +45,9 @@ N_PARAMS = 26
 
 # addresses: int64 array of MuJoCo indices: qpos/qvel of the root (x, z, pitch) and of the first leg joint
 # (the six are contiguous), sensordata of the right sole's contact sensor (the left one follows it), of the
-# robot-floor contact counter and of the ankles' framepos x.
-ROOT_X, ROOT_Z, ROOT_PITCH, JOINT0, SOLES, ROBOT_FLOOR, RIGHT_ANKLE_X, LEFT_ANKLE_X = range(8)
-N_ADDRESSES = 8
+# robot-floor contact counter, of the ankles' framepos x and of the whole-body CoM's position and velocity x.
+ROOT_X, ROOT_Z, ROOT_PITCH, JOINT0, SOLES, ROBOT_FLOOR, RIGHT_ANKLE_X, LEFT_ANKLE_X, COM_X, COM_XD = range(10)
+N_ADDRESSES = 10
 
 # state: float64 array carried from step to step.
 APPLIED = 0  # 6: the applied (filtered) action
@@ -82,13 +83,15 @@ def any_nonzero(values: np.ndarray) -> bool:
 
 @numba.njit
 def command_servos(action: np.ndarray, row: np.ndarray, joints: np.ndarray, params: np.ndarray, state: np.ndarray,
-                   act: np.ndarray, ctrl: np.ndarray) -> int:  # fmt: skip
-    """Servo targets ``act = servo_nom + residual`` and ``ctrl = qd_nom`` for ``action`` (6,) at nominal ``row``
-    with nominal ``joints`` (:func:`envs.nominal.tick_joints`).
+                   stabilizer: np.ndarray, act: np.ndarray, ctrl: np.ndarray) -> int:  # fmt: skip
+    """Servo targets ``act = servo_nom + stabilizer + residual`` and ``ctrl = qd_nom`` for ``action`` (6,) at
+    nominal ``row`` with nominal ``joints`` (:func:`envs.nominal.tick_joints`).
 
     Clips the action to [-1, 1] into ``state[ACTION:]``, low-passes it into ``state[APPLIED:]`` and maps the
     applied action to the joint residual (joint mode: ``scale * a`` [rad]; task mode: hip and ankle offsets of
-    ``scale * a`` [m] through IK, a leg out of reach keeping its nominal target). Returns a return code.
+    ``scale * a`` [m] through IK, a leg out of reach keeping its nominal target). The stabilizer's corrections
+    (``stabilizer``: the state of :mod:`envs.stabilizer`, all 0 when it is off) add an ankle height offset, through
+    the same IK, and an ankle-pitch offset. Returns a return code.
 
     The actuators are MuJoCo ``intvelocity`` servos: the activation ``act`` is the position target and the control
     its rate, so within a control step the target moves with the plan's velocity instead of jumping at 100 Hz.
@@ -103,27 +106,31 @@ def command_servos(action: np.ndarray, row: np.ndarray, joints: np.ndarray, para
         state[ACTION + i] = a
         state[APPLIED + i] = a if f == 0.0 else f * state[APPLIED + i] + (1.0 - f) * a
     scale = params[RESIDUAL_SCALE]
-    joint_scale = 0.0 if params[TASK_MODE] else scale
+    task = params[TASK_MODE] != 0.0
+    joint_scale = 0.0 if task else scale
     for i in range(6):
         ctrl[i] = joints[nom.QD + i]
         act[i] = joints[nom.SERVO + i] + joint_scale * state[APPLIED + i]
-    if not params[TASK_MODE]:
-        return OK
-    if not any_nonzero(state[APPLIED : APPLIED + 6]):
-        return OK  # a zero action gives exactly the nominal targets
+    act[2] += stabilizer[stab.ANKLE_PITCH]
+    act[5] += stabilizer[stab.ANKLE_PITCH + 1]
+    half_height = 0.5 * stabilizer[stab.HEIGHT]
+    task_scale = scale if task else 0.0
+    if half_height == 0.0 and not (task and any_nonzero(state[APPLIED : APPLIED + 6])):
+        return OK  # a zero action gives exactly the nominal (and stabilized) targets
     status = OK
-    hip_x = row[nom.BODY_X] + scale * state[APPLIED]
-    hip_z = row[nom.BODY_Z] + scale * state[APPLIED + 1]
+    hip_x = row[nom.BODY_X] + task_scale * state[APPLIED]
+    hip_z = row[nom.BODY_Z] + task_scale * state[APPLIED + 1]
     for foot in range(2):
-        ankle_x = row[nom.ANKLES + 2 * foot] + scale * state[APPLIED + 2 + 2 * foot]
-        ankle_z = row[nom.ANKLES + 2 * foot + 1] + scale * state[APPLIED + 3 + 2 * foot]
+        ankle_x = row[nom.ANKLES + 2 * foot] + task_scale * state[APPLIED + 2 + 2 * foot]
+        ankle_z = row[nom.ANKLES + 2 * foot + 1] + task_scale * state[APPLIED + 3 + 2 * foot]
+        ankle_z += half_height if foot == 0 else -half_height
         angles = leg_ik(ankle_x - hip_x, ankle_z - hip_z, params[THIGH], params[SHANK])
         if math.isnan(angles[0]):
             status = IK_CLAMPED  # this leg keeps its nominal target
             continue
         for j in range(3):
             i = 3 * foot + j
-            act[i] = joints[nom.SERVO + i] + (angles[j] - joints[nom.Q + i])
+            act[i] += angles[j] - joints[nom.Q + i]
     return status
 
 
@@ -131,7 +138,8 @@ def command_servos(action: np.ndarray, row: np.ndarray, joints: np.ndarray, para
 def measure(qpos: np.ndarray, qvel: np.ndarray, sensordata: np.ndarray, row: np.ndarray, joints: np.ndarray,
             upcoming_length: float, upcoming_single: float, upcoming_double: float,
             params: np.ndarray, addresses: np.ndarray, state: np.ndarray, failed: bool,
-            obs: np.ndarray, out: np.ndarray) -> int:  # fmt: skip
+            stabilizer_params: np.ndarray, stabilizer: np.ndarray, obs: np.ndarray,
+            out: np.ndarray) -> int:  # fmt: skip
     """Nominal joints, contact, ZMP, reward terms, fall check and observation of the state after the physics step.
 
     Args:
@@ -143,6 +151,8 @@ def measure(qpos: np.ndarray, qvel: np.ndarray, sensordata: np.ndarray, row: np.
         params, addresses, state: the arrays laid out above.
         failed: the physics diverged: no contact is read, the reward terms are 0, the state's actions are kept
             and non-finite observation entries become 0.
+        stabilizer_params, stabilizer: the stabilizer's arrays (:mod:`envs.stabilizer`); its state is updated from
+            this step's contact forces for the next :func:`command_servos` (not when ``failed``).
         obs: (55,) float32 observation, written in :mod:`envs.observation`'s layout.
         out: (N_OUT,) results.
 
@@ -160,6 +170,9 @@ def measure(qpos: np.ndarray, qvel: np.ndarray, sensordata: np.ndarray, row: np.
         if not found_ok:
             return TOO_MANY_CONTACTS
         zmp_desired, stance_x = desired_zmp(sensordata, addresses, row)
+        ankles = (sensordata[addresses[RIGHT_ANKLE_X]], sensordata[addresses[LEFT_ANKLE_X]])
+        stab.update(sensordata, addresses[SOLES], ankles, sensordata[addresses[COM_X]], sensordata[addresses[COM_XD]],
+                    row, zmp_desired, stabilizer_params, stabilizer)  # fmt: skip
     zmp_error = zmp_measured - zmp_desired
     if failed:
         for k in range(REWARD, REWARD_ALIVE + 1):

@@ -238,7 +238,7 @@ def _servo_targets(env, row, action, joints=None):
         env._nominal.joints(row, joints)
     act, ctrl = np.zeros(6), np.zeros(6)
     status = step_kernels.command_servos(np.asarray(action, float), row, joints, env._params,
-                                         np.zeros(step_kernels.N_STATE), act, ctrl)  # fmt: skip
+                                         np.zeros(step_kernels.N_STATE), env._stabilizer_state, act, ctrl)  # fmt: skip
     return act, ctrl, status
 
 

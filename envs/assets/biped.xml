@@ -97,6 +97,8 @@
     <framepos name="torso_position" objtype="site" objname="hip"/>
     <framepos name="right_ankle_position" objtype="site" objname="right_ankle"/>
     <framepos name="left_ankle_position" objtype="site" objname="left_ankle"/>
+    <subtreecom name="com_position" body="torso"/>
+    <subtreelinvel name="com_velocity" body="torso"/>
   </sensor>
 
   <keyframe>

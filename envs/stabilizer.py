@@ -1,0 +1,245 @@
+"""A ZMP stabilizer on the measured contact forces, after Kajita et al. (IROS 2010), compiled with numba.
+
+Position-controlled humanoids track their ZMP with a stabilizer between the
+pattern generator and the joint servos (``../shared/paper/STABILIZERS.md``).
+This one follows the structure of hrpsys-base's ``Stabilizer`` (Kajita 2010)
+with Caron's DCM form of the CoM feedback. Each control step, after the
+physics, :func:`update` reads the whole-body CoM and each sole's contact
+force and centre of pressure, and updates three corrections that
+:func:`envs.step_kernels.command_servos` adds to the plan's servo targets
+(the residual acts on top of the stabilized targets):
+
+1. **DCM feedback.** With the DCM ``xi = c + c_dot / omega`` of the measured
+   whole-body CoM ``c`` and ``xi_ref`` of the plan's (the nominal pose's CoM,
+   :mod:`envs.nominal`), the ZMP command is
+   ``zmp_cmd = zmp_desired + (1 + k_dcm / omega) (xi - xi_ref)``,
+   ``omega = sqrt(B / A)`` of the planner's model.
+2. **Distribution.** In single support the stance foot carries the whole
+   measured normal force and its desired centre of pressure is ``zmp_cmd``. In
+   double support the force is split so that the feet's CoPs, at their
+   ankles, put the ZMP at ``zmp_cmd``: ``alpha = (zmp_cmd - x_rear) /
+   (x_front - x_rear)`` clipped to [0, 1], the front foot carrying
+   ``alpha``; a command behind the rear ankle (ahead of the front one) moves
+   that foot's CoP instead. Desired CoPs stay ``cop_margin`` inside each sole.
+3. **Foot damping, per foot.** Each foot's ankle-pitch correction follows
+   ``d(dtheta)/dt = F (cop_desired - cop) / D - dtheta / T_foot`` while the
+   foot carries more than ``loaded_force`` (a positive ``dtheta`` presses the
+   toe down and moves the CoP forward), and leaks back to the plan otherwise.
+4. **Force-difference control.** The difference of the feet's normal forces
+   is brought to its desired value by their relative height:
+   ``d(dz)/dt = K_f ((F_R - F_L) - (F_R - F_L)_desired) - dz / T_force``;
+   the right ankle's target rises by ``dz / 2`` and the left one's falls by
+   ``dz / 2``. In single support the swing foot's desired force is 0, so a
+   swing foot that lands early is lifted off its load.
+
+The corrections are clipped to ``max_ankle_correction`` [rad] and
+``max_height_correction`` [m]. Gains and their units: :class:`StabilizerGains`;
+the tuned values are in ``envs/assets/stabilizer_kajita.yaml``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, fields
+from pathlib import Path
+
+import numba
+import numpy as np
+import yaml
+
+from envs import nominal as nom
+from envs.contact import FIELDS, MAX_CONTACTS, NORMAL, POS_X
+from pattern.errors import InvalidParameterError, require_range
+
+STABILIZERS = ("none", "kajita")
+"""Accepted ``stabilizer`` names."""
+GAINS_FILE = Path(__file__).parent / "assets" / "stabilizer_kajita.yaml"
+"""The committed, tuned gains (``resgait tune-stabilizer`` shows the sweep behind them)."""
+
+
+@dataclass(frozen=True)
+class StabilizerGains:
+    """The stabilizer's gains, in SI units, with their valid ranges.
+
+    Attributes:
+        dcm_gain: k_dcm [1/s], in [0, 20]; 0 turns the DCM feedback off.
+        foot_damping: D [N m s/rad], in (0, 1e5]; larger is softer.
+        foot_time_constant: T_foot, the leak of the ankle corrections back to the plan [s], in (0, 100].
+        force_gain: K_f [m/(N s)], in [0, 0.01]; 0 turns the force-difference control off.
+        force_time_constant: T_force, the leak of the height correction [s], in (0, 100].
+        max_ankle_correction: clip of each ankle correction [rad], in [0, 0.3].
+        max_height_correction: clip of the height correction dz [m], in [0, 0.05].
+        cop_margin: desired CoPs stay this far inside each sole [m], in [0, 0.1].
+        loaded_force: a foot with less normal force [N] gets no foot damping, in [0, 1000].
+    """
+
+    dcm_gain: float = 2.0
+    foot_damping: float = 1000.0
+    foot_time_constant: float = 1.0
+    force_gain: float = 1e-4
+    force_time_constant: float = 0.5
+    max_ankle_correction: float = 0.1
+    max_height_correction: float = 0.02
+    cop_margin: float = 0.02
+    loaded_force: float = 50.0
+
+    def __post_init__(self) -> None:
+        for name, low, high, low_open in _RANGES:
+            require_range(name, getattr(self, name), low, high, low_open=low_open)
+
+    @classmethod
+    def from_mapping(cls, values: dict[str, float] | None, base: StabilizerGains | None = None) -> StabilizerGains:
+        """``base`` (default: the committed gains) with ``values`` replacing some of its fields.
+
+        Raises:
+            ValueError: an unknown gain name or a value out of range; the message names it.
+        """
+        current = asdict(base or committed_gains())
+        unknown = sorted(set(values or {}) - set(current))
+        if unknown:
+            valid = ", ".join(f.name for f in fields(cls))
+            raise InvalidParameterError(f"stabilizer_gains: unknown gains {unknown}; valid gains are {valid}")
+        current.update({k: float(v) for k, v in (values or {}).items()})
+        return cls(**current)
+
+
+_RANGES = (
+    ("dcm_gain", 0.0, 20.0, False),
+    ("foot_damping", 0.0, 1e5, True),
+    ("foot_time_constant", 0.0, 100.0, True),
+    ("force_gain", 0.0, 0.01, False),
+    ("force_time_constant", 0.0, 100.0, True),
+    ("max_ankle_correction", 0.0, 0.3, False),
+    ("max_height_correction", 0.0, 0.05, False),
+    ("cop_margin", 0.0, 0.1, False),
+    ("loaded_force", 0.0, 1000.0, False),
+)
+
+
+def committed_gains() -> StabilizerGains:
+    """The gains in :data:`GAINS_FILE` (each entry a ``value`` with its ``unit``)."""
+    entries = yaml.safe_load(GAINS_FILE.read_text())["gains"]
+    return StabilizerGains(**{name: float(entry["value"]) for name, entry in entries.items()})
+
+
+# params: the stabilizer's constants, set at construction (see stabilizer_params).
+(ENABLED, DCM_GAIN, OMEGA, FOOT_DAMPING, FOOT_TIME_CONSTANT, FORCE_GAIN, FORCE_TIME_CONSTANT, MAX_ANKLE, MAX_HEIGHT,
+ COP_MARGIN, LOADED_FORCE, DT, HEEL, TOE) = range(14)  # fmt: skip
+N_PARAMS = 14
+
+# state: carried from step to step; the first three are the corrections command_servos applies.
+ANKLE_PITCH = 0  # 2: right, left ankle-pitch corrections [rad]
+HEIGHT = 2  # height correction dz [m]: right ankle +dz/2, left -dz/2
+ZMP_COMMAND = 3  # the last zmp_cmd [m]
+COP = 4  # 2: the feet's measured CoPs [m] (NaN unloaded)
+COP_DESIRED = 6  # 2: the feet's desired CoPs [m]
+FORCE = 8  # 2: the feet's normal forces [N]
+FORCE_DESIRED = 10  # 2: their desired values [N]
+N_STATE = 12
+
+
+def stabilizer_params(
+    gains: StabilizerGains | None, omega: float, control_dt: float, ankle_to_heel: float, ankle_to_toe: float
+) -> np.ndarray:
+    """The read-only params vector; ``gains=None`` gives a disabled stabilizer."""
+    params = np.zeros(N_PARAMS)
+    if gains is not None:
+        params[ENABLED] = 1.0
+        params[[DCM_GAIN, FOOT_DAMPING, FOOT_TIME_CONSTANT, FORCE_GAIN, FORCE_TIME_CONSTANT]] = (
+            gains.dcm_gain, gains.foot_damping, gains.foot_time_constant, gains.force_gain, gains.force_time_constant,
+        )  # fmt: skip
+        params[[MAX_ANKLE, MAX_HEIGHT, COP_MARGIN, LOADED_FORCE]] = (
+            gains.max_ankle_correction, gains.max_height_correction, gains.cop_margin, gains.loaded_force,
+        )  # fmt: skip
+    params[[OMEGA, DT, HEEL, TOE]] = omega, control_dt, ankle_to_heel, ankle_to_toe
+    params.setflags(write=False)
+    return params
+
+
+@numba.njit
+def foot_reading(sensordata: np.ndarray, soles: int, foot: int) -> tuple[float, float]:
+    """One sole's normal force [N] and centre of pressure x [m] (NaN without force) from its contact sensor."""
+    force, moment = 0.0, 0.0
+    base = soles + foot * MAX_CONTACTS * FIELDS
+    for slot in range(MAX_CONTACTS):
+        normal = sensordata[base + slot * FIELDS + NORMAL]
+        force += normal
+        moment += normal * sensordata[base + slot * FIELDS + POS_X]
+    return force, (moment / force if force > 1e-6 else math.nan)
+
+
+@numba.njit
+def _clip(value: float, bound: float) -> float:
+    return min(bound, max(-bound, value))
+
+
+@numba.njit
+def update(sensordata: np.ndarray, soles: int, ankle_x: tuple[float, float], com: float, com_velocity: float,
+           row: np.ndarray, zmp_desired: float, params: np.ndarray, state: np.ndarray) -> None:  # fmt: skip
+    """One control step of the stabilizer (see the module docstring); updates ``state``.
+
+    Args:
+        sensordata, soles: MuJoCo's sensordata and the right sole's contact sensor address.
+        ankle_x: the actual right and left ankle x [m].
+        com, com_velocity: the measured whole-body CoM x [m] and its velocity [m/s].
+        row: the tick's nominal row (:mod:`envs.nominal`; its COM_X, COM_XD give the reference CoM).
+        zmp_desired: the plan's ZMP on the actual feet [m].
+        params, state: the arrays laid out above.
+    """
+    if params[ENABLED] == 0.0:
+        return
+    dt, omega = params[DT], params[OMEGA]
+    xi = com + com_velocity / omega
+    xi_ref = row[nom.COM_X] + row[nom.COM_XD] / omega
+    zmp_cmd = zmp_desired + (1.0 + params[DCM_GAIN] / omega) * (xi - xi_ref)
+    state[ZMP_COMMAND] = zmp_cmd
+    forces = np.empty(2)
+    cops = np.empty(2)
+    for foot in range(2):
+        forces[foot], cops[foot] = foot_reading(sensordata, soles, foot)
+    total = forces[0] + forces[1]
+    stance = int(row[nom.STANCE])
+    desired_force = np.zeros(2)
+    desired_cop = np.empty(2)
+    desired_cop[0], desired_cop[1] = ankle_x[0], ankle_x[1]
+    if row[nom.DOUBLE_SUPPORT] != 0.0 and row[nom.STEP] >= 0.0:
+        rear, front = stance, 1 - stance
+        span = ankle_x[front] - ankle_x[rear]
+        alpha = (zmp_cmd - ankle_x[rear]) / span if span > 1e-6 else 0.5
+        alpha = min(1.0, max(0.0, alpha))
+        desired_force[front], desired_force[rear] = alpha * total, (1.0 - alpha) * total
+        if alpha == 0.0:
+            desired_cop[rear] = zmp_cmd
+        elif alpha == 1.0:
+            desired_cop[front] = zmp_cmd
+    elif row[nom.STEP] < 0.0:  # standing before a rest start: both feet share the load, each CoP at zmp_cmd
+        desired_force[0] = desired_force[1] = 0.5 * total
+        desired_cop[0] = desired_cop[1] = zmp_cmd
+    else:
+        desired_force[stance] = total
+        desired_cop[stance] = zmp_cmd
+    margin = params[COP_MARGIN]
+    for foot in range(2):
+        low, high = ankle_x[foot] - params[HEEL] + margin, ankle_x[foot] + params[TOE] - margin
+        desired_cop[foot] = min(high, max(low, desired_cop[foot]))
+        correction = state[ANKLE_PITCH + foot]
+        rate = -correction / params[FOOT_TIME_CONSTANT]
+        if forces[foot] > params[LOADED_FORCE] and desired_force[foot] > params[LOADED_FORCE]:
+            rate += forces[foot] * (desired_cop[foot] - cops[foot]) / params[FOOT_DAMPING]
+        state[ANKLE_PITCH + foot] = _clip(correction + dt * rate, params[MAX_ANKLE])
+        state[COP + foot], state[COP_DESIRED + foot] = cops[foot], desired_cop[foot]
+        state[FORCE + foot], state[FORCE_DESIRED + foot] = forces[foot], desired_force[foot]
+    difference = (forces[0] - forces[1]) - (desired_force[0] - desired_force[1])
+    height = state[HEIGHT]
+    rate = params[FORCE_GAIN] * difference - height / params[FORCE_TIME_CONSTANT]
+    state[HEIGHT] = _clip(height + dt * rate, params[MAX_HEIGHT])
+
+
+def gains_document(gains: StabilizerGains) -> dict:
+    """``gains`` as the YAML document of :data:`GAINS_FILE` (value and unit per gain)."""
+    units = {
+        "dcm_gain": "1/s", "foot_damping": "N m s/rad", "foot_time_constant": "s", "force_gain": "m/(N s)",
+        "force_time_constant": "s", "max_ankle_correction": "rad", "max_height_correction": "m", "cop_margin": "m",
+        "loaded_force": "N",
+    }  # fmt: skip
+    return {"gains": {name: {"value": value, "unit": units[name]} for name, value in asdict(gains).items()}}
