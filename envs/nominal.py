@@ -33,7 +33,7 @@ carry rounding errors; without the tolerance a tick could fall a hair before its
 # (right x, z, left x, z) [m], [m/s].
 STEP, PHASE, DOUBLE_SUPPORT, STANCE, BODY_X, BODY_XD, ZMP, REAR, FRONT, SUPPORT_PROGRESS, COMMANDED_SPEED = range(11)
 BODY_Z, ANKLES, ANKLE_RATES = 11, 12, 16
-COM_X, COM_XD = 20, 21  # the nominal pose's whole-body CoM x [m] and velocity [m/s] (with com_reference only)
+COM_X, COM_XD = 20, 21  # the plan's CoM x [m] and velocity [m/s] (see com_reference; 0 without)
 WIDTH = 22
 
 # Joint vectors (18,) of one tick: q [rad], qd [rad/s] and servo targets [rad], 6 each.
@@ -116,7 +116,9 @@ class NominalTrajectory:
         robot: link lengths for IK.
         control_dt: control period [s].
         feedforward: (6,) velocity feed-forward of the servos, kv / kp [s].
-        com_reference: also fill the COM_X and COM_XD columns (the stabilizer's reference; they are 0 otherwise).
+        com_reference: what fills the COM_X and COM_XD columns, the stabilizer's reference CoM: ``"none"`` (0),
+            ``"model"`` (the reduced model's CoM ``B x + alpha (x_R + x_L)``: the CoM the plain plan is consistent
+            with) or ``"multibody"`` (the nominal pose's whole-body CoM: the one a corrected plan is consistent with).
     """
 
     def __init__(
@@ -125,7 +127,7 @@ class NominalTrajectory:
         robot: RobotParams,
         control_dt: float,
         feedforward: np.ndarray,
-        com_reference: bool = False,
+        com_reference: str = "none",
     ) -> None:
         self.generator = generator
         self.com_reference = com_reference
@@ -157,9 +159,15 @@ class NominalTrajectory:
         self.joints(row, joints)
         return NominalTick.from_row(row, joints)
 
-    def _com_reference(self, sample: GaitSample) -> tuple[np.ndarray, np.ndarray]:
-        """Whole-body CoM x [m] of the nominal poses, and its velocity [m/s]: the hip's plus the difference quotient
-        of the CoM's offset from the hip across the step's ticks."""
+    def _com_reference(self, sample: GaitSample) -> tuple[np.ndarray | float, np.ndarray | float]:
+        """The reference CoM x [m] and velocity [m/s] at the sample's ticks (see ``com_reference``). The multibody
+        CoM's velocity is the hip's plus the difference quotient of the CoM's offset from the hip across the ticks."""
+        if self.com_reference == "none":
+            return 0.0, 0.0
+        if self.com_reference == "model":
+            model = self.generator.model
+            return (model.b * sample.body_x + model.alpha * sample.ankle_x.sum(axis=-1),
+                    model.b * sample.body_xd + model.alpha * sample.ankle_xd.sum(axis=-1))  # fmt: skip
         joints, _ = joint_targets(sample, self.robot)
         com = static_com_x(np.stack([sample.body_x, sample.body_z], axis=-1), joints, self.robot)
         offset = com - sample.body_x
@@ -196,7 +204,7 @@ class NominalTrajectory:
         table[:, ANKLE_RATES : ANKLE_RATES + 4 : 2], table[:, ANKLE_RATES + 1 : ANKLE_RATES + 4 : 2] = (
             s.ankle_xd, s.ankle_zd
         )
-        table[:, COM_X], table[:, COM_XD] = self._com_reference(s) if self.com_reference else (0.0, 0.0)
+        table[:, COM_X], table[:, COM_XD] = self._com_reference(s)
         table.setflags(write=False)
         self._table = table
         self._first = tick

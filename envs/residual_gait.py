@@ -19,7 +19,7 @@ from envs.observation import OBS_LAYOUT, OBS_SIZE, OBS_SLICES
 from envs.plan_kernels import compiled_corrector
 from envs.random_walk import sample_walk
 from envs.stabilizer import N_STATE as N_STABILIZER_STATE
-from envs.stabilizer import STABILIZERS, StabilizerGains, stabilizer_params
+from envs.stabilizer import STABILIZERS, StabilizerGains, committed_gains, stabilizer_params
 from envs.step_kernels import OUT_COMMANDED_SPEED, OUT_DOUBLE_SUPPORT, OUT_PHASE, OUT_STEP, OUT_SUPPORT_PROGRESS
 from pattern.errors import InvalidParameterError, require_range
 from pattern.generator import STARTS, WalkingPatternGenerator
@@ -158,6 +158,8 @@ class ResidualGaitEnv(gym.Env):
     | model | "proposed" | CoM model of the planner: "one_mass", "three_mass", "proposed" |
     | scenario | "random" | "random" (``envs.random_walk``), a paper name ("paper-40-0.8", ...), or steps |
     | plan_correction | "none" | "none", or "multibody": each replan corrected by its multibody ZMP (see below) |
+    | stabilizer | "none" | "none", or "kajita": the ZMP stabilizer of ``envs.stabilizer`` (see below) |
+    | stabilizer_gains | None | overrides of the committed gains by name (``envs.stabilizer.StabilizerGains``) |
     | start | "walking" | "walking" or "rest" |
     | rest_duration | 0.5 | standing time before a rest start [s] |
     | action_mode | "joint" | "joint" or "task" (see Action Space) |
@@ -177,8 +179,23 @@ class ResidualGaitEnv(gym.Env):
 
     Steps are ``StepCommand`` objects or (length [m], T_ss [s], T_ds [s]) tuples.
 
+    ## Model-based comparators
+    ``plan_correction="multibody"`` plans every step with the reduced model's
+    error removed by the plan's own multibody ZMP (``pattern.plan_correction``).
+    ``stabilizer="kajita"`` runs a ZMP stabilizer on the measured contact
+    forces between the plan and the servos (``envs.stabilizer``): the residual
+    acts on top of the stabilized targets. Its gains default to the committed
+    ones tuned for the chosen ``plan_correction``
+    (``envs/assets/stabilizer_kajita.yaml``). With the stabilizer on, ``info``
+    also has ``stabilizer_zmp_command`` [m], and per foot (right, left)
+    ``foot_cop`` / ``foot_cop_desired`` [m], ``foot_force`` /
+    ``foot_force_desired`` [N], ``ankle_correction`` [rad], and
+    ``height_correction`` [m].
+
     ## Version History
-    * v0: initial release.
+    * v0: initial release. Later additions keep v0's behaviour at their defaults: the ``plan_correction``,
+      ``stabilizer`` and ``stabilizer_gains`` keywords, and the model's whole-body CoM sensors (no change to the
+      dynamics).
     """
 
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 100}
@@ -224,7 +241,11 @@ class ResidualGaitEnv(gym.Env):
         if stabilizer not in STABILIZERS:
             valid = ", ".join(STABILIZERS)
             raise InvalidParameterError(f"stabilizer={stabilizer!r} is unknown; valid values are {valid}")
-        gains_used = StabilizerGains.from_mapping(stabilizer_gains) if stabilizer == "kajita" else None
+        gains_used = None
+        if stabilizer == "none" and stabilizer_gains:
+            raise InvalidParameterError("stabilizer_gains is given but stabilizer='none'; set stabilizer='kajita'")
+        if stabilizer == "kajita":
+            gains_used = StabilizerGains.from_mapping(stabilizer_gains, committed_gains(plan_correction))
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise InvalidParameterError(f"render_mode={render_mode!r} is unknown; valid modes are human, rgb_array")
         if not isinstance(frame_skip, (int, np.integer)) or not 1 <= frame_skip <= 100:
@@ -254,6 +275,8 @@ class ResidualGaitEnv(gym.Env):
         self._corrector = compiled_corrector(self.robot, self.gait) if plan_correction == "multibody" else None
         self.stabilizer = stabilizer
         self.stabilizer_gains = gains_used
+        # The stabilizer's reference CoM is the one the plan is consistent with (envs.nominal.NominalTrajectory).
+        self._com_reference = "none" if stabilizer == "none" else "multibody" if self._corrector else "model"
         self.start = start
         self.rest_duration = float(rest_duration) if start == "rest" else 0.0
         self.action_mode = action_mode
@@ -416,7 +439,7 @@ class ResidualGaitEnv(gym.Env):
         steps = self._fixed_steps if self._fixed_steps is not None else sample_walk(self.np_random)
         self._generator = self._make_generator(list(steps))
         self._nominal = NominalTrajectory(
-            self._generator, self.robot, self.control_dt, self._feedforward, com_reference=self.stabilizer != "none"
+            self._generator, self.robot, self.control_dt, self._feedforward, com_reference=self._com_reference
         )
         self._tick = 0
         self._randomize_physics()

@@ -25,16 +25,26 @@ force and centre of pressure, and updates three corrections that
    ``d(dtheta)/dt = F (cop_desired - cop) / D - dtheta / T_foot`` while the
    foot carries more than ``loaded_force`` (a positive ``dtheta`` presses the
    toe down and moves the CoP forward), and leaks back to the plan otherwise.
-4. **Force-difference control.** The difference of the feet's normal forces
+4. **CoM admittance.** The hip target moves to bring the measured ZMP to the
+   command: ``d(dx)/dt = -A_com (zmp_cmd - zmp) - dx / T_com`` (a ZMP behind
+   the command moves the body back, whose acceleration then moves the ZMP
+   forward; Caron's CoM admittance).
+5. **Force-difference control.** The difference of the feet's normal forces
    is brought to its desired value by their relative height:
    ``d(dz)/dt = K_f ((F_R - F_L) - (F_R - F_L)_desired) - dz / T_force``;
    the right ankle's target rises by ``dz / 2`` and the left one's falls by
    ``dz / 2``. In single support the swing foot's desired force is 0, so a
    swing foot that lands early is lifted off its load.
 
-The corrections are clipped to ``max_ankle_correction`` [rad] and
-``max_height_correction`` [m]. Gains and their units: :class:`StabilizerGains`;
-the tuned values are in ``envs/assets/stabilizer_kajita.yaml``.
+The corrections are clipped to ``max_ankle_correction`` [rad],
+``max_body_correction`` and ``max_height_correction`` [m]. The reference CoM
+is the one the plan is consistent with (:class:`envs.nominal.NominalTrajectory`):
+the reduced model's CoM on the plain plan, the nominal pose's whole-body CoM on
+a multibody-corrected plan. Gains and their units: :class:`StabilizerGains`.
+The tuned values are in ``envs/assets/stabilizer_kajita.yaml``, one set per
+nominal plan (``plan_correction`` "none" or "multibody"): on the plain plan the
+reference CoM and the designed ZMP disagree by the legs' misplaced CoM, and
+the gains that work there differ from those on a corrected plan.
 """
 
 from __future__ import annotations
@@ -54,7 +64,7 @@ from pattern.errors import InvalidParameterError, require_range
 STABILIZERS = ("none", "kajita")
 """Accepted ``stabilizer`` names."""
 GAINS_FILE = Path(__file__).parent / "assets" / "stabilizer_kajita.yaml"
-"""The committed, tuned gains (``resgait tune-stabilizer`` shows the sweep behind them)."""
+"""The committed, tuned gains per plan correction (``resgait tune-stabilizer`` is the sweep behind them)."""
 
 
 @dataclass(frozen=True)
@@ -65,9 +75,12 @@ class StabilizerGains:
         dcm_gain: k_dcm [1/s], in [0, 20]; 0 turns the DCM feedback off.
         foot_damping: D [N m s/rad], in (0, 1e5]; larger is softer.
         foot_time_constant: T_foot, the leak of the ankle corrections back to the plan [s], in (0, 100].
+        com_admittance: A_com [1/s] (hip velocity [m/s] per m of ZMP error), in [0, 50]; 0 turns it off.
+        com_time_constant: T_com, the leak of the hip correction [s], in (0, 100].
         force_gain: K_f [m/(N s)], in [0, 0.01]; 0 turns the force-difference control off.
         force_time_constant: T_force, the leak of the height correction [s], in (0, 100].
         max_ankle_correction: clip of each ankle correction [rad], in [0, 0.3].
+        max_body_correction: clip of the hip correction dx [m], in [0, 0.2].
         max_height_correction: clip of the height correction dz [m], in [0, 0.05].
         cop_margin: desired CoPs stay this far inside each sole [m], in [0, 0.1].
         loaded_force: a foot with less normal force [N] gets no foot damping, in [0, 1000].
@@ -76,9 +89,12 @@ class StabilizerGains:
     dcm_gain: float = 2.0
     foot_damping: float = 1000.0
     foot_time_constant: float = 1.0
+    com_admittance: float = 0.0
+    com_time_constant: float = 1.0
     force_gain: float = 1e-4
     force_time_constant: float = 0.5
     max_ankle_correction: float = 0.1
+    max_body_correction: float = 0.1
     max_height_correction: float = 0.02
     cop_margin: float = 0.02
     loaded_force: float = 50.0
@@ -88,13 +104,13 @@ class StabilizerGains:
             require_range(name, getattr(self, name), low, high, low_open=low_open)
 
     @classmethod
-    def from_mapping(cls, values: dict[str, float] | None, base: StabilizerGains | None = None) -> StabilizerGains:
-        """``base`` (default: the committed gains) with ``values`` replacing some of its fields.
+    def from_mapping(cls, values: dict[str, float] | None, base: StabilizerGains) -> StabilizerGains:
+        """``base`` with ``values`` replacing some of its fields.
 
         Raises:
             ValueError: an unknown gain name or a value out of range; the message names it.
         """
-        current = asdict(base or committed_gains())
+        current = asdict(base)
         unknown = sorted(set(values or {}) - set(current))
         if unknown:
             valid = ", ".join(f.name for f in fields(cls))
@@ -107,27 +123,30 @@ _RANGES = (
     ("dcm_gain", 0.0, 20.0, False),
     ("foot_damping", 0.0, 1e5, True),
     ("foot_time_constant", 0.0, 100.0, True),
+    ("com_admittance", 0.0, 50.0, False),
+    ("com_time_constant", 0.0, 100.0, True),
     ("force_gain", 0.0, 0.01, False),
     ("force_time_constant", 0.0, 100.0, True),
     ("max_ankle_correction", 0.0, 0.3, False),
+    ("max_body_correction", 0.0, 0.2, False),
     ("max_height_correction", 0.0, 0.05, False),
     ("cop_margin", 0.0, 0.1, False),
     ("loaded_force", 0.0, 1000.0, False),
 )
 
 
-def committed_gains() -> StabilizerGains:
-    """The gains in :data:`GAINS_FILE` (each entry a ``value`` with its ``unit``)."""
-    entries = yaml.safe_load(GAINS_FILE.read_text())["gains"]
+def committed_gains(plan_correction: str = "none") -> StabilizerGains:
+    """The gains in :data:`GAINS_FILE` for this nominal plan (each entry a ``value`` with its ``unit``)."""
+    entries = yaml.safe_load(GAINS_FILE.read_text())[plan_correction]
     return StabilizerGains(**{name: float(entry["value"]) for name, entry in entries.items()})
 
 
 # params: the stabilizer's constants, set at construction (see stabilizer_params).
 (ENABLED, DCM_GAIN, OMEGA, FOOT_DAMPING, FOOT_TIME_CONSTANT, FORCE_GAIN, FORCE_TIME_CONSTANT, MAX_ANKLE, MAX_HEIGHT,
- COP_MARGIN, LOADED_FORCE, DT, HEEL, TOE) = range(14)  # fmt: skip
-N_PARAMS = 14
+ COP_MARGIN, LOADED_FORCE, DT, HEEL, TOE, COM_ADMITTANCE, COM_TIME_CONSTANT, MAX_BODY) = range(17)  # fmt: skip
+N_PARAMS = 17
 
-# state: carried from step to step; the first three are the corrections command_servos applies.
+# state: carried from step to step; ANKLE_PITCH, HEIGHT and BODY are the corrections command_servos applies.
 ANKLE_PITCH = 0  # 2: right, left ankle-pitch corrections [rad]
 HEIGHT = 2  # height correction dz [m]: right ankle +dz/2, left -dz/2
 ZMP_COMMAND = 3  # the last zmp_cmd [m]
@@ -135,7 +154,8 @@ COP = 4  # 2: the feet's measured CoPs [m] (NaN unloaded)
 COP_DESIRED = 6  # 2: the feet's desired CoPs [m]
 FORCE = 8  # 2: the feet's normal forces [N]
 FORCE_DESIRED = 10  # 2: their desired values [N]
-N_STATE = 12
+BODY = 12  # hip x correction dx [m]
+N_STATE = 13
 
 
 def stabilizer_params(
@@ -150,6 +170,9 @@ def stabilizer_params(
         )  # fmt: skip
         params[[MAX_ANKLE, MAX_HEIGHT, COP_MARGIN, LOADED_FORCE]] = (
             gains.max_ankle_correction, gains.max_height_correction, gains.cop_margin, gains.loaded_force,
+        )  # fmt: skip
+        params[[COM_ADMITTANCE, COM_TIME_CONSTANT, MAX_BODY]] = (
+            gains.com_admittance, gains.com_time_constant, gains.max_body_correction,
         )  # fmt: skip
     params[[OMEGA, DT, HEEL, TOE]] = omega, control_dt, ankle_to_heel, ankle_to_toe
     params.setflags(write=False)
@@ -175,7 +198,8 @@ def _clip(value: float, bound: float) -> float:
 
 @numba.njit
 def update(sensordata: np.ndarray, soles: int, ankle_x: tuple[float, float], com: float, com_velocity: float,
-           row: np.ndarray, zmp_desired: float, params: np.ndarray, state: np.ndarray) -> None:  # fmt: skip
+           row: np.ndarray, zmp_desired: float, zmp_measured: float, params: np.ndarray,
+           state: np.ndarray) -> None:  # fmt: skip
     """One control step of the stabilizer (see the module docstring); updates ``state``.
 
     Args:
@@ -184,6 +208,7 @@ def update(sensordata: np.ndarray, soles: int, ankle_x: tuple[float, float], com
         com, com_velocity: the measured whole-body CoM x [m] and its velocity [m/s].
         row: the tick's nominal row (:mod:`envs.nominal`; its COM_X, COM_XD give the reference CoM).
         zmp_desired: the plan's ZMP on the actual feet [m].
+        zmp_measured: the measured ZMP [m] (NaN without contact: no CoM admittance then).
         params, state: the arrays laid out above.
     """
     if params[ENABLED] == 0.0:
@@ -229,6 +254,11 @@ def update(sensordata: np.ndarray, soles: int, ankle_x: tuple[float, float], com
         state[ANKLE_PITCH + foot] = _clip(correction + dt * rate, params[MAX_ANKLE])
         state[COP + foot], state[COP_DESIRED + foot] = cops[foot], desired_cop[foot]
         state[FORCE + foot], state[FORCE_DESIRED + foot] = forces[foot], desired_force[foot]
+    body = state[BODY]
+    rate = -body / params[COM_TIME_CONSTANT]
+    if math.isfinite(zmp_measured):
+        rate -= params[COM_ADMITTANCE] * (zmp_cmd - zmp_measured)
+    state[BODY] = _clip(body + dt * rate, params[MAX_BODY])
     difference = (forces[0] - forces[1]) - (desired_force[0] - desired_force[1])
     height = state[HEIGHT]
     rate = params[FORCE_GAIN] * difference - height / params[FORCE_TIME_CONSTANT]
@@ -238,8 +268,8 @@ def update(sensordata: np.ndarray, soles: int, ankle_x: tuple[float, float], com
 def gains_document(gains: StabilizerGains) -> dict:
     """``gains`` as the YAML document of :data:`GAINS_FILE` (value and unit per gain)."""
     units = {
-        "dcm_gain": "1/s", "foot_damping": "N m s/rad", "foot_time_constant": "s", "force_gain": "m/(N s)",
-        "force_time_constant": "s", "max_ankle_correction": "rad", "max_height_correction": "m", "cop_margin": "m",
-        "loaded_force": "N",
+        "dcm_gain": "1/s", "foot_damping": "N m s/rad", "foot_time_constant": "s", "com_admittance": "1/s",
+        "com_time_constant": "s", "force_gain": "m/(N s)", "force_time_constant": "s", "max_ankle_correction": "rad",
+        "max_body_correction": "m", "max_height_correction": "m", "cop_margin": "m", "loaded_force": "N",
     }  # fmt: skip
     return {"gains": {name: {"value": value, "unit": units[name]} for name, value in asdict(gains).items()}}

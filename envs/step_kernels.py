@@ -90,8 +90,8 @@ def command_servos(action: np.ndarray, row: np.ndarray, joints: np.ndarray, para
     Clips the action to [-1, 1] into ``state[ACTION:]``, low-passes it into ``state[APPLIED:]`` and maps the
     applied action to the joint residual (joint mode: ``scale * a`` [rad]; task mode: hip and ankle offsets of
     ``scale * a`` [m] through IK, a leg out of reach keeping its nominal target). The stabilizer's corrections
-    (``stabilizer``: the state of :mod:`envs.stabilizer`, all 0 when it is off) add an ankle height offset, through
-    the same IK, and an ankle-pitch offset. Returns a return code.
+    (``stabilizer``: the state of :mod:`envs.stabilizer`, all 0 when it is off) add hip and ankle height offsets,
+    through the same IK, and an ankle-pitch offset. Returns a return code.
 
     The actuators are MuJoCo ``intvelocity`` servos: the activation ``act`` is the position target and the control
     its rate, so within a control step the target moves with the plan's velocity instead of jumping at 100 Hz.
@@ -113,12 +113,12 @@ def command_servos(action: np.ndarray, row: np.ndarray, joints: np.ndarray, para
         act[i] = joints[nom.SERVO + i] + joint_scale * state[APPLIED + i]
     act[2] += stabilizer[stab.ANKLE_PITCH]
     act[5] += stabilizer[stab.ANKLE_PITCH + 1]
-    half_height = 0.5 * stabilizer[stab.HEIGHT]
+    half_height, body = 0.5 * stabilizer[stab.HEIGHT], stabilizer[stab.BODY]
     task_scale = scale if task else 0.0
-    if half_height == 0.0 and not (task and any_nonzero(state[APPLIED : APPLIED + 6])):
+    if half_height == 0.0 and body == 0.0 and not (task and any_nonzero(state[APPLIED : APPLIED + 6])):
         return OK  # a zero action gives exactly the nominal (and stabilized) targets
     status = OK
-    hip_x = row[nom.BODY_X] + task_scale * state[APPLIED]
+    hip_x = row[nom.BODY_X] + body + task_scale * state[APPLIED]
     hip_z = row[nom.BODY_Z] + task_scale * state[APPLIED + 1]
     for foot in range(2):
         ankle_x = row[nom.ANKLES + 2 * foot] + task_scale * state[APPLIED + 2 + 2 * foot]
@@ -172,7 +172,7 @@ def measure(qpos: np.ndarray, qvel: np.ndarray, sensordata: np.ndarray, row: np.
         zmp_desired, stance_x = desired_zmp(sensordata, addresses, row)
         ankles = (sensordata[addresses[RIGHT_ANKLE_X]], sensordata[addresses[LEFT_ANKLE_X]])
         stab.update(sensordata, addresses[SOLES], ankles, sensordata[addresses[COM_X]], sensordata[addresses[COM_XD]],
-                    row, zmp_desired, stabilizer_params, stabilizer)  # fmt: skip
+                    row, zmp_desired, zmp_measured, stabilizer_params, stabilizer)  # fmt: skip
     zmp_error = zmp_measured - zmp_desired
     if failed:
         for k in range(REWARD, REWARD_ALIVE + 1):

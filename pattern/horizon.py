@@ -233,7 +233,12 @@ def horizon_gains(
 
     system = np.array(rows_u)
     assert system.shape == (N_UNKNOWNS, N_UNKNOWNS)
-    unknowns = np.linalg.solve(system, np.array(rows_s))  # (18, 8 + 42): u = unknowns @ [s, r]
+    rhs = np.array(rows_s)
+    # u = unknowns @ [s, r], (18, 8 + 42); the two parts solved apart, so the plain plan is bitwise what a solve for
+    # s alone gives.
+    unknowns = np.concatenate(
+        [np.linalg.solve(system, rhs[:, :N_INPUTS]), np.linalg.solve(system, rhs[:, N_INPUTS:])], axis=1
+    )
 
     com = np.zeros((N_INTERVALS, 2 + N_COEF, _N_ALL))
     zmp_gain = np.zeros((N_INTERVALS, 2, _N_ALL))

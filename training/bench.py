@@ -22,14 +22,17 @@ import numpy as np
 import envs
 from envs import step_kernels
 from envs.nominal import N_JOINT_VALUES, NominalTrajectory, tick_joints
+from envs.plan_kernels import compiled_corrector
 from envs.residual_gait import OBS_SIZE, ResidualGaitEnv
 from pattern.generator import WalkingPatternGenerator
-from pattern.params import RobotParams, StepCommand
+from pattern.params import GaitParams, RobotParams, StepCommand
+from pattern.plan_correction import PlanCorrector
 from training.output import write_json
 
 TARGETS = {
     "env_efficiency": (">=", 0.85),
     "replan_per_mj_step": ("<=", 5.0),
+    "replan_corrected_per_mj_step": ("<=", 10.0),
     "traj_eval_per_mj_step": ("<=", 0.5),
     "ppo_fps_ratio": (">=", 1.0),
 }
@@ -191,6 +194,11 @@ def bench_env(steps: int = 2000) -> dict[str, float]:
     # The shipped policy's settings: task-space residuals (IK every step) at a constant non-zero action.
     task_env = ResidualGaitEnv(scenario="paper-40-0.8", action_mode="task", action_filter=0.7)
     _, task_step_us, task_efficiency = paired_step_costs(task_env, steps, blocks=3, action=np.full(6, 0.2))
+    # The comparators: the stabilizer, and the stabilizer on the corrected plan (replans included), zero residual.
+    stabilized = ResidualGaitEnv(scenario="paper-40-0.8", stabilizer="kajita")
+    _, stabilized_us, stabilized_efficiency = paired_step_costs(stabilized, steps, blocks=3)
+    both = ResidualGaitEnv(scenario="paper-40-0.8", stabilizer="kajita", plan_correction="multibody")
+    _, both_us, both_efficiency = paired_step_costs(both, steps, blocks=3)
     return {
         "mj_step_us": mj_step_us,
         "env_step_us": env_step_us,
@@ -201,6 +209,10 @@ def bench_env(steps: int = 2000) -> dict[str, float]:
         **breakdown,
         "env_step_task_us": task_step_us,
         "env_efficiency_task": task_efficiency,
+        "env_step_stabilized_us": stabilized_us,
+        "env_efficiency_stabilized": stabilized_efficiency,
+        "env_step_corrected_stabilized_us": both_us,
+        "env_efficiency_corrected_stabilized": both_efficiency,
     }
 
 
@@ -232,28 +244,43 @@ def _paired_with_physics(
     return float(np.median(values)), float(np.median(ratios))
 
 
-def bench_replan(raw_mj_step: Callable[[], float]) -> dict[str, float]:
-    """One receding-horizon replan (factorisation reused), and a cold one that builds the gains."""
-    robot = RobotParams()
-    commands = [StepCommand(0.3, 0.7, 0.1)] * 400
+def _replan_us(robot: RobotParams, plan_correction: str | PlanCorrector = "none", steps: int = 400) -> float:
+    """One receding-horizon replan of a long walk (factorisation reused), the generator's construction taken out."""
+    commands = [StepCommand(0.3, 0.7, 0.1)] * steps
+
+    def build() -> WalkingPatternGenerator:
+        return WalkingPatternGenerator(robot, "proposed", commands, plan_correction=plan_correction)
 
     def one_walk() -> None:
-        gen = WalkingPatternGenerator(robot, "proposed", commands)
-        for k in range(399):
+        gen = build()
+        for k in range(steps - 1):
             gen.plan(k)
 
-    def replan_us() -> float:
-        walk_us = _median_us(one_walk, repeats=3, number=1)
-        build_us = _median_us(lambda: WalkingPatternGenerator(robot, "proposed", commands), repeats=3, number=5)
-        return (walk_us - build_us) / 399
+    walk_us = _median_us(one_walk, repeats=3, number=1)
+    build_us = _median_us(build, repeats=3, number=5)
+    return (walk_us - build_us) / (steps - 1)
 
-    replan, per_mj_step = _paired_with_physics(replan_us, raw_mj_step)
+
+def bench_replan(raw_mj_step: Callable[[], float]) -> dict[str, float]:
+    """One receding-horizon replan (factorisation reused), a cold one that builds the gains, and a replan with the
+    multibody correction as the env runs it (compiled kernel, default passes)."""
+    robot = RobotParams()
+    replan, per_mj_step = _paired_with_physics(lambda: _replan_us(robot), raw_mj_step)
+    corrector = compiled_corrector(robot, GaitParams())
+    _replan_us(robot, corrector, steps=3)  # compile the kernel
+    corrected, corrected_per_mj_step = _paired_with_physics(lambda: _replan_us(robot, corrector, 200), raw_mj_step)
     from pattern.horizon import horizon_gains
     from pattern.models import make_model
 
     model = make_model("proposed", robot)
     cold_us = _median_us(lambda: horizon_gains.__wrapped__(model, (0.7, 0.7, 0.7), (0.1, 0.1, 0.1)), number=20)
-    return {"replan_us": replan, "replan_per_mj_step": per_mj_step, "replan_cold_us": cold_us}
+    return {
+        "replan_us": replan,
+        "replan_per_mj_step": per_mj_step,
+        "replan_cold_us": cold_us,
+        "replan_corrected_us": corrected,
+        "replan_corrected_per_mj_step": corrected_per_mj_step,
+    }
 
 
 def bench_traj_eval(raw_mj_step: Callable[[], float]) -> dict[str, float]:

@@ -35,7 +35,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     ev = sub.add_parser("evaluate", help="baseline vs residual policies in physics: metrics, plots, videos")
     ev.add_argument("--policy", nargs="+", default=["none"], metavar="RUN|none",
-                    help="run directories, or none for the zero residual (default: none)")  # fmt: skip
+                    help="run directories; the zero-residual baseline is always evaluated too")  # fmt: skip
+    ev.add_argument("--comparators", action="store_true",
+                    help="add the model-based rows: corrected, stabilized, corrected+stabilized")  # fmt: skip
     ev.add_argument("--models", nargs="+", help="evaluate the zero residual on these models' nominal gaits")
     ev.add_argument("--scenarios", nargs="+", help="paper scenario names or random (default: the paper's four)")
     ev.add_argument("--domain-randomization", action="store_true", help="randomise masses, friction, gains per episode")
@@ -43,6 +45,13 @@ def build_parser() -> argparse.ArgumentParser:
     ev.add_argument("--json", dest="json_path", help="write the results as JSON to this file")
     ev.add_argument("--out", help="folder for the PNG plots (and videos)")
     ev.add_argument("--video", action="store_true", help="write a GIF of each policy walking (needs --out)")
+
+    ts = sub.add_parser("tune-stabilizer", help="sweep the ZMP stabilizer's gains on random walks (zero residual)")
+    ts.add_argument("--plan-corrections", nargs="+", metavar="NAME", help="nominals to tune (default: none multibody)")
+    ts.add_argument("--rounds", type=int, default=2, help="coordinate-descent rounds (default: 2)")
+    ts.add_argument("--workers", type=int, default=2, help="parallel processes (default: 2)")
+    ts.add_argument("--json", dest="json_path", help="write every evaluated point as JSON to this file")
+    ts.add_argument("--write", action="store_true", help="write the chosen gains to envs/assets/stabilizer_kajita.yaml")
 
     be = sub.add_parser("bench", help="measure env, planner and PPO costs as ratios to raw MuJoCo")
     be.add_argument("--json", dest="json_path", help="write the results as JSON to this file")
@@ -66,7 +75,11 @@ def main(argv: list[str] | None = None) -> int:
         from training.evaluate import main as evaluate
 
         return evaluate(args.policy, args.models, args.scenarios, args.episodes, args.json_path, args.out, args.video,
-                        args.domain_randomization)  # fmt: skip
+                        args.domain_randomization, args.comparators)  # fmt: skip
+    if args.command == "tune-stabilizer":
+        from training.tune_stabilizer import main as tune_stabilizer
+
+        return tune_stabilizer(args.plan_corrections, args.rounds, args.workers, args.json_path, args.write)
     if args.command == "bench":
         from training.bench import main as bench
 

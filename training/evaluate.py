@@ -28,10 +28,20 @@ TABLE_KEYS = (
 )
 
 
-def build_policies(policy_args: list[str], models: list[str] | None) -> list[Policy]:
-    """Policies to evaluate: ``none`` is the zero residual, anything else a run directory.
+COMPARATORS: dict[str, dict[str, Any]] = {
+    "corrected": {"plan_correction": "multibody"},
+    "stabilized": {"stabilizer": "kajita"},
+    "corrected+stabilized": {"plan_correction": "multibody", "stabilizer": "kajita"},
+}
+"""The model-based comparators: zero-residual rows on the proposed model's nominal, with the committed stabilizer
+gains of each nominal (``envs/assets/stabilizer_kajita.yaml``)."""
 
-    With ``models``, the zero residual is evaluated on each model's nominal gait.
+
+def build_policies(policy_args: list[str], models: list[str] | None, comparators: bool = False) -> list[Policy]:
+    """Policies to evaluate: the zero-residual ``baseline`` always, the comparators if asked, then each run.
+
+    ``none`` in ``policy_args`` is the baseline (accepted for compatibility; it is always there). With ``models``,
+    the zero residual is evaluated on each model's nominal gait instead.
 
     Raises:
         ValueError: an unknown model name or a missing run directory.
@@ -41,14 +51,15 @@ def build_policies(policy_args: list[str], models: list[str] | None) -> list[Pol
             raise ValueError(f"models: {model!r} is unknown; valid models are {', '.join(MODEL_NAMES)}")
     runs = [p for p in policy_args if p != "none"]
     policies: list[Policy] = []
-    if "none" in policy_args or not runs:
-        if models and models != ["proposed"]:
-            for model in models:
-                policy = baseline(model)
-                policy.name = f"baseline_{model}"
-                policies.append(policy)
-        else:
-            policies.append(baseline("proposed"))
+    if models and models != ["proposed"]:
+        for model in models:
+            policy = baseline(model)
+            policy.name = f"baseline_{model}"
+            policies.append(policy)
+    else:
+        policies.append(baseline("proposed"))
+    if comparators:
+        policies += [Policy(name, {"model": "proposed", **kwargs}) for name, kwargs in COMPARATORS.items()]
     for run in runs:
         name = "residual" if len(runs) == 1 else f"residual_{Path(run).name}"
         policies.append(load_policy(run, name=name))
@@ -130,10 +141,11 @@ def main(
     out: str | None,
     video: bool,
     domain_randomization: bool = False,
+    comparators: bool = False,
 ) -> int:
     """The CLI: evaluate, print the table, write JSON, plots and videos."""
     scenarios = scenarios or list(PAPER_SCENARIOS)
-    policies = build_policies(policy_args, models)
+    policies = build_policies(policy_args, models, comparators)
     overrides = {"domain_randomization": True} if domain_randomization else None
     results, recorded = evaluate(policies, scenarios, episodes, overrides)
     results["domain_randomization"] = domain_randomization

@@ -14,7 +14,7 @@ import numpy as np  # noqa: E402
 from pattern.replication import ZmpComparison  # noqa: E402
 from training.metrics import Episode  # noqa: E402
 
-MODEL_COLOURS = {"one_mass": "tab:red", "three_mass": "tab:orange", "proposed": "tab:blue"}
+MODEL_COLOURS = {"one_mass": "tab:red", "three_mass": "tab:orange", "proposed": "tab:blue", "corrected": "tab:green"}
 
 
 def shade_support(ax: plt.Axes, time: np.ndarray, low: np.ndarray, high: np.ndarray, scale: float = 100.0) -> None:
@@ -59,7 +59,7 @@ def plot_model_errors(comparisons: Mapping[str, Mapping[str, ZmpComparison]], pa
         ax.set_ylabel("ZMP error [cm]")
         ax.legend(fontsize=7, loc="upper left")
     np.atleast_1d(axes)[-1].set_xlabel("time [s]")
-    fig.suptitle("Fig. 9: ZMP error of the three models")
+    fig.suptitle("Fig. 9: ZMP error of the three models" + (" and the corrected plan" if len(comps) > 3 else ""))
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)

@@ -1,7 +1,8 @@
 """Rewrite the README's result tables from the JSON files the README's commands write.
 
 ``python -m training.readme_tables`` replaces the text between ``<!-- name -->`` and ``<!-- /name -->`` for the
-models, shipped-policy and bench tables. The prose around them is written by hand from the same files.
+models, shipped-policy, comparators, stabilizer-sweep and bench tables. The prose around them is written by hand from
+the same files.
 """
 
 from __future__ import annotations
@@ -19,6 +20,9 @@ MODELS_JSON = ROOT / "training/results/models_physics/models_physics.json"
 SHIPPED_JSON = ROOT / "training/pretrained/ppo_task_residual/eval.json"
 SHIPPED_DR_JSON = ROOT / "training/pretrained/ppo_task_residual/eval_random_dr.json"
 BENCH_JSON = ROOT / "training/results/bench.json"
+COMPARATORS_JSON = ROOT / "training/results/comparators/paper.json"
+COMPARATORS_DR_JSON = ROOT / "training/results/comparators/random_dr.json"
+TUNE_JSON = ROOT / "training/results/stabilizer/tune.json"
 MODELS = ("one_mass", "three_mass", "proposed")
 
 
@@ -69,6 +73,53 @@ def shipped_table(paper: dict[str, Any], random_dr: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
+COMPARATOR_ROWS = ("baseline", "corrected", "stabilized", "corrected+stabilized", "residual")
+
+
+def comparators_table(paper: dict[str, Any], random_dr: dict[str, Any]) -> str:
+    """Every row of ``resgait evaluate --comparators`` per scenario, and each row's RMSE change against baseline."""
+    lines = [
+        "| scenario | row | RMSE [cm] | SS | DS | vs baseline | max abs [cm] | foot tipping | falls | speed [m/s] |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    scenarios = {**paper["scenarios"], "random + DR": random_dr["scenarios"]["random"]}
+    for scenario, by_row in scenarios.items():
+        base = by_row["baseline"]["zmp_rmse_cm"]
+        for name in COMPARATOR_ROWS:
+            r = by_row[name]
+            change = f"{r['zmp_rmse_cm'] / base - 1:+.0%}" if name != "baseline" else ""
+            lines.append(
+                f"| {scenario} | {name} | {r['zmp_rmse_cm']:.2f} | {r['zmp_rmse_ss_cm']:.2f} | "
+                f"{r['zmp_rmse_ds_cm']:.2f} | {change} | {r['max_abs_zmp_err_cm']:.1f} | {r['edge_fraction']:.0%} | "
+                f"{r['fall_rate']:.0%} | {r['mean_speed']:.2f} |"
+            )
+    return "\n".join(lines)
+
+
+def sweep_table(tune: dict[str, Any]) -> str:
+    """The last round of the stabilizer's coordinate descent: RMSE [cm] (fall rate) per gain value, per nominal."""
+    lines = []
+    for correction, entry in tune["nominals"].items():
+        chosen, result = entry["gains"], entry["result"]
+        lines += [
+            f"Nominal `plan_correction={correction}`: {result['zmp_rmse_cm']:.2f} cm, falls "
+            f"{result['fall_rate']:.0%} on the tuning walks with the chosen gains (**bold**).",
+            "",
+            "| gain | values tried: RMSE [cm] (falls) |",
+            "|---|---|",
+        ]
+        for name, rows in entry["sweeps"].items():
+            cells = []
+            for row in rows:
+                cell = f"{row['value']:g}: {row['zmp_rmse_cm']:.2f}" + (
+                    f" ({row['fall_rate']:.0%})" if row["fall_rate"] else ""
+                )
+                cells.append(f"**{cell}**" if row["value"] == chosen[name] else cell)
+            lines.append(f"| {name} | {', '.join(cells)} |")
+        lines.append("")
+    return "\n".join(lines).rstrip()
+
+
 def bench_table(results: dict[str, Any]) -> str:
     """Every bench key with its target, if it has one."""
     lines = ["| key | value | target |", "|---|---|---|"]
@@ -99,6 +150,9 @@ def main() -> None:
     text = replace_section(text, "models-table", models_table(_load(MODELS_JSON)))
     text = replace_section(text, "shipped-table", shipped_table(_load(SHIPPED_JSON), _load(SHIPPED_DR_JSON)))
     text = replace_section(text, "bench-table", bench_table(_load(BENCH_JSON)))
+    text = replace_section(text, "comparators-table",
+                           comparators_table(_load(COMPARATORS_JSON), _load(COMPARATORS_DR_JSON)))  # fmt: skip
+    text = replace_section(text, "stabilizer-sweep", sweep_table(_load(TUNE_JSON)))
     README.write_text(text)
     print(f"rewrote the tables in {README}")
 

@@ -5,23 +5,35 @@ from __future__ import annotations
 from pathlib import Path
 
 from pattern.models import MODEL_NAMES
+from pattern.params import GaitParams, RobotParams
+from pattern.plan_correction import PlanCorrector
 from pattern.replication import ZmpComparison, compare_zmp
 from pattern.scenarios import PAPER_SCENARIOS
 from training.output import write_json
 from training.paper_results import PAPER_MSE_CM2
 
 METRIC_KEYS = ("mse_cm2", "mse_ss_cm2", "mse_ds_cm2", "max_abs_err_cm")
+CORRECTED = "corrected"
+"""The proposed model's plan corrected by its multibody ZMP (``pattern.plan_correction``, default passes)."""
+PASSES = (1, 2, 3, 4)
+"""Correction passes whose kinematic error ``corrected_passes`` reports."""
 
 
 def run_replication() -> tuple[dict, dict[str, dict[str, ZmpComparison]]]:
-    """All scenarios x models. Returns (the JSON-ready results, the raw comparisons)."""
+    """All scenarios x models, and the corrected plan. Returns (the JSON-ready results, the raw comparisons)."""
     results: dict = {"scenarios": {}}
     comparisons: dict[str, dict[str, ZmpComparison]] = {}
+    robot, gait = RobotParams(), GaitParams()
     for name, scenario in PAPER_SCENARIOS.items():
         comparisons[name] = {model: compare_zmp(scenario, model) for model in MODEL_NAMES}
+        comparisons[name][CORRECTED] = compare_zmp(scenario, "proposed", plan_correction="multibody")
         entry = {model: comp.metrics() for model, comp in comparisons[name].items()}
         for model, comp in comparisons[name].items():
             entry[model]["min_support_margin_cm"] = comp.support_margin_cm()
+        entry["corrected_passes"] = {
+            str(n): compare_zmp(scenario, "proposed", plan_correction=PlanCorrector(robot, gait, n)).metrics()
+            for n in PASSES
+        }
         entry["paper"] = PAPER_MSE_CM2[name]
         results["scenarios"][name] = entry
     return results, comparisons
@@ -34,13 +46,16 @@ def format_table(results: dict) -> str:
     header += f" {'max|e| cm':>10} {'margin cm':>10}"
     for name, entry in results["scenarios"].items():
         lines += ["", f"{name}: {PAPER_SCENARIOS[name].description}   [mean-square ZMP error, cm^2]", header]
-        for model in MODEL_NAMES:
-            ours, paper = entry[model], entry["paper"][model]
+        for model in (*MODEL_NAMES, CORRECTED):
+            ours, paper = entry[model], entry["paper"].get(model, {})
+            theirs = [f"{paper[k]:>8.2f}" if k in paper else f"{'-':>8}" for k in METRIC_KEYS[:3]]
             lines.append(
-                f"{model:<11} {ours['mse_cm2']:>10.2f} {paper['mse_cm2']:>8.2f} {ours['mse_ss_cm2']:>8.2f} "
-                f"{paper['mse_ss_cm2']:>8.2f} {ours['mse_ds_cm2']:>8.2f} {paper['mse_ds_cm2']:>8.2f} "
+                f"{model:<11} {ours['mse_cm2']:>10.2f} {theirs[0]} {ours['mse_ss_cm2']:>8.2f} "
+                f"{theirs[1]} {ours['mse_ds_cm2']:>8.2f} {theirs[2]} "
                 f"{ours['max_abs_err_cm']:>10.2f} {ours['min_support_margin_cm']:>10.2f}"
             )
+        passes = ", ".join(f"{n}: {m['mse_cm2']:.3f}" for n, m in entry["corrected_passes"].items())
+        lines.append(f"corrected plan, MSE whole [cm^2] after each number of passes: {passes}")
         order = sorted(MODEL_NAMES, key=lambda m: -entry[m]["mse_cm2"])
         holds = order == ["one_mass", "three_mass", "proposed"]
         lines.append(f"ordering one_mass > three_mass > proposed: {'holds' if holds else 'DOES NOT hold'}")

@@ -1,12 +1,76 @@
-# Gains of the ZMP stabilizer (envs/stabilizer.py, stabilizer="kajita"), SI units.
-# Provisional: replaced by the result of the sweep on random walks (README, "Model-based comparators").
-gains:
-  dcm_gain: {value: 2.0, unit: 1/s}
-  foot_damping: {value: 1000.0, unit: N m s/rad}
-  foot_time_constant: {value: 1.0, unit: s}
-  force_gain: {value: 0.0001, unit: m/(N s)}
-  force_time_constant: {value: 0.5, unit: s}
-  max_ankle_correction: {value: 0.1, unit: rad}
-  max_height_correction: {value: 0.02, unit: m}
-  cop_margin: {value: 0.02, unit: m}
-  loaded_force: {value: 50.0, unit: N}
+# Gains of the ZMP stabilizer (envs/stabilizer.py, stabilizer="kajita") per nominal plan, SI units.
+# Tuned on random walks by `resgait tune-stabilizer --write` (README, "Model-based comparators").
+none:
+  dcm_gain:
+    value: 2.0
+    unit: 1/s
+  foot_damping:
+    value: 100000.0
+    unit: N m s/rad
+  foot_time_constant:
+    value: 3.0
+    unit: s
+  com_admittance:
+    value: 2.0
+    unit: 1/s
+  com_time_constant:
+    value: 10.0
+    unit: s
+  force_gain:
+    value: 0.0003
+    unit: m/(N s)
+  force_time_constant:
+    value: 10.0
+    unit: s
+  max_ankle_correction:
+    value: 0.1
+    unit: rad
+  max_body_correction:
+    value: 0.1
+    unit: m
+  max_height_correction:
+    value: 0.01
+    unit: m
+  cop_margin:
+    value: 0.0
+    unit: m
+  loaded_force:
+    value: 50.0
+    unit: N
+multibody:
+  dcm_gain:
+    value: 1.0
+    unit: 1/s
+  foot_damping:
+    value: 10000.0
+    unit: N m s/rad
+  foot_time_constant:
+    value: 1.0
+    unit: s
+  com_admittance:
+    value: 0.0
+    unit: 1/s
+  com_time_constant:
+    value: 0.3
+    unit: s
+  force_gain:
+    value: 0.0003
+    unit: m/(N s)
+  force_time_constant:
+    value: 3.0
+    unit: s
+  max_ankle_correction:
+    value: 0.1
+    unit: rad
+  max_body_correction:
+    value: 0.1
+    unit: m
+  max_height_correction:
+    value: 0.01
+    unit: m
+  cop_margin:
+    value: 0.02
+    unit: m
+  loaded_force:
+    value: 50.0
+    unit: N

@@ -1,0 +1,39 @@
+"""envs.plan_kernels: the compiled node kernel of the multibody plan correction."""
+
+import numpy as np
+
+from envs.plan_kernels import compiled_corrector
+from envs.residual_gait import ResidualGaitEnv
+from pattern.generator import WalkingPatternGenerator
+from pattern.horizon import horizon_gains
+from pattern.models import make_model
+from pattern.params import GaitParams, RobotParams
+from pattern.plan_correction import PlanCorrector
+from pattern.scenarios import PAPER_SCENARIOS
+
+ROBOT, GAIT = RobotParams(), GaitParams()
+
+
+def test_compiled_kernel_matches_python():
+    """The numba-compiled node kernel gives the Python kernel's errors and forcing."""
+    gains = horizon_gains(make_model("proposed", ROBOT), (0.8, 0.7, 0.6), (0.1, 0.15, 0.1))
+    inputs = np.array([0.03, 0.35, 0.01, -0.2, 0.0, 0.4, 0.85, 1.3])
+    python, compiled = PlanCorrector(ROBOT, GAIT), compiled_corrector(ROBOT, GAIT)
+    forcing = np.random.default_rng(0).normal(scale=0.01, size=42)
+    np.testing.assert_allclose(compiled.errors(gains, inputs, forcing), python.errors(gains, inputs, forcing),
+                               atol=1e-12)  # fmt: skip
+    np.testing.assert_allclose(compiled(gains, inputs).forcing, python(gains, inputs).forcing, atol=1e-10)
+
+
+def test_env_plans_the_corrected_walk():
+    """plan_correction="multibody" in the env gives the pattern generator's corrected plan; "none" the plain one."""
+    scenario = PAPER_SCENARIOS["paper-40-0.6"]
+    times = np.arange(0.0, scenario.duration, 0.05)
+    for correction in ("none", "multibody"):
+        env = ResidualGaitEnv(scenario=scenario.name, plan_correction=correction)
+        env.reset(seed=0)
+        reference = WalkingPatternGenerator(ROBOT, "proposed", scenario.steps, initial_step_length=0.2,
+                                            plan_correction=correction)  # fmt: skip
+        np.testing.assert_allclose(env._generator.sample(times).body_x, reference.sample(times).body_x, atol=1e-9)
+    plain = WalkingPatternGenerator(ROBOT, "proposed", scenario.steps, initial_step_length=0.2)
+    assert np.abs(plain.sample(times).body_x - reference.sample(times).body_x).max() > 0.02

@@ -1,0 +1,130 @@
+"""``resgait tune-stabilizer``: the gain sweep behind ``envs/assets/stabilizer_kajita.yaml``.
+
+The stabilizer is tuned as carefully as the policies, and on the same data:
+random walks (``scenario="random"``), never the paper scenarios, on episode
+seeds of their own (:data:`TUNING_SEEDS`, disjoint from the evaluation's seeds
+0-19). Each nominal (the plain proposed plan, and the multibody-corrected one)
+gets its own gains, since the stabilizer plays a different part on each.
+
+Search: coordinate descent from the current gains. Each round sweeps one gain
+at a time over its grid (:data:`GRID`), the others held, and keeps the best
+value: fewest falls first, then the lowest ZMP RMSE. Two rounds by default. The
+JSON holds every evaluated point; the last round's sweeps are the README table.
+"""
+
+from __future__ import annotations
+
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import asdict
+from typing import Any
+
+import yaml
+from tqdm import tqdm
+
+from envs.stabilizer import GAINS_FILE, StabilizerGains, committed_gains, gains_document
+from pattern.plan_correction import CORRECTIONS
+from training.output import write_json
+
+TUNING_SEEDS = range(1000, 1020)
+"""Episode seeds of the tuning walks (the evaluation uses 0-19)."""
+STANDING = 2.0
+"""Quiet standing before the walks from rest [s]."""
+GRID: dict[str, tuple[float, ...]] = {
+    "dcm_gain": (0.0, 1.0, 2.0, 4.0, 8.0, 12.0, 16.0),
+    "foot_damping": (300.0, 1000.0, 3000.0, 10000.0, 30000.0, 100000.0),
+    "foot_time_constant": (0.05, 0.1, 0.2, 0.5, 1.0, 3.0),
+    "com_admittance": (0.0, 0.5, 1.0, 2.0, 4.0, 8.0),
+    "com_time_constant": (0.3, 1.0, 3.0, 10.0),
+    "force_gain": (0.0, 1e-4, 3e-4, 1e-3, 2e-3, 4e-3),
+    "force_time_constant": (0.1, 0.3, 1.0, 3.0, 10.0),
+    "max_height_correction": (0.01, 0.02, 0.04),
+    "cop_margin": (0.0, 0.02),
+}
+"""Values tried per gain (units as in :class:`envs.stabilizer.StabilizerGains`)."""
+
+
+def score(plan_correction: str, gains: dict[str, float], seeds: range = TUNING_SEEDS) -> dict[str, float]:
+    """Zero-residual walks of the stabilized nominal: pooled ZMP RMSE [cm], fall rate and foot tipping.
+
+    The walks are random walks under way (``start="walking"``, one per seed) and, for every fifth seed, a random
+    walk from rest after :data:`STANDING` seconds of quiet standing: gains that only work while walking, and
+    oscillate standing still, count as falls there.
+    """
+    from training.metrics import summarize
+    from training.policy import Policy
+    from training.rollout import make_eval_env, run_episode
+
+    policy = Policy("stabilized", {"model": "proposed", "plan_correction": plan_correction, "stabilizer": "kajita",
+                                   "stabilizer_gains": gains})  # fmt: skip
+    walking = make_eval_env(policy, "random")
+    standing = make_eval_env(policy, "random", overrides={"start": "rest", "rest_duration": STANDING})
+    try:
+        episodes = [run_episode(walking, policy, seed) for seed in seeds]
+        episodes += [run_episode(standing, policy, seed) for seed in seeds[::5]]
+    finally:
+        walking.close()
+        standing.close()
+    summary = summarize(episodes)
+    return {k: float(summary[k]) for k in ("zmp_rmse_cm", "fall_rate", "edge_fraction")}  # type: ignore[arg-type]
+
+
+def _key(result: dict[str, float]) -> tuple[float, float]:
+    return result["fall_rate"], result["zmp_rmse_cm"]
+
+
+def tune(plan_correction: str, start: StabilizerGains, rounds: int, workers: int) -> dict[str, Any]:
+    """Coordinate descent for one nominal. Returns the chosen gains, the points tried and the last round's sweeps."""
+    best = asdict(start)
+    tried: list[dict[str, Any]] = []
+    sweeps: dict[str, list[dict[str, Any]]] = {}
+    with ProcessPoolExecutor(workers) as pool:
+        for round_index in range(rounds):
+            for name, values in tqdm(GRID.items(), desc=f"{plan_correction} round {round_index + 1}", unit="gain"):
+                candidates = [{**best, name: value} for value in values]
+                results = list(pool.map(score, [plan_correction] * len(values), candidates))
+                rows = [{"value": v, **r} for v, r in zip(values, results)]
+                tried += [{"round": round_index + 1, "gain": name, **row} for row in rows]
+                sweeps[name] = rows
+                best[name] = min(rows, key=_key)["value"]
+    chosen = StabilizerGains(**best)
+    return {"gains": asdict(chosen), "result": score(plan_correction, asdict(chosen)), "sweeps": sweeps, "tried": tried}
+
+
+def format_sweeps(results: dict[str, Any]) -> str:
+    """The last round's sweep of each gain, per nominal: RMSE [cm] / fall rate at each value."""
+    lines = []
+    for correction, entry in results["nominals"].items():
+        lines.append(f"plan_correction={correction}: chosen {entry['gains']}")
+        lines.append(f"  result on the tuning walks: {entry['result']}")
+        for name, rows in entry["sweeps"].items():
+            cells = ", ".join(f"{r['value']:g}: {r['zmp_rmse_cm']:.2f} cm / {r['fall_rate']:.0%}" for r in rows)
+            lines.append(f"  {name:<20} {cells}")
+    return "\n".join(lines)
+
+
+def main(corrections: list[str] | None, rounds: int, workers: int, json_path: str | None, write: bool) -> int:
+    """The CLI: sweep, print, and optionally write the JSON and the gains file."""
+    corrections = corrections or list(CORRECTIONS)
+    for correction in corrections:
+        if correction not in CORRECTIONS:
+            raise ValueError(f"plan_corrections: {correction!r} is unknown; valid values are {', '.join(CORRECTIONS)}")
+    if rounds < 1:
+        raise ValueError(f"rounds={rounds}; valid range is integers >= 1")
+    results: dict[str, Any] = {"seeds": [TUNING_SEEDS.start, TUNING_SEEDS.stop - 1], "grid": GRID, "nominals": {}}
+    for correction in corrections:
+        results["nominals"][correction] = tune(correction, committed_gains(correction), rounds, workers)
+    print(format_sweeps(results))
+    if json_path:
+        write_json(results, json_path)
+    if write:
+        document = yaml.safe_load(GAINS_FILE.read_text())
+        for correction, entry in results["nominals"].items():
+            document[correction] = gains_document(StabilizerGains(**entry["gains"]))["gains"]
+        GAINS_FILE.write_text(_HEADER + yaml.safe_dump(document, sort_keys=False))
+        print(f"wrote {GAINS_FILE}")
+    return 0
+
+
+_HEADER = """# Gains of the ZMP stabilizer (envs/stabilizer.py, stabilizer="kajita") per nominal plan, SI units.
+# Tuned on random walks by `resgait tune-stabilizer --write` (README, "Model-based comparators").
+"""
