@@ -29,8 +29,9 @@ Readings chosen: the multibody model is the planner's own
 MuJoCo model); the designed ZMP of the first single support, which the
 horizon leaves free, is the one the corrected plan solves for.
 
-:func:`node_errors` is plain loops over floats, so numba compiles this same
-function for the env (``envs.plan_kernels``); here it runs as Python.
+:func:`node_errors` and :func:`correction_passes` are plain loops over floats,
+so numba compiles these same functions for the env (``envs.plan_kernels``);
+here they run as Python.
 """
 
 from __future__ import annotations
@@ -44,7 +45,7 @@ import numpy as np
 
 from pattern.errors import InvalidParameterError, UnreachableError, require_range
 from pattern.horizon import N_FORCING, N_INTERVALS, HorizonGains
-from pattern.kinematics import leg_ik_rates, planar_leg_ik
+from pattern.kinematics import planar_leg_ik
 from pattern.params import GRAVITY, GaitParams, RobotParams
 from pattern.polynomial import N_COEF, evaluation_rows
 from pattern.swing import swing_profiles
@@ -144,7 +145,7 @@ def nodes(durations: tuple[float, ...], time_constant: float) -> Nodes:
 
 def node_errors(interval: np.ndarray, tau: np.ndarray, basis: np.ndarray, swing: np.ndarray, feet: np.ndarray,
                 com: np.ndarray, zmp: np.ndarray, footprints: np.ndarray, robot: np.ndarray, out: np.ndarray,
-                ik: Callable = planar_leg_ik, rates: Callable = leg_ik_rates) -> bool:  # fmt: skip
+                ik: Callable = planar_leg_ik) -> bool:  # fmt: skip
     """Multibody minus designed ZMP [m] at each node into ``out`` (n,); False if an ankle is out of reach.
 
     Args:
@@ -154,12 +155,11 @@ def node_errors(interval: np.ndarray, tau: np.ndarray, basis: np.ndarray, swing:
         footprints: (5,) ankle x of f_prev, f_stance, f_next, f_next2, f_next3 [m].
         robot: :func:`robot_vector`.
         out: (n,) written.
-        ik, rates: :func:`pattern.kinematics.planar_leg_ik` and :func:`~pattern.kinematics.leg_ik_rates`, or their
-            compiled versions.
+        ik: :func:`pattern.kinematics.planar_leg_ik`, or its compiled version.
 
     The body is upright at constant height and the feet are flat, so only the thigh and shank pitch. With
     ``d`` the ankle relative to the hip and ``d = l1 u(phi_t) + l2 u(phi_s)``, ``u = (-sin, -cos)``, the link
-    rates are ``J^-1 d'`` and the link accelerations ``J^-1 (d'' + l1 u(phi_t) w_t^2 + l2 u(phi_s) w_s^2)``.
+    rates are ``J^-1 d'`` and the link pitch accelerations ``J^-1 (d'' + l1 u(phi_t) w_t^2 + l2 u(phi_s) w_s^2)``.
     """
     l1, l2, h0, hip_z = robot[THIGH], robot[SHANK], robot[ANKLE_HEIGHT], robot[HIP_HEIGHT]
     g = robot[G]
@@ -185,22 +185,28 @@ def node_errors(interval: np.ndarray, tau: np.ndarray, basis: np.ndarray, swing:
             hip, knee, _ = ik(ax - x, az - hip_z, l1, l2)
             if math.isnan(hip):
                 return False
-            w_t, _, neg_w_s = rates(hip, knee, axd - xd, azd, l1, l2)
             shank = hip + knee
             ut_x, ut_z, us_x, us_z = -math.sin(hip), -math.cos(hip), -math.sin(shank), -math.cos(shank)
-            w_t2, w_s2 = w_t * w_t, neg_w_s * neg_w_s
+            # d' = J (w_t, w_s) with J's columns l1 u'(phi_t), l2 u'(phi_s) and u' = (-cos, sin) = (u_z, -u_x): the
+            # rates of pattern.kinematics.leg_ik_rates, from the sines and cosines already at hand.
+            det = l1 * l2 * (ut_x * us_z - ut_z * us_x)
+            rel_xd = axd - xd
+            w_t = l2 * (-us_x * rel_xd - us_z * azd) / det
+            w_s = l1 * (ut_x * rel_xd + ut_z * azd) / det
+            w_t2, w_s2 = w_t * w_t, w_s * w_s
             b_x = axdd - xdd + l1 * ut_x * w_t2 + l2 * us_x * w_s2
             b_z = azdd + l1 * ut_z * w_t2 + l2 * us_z * w_s2
-            a_t, _, neg_a_s = rates(hip, knee, b_x, b_z, l1, l2)
-            # Tangential (u' = (-cos, sin) = (u_z, -u_x)) and centripetal accelerations of each link.
+            a_t = l2 * (-us_x * b_x - us_z * b_z) / det
+            a_s = l1 * (ut_x * b_x + ut_z * b_z) / det
+            # Tangential and centripetal accelerations of each link, per unit length.
             thigh_acc_x, thigh_acc_z = ut_z * a_t - ut_x * w_t2, -ut_x * a_t - ut_z * w_t2
-            shank_acc_x, shank_acc_z = -us_z * neg_a_s - us_x * w_s2, us_x * neg_a_s - us_z * w_s2
+            shank_acc_x, shank_acc_z = us_z * a_s - us_x * w_s2, -us_x * a_s - us_z * w_s2
             link = (
                 (x + robot[THIGH_COM] * ut_x, hip_z + robot[THIGH_COM] * ut_z,
                  xdd + robot[THIGH_COM] * thigh_acc_x, robot[THIGH_COM] * thigh_acc_z, a_t),
                 (x + l1 * ut_x + robot[SHANK_COM] * us_x, hip_z + l1 * ut_z + robot[SHANK_COM] * us_z,
                  xdd + l1 * thigh_acc_x + robot[SHANK_COM] * shank_acc_x,
-                 l1 * thigh_acc_z + robot[SHANK_COM] * shank_acc_z, -neg_a_s),
+                 l1 * thigh_acc_z + robot[SHANK_COM] * shank_acc_z, a_s),
             )  # fmt: skip
             for k in range(2):
                 cx, cz, cxdd, czdd, pitch_acc = link[k]
@@ -212,6 +218,74 @@ def node_errors(interval: np.ndarray, tau: np.ndarray, basis: np.ndarray, swing:
             denominator += robot[FOOT_MASS] * (azdd + g)
         out[i] = numerator / denominator - (zmp[j, 0] + zmp[j, 1] * tau[i])
     return True
+
+
+def correction_passes(interval: np.ndarray, tau: np.ndarray, basis: np.ndarray, swing: np.ndarray,
+                      feet: np.ndarray, fit: np.ndarray, com: np.ndarray, zmp: np.ndarray, com_forcing: np.ndarray,
+                      zmp_forcing: np.ndarray, footprints: np.ndarray, robot: np.ndarray, iterations: int,
+                      forcing: np.ndarray, history: np.ndarray, ik: Callable = planar_leg_ik,
+                      errors: Callable = node_errors) -> int:  # fmt: skip
+    """The correction's passes (see the module docstring) into ``forcing`` (42,) and ``history`` (iterations + 1,).
+
+    Args:
+        interval, tau, basis, swing, feet, fit: the fields of :class:`Nodes`.
+        com, zmp: (7, 8) and (7, 2) the plain plan's coefficients (``HorizonGains.com @ s``, ``.zmp @ s``).
+        com_forcing, zmp_forcing: (7, 8, 42) and (7, 2, 42) their maps from the forcing.
+        footprints, robot: as :func:`node_errors`.
+        iterations: at most this many passes.
+        forcing: (42,) written: the kept forcing.
+        history: written: the RMS node error [m] before and after each kept pass.
+        ik, errors: :func:`pattern.kinematics.planar_leg_ik` and :func:`node_errors`, or compiled versions.
+
+    Returns:
+        The number of kept passes, or -1 if a plan puts an ankle out of reach.
+
+    Plain loops, so that numba compiles this same function for the env (``envs.plan_kernels``).
+    """
+    n, m = tau.shape[0], forcing.shape[0]
+    error, trial_error, trial = np.empty(n), np.empty(n), np.empty(m)
+    trial_com, trial_zmp = np.empty(com.shape), np.empty(zmp.shape)
+    for k in range(m):
+        forcing[k] = 0.0
+    if not errors(interval, tau, basis, swing, feet, com, zmp, footprints, robot, error, ik):
+        return -1
+    square = 0.0
+    for i in range(n):
+        square += error[i] * error[i]
+    history[0] = math.sqrt(square / n)
+    kept = 0
+    for _ in range(iterations):
+        for k in range(m):
+            value = forcing[k]
+            for i in range(n):
+                value += fit[k, i] * error[i]
+            trial[k] = value
+        for j in range(com.shape[0]):
+            for c in range(com.shape[1]):
+                value = com[j, c]
+                for k in range(m):
+                    value += com_forcing[j, c, k] * trial[k]
+                trial_com[j, c] = value
+            for c in range(zmp.shape[1]):
+                value = zmp[j, c]
+                for k in range(m):
+                    value += zmp_forcing[j, c, k] * trial[k]
+                trial_zmp[j, c] = value
+        if not errors(interval, tau, basis, swing, feet, trial_com, trial_zmp, footprints, robot, trial_error, ik):
+            return -1
+        square = 0.0
+        for i in range(n):
+            square += trial_error[i] * trial_error[i]
+        rms = math.sqrt(square / n)
+        if rms >= history[kept]:
+            break
+        for k in range(m):
+            forcing[k] = trial[k]
+        for i in range(n):
+            error[i] = trial_error[i]
+        kept += 1
+        history[kept] = rms
+    return kept
 
 
 @dataclass(frozen=True)
@@ -235,6 +309,8 @@ class PlanCorrector:
         gait: swing height.
         iterations: at most this many passes per replan, in [1, 10].
         kernel: :func:`node_errors`, or a compiled version of it with the same arguments.
+        passes: :func:`correction_passes`, or a compiled version of it with the same arguments (bound to its own
+            compiled ``ik`` and ``errors``).
 
     Raises:
         ValueError: ``iterations`` out of range.
@@ -246,11 +322,13 @@ class PlanCorrector:
         gait: GaitParams,
         iterations: int = DEFAULT_ITERATIONS,
         kernel: Callable[..., bool] = node_errors,
+        passes: Callable[..., int] = correction_passes,
     ) -> None:
         if not isinstance(iterations, (int, np.integer)):
             raise InvalidParameterError(f"iterations={iterations!r}; valid values are integers in [1, 10]")
         require_range("iterations", iterations, 1, MAX_ITERATIONS)
-        self.robot, self.gait, self.iterations, self.kernel = robot, gait, int(iterations), kernel
+        self.robot, self.gait, self.iterations = robot, gait, int(iterations)
+        self.kernel, self.passes = kernel, passes
         self._robot_vector = robot_vector(robot, gait)
 
     def errors(self, gains: HorizonGains, inputs: np.ndarray, forcing: np.ndarray) -> np.ndarray:
@@ -265,7 +343,7 @@ class PlanCorrector:
         out = np.empty(n.tau.shape)
         if not self.kernel(n.interval, n.tau, n.basis, n.swing, n.feet, com, zmp, inputs[3:8], self._robot_vector,
                            out):  # fmt: skip
-            raise UnreachableError("plan correction: the horizon's plan puts an ankle out of the leg's reach")
+            raise _unreachable()
         return out
 
     def __call__(self, gains: HorizonGains, inputs: np.ndarray) -> Correction:
@@ -274,22 +352,20 @@ class PlanCorrector:
         Args:
             gains: the horizon's gains.
             inputs: (8,) the input vector ``s`` of :mod:`pattern.horizon`.
+
+        Raises:
+            UnreachableError: a plan on the way puts an ankle out of the leg's reach.
         """
-        fit = nodes(gains.durations, gains.time_constant).fit
-        forcing = np.zeros(N_FORCING)
-        error = self.errors(gains, inputs, forcing)
-        history = [_rms(error)]
-        for _ in range(self.iterations):
-            trial = forcing + fit @ error
-            trial_error = self.errors(gains, inputs, trial)
-            rms = _rms(trial_error)
-            if rms >= history[-1]:
-                break
-            forcing, error = trial, trial_error
-            history.append(rms)
+        n = nodes(gains.durations, gains.time_constant)
+        forcing, history = np.empty(N_FORCING), np.empty(self.iterations + 1)
+        kept = self.passes(n.interval, n.tau, n.basis, n.swing, n.feet, n.fit, gains.com @ inputs, gains.zmp @ inputs,
+                           gains.com_forcing, gains.zmp_forcing, inputs[3:8], self._robot_vector, self.iterations,
+                           forcing, history)  # fmt: skip
+        if kept < 0:
+            raise _unreachable()
         forcing.setflags(write=False)
-        return Correction(forcing, tuple(history))
+        return Correction(forcing, tuple(history[: kept + 1].tolist()))
 
 
-def _rms(values: np.ndarray) -> float:
-    return math.sqrt(float(values @ values) / values.shape[0])
+def _unreachable() -> UnreachableError:
+    return UnreachableError("plan correction: the horizon's plan puts an ankle out of the leg's reach")
