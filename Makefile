@@ -16,7 +16,7 @@ POLICY := training/pretrained/ppo_task_residual
 
 demo: $(STAMP)
 	$(BIN)/resgait replicate --out results/replicate --json results/replicate.json
-	$(BIN)/resgait evaluate --policy none $(POLICY) --episodes 10 --json results/evaluate.json --out results/evaluate
+	$(BIN)/resgait evaluate --comparators --policy $(POLICY) --episodes 10 --json results/evaluate.json --out results/evaluate
 
 test: $(STAMP)
 	$(BIN)/ruff check .

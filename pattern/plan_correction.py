@@ -55,8 +55,9 @@ CORRECTIONS = ("none", "multibody")
 NODES = 8
 """Chebyshev nodes per interval at which the error is evaluated and fitted."""
 DEFAULT_ITERATIONS = 2
-"""Correction passes per replan, at most. The error at the nodes falls about 9x in the first pass and 1.7x in the
-second; a third gains under 1 % (``resgait replicate`` prints the kinematic error for 1, 2 and 3 passes)."""
+"""Correction passes per replan, at most. On the paper's scenarios the corrected plan's kinematic mean-square error
+is 1.1-2.7 cm^2 after one pass, 0.06-0.46 after two and 0.006-0.095 after three (33-39 uncorrected; ``resgait
+replicate``); two keep the env's replan near 7 raw ``mj_step`` s (``resgait bench``)."""
 MAX_ITERATIONS = 10
 
 # Interval j of the horizon: the stance foot's footprint, and the other foot's lift-off and touchdown footprints
