@@ -73,6 +73,18 @@ def test_evaluate_json_schema(run_dir, tmp_path):
     }
 
 
+def test_evaluate_always_has_the_baseline_and_the_comparators_on_request(run_dir, tmp_path):
+    """--policy RUN alone still gets the zero-residual baseline row; --comparators adds exactly the three named
+    model-based rows, with the same keys."""
+    path = tmp_path / "eval.json"
+    evaluate_main([str(run_dir)], None, ["paper-40-0.6"], 1, str(path), None, False, comparators=True)
+    entry = json.loads(path.read_text())["scenarios"]["paper-40-0.6"]
+    assert list(entry) == ["baseline", "corrected", "stabilized", "corrected+stabilized", "residual"]
+    for metrics in entry.values():
+        assert METRIC_KEYS <= set(metrics)
+    assert entry["stabilized"]["zmp_rmse_cm"] != entry["baseline"]["zmp_rmse_cm"]
+
+
 def test_evaluate_rejects_bad_input():
     """Unknown models and scenarios raise ValueError naming them."""
     with pytest.raises(ValueError, match="models"):

@@ -43,13 +43,14 @@ GRID: dict[str, tuple[float, ...]] = {
 """Values tried per gain (units as in :class:`envs.stabilizer.StabilizerGains`)."""
 
 
-def score(plan_correction: str, gains: dict[str, float], seeds: range = TUNING_SEEDS) -> dict[str, float]:
+def score(plan_correction: str, gains: dict[str, float], seeds: range | None = None) -> dict[str, float]:
     """Zero-residual walks of the stabilized nominal: pooled ZMP RMSE [cm], fall rate and foot tipping.
 
     The walks are random walks under way (``start="walking"``, one per seed) and, for every fifth seed, a random
     walk from rest after :data:`STANDING` seconds of quiet standing: gains that only work while walking, and
-    oscillate standing still, count as falls there.
+    oscillate standing still, count as falls there. ``seeds`` defaults to :data:`TUNING_SEEDS`.
     """
+    seeds = TUNING_SEEDS if seeds is None else seeds
     from training.metrics import summarize
     from training.policy import Policy
     from training.rollout import make_eval_env, run_episode
@@ -77,15 +78,21 @@ def tune(plan_correction: str, start: StabilizerGains, rounds: int, workers: int
     best = asdict(start)
     tried: list[dict[str, Any]] = []
     sweeps: dict[str, list[dict[str, Any]]] = {}
-    with ProcessPoolExecutor(workers) as pool:
+    pool = ProcessPoolExecutor(workers) if workers > 1 else None
+    mapper = pool.map if pool is not None else map
+    try:
         for round_index in range(rounds):
             for name, values in tqdm(GRID.items(), desc=f"{plan_correction} round {round_index + 1}", unit="gain"):
                 candidates = [{**best, name: value} for value in values]
-                results = list(pool.map(score, [plan_correction] * len(values), candidates))
+                n = len(values)
+                results = list(mapper(score, [plan_correction] * n, candidates, [TUNING_SEEDS] * n))
                 rows = [{"value": v, **r} for v, r in zip(values, results)]
                 tried += [{"round": round_index + 1, "gain": name, **row} for row in rows]
                 sweeps[name] = rows
                 best[name] = min(rows, key=_key)["value"]
+    finally:
+        if pool is not None:
+            pool.shutdown()
     chosen = StabilizerGains(**best)
     return {"gains": asdict(chosen), "result": score(plan_correction, asdict(chosen)), "sweeps": sweeps, "tried": tried}
 

@@ -1,0 +1,41 @@
+"""training.tune_stabilizer: the coordinate-descent sweep behind the committed stabilizer gains."""
+
+import json
+
+import pytest
+
+from envs.stabilizer import committed_gains
+from training import tune_stabilizer
+from training.tune_stabilizer import main, score
+
+
+def test_score_keys_and_values():
+    """A score pools walks into a finite RMSE, a fall rate and a foot-tipping fraction."""
+    result = score("multibody", {"force_gain": 3e-4}, seeds=range(1000, 1001))
+    assert set(result) == {"zmp_rmse_cm", "fall_rate", "edge_fraction"}
+    assert 0.0 < result["zmp_rmse_cm"] < 20.0 and 0.0 <= result["fall_rate"] <= 1.0
+
+
+def test_sweep_keeps_the_best_value(monkeypatch, tmp_path):
+    """One round over a two-value grid records both points and keeps the value with fewer falls, then lower RMSE,
+    without touching the committed gains file (no --write)."""
+    monkeypatch.setattr(tune_stabilizer, "GRID", {"force_gain": (0.0, 3e-4)})
+    monkeypatch.setattr(tune_stabilizer, "TUNING_SEEDS", range(1000, 1002))
+    before = tune_stabilizer.GAINS_FILE.read_text()
+    path = tmp_path / "tune.json"
+    main(["multibody"], rounds=1, workers=1, json_path=str(path), write=False)
+    entry = json.loads(path.read_text())["nominals"]["multibody"]
+    rows = entry["sweeps"]["force_gain"]
+    assert [r["value"] for r in rows] == [0.0, 3e-4]
+    best = min(rows, key=lambda r: (r["fall_rate"], r["zmp_rmse_cm"]))
+    assert entry["gains"]["force_gain"] == best["value"]
+    assert tune_stabilizer.GAINS_FILE.read_text() == before
+    assert committed_gains("multibody").force_gain == 3e-4
+
+
+def test_bad_arguments():
+    """Unknown nominals and zero rounds fail before any simulation, naming the parameter."""
+    with pytest.raises(ValueError, match="plan_corrections"):
+        main(["kajita2003"], rounds=1, workers=1, json_path=None, write=False)
+    with pytest.raises(ValueError, match="rounds"):
+        main(None, rounds=0, workers=1, json_path=None, write=False)
