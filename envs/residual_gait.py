@@ -1,4 +1,4 @@
-"""``ResidualGait-v0``: a MuJoCo biped driven by the paper's analytic planner plus a learned residual."""
+"""``ResidualGait-v0`` and ``-v1``: a MuJoCo biped driven by the paper's analytic planner plus a learned residual."""
 
 from __future__ import annotations
 
@@ -196,6 +196,10 @@ class ResidualGaitEnv(gym.Env):
     * v0: initial release. Later additions keep v0's behaviour at their defaults: the ``plan_correction``,
       ``stabilizer`` and ``stabilizer_gains`` keywords, and the model's whole-body CoM sensors (no change to the
       dynamics).
+    * v1: the same class registered with the defaults of the shipped v1 residual (``envs.V1_DEFAULTS``): the
+      multibody-corrected plan (``plan_correction="multibody"``) with the ZMP stabilizer (``stabilizer="kajita"``),
+      task-space residuals with a low-pass, and a narrower ZMP kernel. The table above lists the class's (v0)
+      defaults.
     """
 
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 100}

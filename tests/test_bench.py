@@ -2,7 +2,7 @@
 
 import pytest
 
-from training.bench import bench_env, bench_replan, bench_traj_eval, format_table, run_bench
+from training.bench import bench_env, bench_replan, bench_training, bench_traj_eval, format_table, run_bench
 
 
 def test_env_bench_smoke():
@@ -21,9 +21,22 @@ def test_env_bench_smoke():
     replan = bench_replan(raw_mj_step)
     assert replan["replan_us"] > 0 and replan["replan_cold_us"] > replan["replan_us"]
     assert replan["replan_per_mj_step"] == pytest.approx(replan["replan_us"] / result["mj_step_us"], rel=0.5)
+    assert replan["replan_corrected_us"] > replan["replan_us"]
+    assert result["env_efficiency_stabilized"] > 0 and result["env_efficiency_corrected_stabilized"] > 0
     traj = bench_traj_eval(raw_mj_step)
     assert traj["traj_eval_isolated_us"] > 0
     assert "env_efficiency" in format_table({**result, **replan, **traj})
+
+
+def test_training_bench_smoke():
+    """The training rate of the shipped config, its ratio to one raw env, and a breakdown whose shares are in [0, 1]
+    and add up to at most the whole."""
+    result = bench_training(timesteps=4096)
+    assert result["train_fps"] > 0 and result["train_env_raw_steps_per_s"] > result["train_fps"] / 16
+    assert result["train_fps_ratio"] == pytest.approx(result["train_fps"] / result["train_env_raw_steps_per_s"])
+    keys = ("train_share_env", "train_share_inference", "train_share_gae", "train_share_gradient")
+    shares = [result[k] for k in keys]
+    assert all(0 <= v <= 1 for v in shares) and sum(shares) <= 1.0 + 1e-9
 
 
 @pytest.mark.slow

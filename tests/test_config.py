@@ -9,7 +9,7 @@ def test_default_config_loads_and_overrides():
     """The shipped config loads; None overrides are ignored, others replace the file's values."""
     config = load_config(None, total_timesteps=None, seed=7)
     assert config["seed"] == 7
-    assert config["env_id"] == "ResidualGait-v0"
+    assert config["env_id"] == "ResidualGait-v1"
     assert load_config(DEFAULT_CONFIG)["total_timesteps"] == config["total_timesteps"]
 
 
@@ -24,6 +24,43 @@ def test_invalid_values_named(override, name):
         load_config(None, **override)
 
 
+@pytest.mark.parametrize(
+    ("section", "key"),
+    [(None, "learnig_rate"), ("env_kwargs", "zmp_sigmaa"), ("ppo", "n_step"), ("policy", "net"), ("normalize", "clip")],
+)  # fmt: skip
+def test_unknown_keys_named(tmp_path, section, key):
+    """An unknown key at the top level or in any section fails before training, naming the key."""
+    import yaml
+
+    config = yaml.safe_load(DEFAULT_CONFIG.read_text())
+    (config if section is None else config[section])[key] = 1
+    path = tmp_path / "config.yaml"
+    path.write_text(yaml.safe_dump(config))
+    with pytest.raises(ValueError, match=key):
+        load_config(path)
+
+
+@pytest.mark.parametrize(
+    ("change", "name"),
+    [({"ppo": {"learning_rate": 3.0}}, "learning_rate"), ({"ppo": {"n_epochs": 0}}, "n_epochs"),
+     ({"torch_threads": 0}, "torch_threads"), ({"env_id": "Walker2d-v5"}, "env_id")],
+)  # fmt: skip
+def test_out_of_range_values_named(tmp_path, change, name):
+    """Values out of range fail before training, naming the key and its valid range."""
+    import yaml
+
+    config = yaml.safe_load(DEFAULT_CONFIG.read_text())
+    for key, value in change.items():
+        if isinstance(value, dict):
+            config[key].update(value)
+        else:
+            config[key] = value
+    path = tmp_path / "config.yaml"
+    path.write_text(yaml.safe_dump(config))
+    with pytest.raises(ValueError, match=name):
+        load_config(path)
+
+
 def test_missing_file():
     """A missing config file is a clear error."""
     with pytest.raises(ValueError, match="does not exist"):
@@ -31,11 +68,14 @@ def test_missing_file():
 
 
 def test_experiment_configs_load_and_build_envs():
-    """Every committed experiment config is valid and its env arguments build the env."""
-    from envs.residual_gait import ResidualGaitEnv
+    """Every committed config (shipped and experiments) is valid and its env id and arguments build the env."""
+    import gymnasium as gym
 
-    paths = sorted((DEFAULT_CONFIG.parent / "experiments").glob("*.yaml"))
-    assert paths
+    import envs  # noqa: F401
+
+    folder = DEFAULT_CONFIG.parent
+    paths = sorted((folder / "experiments").glob("*.yaml")) + sorted(folder.glob("*.yaml"))
+    assert len(paths) > 10
     for path in paths:
         config = load_config(path)
-        ResidualGaitEnv(**config["env_kwargs"])
+        gym.make(config["env_id"], **config["env_kwargs"])

@@ -44,6 +44,25 @@ def test_registered_ids():
     assert isinstance(gym.make("envs:ResidualGait-v0").unwrapped, ResidualGaitEnv)
 
 
+def test_v1_is_registered_with_the_shipped_defaults_and_v0_is_unchanged():
+    """ResidualGait-v1 builds the class with envs.V1_DEFAULTS (overridable); ResidualGait-v0 with the class's own
+    defaults, and v0 steps exactly as a directly built default env."""
+    v1 = gym.make(envs.ENV_ID_V1)
+    assert v1.spec.max_episode_steps == envs.MAX_EPISODE_STEPS
+    assert envs.V1_DEFAULTS.items() <= v1.spec.kwargs.items()
+    inner = v1.unwrapped
+    d = envs.V1_DEFAULTS
+    assert (inner.plan_correction, inner.stabilizer, inner.action_mode, inner.action_filter, inner.sigmas["zmp"]) == (
+        d["plan_correction"], d["stabilizer"], d["action_mode"], d["action_filter"], d["zmp_sigma"])
+    assert gym.make(envs.ENV_ID_V1, stabilizer="none").unwrapped.stabilizer == "none"
+    v0 = gym.make(envs.ENV_ID).unwrapped
+    assert v0.plan_correction == "none" and v0.stabilizer == "none" and v0.action_mode == "joint"
+    a = _rollout(v0, seed=5, n=30)
+    b = _rollout(ResidualGaitEnv(), seed=5, n=30)
+    for x, y in zip(a, b):
+        np.testing.assert_array_equal(x, y)
+
+
 def test_same_seed_same_rollout_different_seed_differs():
     """Two envs with one seed roll out identically; another seed gives another random walk."""
     a = _rollout(ResidualGaitEnv(), seed=3)

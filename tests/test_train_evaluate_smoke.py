@@ -35,7 +35,7 @@ def test_run_directory_contents(run_dir):
     assert any((run_dir / "checkpoints").glob("*vecnormalize*.pkl"))
     assert (run_dir / "best" / "vecnormalize.pkl").is_file()
     meta = read_metadata(run_dir)
-    assert meta["env_id"] == "ResidualGait-v0" and meta["env_version"] == 0
+    assert meta["env_id"] == "ResidualGait-v1" and meta["env_version"] == 1
     assert meta["timesteps"] == 512 and meta["seed"] == 0
     assert {"gymnasium", "mujoco", "stable-baselines3", "torch"} <= set(meta["packages"])
     assert meta["eval_history"]
@@ -83,6 +83,19 @@ def test_evaluate_always_has_the_baseline_and_the_comparators_on_request(run_dir
     for metrics in entry.values():
         assert METRIC_KEYS <= set(metrics)
     assert entry["stabilized"]["zmp_rmse_cm"] != entry["baseline"]["zmp_rmse_cm"]
+
+
+def test_evaluate_v0_and_v1_policies_side_by_side(run_dir, tmp_path):
+    """The shipped v0 policy and a v1 run evaluate together, each in its own env version."""
+    from training.evaluate import build_policies
+
+    shipped = "training/pretrained/ppo_task_residual"
+    policies = build_policies([shipped, str(run_dir)], None)
+    assert [p.env_id for p in policies] == ["ResidualGait-v0", "ResidualGait-v0", "ResidualGait-v1"]
+    path = tmp_path / "eval.json"
+    evaluate_main([shipped, str(run_dir)], None, ["paper-40-0.8"], 1, str(path), None, False)
+    entry = json.loads(path.read_text())["scenarios"]["paper-40-0.8"]
+    assert set(entry) == {"baseline", "residual_ppo_task_residual", f"residual_{run_dir.name}"}
 
 
 def test_evaluate_rejects_bad_input():

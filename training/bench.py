@@ -35,6 +35,7 @@ TARGETS = {
     "replan_corrected_per_mj_step": ("<=", 10.0),
     "traj_eval_per_mj_step": ("<=", 0.5),
     "ppo_fps_ratio": (">=", 1.0),
+    "train_fps_ratio": (">=", 0.5),
 }
 
 
@@ -368,6 +369,70 @@ def _ppo_fps(env_id: str | Callable[[], gym.Env], kwargs: dict, timesteps: int) 
     return timesteps / wall, timer.total["env"] / wall
 
 
+def bench_training(timesteps: int, config_path: str | None = None) -> dict[str, float]:
+    """The shipped config's training rate (``resgait train``'s envs and model, no evaluation callbacks), where the
+    learner's time goes, and ``train_fps_ratio``: that rate over the raw steps per second of one of its envs.
+
+    The breakdown wraps SB3's methods in timers: ``collect_rollouts`` less the vec env's ``step_wait`` is the rollout
+    inference (policy forward passes, VecNormalize, buffer writes), ``compute_returns_and_advantage`` is the GAE and
+    ``train`` the gradient epochs. The raw env rate is one env stepping zero actions, timed in the same run.
+    """
+    import torch
+    from stable_baselines3.common.buffers import RolloutBuffer
+
+    from training.config import load_config
+    from training.train import make_envs, make_model
+
+    config = load_config(config_path)
+    threads = torch.get_num_threads()
+    if config.get("torch_threads"):
+        torch.set_num_threads(int(config["torch_threads"]))
+    try:
+        venv = make_envs(config)
+        model = make_model(config, venv, None)
+        timer = _Timer()
+        inner = venv.venv
+        inner.step_wait = timer.wrap("env", inner.step_wait)  # type: ignore[method-assign]
+        model.collect_rollouts = timer.wrap("collect", model.collect_rollouts)  # type: ignore[method-assign]
+        model.train = timer.wrap("gradient", model.train)  # type: ignore[method-assign]
+        original_gae = RolloutBuffer.compute_returns_and_advantage
+        RolloutBuffer.compute_returns_and_advantage = timer.wrap("gae", original_gae)  # type: ignore[method-assign]
+        try:
+            model.learn(config["n_envs"] * config["ppo"]["n_steps"])  # warm-up: compile, first update
+            timer.total.clear()
+            start = time.perf_counter()
+            model.learn(timesteps, reset_num_timesteps=False)
+            wall = time.perf_counter() - start
+        finally:
+            RolloutBuffer.compute_returns_and_advantage = original_gae  # type: ignore[method-assign]
+        venv.close()
+    finally:
+        torch.set_num_threads(threads)
+    env = gym.make(config["env_id"], **config["env_kwargs"])
+    env.reset(seed=0)
+    zero = np.zeros(env.action_space.shape)
+
+    def env_steps(n: int = 2000) -> float:
+        start = time.perf_counter()
+        for _ in range(n):
+            _, _, term, trunc, _ = env.step(zero)
+            if term or trunc:
+                env.reset(seed=0)
+        return n / (time.perf_counter() - start)
+
+    raw_sps = float(np.median([env_steps() for _ in range(3)]))
+    t = timer.total
+    return {
+        "train_fps": timesteps / wall,
+        "train_env_raw_steps_per_s": raw_sps,
+        "train_fps_ratio": timesteps / wall / raw_sps,
+        "train_share_env": t["env"] / wall,
+        "train_share_inference": (t["collect"] - t["env"] - t.get("gae", 0.0)) / wall,
+        "train_share_gae": t.get("gae", 0.0) / wall,
+        "train_share_gradient": t["gradient"] / wall,
+    }
+
+
 def bench_ppo(timesteps: int, pairs: int) -> dict[str, float]:
     """PPO on our env against PPO on Walker2d-v5 with the same settings, in alternating pairs of short runs.
 
@@ -441,6 +506,7 @@ def run_bench(quick: bool = False) -> dict[str, Any]:
     results.update(bench_replan(raw_mj_step))
     results.update(bench_traj_eval(raw_mj_step))
     results.update(bench_ppo(timesteps=2048 if quick else 8192, pairs=1 if quick else 3))
+    results.update(bench_training(timesteps=4096 if quick else 32768))
     results["vec_scaling"] = _vec_scaling(500 if quick else 2000)
     results.update(bench_walker2d(500 if quick else 3000))
     results["kernel_compile_s"] = kernel_compile_s()

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import time
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -31,7 +32,8 @@ class RewardTermsCallback(BaseCallback):
 
 
 class PaperScenarioEvalCallback(BaseCallback):
-    """Every ``eval_freq`` timesteps, walks the paper scenarios deterministically and logs ZMP RMSE and fall rate.
+    """At the start of a new run and every ``eval_freq`` timesteps, walks the paper scenarios deterministically and
+    logs ZMP RMSE and fall rate (``history`` also records the wall time since the start and each scenario's RMSE).
 
     The best model so far (lowest mean ZMP RMSE among evaluations with no
     falls, else the lowest fall rate) is saved to ``best/`` with its
@@ -39,6 +41,7 @@ class PaperScenarioEvalCallback(BaseCallback):
 
     Args:
         env_kwargs: the training env's arguments (scenario excluded).
+        env_id: the training env's id.
         scenarios: scenario names.
         eval_freq: timesteps between evaluations.
         episodes: episodes per scenario.
@@ -46,10 +49,12 @@ class PaperScenarioEvalCallback(BaseCallback):
     """
 
     def __init__(
-        self, env_kwargs: dict, scenarios: Sequence[str], eval_freq: int, episodes: int, best_dir: Path
+        self, env_kwargs: dict, scenarios: Sequence[str], eval_freq: int, episodes: int, best_dir: Path,
+        env_id: str = "ResidualGait-v0",
     ) -> None:
         super().__init__()
         self.env_kwargs = env_kwargs
+        self.env_id = env_id
         self.scenarios = list(scenarios)
         self.eval_freq = eval_freq
         self.episodes = episodes
@@ -57,6 +62,13 @@ class PaperScenarioEvalCallback(BaseCallback):
         self.best_key: tuple[float, float] = (np.inf, np.inf)
         self.history: list[dict] = []
         self._last_eval = 0
+        self._start = time.perf_counter()
+
+    def _on_training_start(self) -> None:
+        self._start = time.perf_counter()
+        self._last_eval = self.num_timesteps
+        if self.num_timesteps == 0:
+            self.evaluate()  # the learning curve starts at the nominal gait
 
     def _on_step(self) -> bool:
         if self.num_timesteps - self._last_eval < self.eval_freq:
@@ -69,7 +81,7 @@ class PaperScenarioEvalCallback(BaseCallback):
         """Run the evaluation now, log it and keep the best model."""
         # VecNormalize.normalize_obs only reads the running statistics, so the training ones serve as they are.
         normalizer = self.model.get_vec_normalize_env()
-        policy = Policy(name="residual", env_kwargs=self.env_kwargs, model=self.model, normalizer=normalizer)
+        policy = Policy("residual", self.env_kwargs, self.env_id, model=self.model, normalizer=normalizer)
         results = {name: summarize(run_episodes(policy, name, self.episodes)) for name in self.scenarios}
         rmse = float(np.mean([r["zmp_rmse_cm"] for r in results.values()]))
         fall = float(np.mean([r["fall_rate"] for r in results.values()]))
@@ -77,7 +89,9 @@ class PaperScenarioEvalCallback(BaseCallback):
             self.logger.record(f"eval/{name}/zmp_rmse_cm", r["zmp_rmse_cm"])
         self.logger.record("eval/zmp_rmse_cm", rmse)
         self.logger.record("eval/fall_rate", fall)
-        self.history.append({"timesteps": self.num_timesteps, "zmp_rmse_cm": rmse, "fall_rate": fall})
+        self.history.append({"timesteps": self.num_timesteps, "zmp_rmse_cm": rmse, "fall_rate": fall,
+                             "wall_time_s": round(time.perf_counter() - self._start, 1),
+                             "per_scenario_rmse_cm": {n: r["zmp_rmse_cm"] for n, r in results.items()}})  # fmt: skip
         key = (fall, rmse)
         if key < self.best_key:
             self.best_key = key

@@ -24,8 +24,8 @@ def build_parser() -> argparse.ArgumentParser:
     rep.add_argument("--out", help="folder for the PNG figures")
     rep.add_argument("--json", dest="json_path", help="write the results as JSON to this file")
 
-    tr = sub.add_parser("train", help="train a PPO residual policy on ResidualGait-v0")
-    tr.add_argument("--config", help="YAML config (default: training/configs/ppo_residual.yaml)")
+    tr = sub.add_parser("train", help="train a PPO residual policy (default config: ResidualGait-v1)")
+    tr.add_argument("--config", help="YAML config (default: training/configs/ppo_residual_v1.yaml)")
     tr.add_argument("--timesteps", type=int, help="timesteps to train (overrides the config)")
     tr.add_argument("--n-envs", type=int, help="parallel envs (overrides the config)")
     tr.add_argument("--seed", type=int, help="seed (overrides the config)")
@@ -45,6 +45,13 @@ def build_parser() -> argparse.ArgumentParser:
     ev.add_argument("--json", dest="json_path", help="write the results as JSON to this file")
     ev.add_argument("--out", help="folder for the PNG plots (and videos)")
     ev.add_argument("--video", action="store_true", help="write a GIF of each policy walking (needs --out)")
+
+    se = sub.add_parser("seeds", help="several seeds of one config: mean and spread per scenario, the median seed")
+    se.add_argument("runs", nargs="+", metavar="RUN", help="run directories of the same config, different seeds")
+    se.add_argument("--episodes", type=int, default=10, help="episodes per paper scenario (default: 10)")
+    se.add_argument("--random-episodes", type=int, default=20, help="random walks with DR per seed (default: 20)")
+    se.add_argument("--json", dest="json_path", help="write the report as JSON to this file")
+    se.add_argument("--out", help="folder for the learning-curve plot")
 
     ts = sub.add_parser("tune-stabilizer", help="sweep the ZMP stabilizer's gains on random walks (zero residual)")
     ts.add_argument("--plan-corrections", nargs="+", metavar="NAME", help="nominals to tune (default: none multibody)")
@@ -76,6 +83,10 @@ def main(argv: list[str] | None = None) -> int:
 
         return evaluate(args.policy, args.models, args.scenarios, args.episodes, args.json_path, args.out, args.video,
                         args.domain_randomization, args.comparators)  # fmt: skip
+    if args.command == "seeds":
+        from training.seeds import main as seeds
+
+        return seeds(args.runs, args.episodes, args.random_episodes, args.json_path, args.out)
     if args.command == "tune-stabilizer":
         from training.tune_stabilizer import main as tune_stabilizer
 

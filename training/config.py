@@ -8,7 +8,8 @@ from typing import Any
 
 import yaml
 
-DEFAULT_CONFIG = Path(__file__).parent / "configs" / "ppo_residual.yaml"
+DEFAULT_CONFIG = Path(__file__).parent / "configs" / "ppo_residual_v1.yaml"
+"""``resgait train``'s config without --config: the shipped v1 residual's (the v0 one is ``ppo_residual.yaml``)."""
 VEC_ENVS = ("subproc", "dummy")
 
 
@@ -32,12 +33,21 @@ def load_config(path: str | Path | None = None, **overrides: Any) -> dict[str, A
     return config
 
 
+TOP_LEVEL_KEYS = {"env_id", "env_kwargs", "seed", "total_timesteps", "n_envs", "vec_env", "normalize", "ppo", "policy",
+                  "eval", "checkpoint_freq", "torch_threads"}  # fmt: skip
+NORMALIZE_KEYS = {"norm_obs", "norm_reward", "clip_obs", "gamma"}
+POLICY_KEYS = {"net_arch", "activation", "log_std_init", "last_layer_gain"}
+EVAL_KEYS = {"freq", "episodes", "scenarios"}
+
+
 def validate_config(config: dict[str, Any]) -> None:
-    """Check the keys the trainer relies on, with messages naming the key and its valid range."""
+    """Check every key the trainer reads, before any env or model is built: unknown keys at any level and values
+    out of range are errors that name the key and its valid range."""
     required = ("env_id", "env_kwargs", "seed", "total_timesteps", "n_envs", "vec_env", "normalize", "ppo", "policy")
     missing = [k for k in required if k not in config]
     if missing:
         raise ValueError(f"config is missing keys: {', '.join(missing)}")
+    _known("config", config, TOP_LEVEL_KEYS)
     if not isinstance(config["total_timesteps"], int) or config["total_timesteps"] < 1:
         raise ValueError(f"total_timesteps={config['total_timesteps']!r}; valid range is integers >= 1")
     if not isinstance(config["n_envs"], int) or not 1 <= config["n_envs"] <= 64:
@@ -46,6 +56,49 @@ def validate_config(config: dict[str, Any]) -> None:
         raise ValueError(f"vec_env={config['vec_env']!r}; valid values are {', '.join(VEC_ENVS)}")
     if not isinstance(config["seed"], int):
         raise ValueError(f"seed={config['seed']!r}; valid values are integers")
+    threads = config.get("torch_threads")
+    if threads is not None and (not isinstance(threads, int) or not 1 <= threads <= 64):
+        raise ValueError(f"torch_threads={threads!r}; valid range is integers [1, 64]")
+    from gymnasium.envs.registration import registry
+
+    if config["env_id"] not in registry or not str(config["env_id"]).startswith("ResidualGait-"):
+        valid = ", ".join(sorted(k for k in registry if k.startswith("ResidualGait-")))
+        raise ValueError(f"env_id={config['env_id']!r} is unknown; valid ids are {valid}")
+    from envs.residual_gait import ResidualGaitEnv
+
+    _known("env_kwargs", config["env_kwargs"], _parameters(ResidualGaitEnv.__init__))
+    _known("normalize", config["normalize"], NORMALIZE_KEYS)
+    _known("policy", config["policy"], POLICY_KEYS)
+    _known("eval", config.get("eval") or {}, EVAL_KEYS)
+    from stable_baselines3 import PPO
+
+    _known("ppo", config["ppo"], _parameters(PPO.__init__) - {"policy", "env", "seed", "device", "tensorboard_log",
+                                                                 "policy_kwargs", "verbose", "_init_setup_model"})
+    for key in ("learning_rate", "gamma", "gae_lambda", "clip_range"):
+        value = config["ppo"].get(key)
+        if value is not None and not (isinstance(value, (int, float)) and 0 < value <= 1):
+            raise ValueError(f"ppo.{key}={value!r} is out of range; valid range is (0, 1]")
+    for key in ("n_steps", "batch_size", "n_epochs"):
+        value = config["ppo"].get(key)
+        if value is not None and (not isinstance(value, int) or value < 1):
+            raise ValueError(f"ppo.{key}={value!r} is out of range; valid range is integers >= 1")
+    eval_cfg = config.get("eval") or {}
+    if eval_cfg.get("freq") is not None and (not isinstance(eval_cfg["freq"], int) or eval_cfg["freq"] < 0):
+        raise ValueError(f"eval.freq={eval_cfg['freq']!r}; valid range is integers >= 0")
+
+
+def _parameters(function: Any) -> set[str]:
+    import inspect
+
+    return set(inspect.signature(function).parameters) - {"self"}
+
+
+def _known(section: str, values: dict[str, Any], valid: set[str]) -> None:
+    if not isinstance(values, dict):
+        raise ValueError(f"{section} must be a mapping, got {values!r}")
+    unknown = sorted(set(values) - valid)
+    if unknown:
+        raise ValueError(f"{section}: unknown keys {unknown}; valid keys are {', '.join(sorted(valid))}")
 
 
 def dump_config(config: dict[str, Any], path: Path) -> None:

@@ -140,3 +140,23 @@ def save_gif(frames: Sequence[np.ndarray], path: Path, fps: int = 25) -> None:
 
     images = [Image.fromarray(frame) for frame in frames]
     images[0].save(path, save_all=True, append_images=images[1:], duration=int(1000 / fps), loop=0)
+
+
+def plot_learning_curves(report: Mapping, path: Path) -> None:
+    """Evaluation ZMP RMSE (mean of the paper scenarios) against timesteps: each seed, their mean, min-max shaded."""
+    fig, ax = plt.subplots(figsize=(7, 3.6))
+    for i, entry in enumerate(report["runs"].values()):
+        history = entry["eval_history"]
+        ax.plot([h["timesteps"] for h in history], [h["zmp_rmse_cm"] for h in history], lw=0.8, alpha=0.6,
+                color=POLICY_COLOURS[i % 6], label=f"seed {entry['seed']}")  # fmt: skip
+    curve = report["learning_curve"]
+    steps = [p["timesteps"] for p in curve]
+    ax.fill_between(steps, [p["min"] for p in curve], [p["max"] for p in curve], color="0.8", label="min-max")
+    ax.plot(steps, [p["mean"] for p in curve], "k", lw=1.6, label="mean")
+    ax.set_xlabel("timesteps")
+    ax.set_ylabel("eval ZMP RMSE [cm]")
+    ax.set_title("Learning curve over seeds (paper scenarios, one episode each)")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)

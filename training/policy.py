@@ -24,12 +24,14 @@ class Policy:
     Attributes:
         name: label in tables and plots.
         env_kwargs: the env arguments it was trained with (scenario excluded).
+        env_id: the registered env it was trained on (``ResidualGait-v0`` or ``-v1``; their defaults differ).
         model: an SB3 model, or None for the zero residual (the nominal baseline).
         normalizer: the run's VecNormalize, in evaluation mode (no updates).
     """
 
     name: str
     env_kwargs: dict[str, Any] = field(default_factory=dict)
+    env_id: str = "ResidualGait-v0"
     model: Any = None
     normalizer: Any = None
 
@@ -74,7 +76,7 @@ def load_policy(run_dir: str | Path, name: str = "residual") -> Policy:
     normalizer.training = False
     normalizer.norm_reward = False
     model = PPO.load(str(run / MODEL_FILE), device="cpu")
-    return Policy(name=name, env_kwargs=env_kwargs, model=model, normalizer=normalizer)
+    return Policy(name=name, env_kwargs=env_kwargs, env_id=config["env_id"], model=model, normalizer=normalizer)
 
 
 def read_metadata(run_dir: str | Path) -> dict[str, Any]:

@@ -7,7 +7,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-import envs
+import envs  # noqa: F401  (registers the envs)
 from training.metrics import Episode
 from training.policy import Policy
 
@@ -20,7 +20,7 @@ def make_eval_env(policy: Policy, scenario: str, render: bool = False, overrides
     kwargs = {**policy.env_kwargs, **(overrides or {}), "scenario": scenario}
     if render:
         kwargs.update(render_mode="rgb_array", width=320, height=240)
-    return gym.make(envs.ENV_ID, **kwargs)
+    return gym.make(policy.env_id, **kwargs)
 
 
 def run_episode(

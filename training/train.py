@@ -87,6 +87,7 @@ def metadata(config: dict[str, Any], model: PPO, wall_time: float, previous: dic
         "seed": config["seed"],
         "n_envs": config["n_envs"],
         "vec_env": config["vec_env"],
+        "torch_threads": torch.get_num_threads(),
         "python": platform.python_version(),
         "packages": packages,
         "finished": time.strftime("%Y-%m-%dT%H:%M:%S"),
@@ -121,6 +122,8 @@ def train(
         previous = None
     run.mkdir(parents=True, exist_ok=True)
     steps = timesteps if timesteps is not None else config["total_timesteps"]
+    if config.get("torch_threads"):
+        torch.set_num_threads(int(config["torch_threads"]))  # a small MLP on 2 cores: one thread is faster
 
     venv = make_envs(config)
     if resume:
@@ -135,7 +138,8 @@ def train(
     if eval_cfg.get("freq"):
         env_kwargs = {k: v for k, v in config["env_kwargs"].items() if k != "scenario"}
         callbacks.append(PaperScenarioEvalCallback(env_kwargs, eval_cfg["scenarios"], int(eval_cfg["freq"]),
-                                                   int(eval_cfg.get("episodes", 1)), run / "best"))  # fmt: skip
+                                                   int(eval_cfg.get("episodes", 1)), run / "best",
+                                                   config["env_id"]))  # fmt: skip
     if config.get("checkpoint_freq"):
         every = max(int(config["checkpoint_freq"]) // config["n_envs"], 1)
         callbacks.append(
