@@ -12,7 +12,7 @@ $(STAMP): pyproject.toml constraints.txt
 	$(BIN)/pip install -c constraints.txt -e '.[dev]'
 	touch $(STAMP)
 
-POLICY := training/pretrained/ppo_task_residual
+POLICY := training/pretrained/ppo_residual_v1
 
 demo: $(STAMP)
 	$(BIN)/resgait replicate --out results/replicate --json results/replicate.json

@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+import warnings
 
 if "DISPLAY" not in os.environ and "WAYLAND_DISPLAY" not in os.environ:
     # Headless machine: MuJoCo's renderer (evaluate --video) needs an offscreen GL backend, chosen before import.
@@ -68,6 +69,11 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``resgait`` console script."""
+    # The baseline and comparator rows, and v0 policies, run on ResidualGait-v0 on purpose: Gymnasium's note that a
+    # newer version exists is not news here. (gymnasium.logger installs its own filter on import: ours goes after.)
+    import gymnasium.logger  # noqa: F401
+
+    warnings.filterwarnings("ignore", message=".*ResidualGait-v0 is out of date")
     args = build_parser().parse_args(argv)
     if args.command == "replicate":
         from training.replicate import main as replicate

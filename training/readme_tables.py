@@ -1,7 +1,7 @@
 """Rewrite the README's result tables from the JSON files the README's commands write.
 
 ``python -m training.readme_tables`` replaces the text between ``<!-- name -->`` and ``<!-- /name -->`` for the
-models, shipped-policy, comparators, stabilizer-sweep and bench tables. The prose around them is written by hand from
+models, shipped-policy, comparators, stabilizer-sweep, v1, seeds and bench tables. The prose around them is written by hand from
 the same files.
 """
 
@@ -23,6 +23,9 @@ BENCH_JSON = ROOT / "training/results/bench.json"
 COMPARATORS_JSON = ROOT / "training/results/comparators/paper.json"
 COMPARATORS_DR_JSON = ROOT / "training/results/comparators/random_dr.json"
 TUNE_JSON = ROOT / "training/results/stabilizer/tune.json"
+V1_JSON = ROOT / "training/pretrained/ppo_residual_v1/eval.json"
+V1_DR_JSON = ROOT / "training/pretrained/ppo_residual_v1/eval_random_dr.json"
+SEEDS_JSON = ROOT / "training/results/v1_seeds/seeds.json"
 MODELS = ("one_mass", "three_mass", "proposed")
 
 
@@ -96,6 +99,22 @@ def comparators_table(paper: dict[str, Any], random_dr: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
+def seeds_table(report: dict[str, Any], comparators: dict[str, dict[str, Any]]) -> str:
+    """Per scenario: each seed's RMSE, mean, min-max, and the mean's cut against the best model-based comparator."""
+    runs = list(report["runs"].values())
+    seeds = " | ".join(f"seed {r['seed']}" for r in runs)
+    lines = [f"| scenario | {seeds} | mean | min-max | best comparator | cut |", "|---" * (len(runs) + 5) + "|"]
+    for scenario, entry in report["aggregate"].items():
+        rmse = entry["zmp_rmse_cm"]
+        rows = comparators[scenario]
+        best = min(("corrected", "stabilized", "corrected+stabilized"), key=lambda n: rows[n]["zmp_rmse_cm"])
+        best_rmse = rows[best]["zmp_rmse_cm"]
+        cells = " | ".join(f"{v:.2f}" for v in rmse["per_seed"])
+        lines.append(f"| {scenario} | {cells} | {rmse['mean']:.2f} | {rmse['min']:.2f}-{rmse['max']:.2f} | "
+                     f"{best} {best_rmse:.2f} | {1 - rmse['mean'] / best_rmse:.0%} |")  # fmt: skip
+    return "\n".join(lines)
+
+
 def sweep_table(tune: dict[str, Any]) -> str:
     """The last round of the stabilizer's coordinate descent: RMSE [cm] (fall rate) per gain value, per nominal."""
     lines = []
@@ -153,6 +172,10 @@ def main() -> None:
     text = replace_section(text, "comparators-table",
                            comparators_table(_load(COMPARATORS_JSON), _load(COMPARATORS_DR_JSON)))  # fmt: skip
     text = replace_section(text, "stabilizer-sweep", sweep_table(_load(TUNE_JSON)))
+    v1, v1_dr = _load(V1_JSON), _load(V1_DR_JSON)
+    text = replace_section(text, "v1-table", comparators_table(v1, v1_dr))
+    rows = {**v1["scenarios"], "random + DR": v1_dr["scenarios"]["random"]}
+    text = replace_section(text, "seeds-table", seeds_table(_load(SEEDS_JSON), rows))
     README.write_text(text)
     print(f"rewrote the tables in {README}")
 
