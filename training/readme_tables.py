@@ -1,8 +1,8 @@
 """Rewrite the README's result tables from the JSON files the README's commands write.
 
 ``python -m training.readme_tables`` replaces the text between ``<!-- name -->`` and ``<!-- /name -->`` for the
-models, shipped-policy, comparators, stabilizer-sweep, v1, seeds and bench tables. The prose around them is written by hand from
-the same files.
+models, shipped-policy, comparators, stabilizer-sweep, v1, seeds and bench tables. The prose around them is written
+by hand from the same files.
 """
 
 from __future__ import annotations
