@@ -6,7 +6,7 @@ env_id: ResidualGait-v1
 env_kwargs:
   scenario: random
 seed: 0
-total_timesteps: 2000000
+total_timesteps: 4000000   # the shipped seeds: 2M, then `resgait train --resume RUN --timesteps 2000000`
 n_envs: 16                 # one forward pass serves 16 envs (README, "Training speed")
 vec_env: dummy
 torch_threads: 1           # a 64-unit MLP on 2 cores: one thread beats two
