@@ -198,8 +198,8 @@ class ResidualGaitEnv(gym.Env):
       dynamics).
     * v1: the same class registered with the defaults of the shipped v1 residual (``envs.V1_DEFAULTS``): the
       multibody-corrected plan (``plan_correction="multibody"``) with the ZMP stabilizer (``stabilizer="kajita"``),
-      task-space residuals with a low-pass, and a narrower ZMP kernel. The table above lists the class's (v0)
-      defaults.
+      task-space residuals of 3 cm with a 0.7 low-pass, and a 6 cm ZMP kernel with weight 2 (alive 1, smoothness
+      0.2, tracking 0.3 with a 0.1 m body kernel). The table above lists the class's (v0) defaults.
     """
 
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 100}
