@@ -2,7 +2,8 @@
 
 Eslami, Yousefi-Koma and Khadiv (2016): one-mass, three-mass and proposed
 (three-mass plus leg inertia) inverted-pendulum models, planned over a
-receding horizon of three steps. See ``../shared/paper/METHOD.md`` for the
+receding horizon of three steps, optionally corrected by the plan's own
+multibody ZMP (:mod:`pattern.plan_correction`). See ``../shared/paper/METHOD.md`` for the
 readings chosen where the paper is ambiguous; each is repeated in the module
 that implements it.
 """
@@ -12,9 +13,11 @@ from pattern.generator import LEFT, RIGHT, GaitSample, WalkingPatternGenerator
 from pattern.joints import joint_targets
 from pattern.models import MODEL_NAMES, CoMModel, make_model
 from pattern.params import GRAVITY, GaitParams, RobotParams, StepCommand
+from pattern.plan_correction import CORRECTIONS, PlanCorrector
 from pattern.scenarios import PAPER_SCENARIOS, Scenario, get_scenario
 
 __all__ = [
+    "CORRECTIONS",
     "GRAVITY",
     "LEFT",
     "MODEL_NAMES",
@@ -24,6 +27,7 @@ __all__ = [
     "GaitParams",
     "GaitSample",
     "InvalidParameterError",
+    "PlanCorrector",
     "RobotParams",
     "Scenario",
     "StepCommand",
