@@ -61,6 +61,8 @@ def validate_config(config: dict[str, Any]) -> None:
         raise ValueError(f"torch_threads={threads!r}; valid range is integers [1, 64]")
     from gymnasium.envs.registration import registry
 
+    import envs  # noqa: F401  (registers the ResidualGait ids)
+
     if config["env_id"] not in registry or not str(config["env_id"]).startswith("ResidualGait-"):
         valid = ", ".join(sorted(k for k in registry if k.startswith("ResidualGait-")))
         raise ValueError(f"env_id={config['env_id']!r} is unknown; valid ids are {valid}")
