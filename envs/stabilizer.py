@@ -5,13 +5,14 @@ pattern generator and the joint servos (``../shared/paper/STABILIZERS.md``).
 This one follows the structure of hrpsys-base's ``Stabilizer`` (Kajita 2010)
 with Caron's DCM form of the CoM feedback. Each control step, after the
 physics, :func:`update` reads the whole-body CoM and each sole's contact
-force and centre of pressure, and updates three corrections that
-:func:`envs.step_kernels.command_servos` adds to the plan's servo targets
-(the residual acts on top of the stabilized targets):
+force and centre of pressure, and updates the corrections that
+:func:`envs.step_kernels.command_servos` adds to the plan's servo targets:
+an ankle-pitch offset per foot, a hip offset and a relative foot height (the
+residual acts on top of the stabilized targets):
 
 1. **DCM feedback.** With the DCM ``xi = c + c_dot / omega`` of the measured
-   whole-body CoM ``c`` and ``xi_ref`` of the plan's (the nominal pose's CoM,
-   :mod:`envs.nominal`), the ZMP command is
+   whole-body CoM ``c`` and ``xi_ref`` of the plan's reference CoM (see
+   below, :mod:`envs.nominal`), the ZMP command is
    ``zmp_cmd = zmp_desired + (1 + k_dcm / omega) (xi - xi_ref)``,
    ``omega = sqrt(B / A)`` of the planner's model.
 2. **Distribution.** In single support the stance foot carries the whole

@@ -52,9 +52,12 @@ def test_reload_uses_saved_normalisation(run_dir):
 
 
 def test_resume_continues_timesteps(run_dir):
-    """--resume continues the same run: timesteps add up."""
+    """--resume continues the same run: timesteps and the evaluations' wall-time clock add up."""
+    before = read_metadata(run_dir)["wall_time_s"]
     train(resume=str(run_dir), timesteps=256, progress_bar=False, verbose=0)
-    assert read_metadata(run_dir)["timesteps"] == 768
+    meta = read_metadata(run_dir)
+    assert meta["timesteps"] == 768
+    assert meta["eval_history"][-1]["wall_time_s"] >= before  # the resumed evaluations continue the run's clock
 
 
 def test_evaluate_json_schema(run_dir, tmp_path):

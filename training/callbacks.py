@@ -42,6 +42,8 @@ class PaperScenarioEvalCallback(BaseCallback):
     Args:
         env_kwargs: the training env's arguments (scenario excluded).
         env_id: the training env's id.
+        wall_time_offset: wall time the run had already spent before this session [s] (on ``--resume``), so that
+            ``history``'s wall times continue the run's clock.
         scenarios: scenario names.
         eval_freq: timesteps between evaluations.
         episodes: episodes per scenario.
@@ -51,10 +53,12 @@ class PaperScenarioEvalCallback(BaseCallback):
     def __init__(
         self, env_kwargs: dict, scenarios: Sequence[str], eval_freq: int, episodes: int, best_dir: Path,
         env_id: str = "ResidualGait-v0",
+        wall_time_offset: float = 0.0,
     ) -> None:
         super().__init__()
         self.env_kwargs = env_kwargs
         self.env_id = env_id
+        self.wall_time_offset = wall_time_offset
         self.scenarios = list(scenarios)
         self.eval_freq = eval_freq
         self.episodes = episodes
@@ -90,7 +94,7 @@ class PaperScenarioEvalCallback(BaseCallback):
         self.logger.record("eval/zmp_rmse_cm", rmse)
         self.logger.record("eval/fall_rate", fall)
         self.history.append({"timesteps": self.num_timesteps, "zmp_rmse_cm": rmse, "fall_rate": fall,
-                             "wall_time_s": round(time.perf_counter() - self._start, 1),
+                             "wall_time_s": round(self.wall_time_offset + time.perf_counter() - self._start, 1),
                              "per_scenario_rmse_cm": {n: r["zmp_rmse_cm"] for n, r in results.items()}})  # fmt: skip
         key = (fall, rmse)
         if key < self.best_key:

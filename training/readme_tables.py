@@ -13,6 +13,7 @@ from pathlib import Path
 from typing import Any
 
 from training.bench import TARGETS
+from training.seeds import RANDOM_DR
 
 ROOT = Path(__file__).resolve().parent.parent
 README = ROOT / "README.md"
@@ -35,6 +36,11 @@ def _load(path: Path) -> dict[str, Any]:
 
 def _rmse_cell(r: dict[str, float]) -> str:
     return f"{r['zmp_rmse_cm']:.1f} ({r['zmp_rmse_ss_cm']:.1f} / {r['zmp_rmse_ds_cm']:.1f})"
+
+
+def _with_random_dr(paper: dict[str, Any], random_dr: dict[str, Any]) -> dict[str, Any]:
+    """The paper scenarios' rows, then the random-walk, domain-randomised ones under :data:`RANDOM_DR`."""
+    return {**paper["scenarios"], RANDOM_DR: random_dr["scenarios"]["random"]}
 
 
 def models_table(results: dict[str, Any]) -> str:
@@ -60,7 +66,7 @@ def shipped_table(paper: dict[str, Any], random_dr: dict[str, Any]) -> str:
         "| mean abs action |",
         "|---|---|---|---|---|---|---|---|---|---|",
     ]
-    scenarios = {**paper["scenarios"], "random + DR": random_dr["scenarios"]["random"]}
+    scenarios = _with_random_dr(paper, random_dr)
     reductions = []
     for scenario, by_policy in scenarios.items():
         for name, r in by_policy.items():
@@ -85,7 +91,7 @@ def comparators_table(paper: dict[str, Any], random_dr: dict[str, Any]) -> str:
         "| scenario | row | RMSE [cm] | SS | DS | vs baseline | max abs [cm] | foot tipping | falls | speed [m/s] |",
         "|---|---|---|---|---|---|---|---|---|---|",
     ]
-    scenarios = {**paper["scenarios"], "random + DR": random_dr["scenarios"]["random"]}
+    scenarios = _with_random_dr(paper, random_dr)
     for scenario, by_row in scenarios.items():
         base = by_row["baseline"]["zmp_rmse_cm"]
         for name in COMPARATOR_ROWS:
@@ -174,8 +180,7 @@ def main() -> None:
     text = replace_section(text, "stabilizer-sweep", sweep_table(_load(TUNE_JSON)))
     v1, v1_dr = _load(V1_JSON), _load(V1_DR_JSON)
     text = replace_section(text, "v1-table", comparators_table(v1, v1_dr))
-    rows = {**v1["scenarios"], "random + DR": v1_dr["scenarios"]["random"]}
-    text = replace_section(text, "seeds-table", seeds_table(_load(SEEDS_JSON), rows))
+    text = replace_section(text, "seeds-table", seeds_table(_load(SEEDS_JSON), _with_random_dr(v1, v1_dr)))
     README.write_text(text)
     print(f"rewrote the tables in {README}")
 

@@ -139,7 +139,8 @@ def train(
         env_kwargs = {k: v for k, v in config["env_kwargs"].items() if k != "scenario"}
         callbacks.append(PaperScenarioEvalCallback(env_kwargs, eval_cfg["scenarios"], int(eval_cfg["freq"]),
                                                    int(eval_cfg.get("episodes", 1)), run / "best",
-                                                   config["env_id"]))  # fmt: skip
+                                                   config["env_id"],
+                                                   (previous or {}).get("wall_time_s", 0.0)))  # fmt: skip
     if config.get("checkpoint_freq"):
         every = max(int(config["checkpoint_freq"]) // config["n_envs"], 1)
         callbacks.append(
