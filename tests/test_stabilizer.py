@@ -6,37 +6,16 @@ import pytest
 from envs import stabilizer as stab
 from envs import step_kernels
 from envs.residual_gait import ResidualGaitEnv
-from envs.stabilizer import GAINS_FILE, StabilizerGains, committed_gains, foot_reading
+from envs.stabilizer import GAINS_FILE, StabilizerGains, committed_gains
 from pattern.plan_correction import CORRECTIONS
-
-STANDING = [(0.2, 0.7, 0.1)]  # one step after the standing time
-
-
-def _standing_cop_errors(stabilizer: str, seconds: float = 3.0, settle: float = 2.0) -> np.ndarray:
-    """Each loaded foot's CoP minus the plan's ZMP [m] over the last ``seconds - settle`` of quiet standing (with the
-    feet side by side, the plan's ZMP is where each foot's CoP should sit)."""
-    env = ResidualGaitEnv(scenario=STANDING, start="rest", rest_duration=seconds + 0.5, stabilizer=stabilizer,
-                          reset_noise_scale=0.0)  # fmt: skip
-    env.reset(seed=0)
-    errors = []
-    for tick in range(int(seconds / env.control_dt)):
-        _, _, terminated, _, info = env.step(np.zeros(6))
-        assert not terminated
-        if tick * env.control_dt < settle:
-            continue
-        for foot in range(2):
-            force, cop = foot_reading(env.data.sensordata, int(env._addresses[4]), foot)
-            if force > 50.0:
-                errors.append(cop - info["zmp_desired"])
-    return np.asarray(errors)
+from training.tune_stabilizer import standing_cop_errors
 
 
 def test_quiet_standing_cop_error_falls_with_the_stabilizer():
     """Standing in the home pose, each foot's CoP sits about 6 cm ahead of the plan (the legs' CoM); with the
-    stabilizer on (the gains committed for the corrected plan, whose foot damping is active), each foot's CoP error
-    is at most half of that."""
-    off = _standing_cop_errors("none")
-    on = _standing_cop_errors("kajita")
+    stabilizer on (the plain plan's committed gains), each foot's CoP error is at most half of that."""
+    off = standing_cop_errors("none")
+    on = standing_cop_errors("kajita")
     rms_off, rms_on = np.sqrt(np.mean(off**2)), np.sqrt(np.mean(on**2))
     assert rms_off > 0.04
     assert rms_on < 0.5 * rms_off

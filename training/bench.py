@@ -369,9 +369,13 @@ def _ppo_fps(env_id: str | Callable[[], gym.Env], kwargs: dict, timesteps: int) 
     return timesteps / wall, timer.total["env"] / wall
 
 
-def bench_training(timesteps: int, config_path: str | None = None) -> dict[str, float]:
+def bench_training(
+    timesteps: int, config_path: str | None = None, overrides: dict[str, Any] | None = None
+) -> dict[str, float]:
     """The shipped config's training rate (``resgait train``'s envs and model, no evaluation callbacks), where the
     learner's time goes, and ``train_fps_ratio``: that rate over the raw steps per second of one of its envs.
+
+    ``overrides`` replace top-level config keys, or keys of a section given as a dict (``{"ppo": {"n_epochs": 10}}``).
 
     The breakdown wraps SB3's methods in timers: ``collect_rollouts`` less the vec env's ``step_wait`` is the rollout
     inference (policy forward passes, VecNormalize, buffer writes), ``compute_returns_and_advantage`` is the GAE and
@@ -380,10 +384,16 @@ def bench_training(timesteps: int, config_path: str | None = None) -> dict[str, 
     import torch
     from stable_baselines3.common.buffers import RolloutBuffer
 
-    from training.config import load_config
+    from training.config import load_config, validate_config
     from training.train import make_envs, make_model
 
     config = load_config(config_path)
+    for key, value in (overrides or {}).items():
+        if isinstance(value, dict):
+            config[key] = {**config[key], **value}
+        else:
+            config[key] = value
+    validate_config(config)
     threads = torch.get_num_threads()
     if config.get("torch_threads"):
         torch.set_num_threads(int(config["torch_threads"]))
@@ -431,6 +441,29 @@ def bench_training(timesteps: int, config_path: str | None = None) -> dict[str, 
         "train_share_gae": t.get("gae", 0.0) / wall,
         "train_share_gradient": t["gradient"] / wall,
     }
+
+
+TRAINING_LEVERS: dict[str, dict[str, Any]] = {
+    "4 envs, 256x256, 10 epochs of 256, 2 threads (the v0 settings)": {
+        "n_envs": 4, "torch_threads": 2, "policy": {"net_arch": [256, 256]},
+        "ppo": {"n_steps": 1024, "batch_size": 256, "n_epochs": 10},
+    },
+    "the same, 1 thread": {
+        "n_envs": 4, "torch_threads": 1, "policy": {"net_arch": [256, 256]},
+        "ppo": {"n_steps": 1024, "batch_size": 256, "n_epochs": 10},
+    },
+    "8 envs, 128x128, 5 epochs of 512, 1 thread": {
+        "n_envs": 8, "policy": {"net_arch": [128, 128]}, "ppo": {"n_steps": 512, "batch_size": 512},
+    },
+    "8 envs, 64x64, 5 epochs of 1024, 1 thread": {"n_envs": 8, "ppo": {"n_steps": 512}},
+    "16 envs, 64x64, 5 epochs of 1024, 1 thread (the v1 config)": {},
+}  # fmt: skip
+"""The training-speed settings compared on the v1 config (each a set of overrides of it)."""
+
+
+def training_levers(timesteps: int = 16384) -> dict[str, float]:
+    """``train_fps`` [steps/s] of each of :data:`TRAINING_LEVERS`, one after the other in one process."""
+    return {label: bench_training(timesteps, overrides=o)["train_fps"] for label, o in TRAINING_LEVERS.items()}
 
 
 def bench_ppo(timesteps: int, pairs: int) -> dict[str, float]:

@@ -18,6 +18,7 @@ from concurrent.futures import ProcessPoolExecutor
 from dataclasses import asdict
 from typing import Any
 
+import numpy as np
 import yaml
 from tqdm import tqdm
 
@@ -67,6 +68,41 @@ def score(plan_correction: str, gains: dict[str, float], seeds: range | None = N
         standing.close()
     summary = summarize(episodes)
     return {k: float(summary[k]) for k in ("zmp_rmse_cm", "fall_rate", "edge_fraction")}  # type: ignore[arg-type]
+
+
+def standing_cop_errors(stabilizer: str, seconds: float = 3.0, settle: float = 2.0) -> np.ndarray:
+    """Each loaded foot's CoP minus the plan's ZMP [m] over the last ``seconds - settle`` of quiet standing in the
+    ``home`` pose, on the plain plan with its committed gains (with the feet side by side, the plan's ZMP is where
+    each foot's CoP should sit).
+
+    Raises:
+        RuntimeError: the robot fell while standing.
+    """
+    from envs import step_kernels
+    from envs.residual_gait import ResidualGaitEnv
+    from envs.stabilizer import foot_reading
+
+    env = ResidualGaitEnv(scenario=[(0.2, 0.7, 0.1)], start="rest", rest_duration=seconds + 0.5,
+                          stabilizer=stabilizer, reset_noise_scale=0.0)  # fmt: skip
+    env.reset(seed=0)
+    soles = int(env._addresses[step_kernels.SOLES])
+    errors = []
+    for tick in range(int(seconds / env.control_dt)):
+        _, _, terminated, _, info = env.step(np.zeros(6))
+        if terminated:
+            raise RuntimeError(f"the robot fell standing still ({info['termination_reason']})")
+        if tick * env.control_dt < settle:
+            continue
+        for foot in range(2):
+            force, cop = foot_reading(env.data.sensordata, soles, foot)
+            if force > 50.0:
+                errors.append(cop - info["zmp_desired"])
+    return np.asarray(errors)
+
+
+def standing_cop_rms_cm(stabilizer: str) -> float:
+    """RMS of :func:`standing_cop_errors` [cm]."""
+    return float(100.0 * np.sqrt(np.mean(standing_cop_errors(stabilizer) ** 2)))
 
 
 def _key(result: dict[str, float]) -> tuple[float, float]:
