@@ -70,24 +70,30 @@ def _inertial(pos: tuple[float, float, float], mass: float, pitch_inertia: float
     )
 
 
+LEG_COLOURS = {"right": "0.25 0.45 0.85 1", "left": "0.9 0.5 0.2 1"}
+"""Limb colours per side (rgba): right blue, left orange, as Walker2d-v5 tells its legs apart. Visual only."""
+
+
 def _leg(side: str, robot: RobotParams, y: float) -> str:
     l1, l2, h0 = robot.thigh_length, robot.shank_length, robot.ankle_height
+    rgba = LEG_COLOURS[side]
     toe, heel = robot.ankle_to_toe, robot.ankle_to_heel
     sole_x = (toe - heel) / 2
     return f"""
       <body name="{side}_thigh" pos="0 {y:.4g} 0">
         <joint name="{side}_hip" class="hip"/>
         {_inertial((0.0, 0.0, -robot.thigh_com_fraction * l1), robot.thigh_mass, robot.thigh_inertia)}
-        <geom name="{side}_thigh" class="limb" fromto="0 0 0 0 0 {-l1:.6g}" size="0.06"/>
+        <geom name="{side}_thigh" class="limb" fromto="0 0 0 0 0 {-l1:.6g}" size="0.06" rgba="{rgba}"/>
         <body name="{side}_shank" pos="0 0 {-l1:.6g}">
           <joint name="{side}_knee" class="knee"/>
           {_inertial((0.0, 0.0, -robot.shank_com_fraction * l2), robot.shank_mass, robot.shank_inertia)}
-          <geom name="{side}_shank" class="limb" fromto="0 0 0 0 0 {-l2:.6g}" size="0.045"/>
+          <geom name="{side}_shank" class="limb" fromto="0 0 0 0 0 {-l2:.6g}" size="0.045" rgba="{rgba}"/>
           <body name="{side}_foot" pos="0 0 {-l2:.6g}">
             <joint name="{side}_ankle" class="ankle"/>
             {_inertial((robot.foot_com_forward, 0.0, -h0 / 2), robot.foot_mass, robot.foot_inertia)}
             <site name="{side}_ankle" size="0.015"/>
-            <geom name="{side}_ankle_link" class="visual" fromto="0 0 0 0 0 {-(h0 - SOLE_THICKNESS):.6g}" size="0.03"/>
+            <geom name="{side}_ankle_link" class="visual" fromto="0 0 0 0 0 {-(h0 - SOLE_THICKNESS):.6g}" size="0.03"
+              rgba="{rgba}"/>
             <geom name="{side}_sole" class="sole" pos="{sole_x:.6g} 0 {-(h0 - SOLE_THICKNESS / 2):.6g}"
               size="{robot.foot_length / 2:.6g} {SOLE_WIDTH / 2:.6g} {SOLE_THICKNESS / 2:.6g}"/>
           </body>

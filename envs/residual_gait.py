@@ -17,6 +17,8 @@ from envs.mjcf import ActuatorGains, load_model
 from envs.nominal import N_JOINT_VALUES, STEP, NominalTick, NominalTrajectory
 from envs.observation import OBS_LAYOUT, OBS_SIZE, OBS_SLICES
 from envs.plan_kernels import compiled_corrector
+from envs.push import DEFAULT_DURATION as DEFAULT_PUSH_DURATION
+from envs.push import NO_PUSH_TIME, Push, PushSchedule
 from envs.random_walk import sample_walk
 from envs.stabilizer import N_STATE as N_STABILIZER_STATE
 from envs.stabilizer import STABILIZERS, StabilizerGains, committed_gains, stabilizer_params
@@ -43,6 +45,15 @@ CONTACT_FORCE_MIN = 1.0
 """A sole with less normal force [N] counts as not in contact."""
 ZMP_ERROR_MEMORY = 0.9
 """Per-step decay of the recent-ZMP-error average in the observation."""
+ZMP_DESIRED_RGBA = np.array([0.1, 0.8, 0.2, 1.0], dtype=np.float32)
+ZMP_MEASURED_RGBA = np.array([0.9, 0.1, 0.1, 1.0], dtype=np.float32)
+ZMP_MARKER_Y = -0.2
+"""The ZMP balls sit on the floor 20 cm in front of the robot's plane, on the camera's side [m]."""
+ZMP_MARKER_RADIUS = 0.03
+"""Radius of the ZMP balls [m]."""
+PUSH_RGBA = np.array([1.0, 0.85, 0.0, 1.0], dtype=np.float32)
+PUSH_ARROW_M_PER_N = 0.002
+"""Push arrow length per newton of push force [m/N] (at most 0.6 m)."""
 
 
 class ResidualGaitEnv(gym.Env):
@@ -151,6 +162,8 @@ class ResidualGaitEnv(gym.Env):
     * ``termination_reason``; ``mujoco_warning`` (the warning's name) when the
       physics diverged; ``walk_complete``; ``ik_clamped`` (task mode: a leg's
       offset target was out of reach).
+    * ``push_impulse``: signed impulse [N s] of the push acting during this step, 0 if none; ``push_time``: its
+      onset [s], -1 if none.
 
     ## Arguments
     | argument | default | meaning |
@@ -174,10 +187,22 @@ class ResidualGaitEnv(gym.Env):
     | alive_weight | 0.5 | per-step survival reward |
     | reset_noise_scale | 0.005 | initial joint noise [rad], [rad/s] |
     | domain_randomization | False | per reset: masses x U(0.9, 1.1), friction x U(0.7, 1.3), gains x U(0.8, 1.2) |
+    | push_impulse | (0, 0) | size range of random pushes [N s], 0 <= low <= high <= 500 (see Pushes) |
+    | push_probability | 0.0 | chance per control step that a random push starts, in [0, 1] |
+    | push_duration | 0.1 | push duration [s], in (0, 1], rounded to whole control steps |
     | render_mode | None | "human" or "rgb_array" |
     | width, height | 640, 480 | rgb_array image size [px] |
 
-    Steps are ``StepCommand`` objects or (length [m], T_ss [s], T_ds [s]) tuples.
+    Steps are ``StepCommand`` objects or (length [m], T_ss [s], T_ds [s]) tuples. A walk whose plan the legs
+    cannot follow (too long a step for its timing) raises ``ValueError`` naming the step, before any simulation.
+
+    ## Pushes
+    A push is a horizontal force on the torso's centre of mass (``xfrc_applied``), constant for
+    ``push_duration`` and sized so that it delivers the impulse; positive is forward. Random pushes start with
+    ``push_probability`` per control step while none acts, forward or backward with equal odds, sized uniformly in
+    ``push_impulse``; ``reset(options={"pushes": [(time [s], impulse [N s]), ...]})`` schedules pushes for one
+    episode (``envs.push``). The push is not in the observation (a robot does not see it coming); it is in
+    ``info``. With no push the rollout is bitwise that of an env without the push keywords.
 
     ## Model-based comparators
     ``plan_correction="multibody"`` plans every step with the reduced model's
@@ -194,8 +219,8 @@ class ResidualGaitEnv(gym.Env):
 
     ## Version History
     * v0: initial release. Later additions keep v0's behaviour at their defaults: the ``plan_correction``,
-      ``stabilizer`` and ``stabilizer_gains`` keywords, and the model's whole-body CoM sensors (no change to the
-      dynamics).
+      ``stabilizer`` and ``stabilizer_gains`` keywords, the model's whole-body CoM sensors (no change to the
+      dynamics), the ``push_*`` keywords, steps up to 1 m where the legs reach them, and the legs' colours.
     * v1: the same class registered with the defaults of the shipped v1 residual (``envs.V1_DEFAULTS``): the
       multibody-corrected plan (``plan_correction="multibody"``) with the ZMP stabilizer (``stabilizer="kajita"``),
       task-space residuals of 3 cm with a 0.7 low-pass, and a 6 cm ZMP kernel with weight 2 (alive 1, smoothness
@@ -230,6 +255,9 @@ class ResidualGaitEnv(gym.Env):
         alive_weight: float = 0.5,
         reset_noise_scale: float = 5e-3,
         domain_randomization: bool = False,
+        push_impulse: Sequence[float] = (0.0, 0.0),
+        push_probability: float = 0.0,
+        push_duration: float = DEFAULT_PUSH_DURATION,
         render_mode: str | None = None,
         width: int = 640,
         height: int = 480,
@@ -310,6 +338,9 @@ class ResidualGaitEnv(gym.Env):
         self.model = load_model(self.robot)
         self.data = mujoco.MjData(self.model)
         self.control_dt = self.model.opt.timestep * self.frame_skip
+        self._pushes = PushSchedule(self.control_dt, push_duration, push_impulse, push_probability)
+        self._push: Push | None = None  # the push acting in the current control step
+        self._push_force = 0.0  # the force on the torso now [N]
         self.metadata = {**self.metadata, "render_fps": int(round(1.0 / self.control_dt))}
         self._ids()
         self._nominal_physics = {
@@ -367,13 +398,47 @@ class ResidualGaitEnv(gym.Env):
         return "custom", steps
 
     def _check_reachable(self, steps: list[StepCommand]) -> None:
-        """Run the planner over the whole walk and IK every control tick, before any simulation."""
-        generator = self._make_generator(steps)
-        times = np.arange(0.0, generator.end_time, 0.01)
+        """Run the planner over the whole walk and IK every control tick, before any simulation.
+
+        Raises:
+            InvalidParameterError: the first step whose plan the legs cannot follow, by index and command.
+        """
         try:
+            generator = self._make_generator(steps)
+            times = np.arange(0.0, generator.end_time, 0.01)
             joint_targets(generator.sample(times), self.robot)
         except ValueError as err:
-            raise InvalidParameterError(f"scenario: the walk is not reachable by the legs ({err})") from err
+            k = self._first_unreachable_step(steps)
+            c = steps[k]
+            raise InvalidParameterError(
+                f"scenario: step {k} (length {c.length:g} m, T_ss {c.single_support:g} s, T_ds {c.double_support:g} "
+                f"s, {c.speed:.2f} m/s) is not reachable by the legs ({err})"
+            ) from err
+
+    def _first_unreachable_step(self, steps: list[StepCommand]) -> int:
+        """The step to blame: the first whose command is unreachable on its own (as a steady walk), else the first
+        whose planning or IK fails in this walk (a transition; 0 if the walk's start already fails)."""
+        alone: dict[StepCommand, int | None] = {}
+        for k, command in enumerate(steps):
+            if command not in alone:
+                alone[command] = self._failing_step([command] * 4)
+            if alone[command] is not None:
+                return k
+        return self._failing_step(steps) or 0
+
+    def _failing_step(self, steps: list[StepCommand]) -> int | None:
+        """Index of the first step of ``steps`` whose planning or IK fails, or None."""
+        try:
+            generator = self._make_generator(steps)
+        except ValueError:
+            return 0
+        for k in range(len(steps)):
+            times = np.arange(generator.step_start(k), generator.step_start(k + 1), 0.01)
+            try:
+                joint_targets(generator.sample(times), self.robot)
+            except ValueError:
+                return k
+        return None
 
     def _make_generator(self, steps: list[StepCommand]) -> WalkingPatternGenerator:
         initial = (
@@ -395,6 +460,7 @@ class ResidualGaitEnv(gym.Env):
         root = [int(m.jnt_qposadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, j)]) for j in names.ROOT_JOINTS]
         self._root_x, self._root_z, self._root_pitch = root
         self._home = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_KEY, names.HOME_KEYFRAME)
+        self._torso = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, names.TORSO)
         # Actual ankle x from the framepos sensors (sensordata is filled by every mj_step and mj_forward).
         sensor = [int(m.sensor_adr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SENSOR, n)]) for n in
                   (*names.ANKLE_SENSORS, names.COM_POSITION_SENSOR, names.COM_VELOCITY_SENSOR)]  # fmt: skip
@@ -438,7 +504,17 @@ class ResidualGaitEnv(gym.Env):
 
     # ----------------------------------------------------------------- reset
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> tuple[np.ndarray, dict]:
-        """Start a new walk. ``options`` is unused."""
+        """Start a new walk. ``options={"pushes": [(time [s], impulse [N s]), ...]}`` schedules pushes (``envs.push``).
+
+        Raises:
+            ValueError: an unknown option, or a scheduled push out of range.
+        """
+        options = options or {}
+        unknown = set(options) - {"pushes"}
+        if unknown:
+            raise InvalidParameterError(f"options: {sorted(unknown)} unknown; the valid option is 'pushes'")
+        self._pushes.reset(options.get("pushes", ()))
+        self._push, self._push_force = None, 0.0
         super().reset(seed=seed)
         steps = self._fixed_steps if self._fixed_steps is not None else sample_walk(self.np_random)
         self._generator = self._make_generator(list(steps))
@@ -504,6 +580,7 @@ class ResidualGaitEnv(gym.Env):
         )
         if status == step_kernels.NON_FINITE_ACTION:
             raise InvalidParameterError("action contains NaN or inf; valid values are finite, in [-1, 1]")
+        self._apply_push()
         mujoco.mj_step(self.model, self.data, self.frame_skip)
         self._tick += 1
         self._row = self._nominal.row(self._tick)
@@ -521,6 +598,14 @@ class ResidualGaitEnv(gym.Env):
         if self.render_mode == "human":
             self.render()
         return self._obs.copy(), out[step_kernels.REWARD], terminated, walk_complete and not terminated, info
+
+    def _apply_push(self) -> None:
+        """Set the torso's external force for this control step (``envs.push``); untouched when none acts."""
+        push = self._push = self._pushes.at(self._tick, self.np_random)
+        force = push.force if push is not None else 0.0
+        if force != self._push_force:
+            self.data.xfrc_applied[self._torso, 0] = force
+            self._push_force = force
 
     def _measure(self, failed: bool) -> list[float]:
         """Nominal joints, contact, ZMP, reward terms and observation of the current MuJoCo state at the current row.
@@ -581,6 +666,8 @@ class ResidualGaitEnv(gym.Env):
             "base_velocity": v[k.BASE_VELOCITY],
             "commanded_speed": v[OUT_COMMANDED_SPEED],
             "termination_reason": reason,
+            "push_impulse": self._push.impulse if self._push is not None else 0.0,
+            "push_time": self._push.time if self._push is not None else NO_PUSH_TIME,
             "reward_zmp": v[k.REWARD_ZMP],
             "reward_tracking": v[k.REWARD_TRACKING],
             "reward_pitch": v[k.REWARD_PITCH],
@@ -600,21 +687,50 @@ class ResidualGaitEnv(gym.Env):
 
     # ------------------------------------------------------------- rendering
     def render(self) -> np.ndarray | None:
-        """``rgb_array``: an (height, width, 3) uint8 image from the tracking camera. ``human``: a viewer window."""
+        """``rgb_array``: an (height, width, 3) uint8 image from the tracking camera. ``human``: a viewer window.
+
+        The right leg is blue and the left orange; green and red balls on the floor mark the desired and measured
+        ZMP, and a yellow arrow at the torso shows a push while it acts."""
         if self.render_mode == "rgb_array":
             if self._renderer is None:
                 self._renderer = mujoco.Renderer(self.model, self.height, self.width)
                 self._scene_option = mujoco.MjvOption()
                 self._scene_option.geomgroup[:4] = 1  # the collision geoms (group 3) are the robot's shape
             self._renderer.update_scene(self.data, camera=names.TRACKING_CAMERA, scene_option=self._scene_option)
+            self._decorate(self._renderer.scene)
             return self._renderer.render().copy()
         if self.render_mode == "human":
             if self._viewer is None:
                 from mujoco import viewer
 
                 self._viewer = viewer.launch_passive(self.model, self.data)
+            with self._viewer.lock():
+                self._viewer.user_scn.ngeom = 0
+                self._decorate(self._viewer.user_scn)
             self._viewer.sync()
         return None
+
+    def _decorate(self, scene: mujoco.MjvScene) -> None:
+        """Draw the desired (green) and measured (red) ZMP as balls on the floor, in front of the feet, and the
+        push acting now as an arrow at the torso. Visual only: the geoms live in the scene, not the model."""
+        v = self._values
+        markers = [(v[step_kernels.ZMP_DESIRED], ZMP_DESIRED_RGBA), (v[step_kernels.ZMP_MEASURED],
+                   ZMP_MEASURED_RGBA)] if v else []  # fmt: skip
+        for x, rgba in markers:
+            if np.isfinite(x) and scene.ngeom < scene.maxgeom:
+                mujoco.mjv_initGeom(scene.geoms[scene.ngeom], mujoco.mjtGeom.mjGEOM_SPHERE,
+                                    np.full(3, ZMP_MARKER_RADIUS), np.array([x, ZMP_MARKER_Y, ZMP_MARKER_RADIUS]),
+                                    np.eye(3).ravel(), rgba)  # fmt: skip
+                scene.ngeom += 1
+        if self._push_force and scene.ngeom < scene.maxgeom:
+            hip = self.data.xipos[self._torso]
+            length = float(np.clip(self._push_force * PUSH_ARROW_M_PER_N, -0.6, 0.6))
+            start = hip - np.array([length + np.sign(length) * 0.1, 0.0, 0.0])  # the arrow ends 10 cm off the hip
+            geom = scene.geoms[scene.ngeom]
+            mujoco.mjv_initGeom(geom, mujoco.mjtGeom.mjGEOM_ARROW, np.zeros(3), np.zeros(3), np.eye(3).ravel(),
+                                PUSH_RGBA)  # fmt: skip
+            mujoco.mjv_connector(geom, mujoco.mjtGeom.mjGEOM_ARROW, 0.025, start, start + [length, 0.0, 0.0])
+            scene.ngeom += 1
 
     def close(self) -> None:
         """Release the renderer and viewer."""

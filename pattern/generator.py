@@ -175,7 +175,7 @@ class WalkingPatternGenerator:
         first = self._commands[0]
         if start == "walking":
             prior = first.length if initial_step_length is None else initial_step_length
-            require_range("initial_step_length", prior, 0.0, 0.6)
+            require_range("initial_step_length", prior, 0.0, 1.0)
             self._check_reach("initial_step_length", prior)
             self._footprints = [-prior, 0.0]
             x0, v0 = self._periodic_state(StepCommand(prior, first.single_support, first.double_support))

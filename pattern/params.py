@@ -175,7 +175,8 @@ class StepCommand:
 
     Attributes:
         length: footprint advance, rear to front ankle in the following double
-            support [m]. Valid range [0, 0.6].
+            support [m]. Valid range [0, 1.0]; whether the legs reach it at this
+            timing is checked by the generator and the env (inverse kinematics).
         single_support: T_ss [s]. Valid range [0.2, 3.0].
         double_support: T_ds [s]. Valid range [0.02, 3.0].
     """
@@ -185,7 +186,7 @@ class StepCommand:
     double_support: float = 0.1
 
     def __post_init__(self) -> None:
-        require_range("length", self.length, 0.0, 0.6)
+        require_range("length", self.length, 0.0, 1.0)
         require_range("single_support", self.single_support, 0.2, 3.0)
         require_range("double_support", self.double_support, 0.02, 3.0)
 

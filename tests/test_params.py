@@ -26,7 +26,7 @@ def test_invalid_robot_field_names_itself(field, value):
     ("kwargs", "name"),
     [
         ({"length": -0.1, "single_support": 0.8}, "length"),
-        ({"length": 0.9, "single_support": 0.8}, "length"),
+        ({"length": 1.2, "single_support": 0.8}, "length"),
         ({"length": 0.2, "single_support": -0.8}, "single_support"),
         ({"length": 0.2, "single_support": 0.8, "double_support": -0.1}, "double_support"),
         ({"length": float("nan"), "single_support": 0.8}, "length"),

@@ -205,6 +205,14 @@ def test_observation_contents():
         ({"render_mode": "ascii"}, "render_mode"),
         ({"width": 0}, "width"),
         ({"height": 0}, "height"),
+        ({"push_impulse": (10.0, 5.0)}, "push_impulse"),
+        ({"push_impulse": (-1.0, 5.0)}, "push_impulse"),
+        ({"push_impulse": 5.0}, "push_impulse"),
+        ({"push_probability": 1.5}, "push_probability"),
+        ({"push_duration": 0.0}, "push_duration"),
+        ({"scenario": [(0.6, 0.3, 0.1)] * 3, "plan_correction": "multibody"}, "step 0 .length 0.6 m, T_ss 0.3 s"),
+        ({"scenario": [(0.4, 0.5, 0.1)] * 3 + [(0.8, 0.5, 0.1)] * 2}, "step 3 .length 0.8 m"),
+        ({"scenario": [(1.1, 0.5, 0.1)] * 3}, "length"),
     ],
 )
 def test_invalid_kwargs_name_themselves(kwargs, name):

@@ -48,16 +48,17 @@
       <body name="right_thigh" pos="0 -0.1 0">
         <joint name="right_hip" class="hip"/>
         <inertial pos="0 0 -0.18" mass="13.2" diaginertia="0.14256 0.14256 0.14256"/>
-        <geom name="right_thigh" class="limb" fromto="0 0 0 0 0 -0.36" size="0.06"/>
+        <geom name="right_thigh" class="limb" fromto="0 0 0 0 0 -0.36" size="0.06" rgba="0.25 0.45 0.85 1"/>
         <body name="right_shank" pos="0 0 -0.36">
           <joint name="right_knee" class="knee"/>
           <inertial pos="0 0 -0.18" mass="4.56" diaginertia="0.049248 0.049248 0.049248"/>
-          <geom name="right_shank" class="limb" fromto="0 0 0 0 0 -0.36" size="0.045"/>
+          <geom name="right_shank" class="limb" fromto="0 0 0 0 0 -0.36" size="0.045" rgba="0.25 0.45 0.85 1"/>
           <body name="right_foot" pos="0 0 -0.36">
             <joint name="right_ankle" class="ankle"/>
             <inertial pos="0.03 0 -0.06" mass="6.1" diaginertia="0.0390908 0.0390908 0.0390908"/>
             <site name="right_ankle" size="0.015"/>
-            <geom name="right_ankle_link" class="visual" fromto="0 0 0 0 0 -0.08" size="0.03"/>
+            <geom name="right_ankle_link" class="visual" fromto="0 0 0 0 0 -0.08" size="0.03"
+              rgba="0.25 0.45 0.85 1"/>
             <geom name="right_sole" class="sole" pos="0.035 0 -0.1"
               size="0.125 0.05 0.02"/>
           </body>
@@ -66,16 +67,17 @@
       <body name="left_thigh" pos="0 0.1 0">
         <joint name="left_hip" class="hip"/>
         <inertial pos="0 0 -0.18" mass="13.2" diaginertia="0.14256 0.14256 0.14256"/>
-        <geom name="left_thigh" class="limb" fromto="0 0 0 0 0 -0.36" size="0.06"/>
+        <geom name="left_thigh" class="limb" fromto="0 0 0 0 0 -0.36" size="0.06" rgba="0.9 0.5 0.2 1"/>
         <body name="left_shank" pos="0 0 -0.36">
           <joint name="left_knee" class="knee"/>
           <inertial pos="0 0 -0.18" mass="4.56" diaginertia="0.049248 0.049248 0.049248"/>
-          <geom name="left_shank" class="limb" fromto="0 0 0 0 0 -0.36" size="0.045"/>
+          <geom name="left_shank" class="limb" fromto="0 0 0 0 0 -0.36" size="0.045" rgba="0.9 0.5 0.2 1"/>
           <body name="left_foot" pos="0 0 -0.36">
             <joint name="left_ankle" class="ankle"/>
             <inertial pos="0.03 0 -0.06" mass="6.1" diaginertia="0.0390908 0.0390908 0.0390908"/>
             <site name="left_ankle" size="0.015"/>
-            <geom name="left_ankle_link" class="visual" fromto="0 0 0 0 0 -0.08" size="0.03"/>
+            <geom name="left_ankle_link" class="visual" fromto="0 0 0 0 0 -0.08" size="0.03"
+              rgba="0.9 0.5 0.2 1"/>
             <geom name="left_sole" class="sole" pos="0.035 0 -0.1"
               size="0.125 0.05 0.02"/>
           </body>
