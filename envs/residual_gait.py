@@ -19,7 +19,7 @@ from envs.observation import OBS_LAYOUT, OBS_SIZE, OBS_SLICES
 from envs.plan_kernels import compiled_corrector
 from envs.push import DEFAULT_DURATION as DEFAULT_PUSH_DURATION
 from envs.push import NO_PUSH_TIME, Push, PushSchedule
-from envs.random_walk import sample_walk
+from envs.random_walk import MAX_REDRAWS, WALKS, sample_walk
 from envs.stabilizer import N_STATE as N_STABILIZER_STATE
 from envs.stabilizer import STABILIZERS, StabilizerGains, committed_gains, stabilizer_params
 from envs.step_kernels import OUT_COMMANDED_SPEED, OUT_DOUBLE_SUPPORT, OUT_PHASE, OUT_STEP, OUT_SUPPORT_PROGRESS
@@ -29,7 +29,7 @@ from pattern.joints import joint_targets
 from pattern.models import MODEL_NAMES, make_model
 from pattern.params import GaitParams, RobotParams, StepCommand
 from pattern.plan_correction import CORRECTIONS
-from pattern.scenarios import PAPER_SCENARIOS
+from pattern.scenarios import SCENARIOS
 
 __all__ = ["OBS_LAYOUT", "OBS_SIZE", "OBS_SLICES", "REWARD_TERMS", "TERMINATION_REASONS", "ResidualGaitEnv"]
 
@@ -169,7 +169,7 @@ class ResidualGaitEnv(gym.Env):
     | argument | default | meaning |
     |---|---|---|
     | model | "proposed" | CoM model of the planner: "one_mass", "three_mass", "proposed" |
-    | scenario | "random" | "random" (``envs.random_walk``), a paper name ("paper-40-0.8", ...), or steps |
+    | scenario | "random" | "random" or "random-envelope" (``envs.random_walk``), a name of ``pattern.SCENARIOS`` ("paper-40-0.8", "fast-50-0.4", ...), or steps |
     | plan_correction | "none" | "none", or "multibody": each replan corrected by its multibody ZMP (see below) |
     | stabilizer | "none" | "none", or "kajita": the ZMP stabilizer of ``envs.stabilizer`` (see below) |
     | stabilizer_gains | None | overrides of the committed gains by name (``envs.stabilizer.StabilizerGains``) |
@@ -381,11 +381,11 @@ class ResidualGaitEnv(gym.Env):
     # ---------------------------------------------------------------- set-up
     def _parse_scenario(self, scenario: Any) -> tuple[str, list[StepCommand] | None]:
         if isinstance(scenario, str):
-            if scenario == "random":
-                return "random", None
-            if scenario in PAPER_SCENARIOS:
-                return scenario, list(PAPER_SCENARIOS[scenario].steps)
-            valid = ", ".join(["random", *PAPER_SCENARIOS])
+            if scenario in WALKS:
+                return scenario, None
+            if scenario in SCENARIOS:
+                return scenario, list(SCENARIOS[scenario].steps)
+            valid = ", ".join([*WALKS, *SCENARIOS])
             raise InvalidParameterError(
                 f"scenario={scenario!r} is unknown; valid scenarios are {valid} or a list of steps"
             )
@@ -442,13 +442,30 @@ class ResidualGaitEnv(gym.Env):
 
     def _make_generator(self, steps: list[StepCommand]) -> WalkingPatternGenerator:
         initial = (
-            PAPER_SCENARIOS[self.scenario_name].initial_step_length if self.scenario_name in PAPER_SCENARIOS else None
+            SCENARIOS[self.scenario_name].initial_step_length if self.scenario_name in SCENARIOS else None
         )
         return WalkingPatternGenerator(
             self.robot, self.planner_model, steps, gait=self.gait, start=self.start,
             initial_step_length=initial, rest_duration=self.rest_duration,
             plan_correction=self._corrector or "none",
         )  # fmt: skip
+
+    def _walk_generator(self) -> WalkingPatternGenerator:
+        """The planner of this episode's walk: the fixed one, or a random walk (redrawn while out of reach)."""
+        if self._fixed_steps is not None:
+            return self._make_generator(list(self._fixed_steps))
+        walk = WALKS[self.scenario_name]
+        for _ in range(MAX_REDRAWS if walk.check_reach else 1):
+            steps = sample_walk(self.np_random, walk)
+            generator = self._make_generator(steps)
+            if not walk.check_reach:
+                return generator
+            try:
+                joint_targets(generator.sample(np.arange(0.0, generator.end_time, self.control_dt)), self.robot)
+            except ValueError:
+                continue
+            return generator
+        raise RuntimeError(f"scenario={self.scenario_name!r}: {MAX_REDRAWS} random walks in a row were out of reach")
 
     def _ids(self) -> None:
         m = self.model
@@ -516,8 +533,7 @@ class ResidualGaitEnv(gym.Env):
         self._pushes.reset(options.get("pushes", ()))
         self._push, self._push_force = None, 0.0
         super().reset(seed=seed)
-        steps = self._fixed_steps if self._fixed_steps is not None else sample_walk(self.np_random)
-        self._generator = self._make_generator(list(steps))
+        self._generator = self._walk_generator()
         self._nominal = NominalTrajectory(
             self._generator, self.robot, self.control_dt, self._feedforward, com_reference=self._com_reference
         )

@@ -14,14 +14,16 @@ from pattern.joints import joint_targets
 from pattern.models import MODEL_NAMES, CoMModel, make_model
 from pattern.params import GRAVITY, GaitParams, RobotParams, StepCommand
 from pattern.plan_correction import CORRECTIONS, PlanCorrector
-from pattern.scenarios import PAPER_SCENARIOS, Scenario, get_scenario
+from pattern.scenarios import FAST_SCENARIOS, PAPER_SCENARIOS, SCENARIOS, Scenario, get_scenario
 
 __all__ = [
     "CORRECTIONS",
     "GRAVITY",
     "LEFT",
     "MODEL_NAMES",
+    "FAST_SCENARIOS",
     "PAPER_SCENARIOS",
+    "SCENARIOS",
     "RIGHT",
     "CoMModel",
     "GaitParams",

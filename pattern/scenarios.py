@@ -70,15 +70,30 @@ PAPER_SCENARIOS: dict[str, Scenario] = {
 """The paper's Tables 2-5, in order."""
 
 
+def _fast(new_length_cm: int, single_support: float) -> Scenario:
+    paper = _paper(new_length_cm, single_support)
+    speed = new_length_cm / 100 / (single_support + DOUBLE_SUPPORT)
+    return Scenario(f"fast-{new_length_cm}-{single_support}", paper.steps, paper.initial_step_length,
+                    paper.window_start, f"{paper.description} ({speed:.2f} m/s)")  # fmt: skip
+
+
+FAST_SCENARIOS: dict[str, Scenario] = {s.name: s for s in (_fast(50, 0.4), _fast(55, 0.35))}
+"""Beyond the paper: the same walk shape at 1.0 and 1.22 m/s, within the legs' reach for the plain and the
+multibody-corrected plans."""
+
+SCENARIOS: dict[str, Scenario] = {**PAPER_SCENARIOS, **FAST_SCENARIOS}
+"""Every named scenario."""
+
+
 def get_scenario(name: str) -> Scenario:
-    """Look a paper scenario up by name.
+    """Look a named scenario (paper or fast) up by name.
 
     Raises:
         InvalidParameterError: unknown name.
     """
     try:
-        return PAPER_SCENARIOS[name]
+        return SCENARIOS[name]
     except KeyError:
         raise InvalidParameterError(
-            f"scenario={name!r} is unknown; valid scenarios are {', '.join(PAPER_SCENARIOS)}"
+            f"scenario={name!r} is unknown; valid scenarios are {', '.join(SCENARIOS)}"
         ) from None

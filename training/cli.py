@@ -16,6 +16,11 @@ if "DISPLAY" not in os.environ and "WAYLAND_DISPLAY" not in os.environ:
     os.environ.setdefault("MUJOCO_GL", "egl")
 
 
+def _floats(text: str) -> list[float]:
+    """``0.3,0.4`` -> [0.3, 0.4] (argparse names the option on a ValueError)."""
+    return [float(v) for v in text.split(",") if v.strip()]
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser with every subcommand."""
     parser = argparse.ArgumentParser(prog="resgait", description=__doc__.splitlines()[0])
@@ -61,6 +66,20 @@ def build_parser() -> argparse.ArgumentParser:
     ts.add_argument("--json", dest="json_path", help="write every evaluated point as JSON to this file")
     ts.add_argument("--write", action="store_true", help="write the chosen gains to envs/assets/stabilizer_kajita.yaml")
 
+    en = sub.add_parser("envelope", help="speed grid and push recovery of the baseline, comparators and policies")
+    en.add_argument("--policy", nargs="+", default=["none"], metavar="RUN|none",
+                    help="run directories; the zero-residual baseline is always swept too")  # fmt: skip
+    en.add_argument("--comparators", action="store_true", help="add corrected, stabilized, corrected+stabilized")
+    en.add_argument("--episodes", type=int, help="episodes per grid cell and push trials per cell (default: 10)")
+    en.add_argument("--quick", action="store_true", help="a coarse grid with 2 episodes per cell (under 2 minutes)")
+    en.add_argument("--step-lengths", type=_floats, metavar="L1,L2,...", help="grid step lengths [m]")
+    en.add_argument("--single-supports", type=_floats, metavar="T1,T2,...", help="grid T_ss values [s]")
+    en.add_argument("--impulses", type=_floats, metavar="J1,J2,...", help="push sizes [N s], increasing")
+    en.add_argument("--workers", type=int, help="parallel processes (default: the machine's cores)")
+    en.add_argument("--no-domain-randomization", action="store_true", help="nominal physics in every episode")
+    en.add_argument("--json", dest="json_path", help="write the envelope as JSON to this file")
+    en.add_argument("--out", help="folder for the heat maps")
+
     be = sub.add_parser("bench", help="measure env, planner and PPO costs as ratios to raw MuJoCo")
     be.add_argument("--json", dest="json_path", help="write the results as JSON to this file")
     be.add_argument("--quick", action="store_true", help="shorter runs (noisier)")
@@ -97,6 +116,12 @@ def main(argv: list[str] | None = None) -> int:
         from training.tune_stabilizer import main as tune_stabilizer
 
         return tune_stabilizer(args.plan_corrections, args.rounds, args.workers, args.json_path, args.write)
+    if args.command == "envelope":
+        from training.envelope import main as envelope
+
+        return envelope(args.policy, args.comparators, args.episodes, args.json_path, args.out, args.quick,
+                        args.step_lengths, args.single_supports, args.impulses, args.workers,
+                        not args.no_domain_randomization)  # fmt: skip
     if args.command == "bench":
         from training.bench import main as bench
 

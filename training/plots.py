@@ -160,3 +160,76 @@ def plot_learning_curves(report: Mapping, path: Path) -> None:
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
+
+
+def _panels(count: int, width: float, height: float) -> tuple[plt.Figure, np.ndarray]:
+    columns = min(count, 3)
+    rows = -(-count // columns)
+    fig, axes = plt.subplots(rows, columns, figsize=(width * columns, height * rows), squeeze=False,
+                             layout="constrained")  # fmt: skip
+    for ax in axes.ravel()[count:]:
+        ax.set_visible(False)
+    return fig, axes.ravel()
+
+
+def plot_speed_grid(result: Mapping, path: Path) -> None:
+    """``resgait envelope``'s speed grid: fall rate per step length x T_ss, one panel per controller.
+
+    Each cell shows the commanded speed [m/s] over the ZMP RMSE [cm]; a grey cell is out of the legs' reach for that
+    controller's plan.
+    """
+    settings, controllers = result["settings"], result["controllers"]
+    lengths, singles = settings["step_lengths"], settings["single_supports"]
+    fig, axes = _panels(len(controllers), 4.6, 3.6)
+    image = None
+    for ax, (name, c) in zip(axes, controllers.items()):
+        falls = np.full((len(singles), len(lengths)), np.nan)
+        for cell in c["speed_grid"]:
+            i, j = singles.index(cell["single_support"]), lengths.index(cell["step_length"])
+            if cell["reachable"]:
+                falls[i, j] = cell["fall_rate"]
+                text = f"{cell['commanded_speed']:.2f}\n{cell['zmp_rmse_cm']:.0f}"
+            else:
+                text = "n/r"
+            ax.text(j, i, text, ha="center", va="center", fontsize=6.5)
+        ax.set_facecolor("0.8")
+        image = ax.imshow(falls, cmap="RdYlGn_r", vmin=0.0, vmax=1.0, aspect="auto")
+        ax.set_xticks(range(len(lengths)), [f"{v:g}" for v in lengths])
+        ax.set_yticks(range(len(singles)), [f"{v:g}" for v in singles])
+        ax.set_xlabel("step length [m]")
+        ax.set_ylabel("T_ss [s]")
+        safe, top = c["speed_no_falls_below"], c["max_speed_no_falls"]
+        safe_text = f"{safe:.2f}" if safe is not None else "-"
+        top_text = f"{top:.2f}" if top is not None else "-"
+        ax.set_title(f"{name}\nno falls below {safe_text} m/s; fastest without falls {top_text} m/s", fontsize=8)
+    if image is not None:
+        fig.colorbar(image, ax=list(axes), label="fall rate", shrink=0.8)
+    fig.suptitle("Speed envelope (cells: commanded speed [m/s] / ZMP RMSE [cm]; n/r: out of reach)", fontsize=10)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def plot_push_survival(result: Mapping, path: Path) -> None:
+    """``resgait envelope``'s push sweep: survival rate per impulse, direction and phase, one panel per controller."""
+    settings, controllers = result["settings"], result["controllers"]
+    impulses, phases = settings["impulses"], list(settings["push_phases"])
+    rows = [(d, p) for d in ("forward", "backward") for p in phases]
+    fig, axes = _panels(len(controllers), 4.6, 3.0)
+    image = None
+    for ax, (name, c) in zip(axes, controllers.items()):
+        survival = np.full((len(rows), len(impulses)), np.nan)
+        for cell in c["push_grid"]:
+            survival[rows.index((cell["direction"], cell["phase"])), impulses.index(cell["impulse"])] = cell[
+                "survival_rate"
+            ]
+        image = ax.imshow(survival, cmap="RdYlGn", vmin=0.0, vmax=1.0, aspect="auto")
+        ax.set_xticks(range(len(impulses)), [f"{v:g}" for v in impulses], fontsize=7)
+        ax.set_yticks(range(len(rows)), [f"{d[:3]} {p}" for d, p in rows], fontsize=7)
+        ax.set_xlabel("push impulse [N s]")
+        s = c["push_survived_ns"]
+        ax.set_title(f"{name}: survives {s['forward']:g} fwd / {s['backward']:g} bwd N s", fontsize=9)
+    if image is not None:
+        fig.colorbar(image, ax=list(axes), label="survival rate", shrink=0.8)
+    fig.suptitle("Push recovery (0.1 s pushes on the torso)", fontsize=10)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)

@@ -15,8 +15,8 @@ RECORDED = ("zmp_error", "zmp_measured", "zmp_desired", "support_min", "support_
             "commanded_speed")  # fmt: skip
 
 
-def make_eval_env(policy: Policy, scenario: str, render: bool = False, overrides: dict | None = None) -> gym.Env:
-    """The env the policy was trained in, on ``scenario``, with ``overrides`` applied."""
+def make_eval_env(policy: Policy, scenario: Any, render: bool = False, overrides: dict | None = None) -> gym.Env:
+    """The env the policy was trained in, on ``scenario`` (a name or steps), with ``overrides`` applied."""
     kwargs = {**policy.env_kwargs, **(overrides or {}), "scenario": scenario}
     if render:
         kwargs.update(render_mode="rgb_array", width=320, height=240)
@@ -24,10 +24,15 @@ def make_eval_env(policy: Policy, scenario: str, render: bool = False, overrides
 
 
 def run_episode(
-    env: gym.Env, policy: Policy, seed: int, frames: list[np.ndarray] | None = None, frame_every: int = 4
+    env: gym.Env,
+    policy: Policy,
+    seed: int,
+    frames: list[np.ndarray] | None = None,
+    frame_every: int = 4,
+    options: dict[str, Any] | None = None,
 ) -> Episode:
-    """One episode with ``seed``; appends rendered frames to ``frames`` if given."""
-    obs, _ = env.reset(seed=seed)
+    """One episode with ``seed`` and reset ``options``; appends rendered frames to ``frames`` if given."""
+    obs, _ = env.reset(seed=seed, options=options)
     start_x = float(env.unwrapped.data.qpos[0])
     rows: dict[str, list[float]] = {name: [] for name in RECORDED}
     double, action_abs = [], []

@@ -1,0 +1,288 @@
+"""``resgait envelope``: where each controller stops walking, by speed and by push.
+
+Two sweeps per controller (the open-loop ``baseline``, the model-based comparators, each policy), every episode with
+domain randomisation unless asked otherwise:
+
+* **speed grid**: step length x T_ss (T_ds 0.1 s). Each cell is a steady walk of :data:`SPEED_WALK_STEPS` steps,
+  started already walking at that command, for ``episodes`` seeds. Reported per cell: fall rate, ZMP RMSE [cm],
+  commanded and achieved speed [m/s]; a cell the legs cannot reach with that controller's plan is ``reachable:
+  false``.
+* **pushes**: a steady walk of :data:`PUSH_WALK` (0.4 m, T_ss 0.6 s: 0.57 m/s), pushed once in step
+  :data:`PUSH_STEP` at three onsets (:data:`PUSH_PHASES`: early single support, mid single support, double
+  support), forward and backward, for each impulse; a trial survives if the walk completes without a fall.
+
+Summary figures per controller:
+
+* ``max_speed_no_falls`` [m/s]: the fastest commanded speed of a reachable grid cell with no falls;
+* ``speed_no_falls_below`` [m/s]: the fastest commanded speed such that no reachable cell at or below it falls
+  (``max_speed_no_falls`` alone can hide falls at slower cells: a controller may fall at long slow steps and not at
+  short fast ones);
+* ``push_survived_ns`` [N s], forward and backward: the largest impulse such that it and every smaller impulse of the
+  sweep were survived in at least :data:`SURVIVAL_THRESHOLD` of the trials (all three phases pooled); 0 if the
+  smallest fails.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any
+
+from tqdm import tqdm
+
+from pattern.params import StepCommand
+from training.evaluate import build_policies
+from training.metrics import summarize
+from training.output import write_json
+from training.policy import Policy, load_policy
+from training.rollout import make_eval_env, run_episode
+
+DOUBLE_SUPPORT = 0.1
+"""T_ds of every envelope walk [s]."""
+SPEED_WALK_STEPS = 10
+PUSH_WALK = StepCommand(0.4, 0.6, DOUBLE_SUPPORT)
+PUSH_WALK_STEPS = 8
+PUSH_STEP = 4
+"""The pushed step (0-based); three steps follow it to recover."""
+PUSH_PHASES = {"early-ss": 0.1, "mid-ss": 0.5, "ds": 1.0}
+"""Push onset within the pushed step, as a fraction of its T_ss (1.0: the start of double support)."""
+DIRECTIONS = {"forward": 1.0, "backward": -1.0}
+SURVIVAL_THRESHOLD = 0.9
+
+
+@dataclass(frozen=True)
+class Grid:
+    """What the sweeps cover."""
+
+    step_lengths: tuple[float, ...] = (0.3, 0.4, 0.5, 0.55, 0.6, 0.65)
+    single_supports: tuple[float, ...] = (0.9, 0.7, 0.6, 0.5, 0.4, 0.35, 0.3)
+    impulses: tuple[float, ...] = (0.0, 10.0, 20.0, 30.0, 40.0, 50.0, 60.0, 70.0, 80.0)
+    episodes: int = 10
+
+    def __post_init__(self) -> None:
+        for length in self.step_lengths:
+            if not 0.0 < length <= 1.0:
+                raise ValueError(f"step_lengths: {length} is out of range; valid range is (0, 1.0] m")
+        for single in self.single_supports:
+            if not 0.2 <= single <= 3.0:
+                raise ValueError(f"single_supports: {single} is out of range; valid range is [0.2, 3.0] s")
+        for impulse in self.impulses:
+            if not 0.0 <= impulse <= 500.0:
+                raise ValueError(f"impulses: {impulse} is out of range; valid range is [0, 500] N s")
+        if list(self.impulses) != sorted(self.impulses):
+            raise ValueError(f"impulses: {self.impulses} must be increasing")
+        if not self.step_lengths or not self.single_supports or not self.impulses:
+            raise ValueError("step_lengths, single_supports and impulses each need at least one value")
+        if self.episodes < 1:
+            raise ValueError(f"episodes={self.episodes}; valid range is integers >= 1")
+
+
+QUICK_GRID = Grid(step_lengths=(0.3, 0.5, 0.6), single_supports=(0.8, 0.5, 0.35), impulses=(0.0, 20.0, 40.0),
+                  episodes=2)  # fmt: skip
+"""``--quick``: a coarse grid, under 2 minutes for the baseline, the comparators and a policy on 2 cores."""
+
+
+@dataclass(frozen=True)
+class Controller:
+    """A controller as the worker processes rebuild it: a zero-residual nominal, or a run directory."""
+
+    name: str
+    env_id: str
+    env_kwargs: dict[str, Any]
+    run: str | None = None
+
+
+_POLICIES: dict[str, Policy] = {}  # per worker process
+
+
+def _policy(controller: Controller) -> Policy:
+    if controller.name not in _POLICIES:
+        if controller.run is not None:
+            _POLICIES[controller.name] = load_policy(controller.run, controller.name)
+        else:
+            _POLICIES[controller.name] = Policy(controller.name, controller.env_kwargs, controller.env_id)
+    return _POLICIES[controller.name]
+
+
+def _init_worker() -> None:
+    import torch
+
+    torch.set_num_threads(1)
+
+
+def speed_cell(controller: Controller, length: float, single_support: float, episodes: int, overrides: dict) -> dict:
+    """One cell of the speed grid."""
+    command = StepCommand(length, single_support, DOUBLE_SUPPORT)
+    cell: dict[str, Any] = {"step_length": length, "single_support": single_support,
+                            "commanded_speed": command.speed}  # fmt: skip
+    policy = _policy(controller)
+    try:
+        env = make_eval_env(policy, [command] * SPEED_WALK_STEPS, overrides=overrides)
+    except ValueError as err:
+        return {**cell, "reachable": False, "error": str(err), "fall_rate": None, "zmp_rmse_cm": None,
+                "achieved_speed": None}  # fmt: skip
+    try:
+        summary = summarize([run_episode(env, policy, seed) for seed in range(episodes)])
+    finally:
+        env.close()
+    return {**cell, "reachable": True, "fall_rate": summary["fall_rate"], "zmp_rmse_cm": summary["zmp_rmse_cm"],
+            "achieved_speed": summary["mean_speed"]}  # fmt: skip
+
+
+def push_onset(phase: str) -> float:
+    """Time of a push at ``phase`` of the pushed step [s] (the walk starts at t = 0 already walking)."""
+    return PUSH_STEP * PUSH_WALK.period + PUSH_PHASES[phase] * PUSH_WALK.single_support
+
+
+def push_cell(controller: Controller, direction: str, phase: str, impulse: float, trials: int, overrides: dict) -> dict:
+    """Survival of ``trials`` pushes of one size, direction and phase."""
+    policy = _policy(controller)
+    env = make_eval_env(policy, [PUSH_WALK] * PUSH_WALK_STEPS, overrides=overrides)
+    pushes = {"pushes": [(push_onset(phase), DIRECTIONS[direction] * impulse)]}
+    try:
+        survived = [not run_episode(env, policy, seed, options=pushes).fell for seed in range(trials)]
+    finally:
+        env.close()
+    return {"direction": direction, "phase": phase, "impulse": impulse, "trials": trials,
+            "survival_rate": sum(survived) / trials}  # fmt: skip
+
+
+def _run(task: tuple) -> tuple[str, str, dict]:
+    kind, controller, *args = task
+    function = speed_cell if kind == "speed" else push_cell
+    return controller.name, kind, function(controller, *args)
+
+
+def max_speed_no_falls(speed_grid: list[dict]) -> float | None:
+    """The fastest commanded speed among reachable cells with no falls [m/s]; None if there is none."""
+    speeds = [c["commanded_speed"] for c in speed_grid if c["reachable"] and c["fall_rate"] == 0.0]
+    return max(speeds) if speeds else None
+
+
+def speed_no_falls_below(speed_grid: list[dict]) -> float | None:
+    """The fastest commanded speed [m/s] at or below which no reachable cell falls; None if the slowest falls."""
+    safe = None
+    for cell in sorted((c for c in speed_grid if c["reachable"]), key=lambda c: c["commanded_speed"]):
+        if cell["fall_rate"] > 0.0:
+            break
+        safe = cell["commanded_speed"]
+    return safe
+
+
+def push_survived_ns(push_grid: list[dict], direction: str) -> float:
+    """The largest impulse survived at SURVIVAL_THRESHOLD with every smaller one, phases pooled [N s]."""
+    survived = 0.0
+    for impulse in sorted({c["impulse"] for c in push_grid}):
+        cells = [c for c in push_grid if c["impulse"] == impulse and c["direction"] == direction]
+        rate = sum(c["survival_rate"] * c["trials"] for c in cells) / sum(c["trials"] for c in cells)
+        if rate < SURVIVAL_THRESHOLD:
+            break
+        survived = impulse
+    return survived
+
+
+def controllers_for(policy_args: list[str], comparators: bool) -> list[Controller]:
+    """The baseline, the comparators if asked, then each run (as ``resgait evaluate`` names them)."""
+    runs = [p for p in policy_args if p != "none"]
+    policies = build_policies([], None, comparators)
+    out = [Controller(p.name, p.env_id, p.env_kwargs) for p in policies]
+    for run in runs:
+        name = "residual" if len(runs) == 1 else f"residual_{Path(run).name}"
+        policy = load_policy(run, name)  # fails here, before the sweep, on a bad run directory
+        out.append(Controller(name, policy.env_id, policy.env_kwargs, str(run)))
+    return out
+
+
+def envelope(
+    controllers: list[Controller], grid: Grid, workers: int = 2, domain_randomization: bool = True,
+    progress: bool = True,
+) -> dict[str, Any]:  # fmt: skip
+    """Run both sweeps for every controller. Returns the JSON-ready result (see the module docstring)."""
+    overrides = {"domain_randomization": domain_randomization}
+    tasks: list[tuple] = []
+    for c in controllers:
+        tasks += [("speed", c, length, single, grid.episodes, overrides) for single in grid.single_supports
+                  for length in grid.step_lengths]  # fmt: skip
+        tasks += [("push", c, direction, phase, impulse, grid.episodes, overrides) for direction in DIRECTIONS
+                  for phase in PUSH_PHASES for impulse in grid.impulses]  # fmt: skip
+    grids: dict[str, dict[str, list]] = {c.name: {"speed": [], "push": []} for c in controllers}
+    pool = ProcessPoolExecutor(workers, initializer=_init_worker) if workers > 1 else None
+    try:
+        results = pool.map(_run, tasks, chunksize=1) if pool is not None else map(_run, tasks)
+        for name, kind, cell in tqdm(results, total=len(tasks), desc="envelope", unit="cell", disable=not progress):
+            grids[name][kind].append(cell)
+    finally:
+        if pool is not None:
+            pool.shutdown()
+    return {
+        "settings": {
+            **asdict(grid), "double_support": DOUBLE_SUPPORT, "speed_walk_steps": SPEED_WALK_STEPS,
+            "push_walk": asdict(PUSH_WALK), "push_walk_steps": PUSH_WALK_STEPS, "push_step": PUSH_STEP,
+            "push_phases": PUSH_PHASES, "push_duration": controllers[0].env_kwargs.get("push_duration", 0.1),
+            "survival_threshold": SURVIVAL_THRESHOLD, "domain_randomization": domain_randomization,
+        },  # fmt: skip
+        "controllers": {
+            name: {
+                "max_speed_no_falls": max_speed_no_falls(g["speed"]),
+                "speed_no_falls_below": speed_no_falls_below(g["speed"]),
+                "push_survived_ns": {d: push_survived_ns(g["push"], d) for d in DIRECTIONS},
+                "speed_grid": g["speed"],
+                "push_grid": g["push"],
+            }
+            for name, g in grids.items()
+        },
+    }
+
+
+def format_summary(result: dict[str, Any]) -> str:
+    """One line per controller: the fastest walk without falls and the pushes survived."""
+    lines = [f"{'controller':<22} {'fastest, no falls':>18} {'no falls below':>15} {'push fwd [N s]':>15} "
+             f"{'push bwd [N s]':>15}"]  # fmt: skip
+    for name, c in result["controllers"].items():
+        top, safe = (f"{v:.2f} m/s" if v is not None else "none" for v in (c["max_speed_no_falls"],
+                                                                            c["speed_no_falls_below"]))  # fmt: skip
+        pushes = c["push_survived_ns"]
+        lines.append(f"{name:<22} {top:>18} {safe:>15} {pushes['forward']:>15g} {pushes['backward']:>15g}")
+    return "\n".join(lines)
+
+
+def main(
+    policy_args: list[str], comparators: bool, episodes: int | None, json_path: str | None, out: str | None,
+    quick: bool = False, step_lengths: list[float] | None = None, single_supports: list[float] | None = None,
+    impulses: list[float] | None = None, workers: int | None = None, domain_randomization: bool = True,
+) -> int:  # fmt: skip
+    """The CLI: validate everything, run the sweeps, print the summary, write JSON and heat maps."""
+    base = QUICK_GRID if quick else Grid()
+    grid = Grid(
+        step_lengths=tuple(step_lengths or base.step_lengths),
+        single_supports=tuple(single_supports or base.single_supports),
+        impulses=tuple(impulses if impulses is not None else base.impulses),
+        episodes=episodes if episodes is not None else base.episodes,
+    )
+    controllers = controllers_for(policy_args, comparators)
+    workers = workers if workers is not None else min(os.cpu_count() or 1, 8)
+    if workers < 1:
+        raise ValueError(f"workers={workers}; valid range is integers >= 1")
+    result = envelope(controllers, grid, workers, domain_randomization)
+    print(format_summary(result))
+    if json_path:
+        write_json(result, json_path)
+    if out:
+        from training.plots import plot_push_survival, plot_speed_grid
+
+        out_dir = Path(out)
+        out_dir.mkdir(parents=True, exist_ok=True)
+        plot_speed_grid(result, out_dir / "envelope_speed.png")
+        plot_push_survival(result, out_dir / "envelope_push.png")
+        print(f"heat maps written to {out_dir}/")
+    return 0
+
+
+def push_ratio(result: dict[str, Any], controller: str, reference: str = "baseline") -> float:
+    """``push_survived_ns`` of ``controller`` over ``reference``'s, the smaller of the two directions (inf if the
+    reference survives nothing)."""
+    ours, theirs = (result["controllers"][n]["push_survived_ns"] for n in (controller, reference))
+    return min(ours[d] / theirs[d] if theirs[d] > 0 else math.inf for d in DIRECTIONS)
