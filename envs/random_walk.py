@@ -58,11 +58,14 @@ MAX_REDRAWS = 20
 """A random-envelope walk is redrawn at most this many times before the env gives up."""
 
 
+def _command(rng: np.random.Generator, walk: WalkDistribution) -> StepCommand:
+    """One command: its length, then its T_ss (the draw order the committed results were made with)."""
+    length = float(rng.uniform(*walk.step_length))
+    return StepCommand(length, float(rng.uniform(*walk.single_support)), walk.double_support)
+
+
 def sample_walk(rng: np.random.Generator, walk: WalkDistribution = WALKS["random"]) -> list[StepCommand]:
     """Draw one random walk with a mid-walk change of step length and timing."""
-    before, after = (
-        StepCommand(float(rng.uniform(*walk.step_length)), float(rng.uniform(*walk.single_support)), walk.double_support)
-        for _ in range(2)
-    )
+    before, after = (_command(rng, walk) for _ in range(2))
     change = int(rng.integers(2, N_STEPS - 2))
     return [before] * change + [after] * (N_STEPS - change)

@@ -169,7 +169,7 @@ class ResidualGaitEnv(gym.Env):
     | argument | default | meaning |
     |---|---|---|
     | model | "proposed" | CoM model of the planner: "one_mass", "three_mass", "proposed" |
-    | scenario | "random" | "random" or "random-envelope" (``envs.random_walk``), a name of ``pattern.SCENARIOS`` ("paper-40-0.8", "fast-50-0.4", ...), or steps |
+    | scenario | "random" | "random", "random-envelope" (``envs.random_walk``), a scenario name, or steps |
     | plan_correction | "none" | "none", or "multibody": each replan corrected by its multibody ZMP (see below) |
     | stabilizer | "none" | "none", or "kajita": the ZMP stabilizer of ``envs.stabilizer`` (see below) |
     | stabilizer_gains | None | overrides of the committed gains by name (``envs.stabilizer.StabilizerGains``) |
@@ -441,9 +441,7 @@ class ResidualGaitEnv(gym.Env):
         return None
 
     def _make_generator(self, steps: list[StepCommand]) -> WalkingPatternGenerator:
-        initial = (
-            SCENARIOS[self.scenario_name].initial_step_length if self.scenario_name in SCENARIOS else None
-        )
+        initial = SCENARIOS[self.scenario_name].initial_step_length if self.scenario_name in SCENARIOS else None
         return WalkingPatternGenerator(
             self.robot, self.planner_model, steps, gait=self.gait, start=self.start,
             initial_step_length=initial, rest_duration=self.rest_duration,

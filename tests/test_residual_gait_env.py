@@ -53,7 +53,12 @@ def test_v1_is_registered_with_the_shipped_defaults_and_v0_is_unchanged():
     inner = v1.unwrapped
     d = envs.V1_DEFAULTS
     assert (inner.plan_correction, inner.stabilizer, inner.action_mode, inner.action_filter, inner.sigmas["zmp"]) == (
-        d["plan_correction"], d["stabilizer"], d["action_mode"], d["action_filter"], d["zmp_sigma"])
+        d["plan_correction"],
+        d["stabilizer"],
+        d["action_mode"],
+        d["action_filter"],
+        d["zmp_sigma"],
+    )
     assert gym.make(envs.ENV_ID_V1, stabilizer="none").unwrapped.stabilizer == "none"
     v0 = gym.make(envs.ENV_ID).unwrapped
     assert v0.plan_correction == "none" and v0.stabilizer == "none" and v0.action_mode == "joint"
@@ -289,8 +294,10 @@ def test_servo_targets_are_nominal_plus_residual():
     target_hip = (hip[0] + 0.03 * action[0], hip[1] + 0.03 * action[1])
     for foot in range(2):
         ankle = (ankles[foot, 0] + 0.03 * action[2 + 2 * foot], ankles[foot, 1] + 0.03 * action[3 + 2 * foot])
-        expected = np.add(tick.servo[3 * foot : 3 * foot + 3],
-                          np.subtract(leg_ik_point(target_hip, ankle, task.robot), tick.q[3 * foot : 3 * foot + 3]))
+        expected = np.add(
+            tick.servo[3 * foot : 3 * foot + 3],
+            np.subtract(leg_ik_point(target_hip, ankle, task.robot), tick.q[3 * foot : 3 * foot + 3]),
+        )
         np.testing.assert_allclose(act[3 * foot : 3 * foot + 3], expected, atol=1e-12)  # fmt: skip
     assert status == step_kernels.OK
 

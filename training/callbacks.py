@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 
 import numpy as np
@@ -48,17 +48,25 @@ class PaperScenarioEvalCallback(BaseCallback):
         eval_freq: timesteps between evaluations.
         episodes: episodes per scenario.
         best_dir: where the best model goes.
+        on_evaluation: called with each ``history`` entry as it is recorded.
     """
 
     def __init__(
-        self, env_kwargs: dict, scenarios: Sequence[str], eval_freq: int, episodes: int, best_dir: Path,
+        self,
+        env_kwargs: dict,
+        scenarios: Sequence[str],
+        eval_freq: int,
+        episodes: int,
+        best_dir: Path,
         env_id: str = "ResidualGait-v0",
         wall_time_offset: float = 0.0,
+        on_evaluation: Callable[[dict], None] | None = None,
     ) -> None:
         super().__init__()
         self.env_kwargs = env_kwargs
         self.env_id = env_id
         self.wall_time_offset = wall_time_offset
+        self.on_evaluation = on_evaluation
         self.scenarios = list(scenarios)
         self.eval_freq = eval_freq
         self.episodes = episodes
@@ -105,4 +113,6 @@ class PaperScenarioEvalCallback(BaseCallback):
                 normalizer.save(str(self.best_dir / VECNORMALIZE_FILE))
         if self.verbose:
             print(f"eval @ {self.num_timesteps}: ZMP RMSE {rmse:.2f} cm, fall rate {fall:.2f}")
+        if self.on_evaluation is not None:
+            self.on_evaluation(self.history[-1])
         return results

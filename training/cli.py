@@ -80,6 +80,29 @@ def build_parser() -> argparse.ArgumentParser:
     en.add_argument("--json", dest="json_path", help="write the envelope as JSON to this file")
     en.add_argument("--out", help="folder for the heat maps")
 
+    sw = sub.add_parser("sweep", help="many trainings as one Ray Tune sweep (seeds, grid or Optuna): one table back")
+    sw.add_argument("--config", help="YAML config of every trial (default: training/configs/ppo_residual_v1.yaml)")
+    sw.add_argument("--seeds", type=int, default=1, help="seeds per config: the config's seed, +1, ... (default: 1)")
+    sw.add_argument(
+        "--grid",
+        nargs="+",
+        default=[],
+        metavar="KEY=V1,V2",
+        help="config keys to sweep, dotted (ppo.learning_rate=1e-4,3e-4 env_kwargs.zmp_sigma=0.04,0.06)",
+    )
+    sw.add_argument(
+        "--search",
+        default="grid",
+        choices=["grid", "optuna"],
+        help="grid: every combination; optuna: --trials samples of the grid's ranges, ASHA early stopping",
+    )
+    sw.add_argument("--trials", type=int, help="trials for --search optuna")
+    sw.add_argument("--address", help="join this Ray cluster (ray start --head prints it); default: embedded Ray")
+    sw.add_argument("--cpus-per-trial", type=float, default=1.0, help="CPUs Ray reserves per trial (default: 1)")
+    sw.add_argument("--max-concurrent", type=int, help="at most this many trials at once (default: as CPUs allow)")
+    sw.add_argument("--out", help="sweep folder: runs/, Tune's state, the tables and plot (default: runs/sweep)")
+    sw.add_argument("--resume", metavar="DIR", help="continue the interrupted sweep in DIR (finished trials stay)")
+
     be = sub.add_parser("bench", help="measure env, planner and PPO costs as ratios to raw MuJoCo")
     be.add_argument("--json", dest="json_path", help="write the results as JSON to this file")
     be.add_argument("--quick", action="store_true", help="shorter runs (noisier)")
@@ -122,6 +145,11 @@ def main(argv: list[str] | None = None) -> int:
         return envelope(args.policy, args.comparators, args.episodes, args.json_path, args.out, args.quick,
                         args.step_lengths, args.single_supports, args.impulses, args.workers,
                         not args.no_domain_randomization)  # fmt: skip
+    if args.command == "sweep":
+        from training.sweep import main as sweep
+
+        return sweep(args.config, args.seeds, args.grid, args.search, args.trials, args.address, args.cpus_per_trial,
+                     args.max_concurrent, args.out, args.resume)  # fmt: skip
     if args.command == "bench":
         from training.bench import main as bench
 

@@ -219,10 +219,16 @@ def envelope(
             pool.shutdown()
     return {
         "settings": {
-            **asdict(grid), "double_support": DOUBLE_SUPPORT, "speed_walk_steps": SPEED_WALK_STEPS,
-            "push_walk": asdict(PUSH_WALK), "push_walk_steps": PUSH_WALK_STEPS, "push_step": PUSH_STEP,
-            "push_phases": PUSH_PHASES, "push_duration": controllers[0].env_kwargs.get("push_duration", 0.1),
-            "survival_threshold": SURVIVAL_THRESHOLD, "domain_randomization": domain_randomization,
+            **asdict(grid),
+            "double_support": DOUBLE_SUPPORT,
+            "speed_walk_steps": SPEED_WALK_STEPS,
+            "push_walk": asdict(PUSH_WALK),
+            "push_walk_steps": PUSH_WALK_STEPS,
+            "push_step": PUSH_STEP,
+            "push_phases": PUSH_PHASES,
+            "push_duration": controllers[0].env_kwargs.get("push_duration", 0.1),
+            "survival_threshold": SURVIVAL_THRESHOLD,
+            "domain_randomization": domain_randomization,
         },  # fmt: skip
         "controllers": {
             name: {

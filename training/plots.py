@@ -233,3 +233,31 @@ def plot_push_survival(result: Mapping, path: Path) -> None:
     fig.suptitle("Push recovery (0.1 s pushes on the torso)", fontsize=10)
     fig.savefig(path, dpi=110)
     plt.close(fig)
+
+
+def plot_sweep_curves(table: Mapping, path: Path) -> None:
+    """``resgait sweep``'s learning curves: evaluation RMSE against timesteps, one colour per config, the mean over
+    its seeds as a line and their min-max shaded."""
+    fig, ax = plt.subplots(figsize=(7.5, 4.2), layout="constrained")
+    groups: dict[str, list[Sequence[Mapping]]] = {}
+    for trial in table["trials"]:
+        label = ", ".join(f"{k}={v}" for k, v in trial["overrides"].items()) or "config"
+        if trial["curve"]:
+            groups.setdefault(label, []).append(trial["curve"])
+    for index, (label, curves) in enumerate(groups.items()):
+        grid = sorted({p["timesteps"] for curve in curves for p in curve})
+        values = np.array([np.interp(grid, [p["timesteps"] for p in c], [p["zmp_rmse_cm"] for p in c], right=np.nan)
+                           for c in curves])  # fmt: skip
+        colour = f"C{index % 10}"
+        x = np.array(grid) / 1e6
+        with np.errstate(all="ignore"):
+            ax.plot(x, np.nanmean(values, axis=0), color=colour, lw=1.6, label=f"{label} ({len(curves)} seeds)")
+            if len(curves) > 1:
+                ax.fill_between(x, np.nanmin(values, axis=0), np.nanmax(values, axis=0), color=colour, alpha=0.2)
+    ax.set_xlabel("timesteps [M]")
+    ax.set_ylabel("evaluation ZMP RMSE [cm]")
+    ax.set_title("resgait sweep: mean over seeds, min-max shaded", fontsize=10)
+    if groups:
+        ax.legend(fontsize=7)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)

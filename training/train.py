@@ -6,6 +6,7 @@ import functools
 import json
 import platform
 import time
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -18,7 +19,7 @@ from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv,
 
 import envs  # noqa: F401  (registers the env in this process)
 from training.callbacks import PaperScenarioEvalCallback, RewardTermsCallback
-from training.config import dump_config, load_config
+from training.config import dump_config, load_config, validate_config
 from training.policy import CONFIG_FILE, METADATA_FILE, MODEL_FILE, VECNORMALIZE_FILE
 
 ACTIVATIONS = {"tanh": torch.nn.Tanh, "relu": torch.nn.ReLU, "elu": torch.nn.ELU}
@@ -103,12 +104,19 @@ def train(
     resume: str | None = None,
     progress_bar: bool = True,
     verbose: int = 1,
+    config: dict[str, Any] | None = None,
+    on_evaluation: Callable[[dict[str, Any]], None] | None = None,
 ) -> Path:
     """Train (or resume) a run and return its directory.
 
     A run directory holds ``model.zip``, ``vecnormalize.pkl``, the resolved
     ``config.yaml``, ``metadata.json``, ``checkpoints/``, ``best/`` and
     TensorBoard logs in ``tb/``.
+
+    Args:
+        config: a config mapping to use instead of ``config_path`` (validated the same way).
+        on_evaluation: called with each periodic evaluation's record (``metadata.json``'s ``eval_history``
+            entries), for example to report it to Ray Tune (``resgait sweep``).
     """
     if resume:
         run = Path(resume)
@@ -116,6 +124,14 @@ def train(
             raise ValueError(f"resume={resume!r} has no {MODEL_FILE}")
         config = load_config(run / CONFIG_FILE, n_envs=n_envs, seed=seed)
         previous = json.loads((run / METADATA_FILE).read_text()) if (run / METADATA_FILE).is_file() else None
+    elif config is not None:
+        config = dict(config)
+        for key, value in (("total_timesteps", timesteps), ("n_envs", n_envs), ("seed", seed)):
+            if value is not None:
+                config[key] = value
+        validate_config(config)
+        run = Path(out) if out else Path("runs") / time.strftime("ppo_residual_%Y%m%d_%H%M%S")
+        previous = None
     else:
         config = load_config(config_path, total_timesteps=timesteps, n_envs=n_envs, seed=seed)
         run = Path(out) if out else Path("runs") / time.strftime("ppo_residual_%Y%m%d_%H%M%S")
@@ -140,7 +156,8 @@ def train(
         callbacks.append(PaperScenarioEvalCallback(env_kwargs, eval_cfg["scenarios"], int(eval_cfg["freq"]),
                                                    int(eval_cfg.get("episodes", 1)), run / "best",
                                                    config["env_id"],
-                                                   (previous or {}).get("wall_time_s", 0.0)))  # fmt: skip
+                                                   (previous or {}).get("wall_time_s", 0.0),
+                                                   on_evaluation))  # fmt: skip
     if config.get("checkpoint_freq"):
         every = max(int(config["checkpoint_freq"]) // config["n_envs"], 1)
         callbacks.append(

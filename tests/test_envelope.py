@@ -1,0 +1,97 @@
+"""resgait envelope (training.envelope): the summary figures, the JSON schema, a tiny sweep end to end."""
+
+import json
+
+import pytest
+
+from training import envelope as en
+from training.cli import main as cli
+
+
+def _cell(speed, fall_rate, reachable=True):
+    return {"commanded_speed": speed, "fall_rate": fall_rate, "reachable": reachable}
+
+
+def test_speed_figures():
+    """The fastest cell without falls, and the speed below which nothing falls, ignoring unreachable cells."""
+    grid = [_cell(0.5, 0.0), _cell(0.8, 0.2), _cell(1.0, 0.0), _cell(1.2, None, reachable=False), _cell(0.3, 0.0)]
+    assert en.max_speed_no_falls(grid) == 1.0
+    assert en.speed_no_falls_below(grid) == 0.5
+    assert en.speed_no_falls_below([_cell(0.3, 0.5)]) is None and en.max_speed_no_falls([_cell(0.3, 0.5)]) is None
+
+
+def test_push_survived_needs_every_smaller_impulse():
+    """A push size counts if it and every smaller one are survived in >= 90 % of the trials, phases pooled."""
+
+    def cell(impulse, rate, direction="forward", phase="mid-ss"):
+        return {"impulse": impulse, "survival_rate": rate, "trials": 10, "direction": direction, "phase": phase}
+
+    grid = [cell(0, 1.0), cell(10, 1.0), cell(10, 0.8, phase="ds"), cell(20, 0.5), cell(30, 1.0),
+            cell(0, 1.0, "backward"), cell(10, 0.5, "backward")]  # fmt: skip
+    assert en.push_survived_ns(grid, "forward") == 10  # 10 N s: 18 of 20 survive; 20 N s fails, so 30 does not count
+    assert en.push_survived_ns(grid, "backward") == 0
+
+
+@pytest.mark.parametrize(
+    "kwargs, name",
+    [({"step_lengths": (1.5,)}, "step_lengths"), ({"single_supports": (0.1,)}, "single_supports"),
+     ({"impulses": (20.0, 10.0)}, "impulses"), ({"impulses": (-5.0,)}, "impulses"), ({"episodes": 0}, "episodes")],
+)  # fmt: skip
+def test_bad_grid_is_named(kwargs, name):
+    with pytest.raises(ValueError, match=name):
+        en.Grid(**kwargs)
+
+
+def test_tiny_envelope_end_to_end(tmp_path):
+    """--quick with a one-cell grid: the summary, the JSON schema and both heat maps."""
+    out, path = tmp_path / "plots", tmp_path / "envelope.json"
+    code = cli(
+        [
+            "envelope",
+            "--quick",
+            "--comparators",
+            "--step-lengths",
+            "0.4,0.6",
+            "--single-supports",
+            "0.3",
+            "--impulses",
+            "0,60",
+            "--episodes",
+            "1",
+            "--workers",
+            "1",
+            "--json",
+            str(path),
+            "--out",
+            str(out),
+        ]
+    )
+    assert code == 0
+    result = json.loads(path.read_text())
+    assert set(result) == {"settings", "controllers"}
+    assert result["settings"]["step_lengths"] == [0.4, 0.6] and result["settings"]["impulses"] == [0.0, 60.0]
+    assert list(result["controllers"]) == ["baseline", "corrected", "stabilized", "corrected+stabilized"]
+    for controller in result["controllers"].values():
+        assert set(controller) == {"max_speed_no_falls", "speed_no_falls_below", "push_survived_ns", "speed_grid",
+                                   "push_grid"}  # fmt: skip
+        assert set(controller["push_survived_ns"]) == {"forward", "backward"}
+        assert len(controller["speed_grid"]) == 2 and len(controller["push_grid"]) == 2 * 3 * 2
+        for cell in controller["speed_grid"]:
+            assert {"step_length", "single_support", "commanded_speed", "reachable", "fall_rate", "zmp_rmse_cm",
+                    "achieved_speed"} <= set(cell)  # fmt: skip
+        for cell in controller["push_grid"]:
+            assert set(cell) == {"direction", "phase", "impulse", "trials", "survival_rate"}
+            assert 0.0 <= cell["survival_rate"] <= 1.0
+    # 0.6 m at T_ss 0.3 s is out of the corrected plan's reach, within the plain plan's
+    reach = {name: [c["reachable"] for c in r["speed_grid"]] for name, r in result["controllers"].items()}
+    assert reach["baseline"] == [True, True] and reach["corrected"] == [True, False]
+    # a 60 N s push (0.73 m/s on 82 kg) topples the open-loop gait; no push never does
+    grid = result["controllers"]["baseline"]["push_grid"]
+    pushes = {(c["impulse"], c["direction"]): c["survival_rate"] for c in grid}
+    assert pushes[(0.0, "forward")] == 1.0 and pushes[(60.0, "forward")] == 0.0
+    assert (out / "envelope_speed.png").stat().st_size > 0 and (out / "envelope_push.png").stat().st_size > 0
+
+
+def test_bad_policy_fails_before_the_sweep(tmp_path):
+    with pytest.raises(ValueError, match="policy"):
+        cli(["envelope", "--quick", "--policy", str(tmp_path), "--workers", "1"])
