@@ -30,6 +30,8 @@ def test_push_survived_needs_every_smaller_impulse():
             cell(0, 1.0, "backward"), cell(10, 0.5, "backward")]  # fmt: skip
     assert en.push_survived_ns(grid, "forward") == 10  # 10 N s: 18 of 20 survive; 20 N s fails, so 30 does not count
     assert en.push_survived_ns(grid, "backward") == 0
+    assert en.push_survived_ns(grid, "forward", threshold=0.5) == 30
+    assert en.push_survived_ns(grid, "backward", threshold=0.5) == 10
 
 
 @pytest.mark.parametrize(
@@ -72,8 +74,8 @@ def test_tiny_envelope_end_to_end(tmp_path):
     assert result["settings"]["step_lengths"] == [0.4, 0.6] and result["settings"]["impulses"] == [0.0, 60.0]
     assert list(result["controllers"]) == ["baseline", "corrected", "stabilized", "corrected+stabilized"]
     for controller in result["controllers"].values():
-        assert set(controller) == {"max_speed_no_falls", "speed_no_falls_below", "push_survived_ns", "speed_grid",
-                                   "push_grid"}  # fmt: skip
+        assert set(controller) == {"max_speed_no_falls", "speed_no_falls_below", "push_survived_ns",
+                                   "push_half_survived_ns", "speed_grid", "push_grid"}  # fmt: skip
         assert set(controller["push_survived_ns"]) == {"forward", "backward"}
         assert len(controller["speed_grid"]) == 2 and len(controller["push_grid"]) == 2 * 3 * 2
         for cell in controller["speed_grid"]:

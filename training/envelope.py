@@ -19,7 +19,9 @@ Summary figures per controller:
   short fast ones);
 * ``push_survived_ns`` [N s], forward and backward: the largest impulse such that it and every smaller impulse of the
   sweep were survived in at least :data:`SURVIVAL_THRESHOLD` of the trials (all three phases pooled); 0 if the
-  smallest fails.
+  smallest fails;
+* ``push_half_survived_ns``: the same at a 50 % survival rate (:data:`HALF_SURVIVAL`), which still separates
+  controllers when one already falls in more than 10 % of the unpushed walks.
 """
 
 from __future__ import annotations
@@ -51,6 +53,7 @@ PUSH_PHASES = {"early-ss": 0.1, "mid-ss": 0.5, "ds": 1.0}
 """Push onset within the pushed step, as a fraction of its T_ss (1.0: the start of double support)."""
 DIRECTIONS = {"forward": 1.0, "backward": -1.0}
 SURVIVAL_THRESHOLD = 0.9
+HALF_SURVIVAL = 0.5
 
 
 @dataclass(frozen=True)
@@ -172,13 +175,15 @@ def speed_no_falls_below(speed_grid: list[dict]) -> float | None:
     return safe
 
 
-def push_survived_ns(push_grid: list[dict], direction: str) -> float:
-    """The largest impulse survived at SURVIVAL_THRESHOLD with every smaller one, phases pooled [N s]."""
+def push_survived_ns(push_grid: list[dict], direction: str, threshold: float = SURVIVAL_THRESHOLD) -> float:
+    """The largest impulse survived at ``threshold`` with every smaller one, phases pooled [N s]."""
     survived = 0.0
     for impulse in sorted({c["impulse"] for c in push_grid}):
         cells = [c for c in push_grid if c["impulse"] == impulse and c["direction"] == direction]
+        if not cells:
+            continue
         rate = sum(c["survival_rate"] * c["trials"] for c in cells) / sum(c["trials"] for c in cells)
-        if rate < SURVIVAL_THRESHOLD:
+        if rate < threshold:
             break
         survived = impulse
     return survived
@@ -235,6 +240,7 @@ def envelope(
                 "max_speed_no_falls": max_speed_no_falls(g["speed"]),
                 "speed_no_falls_below": speed_no_falls_below(g["speed"]),
                 "push_survived_ns": {d: push_survived_ns(g["push"], d) for d in DIRECTIONS},
+                "push_half_survived_ns": {d: push_survived_ns(g["push"], d, HALF_SURVIVAL) for d in DIRECTIONS},
                 "speed_grid": g["speed"],
                 "push_grid": g["push"],
             }
@@ -287,8 +293,9 @@ def main(
     return 0
 
 
-def push_ratio(result: dict[str, Any], controller: str, reference: str = "baseline") -> float:
-    """``push_survived_ns`` of ``controller`` over ``reference``'s, the smaller of the two directions (inf if the
-    reference survives nothing)."""
-    ours, theirs = (result["controllers"][n]["push_survived_ns"] for n in (controller, reference))
+def push_ratio(result: dict[str, Any], controller: str, reference: str = "baseline",
+               key: str = "push_survived_ns") -> float:  # fmt: skip
+    """``key`` (``push_survived_ns`` or ``push_half_survived_ns``) of ``controller`` over ``reference``'s, the smaller
+    of the two directions (inf if the reference survives nothing)."""
+    ours, theirs = (result["controllers"][n][key] for n in (controller, reference))
     return min(ours[d] / theirs[d] if theirs[d] > 0 else math.inf for d in DIRECTIONS)

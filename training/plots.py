@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from pathlib import Path
+from typing import Any
 
 import matplotlib
 
@@ -172,6 +173,15 @@ def _panels(count: int, width: float, height: float) -> tuple[plt.Figure, np.nda
     return fig, axes.ravel()
 
 
+def _finish_panels(fig: plt.Figure, axes: np.ndarray, image: Any, label: str, title: str, path: Path) -> None:
+    """One colour bar for all panels, the title, and the file."""
+    if image is not None:
+        fig.colorbar(image, ax=list(axes), label=label, shrink=0.8)
+    fig.suptitle(title, fontsize=10)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
 def plot_speed_grid(result: Mapping, path: Path) -> None:
     """``resgait envelope``'s speed grid: fall rate per step length x T_ss, one panel per controller.
 
@@ -202,11 +212,8 @@ def plot_speed_grid(result: Mapping, path: Path) -> None:
         safe_text = f"{safe:.2f}" if safe is not None else "-"
         top_text = f"{top:.2f}" if top is not None else "-"
         ax.set_title(f"{name}\nno falls below {safe_text} m/s; fastest without falls {top_text} m/s", fontsize=8)
-    if image is not None:
-        fig.colorbar(image, ax=list(axes), label="fall rate", shrink=0.8)
-    fig.suptitle("Speed envelope (cells: commanded speed [m/s] / ZMP RMSE [cm]; n/r: out of reach)", fontsize=10)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    title = "Speed envelope (cells: commanded speed [m/s] / ZMP RMSE [cm]; n/r: out of reach)"
+    _finish_panels(fig, axes, image, "fall rate", title, path)
 
 
 def plot_push_survival(result: Mapping, path: Path) -> None:
@@ -228,11 +235,7 @@ def plot_push_survival(result: Mapping, path: Path) -> None:
         ax.set_xlabel("push impulse [N s]")
         s = c["push_survived_ns"]
         ax.set_title(f"{name}: survives {s['forward']:g} fwd / {s['backward']:g} bwd N s", fontsize=9)
-    if image is not None:
-        fig.colorbar(image, ax=list(axes), label="survival rate", shrink=0.8)
-    fig.suptitle("Push recovery (0.1 s pushes on the torso)", fontsize=10)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    _finish_panels(fig, axes, image, "survival rate", "Push recovery (0.1 s pushes on the torso)", path)
 
 
 def plot_sweep_curves(table: Mapping, path: Path) -> None:

@@ -1,8 +1,8 @@
 """Rewrite the README's result tables from the JSON files the README's commands write.
 
 ``python -m training.readme_tables`` replaces the text between ``<!-- name -->`` and ``<!-- /name -->`` for the
-models, shipped-policy, comparators, stabilizer-sweep, v1, seeds and bench tables. The prose around them is written
-by hand from the same files.
+models, shipped-policy, comparators, stabilizer-sweep, v1, seeds, envelope and bench tables. The prose around them
+is written by hand from the same files.
 """
 
 from __future__ import annotations
@@ -13,6 +13,7 @@ from pathlib import Path
 from typing import Any
 
 from training.bench import TARGETS
+from training.envelope import push_ratio
 from training.seeds import RANDOM_DR
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -27,6 +28,7 @@ TUNE_JSON = ROOT / "training/results/stabilizer/tune.json"
 V1_JSON = ROOT / "training/pretrained/ppo_residual_v1/eval.json"
 V1_DR_JSON = ROOT / "training/pretrained/ppo_residual_v1/eval_random_dr.json"
 SEEDS_JSON = ROOT / "training/results/v1_seeds/seeds.json"
+ENVELOPE_JSON = ROOT / "training/results/envelope/envelope.json"
 MODELS = ("one_mass", "three_mass", "proposed")
 
 
@@ -162,6 +164,39 @@ def bench_table(results: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
+def envelope_table(result: dict[str, Any]) -> str:
+    """One row per controller: the speed figures, the falls at 1.0 m/s, the pushes survived and their ratio to the
+    open-loop gait's and to the best comparator's."""
+    controllers = result["controllers"]
+    best = "corrected+stabilized" if "corrected+stabilized" in controllers else "baseline"
+    lines = ["| controller | no falls below [m/s] | fastest cell without falls [m/s] | falls at 1.0 m/s (0.5 m / 0.4 "
+             "s, 0.6 m / 0.5 s) | push survived fwd / bwd [N s], 90 % (50 %) | vs open loop, 90 % (50 %) | vs " + best +
+             ", 90 % (50 %) |", "|---|---|---|---|---|---|---|"]  # fmt: skip
+    for name, c in controllers.items():
+        cells = {(g["step_length"], g["single_support"]): g for g in c["speed_grid"]}
+        at_one = " / ".join(
+            "n/r" if not cells[key]["reachable"] else f"{cells[key]['fall_rate']:.0%}"
+            for key in ((0.5, 0.4), (0.6, 0.5)) if key in cells
+        )  # fmt: skip
+        speeds = [f"{v:.2f}" if v is not None else "-" for v in (c["speed_no_falls_below"], c["max_speed_no_falls"])]
+        pushes, half = c["push_survived_ns"], c["push_half_survived_ns"]
+        ratios = [_ratios(result, name, ref) for ref in ("baseline", best)]
+        lines.append(f"| {name} | {speeds[0]} | {speeds[1]} | {at_one} | {pushes['forward']:g} / "
+                     f"{pushes['backward']:g} ({half['forward']:g} / {half['backward']:g}) | {ratios[0]} | "
+                     f"{ratios[1]} |")  # fmt: skip
+    return "\n".join(lines)
+
+
+def _ratios(result: dict[str, Any], name: str, reference: str) -> str:
+    """``name``'s pushes survived over ``reference``'s: at 90 %, then (at 50 %)."""
+    at_90, at_50 = (push_ratio(result, name, reference, key) for key in ("push_survived_ns", "push_half_survived_ns"))
+    return f"{_ratio_text(at_90)} ({_ratio_text(at_50)})"
+
+
+def _ratio_text(ratio: float) -> str:
+    return "inf" if ratio == float("inf") else f"{ratio:.2f}"
+
+
 def replace_section(text: str, name: str, body: str) -> str:
     """``text`` with the part between ``<!-- name -->`` and ``<!-- /name -->`` replaced by ``body``."""
     pattern = re.compile(rf"(<!-- {re.escape(name)} -->\n).*?(<!-- /{re.escape(name)} -->)", re.DOTALL)
@@ -181,6 +216,7 @@ def main() -> None:
     v1, v1_dr = _load(V1_JSON), _load(V1_DR_JSON)
     text = replace_section(text, "v1-table", comparators_table(v1, v1_dr))
     text = replace_section(text, "seeds-table", seeds_table(_load(SEEDS_JSON), _with_random_dr(v1, v1_dr)))
+    text = replace_section(text, "envelope-table", envelope_table(_load(ENVELOPE_JSON)))
     README.write_text(text)
     print(f"rewrote the tables in {README}")
 
