@@ -45,7 +45,8 @@ def build_parser() -> argparse.ArgumentParser:
     ev.add_argument("--comparators", action="store_true",
                     help="add the model-based rows: corrected, stabilized, corrected+stabilized")  # fmt: skip
     ev.add_argument("--models", nargs="+", help="evaluate the zero residual on these models' nominal gaits")
-    ev.add_argument("--scenarios", nargs="+", help="paper scenario names or random (default: the paper's four)")
+    ev.add_argument("--scenarios", nargs="+",
+                    help="paper-*, fast-*, random or random-envelope (default: the paper's four)")  # fmt: skip
     ev.add_argument("--domain-randomization", action="store_true", help="randomise masses, friction, gains per episode")
     ev.add_argument("--episodes", type=int, default=10, help="episodes per scenario and policy (default: 10)")
     ev.add_argument("--json", dest="json_path", help="write the results as JSON to this file")

@@ -7,8 +7,9 @@ from typing import Any
 
 from tqdm import tqdm
 
+from envs.random_walk import WALKS
 from pattern.models import MODEL_NAMES
-from pattern.scenarios import PAPER_SCENARIOS
+from pattern.scenarios import PAPER_SCENARIOS, SCENARIOS
 from training.metrics import Episode, summarize
 from training.output import write_json
 from training.policy import Policy, baseline, load_policy
@@ -66,8 +67,9 @@ def build_policies(policy_args: list[str], models: list[str] | None, comparators
     return policies
 
 
-EVAL_SCENARIOS = (*PAPER_SCENARIOS, "random")
-"""Accepted scenario names: the paper's four, and the env's random walks (a different walk per episode seed)."""
+EVAL_SCENARIOS = (*SCENARIOS, *WALKS)
+"""Accepted scenario names: the paper's four, the fast ones, and the env's random walks (``random``,
+``random-envelope``: a different walk per episode seed)."""
 
 
 def evaluate(
