@@ -1,0 +1,58 @@
+"""Random walks (envs.random_walk): ranges, the mid-walk change, and the envelope walks' reach."""
+
+import numpy as np
+import pytest
+
+from envs.random_walk import N_STEPS, WALKS, sample_walk
+from envs.residual_gait import ResidualGaitEnv
+from pattern.scenarios import FAST_SCENARIOS
+
+
+@pytest.mark.parametrize("name", list(WALKS))
+def test_walks_stay_in_their_ranges_and_change_once(name):
+    walk = WALKS[name]
+    rng = np.random.default_rng(0)
+    for _ in range(200):
+        steps = sample_walk(rng, walk)
+        assert len(steps) == N_STEPS and len(set(steps)) <= 2 and steps[0] == steps[1] and steps[-1] == steps[-2]
+        for step in steps:
+            assert walk.step_length[0] <= step.length <= walk.step_length[1]
+            assert walk.single_support[0] <= step.single_support <= walk.single_support[1]
+
+
+def test_envelope_walks_reach_past_1_2_m_s_and_are_always_within_reach():
+    """random-envelope commands up to 1.22 m/s; every walk the env draws is one the legs follow (plain and corrected
+    plans), so no episode can fail mid-walk on reach."""
+    assert WALKS["random-envelope"].max_speed == pytest.approx(0.55 / 0.45)
+    fastest = 0.0
+    for correction in ("none", "multibody"):
+        env = ResidualGaitEnv(scenario="random-envelope", plan_correction=correction)
+        for seed in range(40):
+            env.reset(seed=seed)
+            generator = env._generator
+            fastest = max(fastest, max(c.speed for c in generator.commands))
+            env._check_reachable(list(generator.commands))  # raises if the walk is out of reach
+    assert fastest > 1.0
+
+
+@pytest.mark.parametrize("name", list(FAST_SCENARIOS))
+def test_fast_scenarios_are_reachable_on_every_nominal(name):
+    for correction in ("none", "multibody"):
+        ResidualGaitEnv(scenario=name, plan_correction=correction)
+    assert FAST_SCENARIOS[name].steps[-1].speed >= 1.0
+
+
+def test_out_of_reach_walks_are_redrawn(monkeypatch):
+    """A distribution that reaches past the legs: the env redraws until the walk is reachable, and says so when it
+    never is."""
+    from envs import random_walk
+    from envs.random_walk import WalkDistribution
+
+    monkeypatch.setitem(random_walk.WALKS, "half-reachable", WalkDistribution((0.5, 0.8), (0.5, 0.5), check_reach=True))
+    monkeypatch.setitem(random_walk.WALKS, "unreachable", WalkDistribution((0.8, 0.9), (0.5, 0.5), check_reach=True))
+    env = ResidualGaitEnv(scenario="half-reachable")
+    for seed in range(5):
+        env.reset(seed=seed)
+        env._check_reachable(list(env._generator.commands))
+    with pytest.raises(RuntimeError, match="out of reach"):
+        ResidualGaitEnv(scenario="unreachable").reset(seed=0)
