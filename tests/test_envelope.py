@@ -97,3 +97,15 @@ def test_tiny_envelope_end_to_end(tmp_path):
 def test_bad_policy_fails_before_the_sweep(tmp_path):
     with pytest.raises(ValueError, match="policy"):
         cli(["envelope", "--quick", "--policy", str(tmp_path), "--workers", "1"])
+
+
+def test_push_video(tmp_path):
+    """--video: a GIF per controller of the push walk with the 40 N s push."""
+    controller = en.controllers_for([], comparators=False)[0]
+    try:
+        (path,) = en.write_push_videos([controller], tmp_path)
+    except Exception as err:  # no GL on this machine
+        if "GL" not in str(err) and "EGL" not in str(err):
+            raise
+        pytest.skip(f"no OpenGL context: {err}")
+    assert path.name == "video_baseline_push_40Ns_mid-ss.gif" and path.stat().st_size > 0

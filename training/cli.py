@@ -80,6 +80,7 @@ def build_parser() -> argparse.ArgumentParser:
     en.add_argument("--no-domain-randomization", action="store_true", help="nominal physics in every episode")
     en.add_argument("--json", dest="json_path", help="write the envelope as JSON to this file")
     en.add_argument("--out", help="folder for the heat maps")
+    en.add_argument("--video", action="store_true", help="a GIF of each controller under a 40 N s push (needs --out)")
 
     sw = sub.add_parser("sweep", help="many trainings as one Ray Tune sweep (seeds, grid or Optuna): one table back")
     sw.add_argument("--config", help="YAML config of every trial (default: training/configs/ppo_residual_v1.yaml)")
@@ -145,7 +146,7 @@ def main(argv: list[str] | None = None) -> int:
 
         return envelope(args.policy, args.comparators, args.episodes, args.json_path, args.out, args.quick,
                         args.step_lengths, args.single_supports, args.impulses, args.workers,
-                        not args.no_domain_randomization)  # fmt: skip
+                        not args.no_domain_randomization, args.video)  # fmt: skip
     if args.command == "sweep":
         from training.sweep import main as sweep
 

@@ -265,6 +265,7 @@ def main(
     policy_args: list[str], comparators: bool, episodes: int | None, json_path: str | None, out: str | None,
     quick: bool = False, step_lengths: list[float] | None = None, single_supports: list[float] | None = None,
     impulses: list[float] | None = None, workers: int | None = None, domain_randomization: bool = True,
+    video: bool = False,
 ) -> int:  # fmt: skip
     """The CLI: validate everything, run the sweeps, print the summary, write JSON and heat maps."""
     base = QUICK_GRID if quick else Grid()
@@ -289,8 +290,26 @@ def main(
         out_dir.mkdir(parents=True, exist_ok=True)
         plot_speed_grid(result, out_dir / "envelope_speed.png")
         plot_push_survival(result, out_dir / "envelope_push.png")
+        if video:
+            write_push_videos(controllers, out_dir)
         print(f"heat maps written to {out_dir}/")
+    elif video:
+        print("--video needs --out DIR; no video written")
     return 0
+
+
+VIDEO_PUSH = ("mid-ss", 40.0)
+"""The push of ``--video``: 40 N s forward at mid single support."""
+
+
+def write_push_videos(controllers: list[Controller], out_dir: Path) -> list[Path]:
+    """A GIF of each controller on the push walk, pushed as :data:`VIDEO_PUSH` says (seed 0, nominal physics)."""
+    from training.evaluate import write_videos
+
+    phase, impulse = VIDEO_PUSH
+    policies = [_policy(c) for c in controllers]
+    options = {"pushes": [(push_onset(phase), impulse)]}
+    return write_videos(policies, [PUSH_WALK] * PUSH_WALK_STEPS, out_dir, options, f"push_{impulse:g}Ns_{phase}")
 
 
 def push_ratio(result: dict[str, Any], controller: str, reference: str = "baseline",

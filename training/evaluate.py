@@ -118,17 +118,20 @@ def format_table(results: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
-def write_videos(policies: list[Policy], scenario: str, out_dir: Path) -> list[Path]:
-    """An animated GIF of each policy walking ``scenario`` (seed 0)."""
+def write_videos(
+    policies: list[Policy], scenario: Any, out_dir: Path, options: dict[str, Any] | None = None, tag: str | None = None
+) -> list[Path]:
+    """An animated GIF of each policy walking ``scenario`` (seed 0, reset ``options``), named after ``tag`` (default:
+    the scenario's name)."""
     from training.plots import save_gif
 
     paths = []
     for policy in policies:
         env = make_eval_env(policy, scenario, render=True)
         frames: list = []
-        run_episode(env, policy, seed=0, frames=frames)
+        run_episode(env, policy, seed=0, frames=frames, options=options)
         env.close()
-        path = out_dir / f"video_{policy.name}_{scenario}.gif"
+        path = out_dir / f"video_{policy.name}_{tag or scenario}.gif"
         save_gif(frames, path, fps=25)
         paths.append(path)
     return paths
