@@ -45,6 +45,8 @@ CONTACT_FORCE_MIN = 1.0
 """A sole with less normal force [N] counts as not in contact."""
 ZMP_ERROR_MEMORY = 0.9
 """Per-step decay of the recent-ZMP-error average in the observation."""
+REACH_CHECK_DT = 0.01
+"""Time grid of the reach check before a walk is simulated [s] (the default control period)."""
 ZMP_DESIRED_RGBA = np.array([0.1, 0.8, 0.2, 1.0], dtype=np.float32)
 ZMP_MEASURED_RGBA = np.array([0.9, 0.1, 0.1, 1.0], dtype=np.float32)
 ZMP_MARKER_Y = -0.2
@@ -404,9 +406,7 @@ class ResidualGaitEnv(gym.Env):
             InvalidParameterError: the first step whose plan the legs cannot follow, by index and command.
         """
         try:
-            generator = self._make_generator(steps)
-            times = np.arange(0.0, generator.end_time, 0.01)
-            joint_targets(generator.sample(times), self.robot)
+            self._follow(self._make_generator(steps))
         except ValueError as err:
             k = self._first_unreachable_step(steps)
             c = steps[k]
@@ -414,6 +414,10 @@ class ResidualGaitEnv(gym.Env):
                 f"scenario: step {k} (length {c.length:g} m, T_ss {c.single_support:g} s, T_ds {c.double_support:g} "
                 f"s, {c.speed:.2f} m/s) is not reachable by the legs ({err})"
             ) from err
+
+    def _follow(self, generator: WalkingPatternGenerator) -> None:
+        """Plan the whole walk and IK it every REACH_CHECK_DT; raises ValueError where the legs cannot follow."""
+        joint_targets(generator.sample(np.arange(0.0, generator.end_time, REACH_CHECK_DT)), self.robot)
 
     def _first_unreachable_step(self, steps: list[StepCommand]) -> int:
         """The step to blame: the first whose command is unreachable on its own (as a steady walk), else the first
@@ -433,7 +437,7 @@ class ResidualGaitEnv(gym.Env):
         except ValueError:
             return 0
         for k in range(len(steps)):
-            times = np.arange(generator.step_start(k), generator.step_start(k + 1), 0.01)
+            times = np.arange(generator.step_start(k), generator.step_start(k + 1), REACH_CHECK_DT)
             try:
                 joint_targets(generator.sample(times), self.robot)
             except ValueError:
@@ -459,7 +463,7 @@ class ResidualGaitEnv(gym.Env):
             if not walk.check_reach:
                 return generator
             try:
-                joint_targets(generator.sample(np.arange(0.0, generator.end_time, self.control_dt)), self.robot)
+                self._follow(generator)
             except ValueError:
                 continue
             return generator
