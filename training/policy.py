@@ -15,6 +15,14 @@ MODEL_FILE = "model.zip"
 VECNORMALIZE_FILE = "vecnormalize.pkl"
 CONFIG_FILE = "config.yaml"
 METADATA_FILE = "metadata.json"
+TRAINING_ONLY_KWARGS = ("scenario", "push_impulse", "push_probability")
+"""Env keywords of a training config that evaluation leaves out: evaluations walk the scenario they name, with no
+random pushes (``resgait envelope`` pushes on purpose)."""
+
+
+def evaluation_kwargs(env_kwargs: dict[str, Any]) -> dict[str, Any]:
+    """A training config's env keywords without :data:`TRAINING_ONLY_KWARGS`."""
+    return {k: v for k, v in env_kwargs.items() if k not in TRAINING_ONLY_KWARGS}
 
 
 @dataclass
@@ -23,7 +31,7 @@ class Policy:
 
     Attributes:
         name: label in tables and plots.
-        env_kwargs: the env arguments it was trained with (scenario excluded).
+        env_kwargs: the env arguments it was trained with, less :data:`TRAINING_ONLY_KWARGS`.
         env_id: the registered env it was trained on (``ResidualGait-v0`` or ``-v1``; their defaults differ).
         model: an SB3 model, or None for the zero residual (the nominal baseline).
         normalizer: the run's VecNormalize, in evaluation mode (no updates).
@@ -70,7 +78,7 @@ def load_policy(run_dir: str | Path, name: str = "residual") -> Policy:
         if not (run / required).is_file():
             raise ValueError(f"policy={str(run)!r} has no {required}; give a run directory written by resgait train")
     config = yaml.safe_load((run / CONFIG_FILE).read_text())
-    env_kwargs = {k: v for k, v in config["env_kwargs"].items() if k != "scenario"}
+    env_kwargs = evaluation_kwargs(config["env_kwargs"])
     venv = DummyVecEnv([lambda: gym.make(config["env_id"], **env_kwargs)])
     normalizer = VecNormalize.load(str(run / VECNORMALIZE_FILE), venv)
     normalizer.training = False

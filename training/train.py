@@ -20,7 +20,7 @@ from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv,
 import envs  # noqa: F401  (registers the env in this process)
 from training.callbacks import PaperScenarioEvalCallback, RewardTermsCallback
 from training.config import dump_config, load_config, validate_config
-from training.policy import CONFIG_FILE, METADATA_FILE, MODEL_FILE, VECNORMALIZE_FILE
+from training.policy import CONFIG_FILE, METADATA_FILE, MODEL_FILE, VECNORMALIZE_FILE, evaluation_kwargs
 
 ACTIVATIONS = {"tanh": torch.nn.Tanh, "relu": torch.nn.ReLU, "elu": torch.nn.ELU}
 
@@ -152,7 +152,7 @@ def train(
     eval_cfg = config.get("eval", {})
     callbacks = [RewardTermsCallback()]
     if eval_cfg.get("freq"):
-        env_kwargs = {k: v for k, v in config["env_kwargs"].items() if k != "scenario"}
+        env_kwargs = evaluation_kwargs(config["env_kwargs"])
         callbacks.append(PaperScenarioEvalCallback(env_kwargs, eval_cfg["scenarios"], int(eval_cfg["freq"]),
                                                    int(eval_cfg.get("episodes", 1)), run / "best",
                                                    config["env_id"],
