@@ -68,8 +68,8 @@ def build_parser() -> argparse.ArgumentParser:
     ts.add_argument("--write", action="store_true", help="write the chosen gains to envs/assets/stabilizer_kajita.yaml")
 
     en = sub.add_parser("envelope", help="speed grid and push recovery of the baseline, comparators and policies")
-    en.add_argument("--policy", nargs="+", default=["none"], metavar="RUN|none",
-                    help="run directories; the zero-residual baseline is always swept too")  # fmt: skip
+    en.add_argument("--policy", nargs="+", default=["none"], metavar="[NAME=]RUN",
+                    help="run directories, optionally named; the zero-residual baseline is always swept")  # fmt: skip
     en.add_argument("--comparators", action="store_true", help="add corrected, stabilized, corrected+stabilized")
     en.add_argument("--episodes", type=int, help="episodes per grid cell and push trials per cell (default: 10)")
     en.add_argument("--quick", action="store_true", help="a coarse grid with 2 episodes per cell (under 2 minutes)")

@@ -190,12 +190,14 @@ def push_survived_ns(push_grid: list[dict], direction: str, threshold: float = S
 
 
 def controllers_for(policy_args: list[str], comparators: bool) -> list[Controller]:
-    """The baseline, the comparators if asked, then each run (as ``resgait evaluate`` names them)."""
+    """The baseline, the comparators if asked, then each run: ``RUN`` (named as ``resgait evaluate`` names it) or
+    ``NAME=RUN``."""
     runs = [p for p in policy_args if p != "none"]
     policies = build_policies([], None, comparators)
     out = [Controller(p.name, p.env_id, p.env_kwargs) for p in policies]
-    for run in runs:
-        name = "residual" if len(runs) == 1 else f"residual_{Path(run).name}"
+    for arg in runs:
+        name, _, run = arg.rpartition("=")
+        name = name or ("residual" if len(runs) == 1 else f"residual_{Path(run).name}")
         policy = load_policy(run, name)  # fails here, before the sweep, on a bad run directory
         out.append(Controller(name, policy.env_id, policy.env_kwargs, str(run)))
     return out

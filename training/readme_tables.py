@@ -29,6 +29,7 @@ V1_JSON = ROOT / "training/pretrained/ppo_residual_v1/eval.json"
 V1_DR_JSON = ROOT / "training/pretrained/ppo_residual_v1/eval_random_dr.json"
 SEEDS_JSON = ROOT / "training/results/v1_seeds/seeds.json"
 ENVELOPE_JSON = ROOT / "training/results/envelope/envelope.json"
+ENVELOPE_SEEDS_JSON = ROOT / "training/results/envelope_seeds/seeds.json"
 MODELS = ("one_mass", "three_mass", "proposed")
 
 
@@ -180,10 +181,21 @@ def envelope_table(result: dict[str, Any]) -> str:
         )  # fmt: skip
         speeds = [f"{v:.2f}" if v is not None else "-" for v in (c["speed_no_falls_below"], c["max_speed_no_falls"])]
         pushes, half = c["push_survived_ns"], c["push_half_survived_ns"]
-        ratios = [_ratios(result, name, ref) for ref in ("baseline", best)]
+        ratios = [_ratios(result, name, ref) if ref != name else "-" for ref in ("baseline", best)]
         lines.append(f"| {name} | {speeds[0]} | {speeds[1]} | {at_one} | {pushes['forward']:g} / "
                      f"{pushes['backward']:g} ({half['forward']:g} / {half['backward']:g}) | {ratios[0]} | "
                      f"{ratios[1]} |")  # fmt: skip
+    return "\n".join(lines)
+
+
+def seeds_comparison_table(reference: dict[str, Any], candidate: dict[str, Any]) -> str:
+    """Per scenario: the mean and min-max RMSE over seeds of two ``resgait seeds`` reports, and their ratio."""
+    lines = ["| scenario | v1 residual, 3 seeds [cm] | envelope residual, 3 seeds [cm] | ratio of means |",
+             "|---|---|---|---|"]  # fmt: skip
+    for scenario, ours in candidate["aggregate"].items():
+        a, b = reference["aggregate"][scenario]["zmp_rmse_cm"], ours["zmp_rmse_cm"]
+        lines.append(f"| {scenario} | {a['mean']:.2f} ({a['min']:.2f}-{a['max']:.2f}) | {b['mean']:.2f} "
+                     f"({b['min']:.2f}-{b['max']:.2f}) | {b['mean'] / a['mean']:.3f} |")  # fmt: skip
     return "\n".join(lines)
 
 
@@ -217,6 +229,8 @@ def main() -> None:
     text = replace_section(text, "v1-table", comparators_table(v1, v1_dr))
     text = replace_section(text, "seeds-table", seeds_table(_load(SEEDS_JSON), _with_random_dr(v1, v1_dr)))
     text = replace_section(text, "envelope-table", envelope_table(_load(ENVELOPE_JSON)))
+    text = replace_section(text, "envelope-seeds-table",
+                           seeds_comparison_table(_load(SEEDS_JSON), _load(ENVELOPE_SEEDS_JSON)))  # fmt: skip
     README.write_text(text)
     print(f"rewrote the tables in {README}")
 
