@@ -109,3 +109,17 @@ def test_interrupted_sweep_resumes_without_rerunning_finished_trials(tiny_config
     assert [t["status"] for t in resumed["trials"]] == ["ok", "ok"]
     assert (first / "metadata.json").stat().st_mtime_ns == finished_at  # not rerun
     assert resumed["trials"][1]["timesteps"] == 6144
+
+
+def test_optuna_search_with_asha(tiny_config, tmp_path):
+    """--search optuna samples the grid's range; ASHA stops laggards, and a trial that runs to the end keeps its
+    model (its last evaluation is reported after the model is saved)."""
+    out = tmp_path / "sweep"
+    assert sw.main(str(tiny_config), 1, ["ppo.learning_rate=1e-4,1e-3"], "optuna", 3, None, 1.0, None, str(out),
+                   None) == 0  # fmt: skip
+    table = json.loads((out / "sweep.json").read_text())
+    assert len(table["trials"]) == 3 and {t["status"] for t in table["trials"]} <= {"ok", "stopped early"}
+    for t in table["trials"]:
+        assert 1e-4 <= t["overrides"]["ppo.learning_rate"] <= 1e-3
+        assert (Path(t["run_dir"]) / "model.zip").is_file() == (t["status"] == "ok")
+    assert any(t["status"] == "ok" for t in table["trials"])

@@ -126,7 +126,12 @@ def apply_overrides(config: dict[str, Any], overrides: dict[str, Any]) -> dict[s
 
 
 def _label(overrides: dict[str, Any]) -> str:
-    return ",".join(f"{k}={v}" for k, v in overrides.items()) or "config"
+    return ",".join(f"{k}={_short(v)}" for k, v in overrides.items()) or "config"
+
+
+def _short(value: Any) -> str:
+    """Floats to 4 significant digits (Optuna's samples have 17)."""
+    return f"{value:.4g}" if isinstance(value, float) else str(value)
 
 
 def search_space(grid: dict[str, list[Any]]) -> dict[str, Any]:
@@ -150,8 +155,9 @@ def search_space(grid: dict[str, list[Any]]) -> dict[str, Any]:
 
 
 # ------------------------------------------------------------------ a trial
-def run_trial(params: dict[str, Any], base_config: dict[str, Any], runs_dir: str) -> None:
-    """Tune's trainable: one ``resgait train`` run, each evaluation reported to Tune.
+def run_trial(params: dict[str, Any], base_config: dict[str, Any], runs_dir: str, unique: bool = False) -> None:
+    """Tune's trainable: one ``resgait train`` run, each evaluation reported to Tune. With ``unique`` (searched
+    configs, whose rounded values may coincide) the run directory's name ends with Tune's trial id.
 
     Raises:
         RuntimeError: an evaluation was not finite (the physics diverged); Tune records the trial as failed.
@@ -163,27 +169,32 @@ def run_trial(params: dict[str, Any], base_config: dict[str, Any], runs_dir: str
     overrides = {k: v for k, v in params.items() if k != "seed"}
     config = apply_overrides(base_config, overrides)
     config["seed"] = int(params["seed"])
-    run = Path(runs_dir) / trial_directory_name(overrides, config["seed"])
+    name = trial_directory_name(overrides, config["seed"])
+    run = Path(runs_dir) / (f"{name}_{tune.get_context().get_trial_id()}" if unique else name)
+
+    final: list[dict[str, Any]] = []
 
     def report(entry: dict[str, Any]) -> None:
         if not math.isfinite(entry["zmp_rmse_cm"]):
             raise RuntimeError(f"evaluation at {entry['timesteps']} timesteps is not finite: the env diverged")
-        tune.report(
-            {
-                METRIC: entry["zmp_rmse_cm"],
-                "fall_rate": entry["fall_rate"],
-                "timesteps": entry["timesteps"],
-                "wall_time_s": entry["wall_time_s"],
-                "run_dir": str(run),
-            }
-        )
+        if entry["timesteps"] >= config["total_timesteps"]:
+            final.append(entry)  # reported once the model is saved: Tune may end the trial on its last report
+        else:
+            tune.report(_metrics(entry, run))
 
     train(config=config, out=str(run), progress_bar=False, verbose=0, on_evaluation=report)
+    for entry in final:
+        tune.report(_metrics(entry, run))
+
+
+def _metrics(entry: dict[str, Any], run: Path) -> dict[str, Any]:
+    return {METRIC: entry["zmp_rmse_cm"], "fall_rate": entry["fall_rate"], "timesteps": entry["timesteps"],
+            "wall_time_s": entry["wall_time_s"], "run_dir": str(run)}  # fmt: skip
 
 
 def trial_directory_name(overrides: dict[str, Any], seed: int) -> str:
     """``ppo.learning_rate=0.0001_seed1``: readable, filesystem-safe."""
-    parts = [f"{k}={v}" for k, v in overrides.items()] + [f"seed{seed}"]
+    parts = [f"{k}={_short(v)}" for k, v in overrides.items()] + [f"seed{seed}"]
     return "_".join(parts).replace("/", "-").replace(" ", "").replace("[", "").replace("]", "").replace(",", "-")
 
 
@@ -192,7 +203,8 @@ def _trainable(spec: dict[str, Any]) -> Any:
     from ray import tune
 
     runs_dir = str(Path(spec["out"]) / "runs")
-    trainable = tune.with_parameters(run_trial, base_config=spec["config"], runs_dir=runs_dir)
+    trainable = tune.with_parameters(run_trial, base_config=spec["config"], runs_dir=runs_dir,
+                                     unique=spec["search"] != "grid")  # fmt: skip
     return tune.with_resources(trainable, {"cpu": spec["cpus_per_trial"]})
 
 
@@ -205,7 +217,9 @@ def _tune_config(spec: dict[str, Any]) -> Any:
     from ray.tune.search.optuna import OptunaSearch
 
     total = int(spec["config"]["total_timesteps"])
-    scheduler = ASHAScheduler(time_attr="timesteps", max_t=total, grace_period=max(total // 8, 1), reduction_factor=3)
+    # max_t past the run's end: at max_t ASHA stops a trial at once, which would kill it before it saves its model.
+    scheduler = ASHAScheduler(time_attr="timesteps", max_t=total + 1, grace_period=max(total // 8, 1),
+                              reduction_factor=3)  # fmt: skip
     return tune.TuneConfig(metric=METRIC, mode="min", search_alg=OptunaSearch(seed=spec["config"]["seed"]),
                            scheduler=scheduler, num_samples=spec["trials"],
                            max_concurrent_trials=spec["max_concurrent"])  # fmt: skip
