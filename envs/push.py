@@ -91,11 +91,6 @@ class PushSchedule:
         self._scheduled: dict[int, Push] = {}
         self._active: Push | None = None
 
-    @property
-    def random(self) -> bool:
-        """True if random pushes can happen."""
-        return self.probability > 0.0
-
     def reset(self, scheduled: Iterable[Sequence[float]] = ()) -> None:
         """Start an episode with these scheduled ``(time [s], impulse [N s])`` pushes and no push acting.
 

@@ -52,8 +52,6 @@ WALKS: dict[str, WalkDistribution] = {
 }
 """Random-walk scenarios by name."""
 
-STEP_LENGTH_RANGE = WALKS["random"].step_length
-SINGLE_SUPPORT_RANGE = WALKS["random"].single_support
 MAX_REDRAWS = 20
 """A random-envelope walk is redrawn at most this many times before the env gives up."""
 

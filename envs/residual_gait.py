@@ -341,8 +341,7 @@ class ResidualGaitEnv(gym.Env):
         self.data = mujoco.MjData(self.model)
         self.control_dt = self.model.opt.timestep * self.frame_skip
         self._pushes = PushSchedule(self.control_dt, push_duration, push_impulse, push_probability)
-        self._push: Push | None = None  # the push acting in the current control step
-        self._push_force = 0.0  # the force on the torso now [N]
+        self._push: Push | None = None  # the push acting in the current control step (its force is on the torso)
         self.metadata = {**self.metadata, "render_fps": int(round(1.0 / self.control_dt))}
         self._ids()
         self._nominal_physics = {
@@ -533,7 +532,7 @@ class ResidualGaitEnv(gym.Env):
         if unknown:
             raise InvalidParameterError(f"options: {sorted(unknown)} unknown; the valid option is 'pushes'")
         self._pushes.reset(options.get("pushes", ()))
-        self._push, self._push_force = None, 0.0
+        self._push = None  # mj_resetData clears xfrc_applied
         super().reset(seed=seed)
         self._generator = self._walk_generator()
         self._nominal = NominalTrajectory(
@@ -619,11 +618,10 @@ class ResidualGaitEnv(gym.Env):
 
     def _apply_push(self) -> None:
         """Set the torso's external force for this control step (``envs.push``); untouched when none acts."""
-        push = self._push = self._pushes.at(self._tick, self.np_random)
-        force = push.force if push is not None else 0.0
-        if force != self._push_force:
-            self.data.xfrc_applied[self._torso, 0] = force
-            self._push_force = force
+        previous, push = self._push, self._pushes.at(self._tick, self.np_random)
+        if push is not previous:
+            self.data.xfrc_applied[self._torso, 0] = push.force if push is not None else 0.0
+            self._push = push
 
     def _measure(self, failed: bool) -> list[float]:
         """Nominal joints, contact, ZMP, reward terms and observation of the current MuJoCo state at the current row.
@@ -740,9 +738,9 @@ class ResidualGaitEnv(gym.Env):
                                     np.full(3, ZMP_MARKER_RADIUS), np.array([x, ZMP_MARKER_Y, ZMP_MARKER_RADIUS]),
                                     np.eye(3).ravel(), rgba)  # fmt: skip
                 scene.ngeom += 1
-        if self._push_force and scene.ngeom < scene.maxgeom:
+        if self._push is not None and scene.ngeom < scene.maxgeom:
             hip = self.data.xipos[self._torso]
-            length = float(np.clip(self._push_force * PUSH_ARROW_M_PER_N, -0.6, 0.6))
+            length = float(np.clip(self._push.force * PUSH_ARROW_M_PER_N, -0.6, 0.6))
             start = hip - np.array([length + np.sign(length) * 0.1, 0.0, 0.0])  # the arrow ends 10 cm off the hip
             geom = scene.geoms[scene.ngeom]
             mujoco.mjv_initGeom(geom, mujoco.mjtGeom.mjGEOM_ARROW, np.zeros(3), np.zeros(3), np.eye(3).ravel(),

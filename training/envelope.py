@@ -35,8 +35,10 @@ from typing import Any
 
 from tqdm import tqdm
 
+from envs.push import DEFAULT_DURATION, MAX_IMPULSE
+from pattern.errors import require_range
 from pattern.params import StepCommand
-from training.evaluate import build_policies
+from training.evaluate import build_policies, policy_name
 from training.metrics import summarize
 from training.output import write_json
 from training.policy import Policy, load_policy
@@ -67,14 +69,11 @@ class Grid:
 
     def __post_init__(self) -> None:
         for length in self.step_lengths:
-            if not 0.0 < length <= 1.0:
-                raise ValueError(f"step_lengths: {length} is out of range; valid range is (0, 1.0] m")
+            require_range("step_lengths", length, 0.0, 1.0, low_open=True)  # [m]
         for single in self.single_supports:
-            if not 0.2 <= single <= 3.0:
-                raise ValueError(f"single_supports: {single} is out of range; valid range is [0.2, 3.0] s")
+            require_range("single_supports", single, 0.2, 3.0)  # [s]
         for impulse in self.impulses:
-            if not 0.0 <= impulse <= 500.0:
-                raise ValueError(f"impulses: {impulse} is out of range; valid range is [0, 500] N s")
+            require_range("impulses", impulse, 0.0, MAX_IMPULSE)  # [N s]
         if list(self.impulses) != sorted(self.impulses):
             raise ValueError(f"impulses: {self.impulses} must be increasing")
         if not self.step_lengths or not self.single_supports or not self.impulses:
@@ -197,7 +196,7 @@ def controllers_for(policy_args: list[str], comparators: bool) -> list[Controlle
     out = [Controller(p.name, p.env_id, p.env_kwargs) for p in policies]
     for arg in runs:
         name, _, run = arg.rpartition("=")
-        name = name or ("residual" if len(runs) == 1 else f"residual_{Path(run).name}")
+        name = name or policy_name(run, len(runs))
         policy = load_policy(run, name)  # fails here, before the sweep, on a bad run directory
         out.append(Controller(name, policy.env_id, policy.env_kwargs, str(run)))
     return out
@@ -233,7 +232,7 @@ def envelope(
             "push_walk_steps": PUSH_WALK_STEPS,
             "push_step": PUSH_STEP,
             "push_phases": PUSH_PHASES,
-            "push_duration": controllers[0].env_kwargs.get("push_duration", 0.1),
+            "push_duration": controllers[0].env_kwargs.get("push_duration", DEFAULT_DURATION),
             "survival_threshold": SURVIVAL_THRESHOLD,
             "domain_randomization": domain_randomization,
         },  # fmt: skip

@@ -62,9 +62,13 @@ def build_policies(policy_args: list[str], models: list[str] | None, comparators
     if comparators:
         policies += [Policy(name, {"model": "proposed", **kwargs}) for name, kwargs in COMPARATORS.items()]
     for run in runs:
-        name = "residual" if len(runs) == 1 else f"residual_{Path(run).name}"
-        policies.append(load_policy(run, name=name))
+        policies.append(load_policy(run, name=policy_name(run, len(runs))))
     return policies
+
+
+def policy_name(run: str, runs: int) -> str:
+    """A run's row name: ``residual`` when it is the only one of ``runs``, else ``residual_<folder>``."""
+    return "residual" if runs == 1 else f"residual_{Path(run).name}"
 
 
 EVAL_SCENARIOS = (*SCENARIOS, *WALKS)
