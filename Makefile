@@ -22,6 +22,8 @@ test: $(STAMP)
 	$(BIN)/ruff check .
 	$(BIN)/mypy
 	$(BIN)/pytest
+	@# Second pass: the float_paths tests with numpy's newest SIMD paths off, as on a machine with another CPU.
+	NPY_DISABLE_CPU_FEATURES="$$($(BIN)/python tests/newest_simd.py)" $(BIN)/pytest -q -m "float_paths and not slow"
 
 bench: $(STAMP)
 	$(BIN)/resgait bench --json results/bench.json

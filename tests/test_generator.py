@@ -8,6 +8,8 @@ from pattern.models import MODEL_NAMES, make_model
 from pattern.params import RobotParams, StepCommand
 from pattern.scenarios import get_scenario
 
+pytestmark = pytest.mark.float_paths  # also run with numpy's newest SIMD paths off (Makefile)
+
 ROBOT = RobotParams()
 
 
@@ -49,7 +51,7 @@ def test_footprints_and_stance_alternate():
         assert plan.footprints[2] - plan.footprints[1] == pytest.approx(cmd.length)
         mid = gen.sample(plan.start_time + cmd.single_support / 2)
         assert mid.ankle_x[0, plan.stance] == pytest.approx(plan.footprints[1])
-        assert mid.ankle_xd[0, plan.stance] == 0.0
+        assert mid.ankle_xd[0, plan.stance] == pytest.approx(0.0, abs=1e-12)  # [m/s]
         assert not mid.double_support[0]
 
 
@@ -78,7 +80,7 @@ def test_rest_start_stands_then_walks():
     """A rest start holds the CoM over the feet, then starts from zero velocity."""
     gen = WalkingPatternGenerator(ROBOT, "proposed", [StepCommand(0.2, 0.8)] * 3, start="rest", rest_duration=0.5)
     s = gen.sample(np.array([0.0, 0.25, 0.5]))
-    np.testing.assert_allclose(s.body_x, 0.0)
+    np.testing.assert_allclose(s.body_x, 0.0, atol=1e-9)  # [m]: 1 nm, far above rounding, far below any drift
     np.testing.assert_allclose(s.body_xd, 0.0, atol=1e-12)
     assert gen.step_at(0.2) == -1
     assert gen.step_at(0.6) == 0

@@ -8,6 +8,8 @@ from pattern.models import MODEL_NAMES, make_model
 from pattern.params import RobotParams
 from pattern.polynomial import derivative_matrix
 
+pytestmark = pytest.mark.float_paths  # also run with numpy's newest SIMD paths off (Makefile)
+
 SINGLE = (0.8, 0.7, 0.6)
 DOUBLE = (0.1, 0.15, 0.1)
 INPUTS = np.array([0.03, 0.35, 0.01, -0.2, 0.0, 0.4, 0.85, 1.3])  # x0, v0, zmp0, five footprints

@@ -1,9 +1,12 @@
 """pattern.joints: nominal joint trajectories of a sampled gait."""
 
 import numpy as np
+import pytest
 
 from pattern import RIGHT, RobotParams, WalkingPatternGenerator, get_scenario, joint_targets
 from pattern.kinematics import leg_fk, leg_ik
+
+pytestmark = pytest.mark.float_paths  # also run with numpy's newest SIMD paths off (Makefile)
 
 ROBOT = RobotParams()
 

@@ -7,6 +7,8 @@ from pattern.errors import UnreachableError
 from pattern.kinematics import leg_fk, leg_ik, leg_ik_point, leg_ik_rates, leg_ik_velocity, planar_leg_ik
 from pattern.params import RobotParams
 
+pytestmark = pytest.mark.float_paths  # also run with numpy's newest SIMD paths off (Makefile)
+
 ROBOT = RobotParams()
 
 

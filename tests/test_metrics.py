@@ -14,6 +14,8 @@ from training.metrics import (
     support_margin_cm,
 )
 
+pytestmark = pytest.mark.float_paths  # also run with numpy's newest SIMD paths off (Makefile)
+
 
 def _episode(error, ds=None, progress=None, fell=False, n=None):
     n = len(error) if n is None else n

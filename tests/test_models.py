@@ -5,6 +5,8 @@ import pytest
 from pattern.models import MODEL_NAMES, make_model
 from pattern.params import GRAVITY, RobotParams
 
+pytestmark = pytest.mark.float_paths  # also run with numpy's newest SIMD paths off (Makefile)
+
 
 def test_unknown_model_name():
     """An unknown name raises ValueError listing the valid names."""

@@ -7,6 +7,8 @@ from pattern.kinematics import leg_ik
 from pattern.multibody_zmp import multibody_zmp, static_com_x, zmp_from_links
 from pattern.params import GRAVITY, RobotParams
 
+pytestmark = pytest.mark.float_paths  # also run with numpy's newest SIMD paths off (Makefile)
+
 ROBOT = RobotParams()
 
 

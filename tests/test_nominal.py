@@ -6,6 +6,8 @@ import pytest
 from envs.nominal import NominalTrajectory
 from pattern import RobotParams, StepCommand, WalkingPatternGenerator, get_scenario, joint_targets
 
+pytestmark = pytest.mark.float_paths  # also run with numpy's newest SIMD paths off (Makefile)
+
 ROBOT = RobotParams()
 
 
@@ -45,7 +47,7 @@ def test_support_progress_runs_zero_to_one():
     _, nominal = _trajectory()
     ticks = [nominal.at(k) for k in range(70)]  # step 0: 0.6 s SS then 0.1 s DS
     progress = [t.support_progress for t in ticks]
-    assert progress[0] == 0.0 and progress[59] == pytest.approx(59 / 60)
+    assert progress[0] == pytest.approx(0.0, abs=1e-12) and progress[59] == pytest.approx(59 / 60)
     assert ticks[60].double_support and progress[60] == pytest.approx(0.0)
 
 

@@ -4,6 +4,8 @@ import pytest
 
 from pattern.params import GaitParams, RobotParams, StepCommand, replace_params
 
+pytestmark = pytest.mark.float_paths  # also run with numpy's newest SIMD paths off (Makefile)
+
 
 def test_table1_masses():
     """Leg and body masses follow Table 1: m_L = 23.86 kg, m_B = 34.32 kg."""

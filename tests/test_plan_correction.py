@@ -13,6 +13,8 @@ from pattern.polynomial import N_COEF, derivative_matrix
 from pattern.replication import compare_zmp
 from pattern.scenarios import PAPER_SCENARIOS
 
+pytestmark = pytest.mark.float_paths  # also run with numpy's newest SIMD paths off (Makefile)
+
 ROBOT = RobotParams()
 GAIT = GaitParams()
 SINGLE = (0.8, 0.7, 0.6)
@@ -51,7 +53,7 @@ def test_forced_plan_solves_the_forced_model_and_keeps_the_18_conditions():
 
 
 def test_zero_forcing_is_the_plain_plan():
-    """r = 0 leaves the plan exactly as the reduced model makes it."""
+    """r = 0 leaves the plan exactly as the reduced model makes it (adding +-0.0 is exact on every CPU)."""
     gains = horizon_gains(make_model("three_mass", ROBOT), SINGLE, DOUBLE)
     np.testing.assert_array_equal(gains.com @ INPUTS + gains.com_forcing @ np.zeros(N_FORCING), gains.com @ INPUTS)
 

@@ -1,6 +1,7 @@
 """envs.plan_kernels: the compiled node kernel of the multibody plan correction."""
 
 import numpy as np
+import pytest
 
 from envs.plan_kernels import compiled_corrector
 from envs.residual_gait import ResidualGaitEnv
@@ -10,6 +11,8 @@ from pattern.models import make_model
 from pattern.params import GaitParams, RobotParams
 from pattern.plan_correction import PlanCorrector
 from pattern.scenarios import PAPER_SCENARIOS
+
+pytestmark = pytest.mark.float_paths  # also run with numpy's newest SIMD paths off (Makefile)
 
 ROBOT, GAIT = RobotParams(), GaitParams()
 

@@ -5,6 +5,8 @@ import pytest
 
 from pattern.polynomial import derivative_matrix, evaluation_rows, shift_matrix
 
+pytestmark = pytest.mark.float_paths  # also run with numpy's newest SIMD paths off (Makefile)
+
 
 def test_shift_matrix_composes():
     """(S c)(tau) = c(offset + scale tau) for a random quintic."""

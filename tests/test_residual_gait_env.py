@@ -44,6 +44,7 @@ def test_registered_ids():
     assert isinstance(gym.make("envs:ResidualGait-v0").unwrapped, ResidualGaitEnv)
 
 
+@pytest.mark.float_paths
 def test_v1_is_registered_with_the_shipped_defaults_and_v0_is_unchanged():
     """ResidualGait-v1 builds the class with envs.V1_DEFAULTS (overridable); ResidualGait-v0 with the class's own
     defaults, and v0 steps exactly as a directly built default env."""
@@ -68,6 +69,7 @@ def test_v1_is_registered_with_the_shipped_defaults_and_v0_is_unchanged():
         np.testing.assert_array_equal(x, y)
 
 
+@pytest.mark.float_paths
 def test_same_seed_same_rollout_different_seed_differs():
     """Two envs with one seed roll out identically; another seed gives another random walk."""
     a = _rollout(ResidualGaitEnv(), seed=3)
@@ -79,6 +81,7 @@ def test_same_seed_same_rollout_different_seed_differs():
     assert not all(np.array_equal(x, y) for x, y in zip(a, c))
 
 
+@pytest.mark.float_paths
 def test_reset_with_seed_restores_mujoco_state():
     """reset(seed) twice gives the same MuJoCo state."""
     env = ResidualGaitEnv()
@@ -91,6 +94,7 @@ def test_reset_with_seed_restores_mujoco_state():
         np.testing.assert_array_equal(before, after)
 
 
+@pytest.mark.float_paths
 def test_pickle_round_trip():
     """A pickled env continues exactly like the original."""
     env = ResidualGaitEnv(scenario="paper-40-0.8")
@@ -102,8 +106,12 @@ def test_pickle_round_trip():
     np.testing.assert_array_equal(env.step(action)[0], clone.step(action)[0])
 
 
+@pytest.mark.float_paths
 def test_reward_is_sum_of_terms():
-    """The reward equals the sum of the reward_<name> terms in info, and a surviving step earns > 0."""
+    """The reward equals the sum of the reward_<name> terms in info, and a surviving step earns > 0.
+
+    Exact on every CPU: the kernel adds the terms in the same order as this sum.
+    """
     env = ResidualGaitEnv()
     env.reset(seed=1)
     for _ in range(50):
@@ -169,6 +177,7 @@ def test_observation_layout_matches_docstring():
     assert f"({OBS_SIZE},)" in ResidualGaitEnv.__doc__
 
 
+@pytest.mark.float_paths
 def test_observation_contents():
     """Blocks hold what they say: nominal targets, phase on the unit circle, the previous action."""
     env = ResidualGaitEnv(scenario="paper-40-0.8")
@@ -274,6 +283,7 @@ def _servo_targets(env, row, action, joints=None):
     return act, ctrl, status
 
 
+@pytest.mark.float_paths
 def test_servo_targets_are_nominal_plus_residual():
     """Joint mode: servo_nom + scale * a; task mode: servo_nom + IK(offset plan) - q_nom, as leg_ik_point gives."""
     joint = ResidualGaitEnv(scenario="paper-40-0.8", residual_scale=0.1)
@@ -282,8 +292,9 @@ def test_servo_targets_are_nominal_plus_residual():
     action = np.array([0.3, -0.2, 0.1, 0.5, -1.0, 0.0])
     act, ctrl, status = _servo_targets(joint, row, action)
     tick = joint._nominal.at(0)
-    np.testing.assert_array_equal(act, np.add(tick.servo, 0.1 * action))
-    np.testing.assert_array_equal(ctrl, tick.qd)
+    # the compiled kernel against numpy's IK: the same formulas, but not bitwise on every CPU [rad], [rad/s]
+    np.testing.assert_allclose(act, np.add(tick.servo, 0.1 * action), atol=1e-12)
+    np.testing.assert_allclose(ctrl, tick.qd, atol=1e-12)
     assert status == step_kernels.OK
 
     task = ResidualGaitEnv(scenario="paper-40-0.8", action_mode="task", task_residual_scale=0.03)
@@ -314,7 +325,7 @@ def test_task_residual_clamps_unreachable_leg():
     act, _, status = _servo_targets(env, row, action, joints)
     assert status == step_kernels.IK_CLAMPED
     servo = joints[nominal.SERVO : nominal.SERVO + 6]
-    np.testing.assert_array_equal(act[:3], servo[:3])
+    np.testing.assert_array_equal(act[:3], servo[:3])  # exact: the kernel copies the nominal target
     assert np.abs(act[3:] - servo[3:]).max() > 0.01
 
 
@@ -324,9 +335,9 @@ def test_action_filter_low_passes_the_residual():
     env.reset(seed=0)
     ones = np.ones(6)
     obs, *_ = env.step(ones)
-    np.testing.assert_allclose(obs[OBS_SLICES["previous_action"]], 0.5)
+    np.testing.assert_allclose(obs[OBS_SLICES["previous_action"]], 0.5, atol=1e-6)  # float32 observation
     obs, *_ = env.step(ones)
-    np.testing.assert_allclose(obs[OBS_SLICES["previous_action"]], 0.75)
+    np.testing.assert_allclose(obs[OBS_SLICES["previous_action"]], 0.75, atol=1e-6)
 
 
 def test_diverged_physics_ends_the_episode_and_says_why():

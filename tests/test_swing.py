@@ -5,11 +5,13 @@ import pytest
 
 from pattern.swing import swing_x, swing_z
 
+pytestmark = pytest.mark.float_paths  # also run with numpy's newest SIMD paths off (Makefile)
+
 
 def test_swing_x_boundaries():
     """x goes from start to end with zero velocity and acceleration at both ends."""
     x, xd, xdd = swing_x(np.array([0.0, 0.7]), -0.2, 0.4, 0.7)
-    np.testing.assert_allclose(x, [-0.2, 0.4])
+    np.testing.assert_allclose(x, [-0.2, 0.4], atol=1e-12)  # [m]
     np.testing.assert_allclose(xd, 0.0, atol=1e-12)
     np.testing.assert_allclose(xdd, 0.0, atol=1e-12)
 
@@ -17,7 +19,7 @@ def test_swing_x_boundaries():
 def test_swing_z_boundaries_and_peak():
     """z starts and ends at h0 at rest, and peaks at h_max at mid-swing."""
     z, zd, zdd = swing_z(np.array([0.0, 0.4, 0.8]), 0.12, 0.17, 0.8)
-    np.testing.assert_allclose(z, [0.12, 0.17, 0.12])
+    np.testing.assert_allclose(z, [0.12, 0.17, 0.12], atol=1e-12)  # [m]
     np.testing.assert_allclose(zd, 0.0, atol=1e-12)
     np.testing.assert_allclose(zdd[[0, 2]], 0.0, atol=1e-12)
     fine = np.linspace(0, 0.8, 801)
