@@ -1,7 +1,7 @@
 """Gymnasium environments. Importing this package registers ``ResidualGait-v0`` and ``ResidualGait-v1``.
 
-``gym.make("ResidualGait-v1")`` after ``import envs``, or ``gym.make("envs:ResidualGait-v1")`` without it.
-Both ids are the same class, :class:`envs.residual_gait.ResidualGaitEnv`; they differ in their defaults:
+``gym.make("ResidualGait-v1")`` after ``import envs``, or ``gym.make("residual_gait.envs:ResidualGait-v1")`` without it.
+Both ids are the same class, :class:`residual_gait.envs.residual_gait.ResidualGaitEnv`; they differ in their defaults:
 
 * ``ResidualGait-v0``: the class's own defaults (the open-loop proposed-model gait, joint residuals).
 * ``ResidualGait-v1``: :data:`V1_DEFAULTS`, the shipped v1 residual's settings
@@ -31,7 +31,7 @@ V1_DEFAULTS = {
 }
 """ResidualGait-v1's defaults, where they differ from the class's (see ``ResidualGaitEnv``'s Version History)."""
 
-_ENTRY_POINT = "envs.residual_gait:ResidualGaitEnv"
+_ENTRY_POINT = "residual_gait.envs.residual_gait:ResidualGaitEnv"
 if ENV_ID not in registry:
     register(id=ENV_ID, entry_point=_ENTRY_POINT, max_episode_steps=MAX_EPISODE_STEPS)
 if ENV_ID_V1 not in registry:

@@ -12,7 +12,7 @@ over the contact points i of both soles (the support polygon is their convex
 hull; along x, from the rearmost to the foremost loaded point); this is what ``mujoco.mj_contactForce``
 gives contact by contact (a test checks that they agree). MuJoCo fills the
 sensors in C after every step. This module holds their layout in
-``sensordata``; :func:`envs.step_kernels.measure` computes the centre of
+``sensordata``; :func:`residual_gait.envs.step_kernels.measure` computes the centre of
 pressure from them, compiled, as part of each control step.
 """
 
@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import mujoco
 
-from envs import names
+from residual_gait.envs import names
 
 MAX_CONTACTS = 4
 """Contacts per sole a sensor reports: MuJoCo's box-plane collision makes at most 4."""

@@ -1,11 +1,11 @@
 """The nominal gait at the env's control ticks, evaluated one walking step at a time.
 
 The planner replans at the start of every walking step (see
-:mod:`pattern.generator`). Right after a replan, the new step's body and ankle
+:mod:`residual_gait.pattern.generator`). Right after a replan, the new step's body and ankle
 trajectories are evaluated at all of its control ticks in one vectorised call,
 into a table with a row per tick and the columns below. Each control step then
 reads its row and maps it to joints with the planner's IK (:meth:`joints`,
-compiled with numba: the same functions as :func:`pattern.joints.joint_targets`,
+compiled with numba: the same functions as :func:`residual_gait.pattern.joints.joint_targets`,
 on one tick). Step commands can still change until the step they belong to
 starts, so the gait stays online.
 """
@@ -18,12 +18,12 @@ from typing import NamedTuple
 import numba
 import numpy as np
 
-from pattern.errors import UnreachableError
-from pattern.generator import GaitSample, WalkingPatternGenerator
-from pattern.joints import joint_targets
-from pattern.kinematics import leg_ik_rates, planar_leg_ik
-from pattern.multibody_zmp import static_com_x
-from pattern.params import RobotParams
+from residual_gait.pattern.errors import UnreachableError
+from residual_gait.pattern.generator import GaitSample, WalkingPatternGenerator
+from residual_gait.pattern.joints import joint_targets
+from residual_gait.pattern.kinematics import leg_ik_rates, planar_leg_ik
+from residual_gait.pattern.multibody_zmp import static_com_x
+from residual_gait.pattern.params import RobotParams
 
 TICK_TOLERANCE = 1e-9
 """A tick this close [s] to a step's start belongs to that step (step start times are sums of durations, so they
@@ -41,9 +41,9 @@ Q, QD, SERVO = 0, 6, 12
 N_JOINT_VALUES = 18
 
 leg_ik = numba.njit(planar_leg_ik)
-"""pattern.kinematics.planar_leg_ik, compiled."""
+"""residual_gait.pattern.kinematics.planar_leg_ik, compiled."""
 leg_ik_rates_compiled = numba.njit(leg_ik_rates)
-"""pattern.kinematics.leg_ik_rates, compiled."""
+"""residual_gait.pattern.kinematics.leg_ik_rates, compiled."""
 
 
 @numba.njit

@@ -1,6 +1,7 @@
 """The observation's layout: named blocks of ``ResidualGaitEnv``'s 55-float observation, in order.
 
-The env's class docstring documents each block; :func:`envs.step_kernels.measure` writes them at the start indices
+The env's class docstring documents each block; :func:`residual_gait.envs.step_kernels.measure` writes them at the
+start indices
 below.
 """
 

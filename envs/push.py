@@ -23,7 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pattern.errors import InvalidParameterError, require_range
+from residual_gait.pattern.errors import InvalidParameterError, require_range
 
 MAX_IMPULSE = 500.0
 """Largest accepted push size [N s] (6 m/s for the 82 kg robot)."""

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pattern.params import StepCommand
+from residual_gait.pattern.params import StepCommand
 
 N_STEPS = 10
 DOUBLE_SUPPORT = 0.1

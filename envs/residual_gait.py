@@ -10,26 +10,32 @@ import mujoco
 import numpy as np
 from gymnasium import spaces
 
-from envs import names, step_kernels
-from envs import stabilizer as stab
-from envs.contact import MAX_CONTACTS, ContactSensorLayout
-from envs.mjcf import ActuatorGains, load_model
-from envs.nominal import N_JOINT_VALUES, STEP, NominalTick, NominalTrajectory
-from envs.observation import OBS_LAYOUT, OBS_SIZE, OBS_SLICES
-from envs.plan_kernels import compiled_corrector
-from envs.push import DEFAULT_DURATION as DEFAULT_PUSH_DURATION
-from envs.push import NO_PUSH_TIME, Push, PushSchedule
-from envs.random_walk import MAX_REDRAWS, WALKS, sample_walk
-from envs.stabilizer import N_STATE as N_STABILIZER_STATE
-from envs.stabilizer import STABILIZERS, StabilizerGains, committed_gains, stabilizer_params
-from envs.step_kernels import OUT_COMMANDED_SPEED, OUT_DOUBLE_SUPPORT, OUT_PHASE, OUT_STEP, OUT_SUPPORT_PROGRESS
-from pattern.errors import InvalidParameterError, require_range
-from pattern.generator import STARTS, WalkingPatternGenerator
-from pattern.joints import joint_targets
-from pattern.models import MODEL_NAMES, make_model
-from pattern.params import GaitParams, RobotParams, StepCommand
-from pattern.plan_correction import CORRECTIONS
-from pattern.scenarios import SCENARIOS
+from residual_gait.envs import names, step_kernels
+from residual_gait.envs import stabilizer as stab
+from residual_gait.envs.contact import MAX_CONTACTS, ContactSensorLayout
+from residual_gait.envs.mjcf import ActuatorGains, load_model
+from residual_gait.envs.nominal import N_JOINT_VALUES, STEP, NominalTick, NominalTrajectory
+from residual_gait.envs.observation import OBS_LAYOUT, OBS_SIZE, OBS_SLICES
+from residual_gait.envs.plan_kernels import compiled_corrector
+from residual_gait.envs.push import DEFAULT_DURATION as DEFAULT_PUSH_DURATION
+from residual_gait.envs.push import NO_PUSH_TIME, Push, PushSchedule
+from residual_gait.envs.random_walk import MAX_REDRAWS, WALKS, sample_walk
+from residual_gait.envs.stabilizer import N_STATE as N_STABILIZER_STATE
+from residual_gait.envs.stabilizer import STABILIZERS, StabilizerGains, committed_gains, stabilizer_params
+from residual_gait.envs.step_kernels import (
+    OUT_COMMANDED_SPEED,
+    OUT_DOUBLE_SUPPORT,
+    OUT_PHASE,
+    OUT_STEP,
+    OUT_SUPPORT_PROGRESS,
+)
+from residual_gait.pattern.errors import InvalidParameterError, require_range
+from residual_gait.pattern.generator import STARTS, WalkingPatternGenerator
+from residual_gait.pattern.joints import joint_targets
+from residual_gait.pattern.models import MODEL_NAMES, make_model
+from residual_gait.pattern.params import GaitParams, RobotParams, StepCommand
+from residual_gait.pattern.plan_correction import CORRECTIONS
+from residual_gait.pattern.scenarios import SCENARIOS
 
 __all__ = ["OBS_LAYOUT", "OBS_SIZE", "OBS_SLICES", "REWARD_TERMS", "TERMINATION_REASONS", "ResidualGaitEnv"]
 
@@ -171,10 +177,12 @@ class ResidualGaitEnv(gym.Env):
     | argument | default | meaning |
     |---|---|---|
     | model | "proposed" | CoM model of the planner: "one_mass", "three_mass", "proposed" |
-    | scenario | "random" | "random", "random-envelope" (``envs.random_walk``), a scenario name, or steps |
+    | scenario | "random" | "random", "random-envelope" (``residual_gait.envs.random_walk``), a scenario name, or
+    steps |
     | plan_correction | "none" | "none", or "multibody": each replan corrected by its multibody ZMP (see below) |
-    | stabilizer | "none" | "none", or "kajita": the ZMP stabilizer of ``envs.stabilizer`` (see below) |
-    | stabilizer_gains | None | overrides of the committed gains by name (``envs.stabilizer.StabilizerGains``) |
+    | stabilizer | "none" | "none", or "kajita": the ZMP stabilizer of ``residual_gait.envs.stabilizer`` (see below) |
+    | stabilizer_gains | None | overrides of the committed gains by name
+    (``residual_gait.envs.stabilizer.StabilizerGains``) |
     | start | "walking" | "walking" or "rest" |
     | rest_duration | 0.5 | standing time before a rest start [s] |
     | action_mode | "joint" | "joint" or "task" (see Action Space) |
@@ -203,14 +211,14 @@ class ResidualGaitEnv(gym.Env):
     ``push_duration`` and sized so that it delivers the impulse; positive is forward. Random pushes start with
     ``push_probability`` per control step while none acts, forward or backward with equal odds, sized uniformly in
     ``push_impulse``; ``reset(options={"pushes": [(time [s], impulse [N s]), ...]})`` schedules pushes for one
-    episode (``envs.push``). The push is not in the observation (a robot does not see it coming); it is in
+    episode (``residual_gait.envs.push``). The push is not in the observation (a robot does not see it coming); it is in
     ``info``. With no push the rollout is bitwise that of an env without the push keywords.
 
     ## Model-based comparators
     ``plan_correction="multibody"`` plans every step with the reduced model's
-    error removed by the plan's own multibody ZMP (``pattern.plan_correction``).
+    error removed by the plan's own multibody ZMP (``residual_gait.pattern.plan_correction``).
     ``stabilizer="kajita"`` runs a ZMP stabilizer on the measured contact
-    forces between the plan and the servos (``envs.stabilizer``): the residual
+    forces between the plan and the servos (``residual_gait.envs.stabilizer``): the residual
     acts on top of the stabilized targets. Its gains default to the committed
     ones tuned for the chosen ``plan_correction``
     (``envs/assets/stabilizer_kajita.yaml``). With the stabilizer on, ``info``
@@ -223,7 +231,8 @@ class ResidualGaitEnv(gym.Env):
     * v0: initial release. Later additions keep v0's behaviour at their defaults: the ``plan_correction``,
       ``stabilizer`` and ``stabilizer_gains`` keywords, the model's whole-body CoM sensors (no change to the
       dynamics), the ``push_*`` keywords, steps up to 1 m where the legs reach them, and the legs' colours.
-    * v1: the same class registered with the defaults of the shipped v1 residual (``envs.V1_DEFAULTS``): the
+    * v1: the same class registered with the defaults of the shipped v1 residual (``residual_gait.envs.V1_DEFAULTS``):
+    the
       multibody-corrected plan (``plan_correction="multibody"``) with the ZMP stabilizer (``stabilizer="kajita"``),
       task-space residuals of 3 cm with a 0.7 low-pass, and a 6 cm ZMP kernel with weight 2 (alive 1, smoothness
       0.2, tracking 0.3 with a 0.1 m body kernel). The table above lists the class's (v0) defaults.
@@ -309,7 +318,8 @@ class ResidualGaitEnv(gym.Env):
         self._corrector = compiled_corrector(self.robot, self.gait) if plan_correction == "multibody" else None
         self.stabilizer = stabilizer
         self.stabilizer_gains = gains_used
-        # The stabilizer's reference CoM is the one the plan is consistent with (envs.nominal.NominalTrajectory).
+        # The stabilizer's reference CoM is the one the plan is consistent with
+        # (residual_gait.envs.nominal.NominalTrajectory).
         self._com_reference = "none" if stabilizer == "none" else "multibody" if self._corrector else "model"
         self.start = start
         self.rest_duration = float(rest_duration) if start == "rest" else 0.0
@@ -492,7 +502,7 @@ class ResidualGaitEnv(gym.Env):
         self._addresses = addresses
 
     def _kernel_params(self) -> np.ndarray:
-        """The env's constants in the layout of ``envs.step_kernels``."""
+        """The env's constants in the layout of ``residual_gait.envs.step_kernels``."""
         k = step_kernels
         params = np.zeros(k.N_PARAMS)
         w, s = self.weights, self.sigmas
@@ -522,7 +532,8 @@ class ResidualGaitEnv(gym.Env):
 
     # ----------------------------------------------------------------- reset
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> tuple[np.ndarray, dict]:
-        """Start a new walk. ``options={"pushes": [(time [s], impulse [N s]), ...]}`` schedules pushes (``envs.push``).
+        """Start a new walk. ``options={"pushes": [(time [s], impulse [N s]), ...]}`` schedules pushes
+        (``residual_gait.envs.push``).
 
         Raises:
             ValueError: an unknown option, or a scheduled push out of range.
@@ -617,7 +628,8 @@ class ResidualGaitEnv(gym.Env):
         return self._obs.copy(), out[step_kernels.REWARD], terminated, walk_complete and not terminated, info
 
     def _apply_push(self) -> None:
-        """Set the torso's external force for this control step (``envs.push``); untouched when none acts."""
+        """Set the torso's external force for this control step (``residual_gait.envs.push``); untouched when none
+        acts."""
         previous, push = self._push, self._pushes.at(self._tick, self.np_random)
         if push is not previous:
             self.data.xfrc_applied[self._torso, 0] = push.force if push is not None else 0.0
@@ -626,7 +638,8 @@ class ResidualGaitEnv(gym.Env):
     def _measure(self, failed: bool) -> list[float]:
         """Nominal joints, contact, ZMP, reward terms and observation of the current MuJoCo state at the current row.
 
-        Fills ``self._joints``, ``self._obs`` and ``self._out`` (``envs.step_kernels.measure``) and returns
+        Fills ``self._joints``, ``self._obs`` and ``self._out`` (``residual_gait.envs.step_kernels.measure``) and
+        returns
         ``self._out`` as floats.
         """
         assert self._generator is not None

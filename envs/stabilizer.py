@@ -1,18 +1,18 @@
 """A ZMP stabilizer on the measured contact forces, after Kajita et al. (IROS 2010), compiled with numba.
 
 Position-controlled humanoids track their ZMP with a stabilizer between the
-pattern generator and the joint servos (``../shared/paper/STABILIZERS.md``).
+pattern generator and the joint servos (docs/method.md, "Model-based fixes").
 This one follows the structure of hrpsys-base's ``Stabilizer`` (Kajita 2010)
 with Caron's DCM form of the CoM feedback. Each control step, after the
 physics, :func:`update` reads the whole-body CoM and each sole's contact
 force and centre of pressure, and updates the corrections that
-:func:`envs.step_kernels.command_servos` adds to the plan's servo targets:
+:func:`residual_gait.envs.step_kernels.command_servos` adds to the plan's servo targets:
 an ankle-pitch offset per foot, a hip offset and a relative foot height (the
 residual acts on top of the stabilized targets):
 
 1. **DCM feedback.** With the DCM ``xi = c + c_dot / omega`` of the measured
    whole-body CoM ``c`` and ``xi_ref`` of the plan's reference CoM (see
-   below, :mod:`envs.nominal`), the ZMP command is
+   below, :mod:`residual_gait.envs.nominal`), the ZMP command is
    ``zmp_cmd = zmp_desired + (1 + k_dcm / omega) (xi - xi_ref)``,
    ``omega = sqrt(B / A)`` of the planner's model.
 2. **Distribution.** In single support the stance foot carries the whole
@@ -39,7 +39,7 @@ residual acts on top of the stabilized targets):
 
 The corrections are clipped to ``max_ankle_correction`` [rad],
 ``max_body_correction`` and ``max_height_correction`` [m]. The reference CoM
-is the one the plan is consistent with (:class:`envs.nominal.NominalTrajectory`):
+is the one the plan is consistent with (:class:`residual_gait.envs.nominal.NominalTrajectory`):
 the reduced model's CoM on the plain plan, the nominal pose's whole-body CoM on
 a multibody-corrected plan. Gains and their units: :class:`StabilizerGains`.
 The tuned values are in ``envs/assets/stabilizer_kajita.yaml``, one set per
@@ -58,9 +58,9 @@ import numba
 import numpy as np
 import yaml
 
-from envs import nominal as nom
-from envs.contact import FIELDS, MAX_CONTACTS, NORMAL, POS_X
-from pattern.errors import InvalidParameterError, require_range
+from residual_gait.envs import nominal as nom
+from residual_gait.envs.contact import FIELDS, MAX_CONTACTS, NORMAL, POS_X
+from residual_gait.pattern.errors import InvalidParameterError, require_range
 
 STABILIZERS = ("none", "kajita")
 """Accepted ``stabilizer`` names."""
@@ -207,7 +207,7 @@ def update(sensordata: np.ndarray, soles: int, ankle_x: tuple[float, float], com
         sensordata, soles: MuJoCo's sensordata and the right sole's contact sensor address.
         ankle_x: the actual right and left ankle x [m].
         com, com_velocity: the measured whole-body CoM x [m] and its velocity [m/s].
-        row: the tick's nominal row (:mod:`envs.nominal`; its COM_X, COM_XD give the reference CoM).
+        row: the tick's nominal row (:mod:`residual_gait.envs.nominal`; its COM_X, COM_XD give the reference CoM).
         zmp_desired: the plan's ZMP on the actual feet [m].
         zmp_measured: the measured ZMP [m] (NaN without contact: no CoM admittance then).
         params, state: the arrays laid out above.

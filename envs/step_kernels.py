@@ -6,14 +6,14 @@
   joint residual (directly, or through the planner's IK in task mode) and
   writes the servo targets into MuJoCo's ``act`` and ``ctrl``;
 * :func:`measure`: maps the tick's nominal row to joints
-  (:func:`envs.nominal.tick_joints`), reads the contact sensors (measured
+  (:func:`residual_gait.envs.nominal.tick_joints`), reads the contact sensors (measured
   ZMP), maps the planned ZMP onto the actual feet, computes the reward terms
   and the fall checks, and writes the observation.
 
 The formulas are the ones the env's class docstring documents; each block
 below names the part it implements. Everything is plain loops over small
 float64 arrays, the arrays are laid out by the index constants of this module
-and of :mod:`envs.nominal`, and nothing allocates. Compiled, the two calls
+and of :mod:`residual_gait.envs.nominal`, and nothing allocates. Compiled, the two calls
 take about 2.5 us per step next to 80-90 us of physics (``resgait bench``:
 ``breakdown_action_servos_us`` and ``breakdown_measure_us``).
 
@@ -29,11 +29,11 @@ import math
 import numba
 import numpy as np
 
-from envs import nominal as nom
-from envs import observation as ob
-from envs import stabilizer as stab
-from envs.contact import FIELDS, LOADED, MAX_CONTACTS, NORMAL, POS_X
-from envs.nominal import leg_ik, tick_joints
+from residual_gait.envs import nominal as nom
+from residual_gait.envs import observation as ob
+from residual_gait.envs import stabilizer as stab
+from residual_gait.envs.contact import FIELDS, LOADED, MAX_CONTACTS, NORMAL, POS_X
+from residual_gait.envs.nominal import leg_ik, tick_joints
 
 # ---------------------------------------------------------------- parameters
 # params: one float64 array of the env's constants, set at construction.
@@ -85,12 +85,13 @@ def any_nonzero(values: np.ndarray) -> bool:
 def command_servos(action: np.ndarray, row: np.ndarray, joints: np.ndarray, params: np.ndarray, state: np.ndarray,
                    stabilizer: np.ndarray, act: np.ndarray, ctrl: np.ndarray) -> int:  # fmt: skip
     """Servo targets ``act = servo_nom + stabilizer + residual`` and ``ctrl = qd_nom`` for ``action`` (6,) at
-    nominal ``row`` with nominal ``joints`` (:func:`envs.nominal.tick_joints`).
+    nominal ``row`` with nominal ``joints`` (:func:`residual_gait.envs.nominal.tick_joints`).
 
     Clips the action to [-1, 1] into ``state[ACTION:]``, low-passes it into ``state[APPLIED:]`` and maps the
     applied action to the joint residual (joint mode: ``scale * a`` [rad]; task mode: hip and ankle offsets of
     ``scale * a`` [m] through IK, a leg out of reach keeping its nominal target). The stabilizer's corrections
-    (``stabilizer``: the state of :mod:`envs.stabilizer`, all 0 when it is off) add hip and ankle height offsets,
+    (``stabilizer``: the state of :mod:`residual_gait.envs.stabilizer`, all 0 when it is off) add hip and ankle height
+    offsets,
     through the same IK, and an ankle-pitch offset. Returns a return code.
 
     The actuators are MuJoCo ``intvelocity`` servos: the activation ``act`` is the position target and the control
@@ -145,15 +146,17 @@ def measure(qpos: np.ndarray, qvel: np.ndarray, sensordata: np.ndarray, row: np.
     Args:
         qpos, qvel, sensordata: MuJoCo's arrays.
         row: the nominal row of this tick.
-        joints: (18,) written: the nominal joints of ``row`` (:func:`envs.nominal.tick_joints`), which the next
+        joints: (18,) written: the nominal joints of ``row`` (:func:`residual_gait.envs.nominal.tick_joints`), which
+        the next
             :func:`command_servos` uses.
         upcoming_length, upcoming_single, upcoming_double: the next step's command [m], [s], [s].
         params, addresses, state: the arrays laid out above.
         failed: the physics diverged: no contact is read, the reward terms are 0, the state's actions are kept
             and non-finite observation entries become 0.
-        stabilizer_params, stabilizer: the stabilizer's arrays (:mod:`envs.stabilizer`); its state is updated from
+        stabilizer_params, stabilizer: the stabilizer's arrays (:mod:`residual_gait.envs.stabilizer`); its state is
+        updated from
             this step's contact forces for the next :func:`command_servos` (not when ``failed``).
-        obs: (55,) float32 observation, written in :mod:`envs.observation`'s layout.
+        obs: (55,) float32 observation, written in :mod:`residual_gait.envs.observation`'s layout.
         out: (N_OUT,) results.
 
     Returns a return code.
@@ -207,7 +210,8 @@ def measure(qpos: np.ndarray, qvel: np.ndarray, sensordata: np.ndarray, row: np.
 @numba.njit
 def contact_reading(sensordata: np.ndarray, addresses: np.ndarray) -> tuple[bool, float, float, float, float, float,
                                                                              bool]:  # fmt: skip
-    """The soles' contact sensors (:mod:`envs.contact`): (all contacts reported, measured ZMP x [m], right and left
+    """The soles' contact sensors (:mod:`residual_gait.envs.contact`): (all contacts reported, measured ZMP x [m],
+    right and left
     normal force [N], x extent of the loaded contact points [m], another body touches the floor).
 
     The measured ZMP is the centre of pressure sum f_n x / sum f_n of all sole contacts, NaN without contact; the

@@ -3,18 +3,18 @@
 Eslami, Yousefi-Koma and Khadiv (2016): one-mass, three-mass and proposed
 (three-mass plus leg inertia) inverted-pendulum models, planned over a
 receding horizon of three steps, optionally corrected by the plan's own
-multibody ZMP (:mod:`pattern.plan_correction`). See ``../shared/paper/METHOD.md`` for the
-readings chosen where the paper is ambiguous; each is repeated in the module
-that implements it.
+multibody ZMP (:mod:`residual_gait.pattern.plan_correction`). The docs page
+``docs/method.md`` gives the readings chosen where the paper is ambiguous; each
+is repeated in the module that implements it.
 """
 
-from pattern.errors import InvalidParameterError, UnreachableError
-from pattern.generator import LEFT, RIGHT, GaitSample, WalkingPatternGenerator
-from pattern.joints import joint_targets
-from pattern.models import MODEL_NAMES, CoMModel, make_model
-from pattern.params import GRAVITY, GaitParams, RobotParams, StepCommand
-from pattern.plan_correction import CORRECTIONS, PlanCorrector
-from pattern.scenarios import FAST_SCENARIOS, PAPER_SCENARIOS, SCENARIOS, Scenario, get_scenario
+from .errors import InvalidParameterError, UnreachableError
+from .generator import LEFT, RIGHT, GaitSample, WalkingPatternGenerator
+from .joints import joint_targets
+from .models import MODEL_NAMES, CoMModel, make_model
+from .params import GRAVITY, GaitParams, RobotParams, StepCommand
+from .plan_correction import CORRECTIONS, PlanCorrector
+from .scenarios import FAST_SCENARIOS, PAPER_SCENARIOS, SCENARIOS, Scenario, get_scenario
 
 __all__ = [
     "CORRECTIONS",

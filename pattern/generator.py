@@ -7,7 +7,7 @@ that follows the feet are at f_k (rear) and f_(k+1) (front). Stance feet
 alternate: step 0 stands on the right foot.
 
 Receding horizon. At the start of every SS the generator solves the 7-interval
-problem of :mod:`pattern.horizon` for steps k, k+1, k+2 from the CoM state the
+problem of :mod:`residual_gait.pattern.horizon` for steps k, k+1, k+2 from the CoM state the
 previous plan reached, keeps the first step (SS and DS) and moves on. A
 command for step k can be changed, or appended, at any time before step k
 starts; beyond the last command the horizon assumes that the last command
@@ -22,7 +22,7 @@ Starts.
   stands for ``rest_duration`` and then takes the commanded steps.
 
 Plan correction. With ``plan_correction="multibody"`` every replan is
-corrected by its own multibody ZMP (:mod:`pattern.plan_correction`): the
+corrected by its own multibody ZMP (:mod:`residual_gait.pattern.plan_correction`): the
 committed step is then the corrected one, and the next replan starts from its
 end state.
 """
@@ -35,12 +35,12 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
-from pattern.errors import InvalidParameterError, require_range
-from pattern.horizon import N_INPUTS, HorizonGains, com_state, horizon_gains
-from pattern.models import CoMModel, make_model
-from pattern.params import GaitParams, RobotParams, StepCommand
-from pattern.plan_correction import CORRECTIONS, PlanCorrector
-from pattern.swing import swing_profiles, swing_states
+from .errors import InvalidParameterError, require_range
+from .horizon import N_INPUTS, HorizonGains, com_state, horizon_gains
+from .models import CoMModel, make_model
+from .params import GaitParams, RobotParams, StepCommand
+from .plan_correction import CORRECTIONS, PlanCorrector
+from .swing import swing_profiles, swing_states
 
 STARTS = ("walking", "rest")
 PERIODIC_CORRECTED_STEPS = 5
@@ -66,7 +66,7 @@ class StepPlan:
         time_constant: T [1/s].
         end_state: CoM x [m], xdot [m/s] and planned ZMP [m] at the step's end.
         correction_rms: with a plan correction, the horizon's multibody ZMP error at the correction's nodes [m],
-            before and after each pass (:class:`pattern.plan_correction.Correction`); empty without.
+            before and after each pass (:class:`residual_gait.pattern.plan_correction.Correction`); empty without.
     """
 
     index: int
@@ -139,7 +139,8 @@ class WalkingPatternGenerator:
             ``start="walking"`` [m], in [0, 0.6]; defaults to the first command's.
         rest_duration: standing time before the first step for ``start="rest"`` [s], >= 0.
         plan_correction: ``"none"`` (the reduced model's plan), ``"multibody"`` (corrected by its multibody ZMP,
-            :mod:`pattern.plan_correction`), or a :class:`~pattern.plan_correction.PlanCorrector`.
+            :mod:`residual_gait.pattern.plan_correction`), or a
+            :class:`~residual_gait.pattern.plan_correction.PlanCorrector`.
 
     Raises:
         ValueError: an argument is out of range; the message names it.

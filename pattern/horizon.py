@@ -31,7 +31,7 @@ Forcing. The same solve also gives the plan's response to an extra term
 ``zmp = B x - A xddot + q(feet) + r_j(tau)``, with each ``r_j`` a polynomial
 of degree 5 in the interval's local time. The plan stays linear:
 ``com[j] @ s + com_forcing[j] @ r`` with ``r`` the 7 x 6 coefficients
-flattened (:data:`N_FORCING`). :mod:`pattern.plan_correction` uses it to put
+flattened (:data:`N_FORCING`). :mod:`residual_gait.pattern.plan_correction` uses it to put
 the multibody ZMP error into the plan; with ``r = 0`` the plan is the
 reduced model's.
 """
@@ -43,9 +43,9 @@ from functools import lru_cache
 
 import numpy as np
 
-from pattern.models import CoMModel
-from pattern.polynomial import N_COEF, derivative_matrix, evaluation_rows, shift_matrix
-from pattern.swing import MIN_JERK
+from .models import CoMModel
+from .polynomial import N_COEF, derivative_matrix, evaluation_rows, shift_matrix
+from .swing import MIN_JERK
 
 N_INTERVALS = 7
 N_UNKNOWNS = 18

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from pattern.generator import GaitSample
-from pattern.kinematics import leg_ik_offsets, leg_ik_rates
-from pattern.params import RobotParams
+from .generator import GaitSample
+from .kinematics import leg_ik_offsets, leg_ik_rates
+from .params import RobotParams
 
 
 def joint_targets(sample: GaitSample, robot: RobotParams) -> tuple[np.ndarray, np.ndarray]:

@@ -1,6 +1,6 @@
 """Planar leg kinematics (paper eqs. 1-10): hip and ankle positions <-> joint angles.
 
-Convention (see :mod:`pattern.params`): angles are rotations about +y, so a
+Convention (see :mod:`residual_gait.pattern.params`): angles are rotations about +y, so a
 positive pitch tilts a link's upper end forward and moves its lower end back.
 For one leg with the torso upright:
 
@@ -26,9 +26,9 @@ from typing import Any
 
 import numpy as np
 
-from pattern.arrays import stack_last
-from pattern.errors import UnreachableError
-from pattern.params import RobotParams
+from .arrays import stack_last
+from .errors import UnreachableError
+from .params import RobotParams
 
 KNEE_MIN = np.radians(1.0)
 """Smallest knee flexion IK accepts [rad]; a straighter knee counts as unreachable."""
@@ -99,7 +99,7 @@ def planar_leg_ik(dx: float, dz: float, thigh: float, shank: float) -> tuple[flo
         thigh, shank: link lengths [m].
 
     Only ``math`` on floats and no exceptions, so that numba compiles this same function for the env's
-    per-step task-space residual (:mod:`envs.step_kernels`).
+    per-step task-space residual (:mod:`residual_gait.envs.step_kernels`).
     """
     cos_knee = (dx * dx + dz * dz - thigh**2 - shank**2) / (2 * thigh * shank)
     if not abs(cos_knee) <= _COS_KNEE_MIN:  # also catches NaN
@@ -145,7 +145,7 @@ def leg_ik_rates(
     (rel_x, rel_z) [m/s] and the thigh and shank lengths l1, l2 [m]: (hip, knee, ankle) rates [rad/s].
 
     Arrays or floats alike; numba compiles this same function for the env's per-tick nominal joints
-    (:mod:`envs.step_kernels`).
+    (:mod:`residual_gait.envs.step_kernels`).
     """
     thigh = hip
     shank = hip + knee

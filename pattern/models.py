@@ -28,8 +28,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pattern.errors import InvalidParameterError
-from pattern.params import GRAVITY, RobotParams
+from .errors import InvalidParameterError
+from .params import GRAVITY, RobotParams
 
 MODEL_NAMES = ("one_mass", "three_mass", "proposed")
 """The accepted model names, in the paper's order."""

@@ -1,7 +1,7 @@
-"""ZMP of the full rigid-body model (METHOD.md section 6): the paper's "actual ZMP".
+"""ZMP of the full rigid-body model (Eslami et al. 2016; docs/method.md, "The multibody ZMP"): the paper's "actual ZMP".
 
 For links i with mass m_i, CoM (x_i, z_i), pitch theta_i and pitch inertia I_i
-about their CoM, with pitch about +y (see :mod:`pattern.params`):
+about their CoM, with pitch about +y (see :mod:`residual_gait.pattern.params`):
 
     x_zmp = [sum m_i (zddot_i + g) x_i - sum m_i xddot_i z_i - sum I_i thetaddot_i]
             / sum m_i (zddot_i + g)
@@ -16,8 +16,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from pattern.kinematics import leg_fk
-from pattern.params import GRAVITY, RobotParams
+from .kinematics import leg_fk
+from .params import GRAVITY, RobotParams
 
 
 def link_states(

@@ -18,7 +18,7 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
-from pattern.errors import require_range
+from .errors import require_range
 
 GRAVITY = 9.81
 """Gravitational acceleration [m/s^2]."""
@@ -57,7 +57,7 @@ class RobotParams:
         torso_inertia: pitch inertia about the body CoM [kg m^2] (choice: box
             0.25 m deep, 0.55 m tall).
         leg_pendulum_length: L of the proposed model, hip to leg mass [m].
-            ``None`` means our reading L = z_B - c_z (METHOD.md section 5).
+            ``None`` means our reading L = z_B - c_z (docs/method.md, "Three reduced models").
     """
 
     thigh_length: float = 0.36

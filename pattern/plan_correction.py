@@ -1,4 +1,4 @@
-"""Plans corrected by their own multibody ZMP: the feed-forward fix of the reduced models' error (METHOD.md §8).
+"""Plans corrected by their own multibody ZMP: the feed-forward fix of the reduced models' error (docs/method.md, "The error no model removes").
 
 The reduced models leave an error ``e(t) = ZMP_multibody(plan) - ZMP_designed``
 (the swing leg's vertical acceleration, the bent-knee legs' CoM). Kajita et
@@ -8,7 +8,7 @@ module does the same inside the receding horizon, in closed form.
 
 Correction. Each replan adds the error to the model as a forcing: in each of
 the horizon's 7 intervals the model's ZMP gets a polynomial ``r_j(tau)``
-(degree 5, :mod:`pattern.horizon`), so the planner solves
+(degree 5, :mod:`residual_gait.pattern.horizon`), so the planner solves
 ``B x - A xddot + q(feet) + r = zmp_designed`` under its own 18 conditions.
 The body correction ``dx`` therefore solves ``B dx - A d2x = -dr``: the
 model's LIPM with the error as its input (for the one-mass model
@@ -25,12 +25,12 @@ interval by interval, to ``r``. It stops after ``iterations`` passes, or as
 soon as a pass does not lower the RMS error at the nodes (that pass is undone).
 
 Readings chosen: the multibody model is the planner's own
-:class:`~pattern.params.RobotParams` (the numbers that also generate the
+:class:`~residual_gait.pattern.params.RobotParams` (the numbers that also generate the
 MuJoCo model); the designed ZMP of the first single support, which the
 horizon leaves free, is the one the corrected plan solves for.
 
 :func:`node_errors` and :func:`correction_passes` are plain loops over floats,
-so numba compiles these same functions for the env (``envs.plan_kernels``);
+so numba compiles these same functions for the env (``residual_gait.envs.plan_kernels``);
 here they run as Python.
 """
 
@@ -43,12 +43,12 @@ from functools import lru_cache
 
 import numpy as np
 
-from pattern.errors import InvalidParameterError, UnreachableError, require_range
-from pattern.horizon import N_FORCING, N_INTERVALS, HorizonGains
-from pattern.kinematics import planar_leg_ik
-from pattern.params import GRAVITY, GaitParams, RobotParams
-from pattern.polynomial import N_COEF, evaluation_rows
-from pattern.swing import swing_profiles
+from .errors import InvalidParameterError, UnreachableError, require_range
+from .horizon import N_FORCING, N_INTERVALS, HorizonGains
+from .kinematics import planar_leg_ik
+from .params import GRAVITY, GaitParams, RobotParams
+from .polynomial import N_COEF, evaluation_rows
+from .swing import swing_profiles
 
 CORRECTIONS = ("none", "multibody")
 """Accepted ``plan_correction`` names: the reduced model's plan, or that plan corrected by its multibody ZMP."""
@@ -100,7 +100,8 @@ class Nodes:
         interval: (n,) interval index of each node.
         tau: (n,) local time in the interval [s].
         basis: (n, 3, 8) rows giving body x, xdot, xddot from an interval's ``[V, W, p0..p5]``.
-        swing: (n, 6) the other foot's blend and lift with their time derivatives (``pattern.swing.swing_profiles``);
+        swing: (n, 6) the other foot's blend and lift with their time derivatives
+        (``residual_gait.pattern.swing.swing_profiles``);
             in double support the foot is down (blend 1, lift 0).
         feet: (n, 3) footprint indices of the stance foot and of the other foot's lift-off and touchdown.
         fit: (42, n) the least-squares degree-5 fit of node values, interval by interval, as forcing ``r``.
@@ -156,7 +157,7 @@ def node_errors(interval: np.ndarray, tau: np.ndarray, basis: np.ndarray, swing:
         footprints: (5,) ankle x of f_prev, f_stance, f_next, f_next2, f_next3 [m].
         robot: :func:`robot_vector`.
         out: (n,) written.
-        ik: :func:`pattern.kinematics.planar_leg_ik`, or its compiled version.
+        ik: :func:`residual_gait.pattern.kinematics.planar_leg_ik`, or its compiled version.
 
     The body is upright at constant height and the feet are flat, so only the thigh and shank pitch. With
     ``d`` the ankle relative to the hip and ``d = l1 u(phi_t) + l2 u(phi_s)``, ``u = (-sin, -cos)``, the link
@@ -189,7 +190,7 @@ def node_errors(interval: np.ndarray, tau: np.ndarray, basis: np.ndarray, swing:
             shank = hip + knee
             ut_x, ut_z, us_x, us_z = -math.sin(hip), -math.cos(hip), -math.sin(shank), -math.cos(shank)
             # d' = J (w_t, w_s) with J's columns l1 u'(phi_t), l2 u'(phi_s) and u' = (-cos, sin) = (u_z, -u_x): the
-            # rates of pattern.kinematics.leg_ik_rates, from the sines and cosines already at hand.
+            # rates of residual_gait.pattern.kinematics.leg_ik_rates, from the sines and cosines already at hand.
             det = l1 * l2 * (ut_x * us_z - ut_z * us_x)
             rel_xd = axd - xd
             w_t = l2 * (-us_x * rel_xd - us_z * azd) / det
@@ -236,12 +237,13 @@ def correction_passes(interval: np.ndarray, tau: np.ndarray, basis: np.ndarray, 
         iterations: at most this many passes.
         forcing: (42,) written: the kept forcing.
         history: written: the RMS node error [m] before and after each kept pass.
-        ik, errors: :func:`pattern.kinematics.planar_leg_ik` and :func:`node_errors`, or compiled versions.
+        ik, errors: :func:`residual_gait.pattern.kinematics.planar_leg_ik` and :func:`node_errors`, or compiled
+        versions.
 
     Returns:
         The number of kept passes, or -1 if a plan puts an ankle out of reach.
 
-    Plain loops, so that numba compiles this same function for the env (``envs.plan_kernels``).
+    Plain loops, so that numba compiles this same function for the env (``residual_gait.envs.plan_kernels``).
     """
     n, m = tau.shape[0], forcing.shape[0]
     error, trial_error, trial = np.empty(n), np.empty(n), np.empty(m)
@@ -294,7 +296,7 @@ class Correction:
     """The forcing that corrects one horizon, and how the error fell.
 
     Attributes:
-        forcing: (42,) the vector ``r`` of :mod:`pattern.horizon` [m].
+        forcing: (42,) the vector ``r`` of :mod:`residual_gait.pattern.horizon` [m].
         rms_history: RMS error at the nodes [m] of the plain plan, then after each kept pass.
     """
 
@@ -352,7 +354,7 @@ class PlanCorrector:
 
         Args:
             gains: the horizon's gains.
-            inputs: (8,) the input vector ``s`` of :mod:`pattern.horizon`.
+            inputs: (8,) the input vector ``s`` of :mod:`residual_gait.pattern.horizon`.
 
         Raises:
             UnreachableError: a plan on the way puts an ankle out of the leg's reach.

@@ -11,12 +11,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pattern.generator import WalkingPatternGenerator
-from pattern.joints import joint_targets
-from pattern.multibody_zmp import multibody_zmp
-from pattern.params import GaitParams, RobotParams
-from pattern.plan_correction import PlanCorrector
-from pattern.scenarios import Scenario
+from .generator import WalkingPatternGenerator
+from .joints import joint_targets
+from .multibody_zmp import multibody_zmp
+from .params import GaitParams, RobotParams
+from .plan_correction import PlanCorrector
+from .scenarios import Scenario
 
 SAMPLE_PERIOD = 1e-3
 """Time step of the evaluation grid [s]."""

@@ -1,4 +1,4 @@
-"""The paper's four walking scenarios (METHOD.md section 7), by name.
+"""The paper's four walking scenarios (Eslami et al. 2016, section 4; docs/replication.md), by name.
 
 Each walk starts already walking (``start="walking"``) with 20 cm steps and
 the scenario's timing, then runs four steps:
@@ -18,8 +18,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from pattern.errors import InvalidParameterError
-from pattern.params import StepCommand
+from .errors import InvalidParameterError
+from .params import StepCommand
 
 INITIAL_STEP_LENGTH = 0.2
 """Step length before the change [m]."""

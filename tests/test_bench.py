@@ -2,7 +2,14 @@
 
 import pytest
 
-from training.bench import bench_env, bench_replan, bench_training, bench_traj_eval, format_table, run_bench
+from residual_gait.training.bench import (
+    bench_env,
+    bench_replan,
+    bench_training,
+    bench_traj_eval,
+    format_table,
+    run_bench,
+)
 
 
 def test_env_bench_smoke():

@@ -2,7 +2,7 @@
 
 import pytest
 
-from training.config import DEFAULT_CONFIG, load_config
+from residual_gait.training.config import DEFAULT_CONFIG, load_config
 
 
 def test_default_config_loads_and_overrides():
@@ -71,7 +71,7 @@ def test_experiment_configs_load_and_build_envs():
     """Every committed config (shipped and experiments) is valid and its env id and arguments build the env."""
     import gymnasium as gym
 
-    import envs  # noqa: F401
+    from residual_gait import envs  # noqa: F401
 
     folder = DEFAULT_CONFIG.parent
     paths = sorted((folder / "experiments").glob("*.yaml")) + sorted(folder.glob("*.yaml"))

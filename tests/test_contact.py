@@ -5,9 +5,9 @@ import mujoco
 import numpy as np
 import pytest
 
-from envs import step_kernels
-from envs.contact import LOADED
-from envs.residual_gait import ResidualGaitEnv
+from residual_gait.envs import step_kernels
+from residual_gait.envs.contact import LOADED
+from residual_gait.envs.residual_gait import ResidualGaitEnv
 
 
 def test_sensor_cop_matches_mj_contact_force():

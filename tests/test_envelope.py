@@ -4,8 +4,8 @@ import json
 
 import pytest
 
-from training import envelope as en
-from training.cli import main as cli
+from residual_gait.training import envelope as en
+from residual_gait.training.cli import main as cli
 
 
 def _cell(speed, fall_rate, reachable=True):

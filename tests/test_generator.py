@@ -3,10 +3,10 @@
 import numpy as np
 import pytest
 
-from pattern.generator import LEFT, RIGHT, WalkingPatternGenerator
-from pattern.models import MODEL_NAMES, make_model
-from pattern.params import RobotParams, StepCommand
-from pattern.scenarios import get_scenario
+from residual_gait.pattern.generator import LEFT, RIGHT, WalkingPatternGenerator
+from residual_gait.pattern.models import MODEL_NAMES, make_model
+from residual_gait.pattern.params import RobotParams, StepCommand
+from residual_gait.pattern.scenarios import get_scenario
 
 pytestmark = pytest.mark.float_paths  # also run with numpy's newest SIMD paths off (Makefile)
 

@@ -3,10 +3,10 @@
 import numpy as np
 import pytest
 
-from pattern.horizon import N_INTERVALS, com_state, horizon_gains, particular_operator
-from pattern.models import MODEL_NAMES, make_model
-from pattern.params import RobotParams
-from pattern.polynomial import derivative_matrix
+from residual_gait.pattern.horizon import N_INTERVALS, com_state, horizon_gains, particular_operator
+from residual_gait.pattern.models import MODEL_NAMES, make_model
+from residual_gait.pattern.params import RobotParams
+from residual_gait.pattern.polynomial import derivative_matrix
 
 pytestmark = pytest.mark.float_paths  # also run with numpy's newest SIMD paths off (Makefile)
 

@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from pattern import RIGHT, RobotParams, WalkingPatternGenerator, get_scenario, joint_targets
-from pattern.kinematics import leg_fk, leg_ik
+from residual_gait.pattern import RIGHT, RobotParams, WalkingPatternGenerator, get_scenario, joint_targets
+from residual_gait.pattern.kinematics import leg_fk, leg_ik
 
 pytestmark = pytest.mark.float_paths  # also run with numpy's newest SIMD paths off (Makefile)
 

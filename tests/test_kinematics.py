@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
-from pattern.errors import UnreachableError
-from pattern.kinematics import leg_fk, leg_ik, leg_ik_point, leg_ik_rates, leg_ik_velocity, planar_leg_ik
-from pattern.params import RobotParams
+from residual_gait.pattern.errors import UnreachableError
+from residual_gait.pattern.kinematics import leg_fk, leg_ik, leg_ik_point, leg_ik_rates, leg_ik_velocity, planar_leg_ik
+from residual_gait.pattern.params import RobotParams
 
 pytestmark = pytest.mark.float_paths  # also run with numpy's newest SIMD paths off (Makefile)
 

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from training.metrics import (
+from residual_gait.training.metrics import (
     PHASE_BINS,
     Episode,
     edge_fraction,

@@ -4,9 +4,9 @@ import mujoco
 import numpy as np
 import pytest
 
-from envs import names
-from envs.mjcf import BIPED_XML, biped_xml, load_model
-from pattern.params import RobotParams
+from residual_gait.envs import names
+from residual_gait.envs.mjcf import BIPED_XML, biped_xml, load_model
+from residual_gait.pattern.params import RobotParams
 
 ROBOT = RobotParams()
 
@@ -16,7 +16,7 @@ def _body(model, name):
 
 
 def test_committed_biped_is_generated():
-    """envs/assets/biped.xml is exactly what `python -m envs.mjcf` writes."""
+    """envs/assets/biped.xml is exactly what `python -m residual_gait.envs.mjcf` writes."""
     assert BIPED_XML.read_text() == biped_xml()
 
 

@@ -2,8 +2,8 @@
 
 import pytest
 
-from pattern.models import MODEL_NAMES, make_model
-from pattern.params import GRAVITY, RobotParams
+from residual_gait.pattern.models import MODEL_NAMES, make_model
+from residual_gait.pattern.params import GRAVITY, RobotParams
 
 pytestmark = pytest.mark.float_paths  # also run with numpy's newest SIMD paths off (Makefile)
 

@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
-from pattern.kinematics import leg_ik
-from pattern.multibody_zmp import multibody_zmp, static_com_x, zmp_from_links
-from pattern.params import GRAVITY, RobotParams
+from residual_gait.pattern.kinematics import leg_ik
+from residual_gait.pattern.multibody_zmp import multibody_zmp, static_com_x, zmp_from_links
+from residual_gait.pattern.params import GRAVITY, RobotParams
 
 pytestmark = pytest.mark.float_paths  # also run with numpy's newest SIMD paths off (Makefile)
 

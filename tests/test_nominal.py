@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from envs.nominal import NominalTrajectory
-from pattern import RobotParams, StepCommand, WalkingPatternGenerator, get_scenario, joint_targets
+from residual_gait.envs.nominal import NominalTrajectory
+from residual_gait.pattern import RobotParams, StepCommand, WalkingPatternGenerator, get_scenario, joint_targets
 
 pytestmark = pytest.mark.float_paths  # also run with numpy's newest SIMD paths off (Makefile)
 
@@ -66,8 +66,8 @@ def test_step_start_rounding_does_not_split_steps():
 
 def test_joints_of_an_unreachable_row_raise():
     """A row whose ankle is out of the leg's reach raises instead of giving NaN targets."""
-    from envs import nominal as layout
-    from pattern.errors import UnreachableError
+    from residual_gait.envs import nominal as layout
+    from residual_gait.pattern.errors import UnreachableError
 
     _, nominal = _trajectory()
     row = nominal.row(0).copy()

@@ -2,7 +2,7 @@
 
 import pytest
 
-from pattern.params import GaitParams, RobotParams, StepCommand, replace_params
+from residual_gait.pattern.params import GaitParams, RobotParams, StepCommand, replace_params
 
 pytestmark = pytest.mark.float_paths  # also run with numpy's newest SIMD paths off (Makefile)
 

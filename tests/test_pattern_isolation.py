@@ -11,7 +11,8 @@ class Blocker:
             raise ImportError('blocked: ' + name)
         return None
 sys.meta_path.insert(0, Blocker())
-import pattern, pattern.replication, pattern.multibody_zmp, pattern.horizon
+import residual_gait.pattern, residual_gait.pattern.replication, residual_gait.pattern.multibody_zmp
+import residual_gait.pattern.horizon
 print('ok')
 """
 

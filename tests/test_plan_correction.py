@@ -3,15 +3,15 @@
 import numpy as np
 import pytest
 
-from pattern.errors import InvalidParameterError
-from pattern.generator import WalkingPatternGenerator
-from pattern.horizon import N_FORCING, N_INTERVALS, com_state, horizon_gains
-from pattern.models import MODEL_NAMES, make_model
-from pattern.params import GaitParams, RobotParams, StepCommand
-from pattern.plan_correction import NODES, PlanCorrector, nodes
-from pattern.polynomial import N_COEF, derivative_matrix
-from pattern.replication import compare_zmp
-from pattern.scenarios import PAPER_SCENARIOS
+from residual_gait.pattern.errors import InvalidParameterError
+from residual_gait.pattern.generator import WalkingPatternGenerator
+from residual_gait.pattern.horizon import N_FORCING, N_INTERVALS, com_state, horizon_gains
+from residual_gait.pattern.models import MODEL_NAMES, make_model
+from residual_gait.pattern.params import GaitParams, RobotParams, StepCommand
+from residual_gait.pattern.plan_correction import NODES, PlanCorrector, nodes
+from residual_gait.pattern.polynomial import N_COEF, derivative_matrix
+from residual_gait.pattern.replication import compare_zmp
+from residual_gait.pattern.scenarios import PAPER_SCENARIOS
 
 pytestmark = pytest.mark.float_paths  # also run with numpy's newest SIMD paths off (Makefile)
 

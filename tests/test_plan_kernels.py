@@ -3,14 +3,14 @@
 import numpy as np
 import pytest
 
-from envs.plan_kernels import compiled_corrector
-from envs.residual_gait import ResidualGaitEnv
-from pattern.generator import WalkingPatternGenerator
-from pattern.horizon import horizon_gains
-from pattern.models import make_model
-from pattern.params import GaitParams, RobotParams
-from pattern.plan_correction import PlanCorrector
-from pattern.scenarios import PAPER_SCENARIOS
+from residual_gait.envs.plan_kernels import compiled_corrector
+from residual_gait.envs.residual_gait import ResidualGaitEnv
+from residual_gait.pattern.generator import WalkingPatternGenerator
+from residual_gait.pattern.horizon import horizon_gains
+from residual_gait.pattern.models import make_model
+from residual_gait.pattern.params import GaitParams, RobotParams
+from residual_gait.pattern.plan_correction import PlanCorrector
+from residual_gait.pattern.scenarios import PAPER_SCENARIOS
 
 pytestmark = pytest.mark.float_paths  # also run with numpy's newest SIMD paths off (Makefile)
 

@@ -1,6 +1,6 @@
 """training.policy: what evaluation keeps of a training config's env keywords."""
 
-from training.policy import evaluation_kwargs
+from residual_gait.training.policy import evaluation_kwargs
 
 
 def test_evaluation_leaves_out_the_scenario_and_random_pushes():

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from pattern.polynomial import derivative_matrix, evaluation_rows, shift_matrix
+from residual_gait.pattern.polynomial import derivative_matrix, evaluation_rows, shift_matrix
 
 pytestmark = pytest.mark.float_paths  # also run with numpy's newest SIMD paths off (Makefile)
 

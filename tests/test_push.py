@@ -5,9 +5,9 @@ import mujoco
 import numpy as np
 import pytest
 
-import envs  # noqa: F401  (registers the envs)
-from envs import names
-from envs.push import PushSchedule
+from residual_gait import envs  # noqa: F401  (registers the envs)
+from residual_gait.envs import names
+from residual_gait.envs.push import PushSchedule
 
 
 def _rollout(env_id="ResidualGait-v1", n=120, options=None, **kwargs):

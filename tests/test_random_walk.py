@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
-from envs.random_walk import N_STEPS, WALKS, sample_walk
-from envs.residual_gait import ResidualGaitEnv
-from pattern.scenarios import FAST_SCENARIOS
+from residual_gait.envs.random_walk import N_STEPS, WALKS, sample_walk
+from residual_gait.envs.residual_gait import ResidualGaitEnv
+from residual_gait.pattern.scenarios import FAST_SCENARIOS
 
 
 @pytest.mark.parametrize("name", list(WALKS))
@@ -45,8 +45,8 @@ def test_fast_scenarios_are_reachable_on_every_nominal(name):
 def test_out_of_reach_walks_are_redrawn(monkeypatch):
     """A distribution that reaches past the legs: the env redraws until the walk is reachable, and says so when it
     never is."""
-    from envs import random_walk
-    from envs.random_walk import WalkDistribution
+    from residual_gait.envs import random_walk
+    from residual_gait.envs.random_walk import WalkDistribution
 
     monkeypatch.setitem(random_walk.WALKS, "half-reachable", WalkDistribution((0.5, 0.8), (0.5, 0.5), check_reach=True))
     monkeypatch.setitem(random_walk.WALKS, "unreachable", WalkDistribution((0.8, 0.9), (0.5, 0.5), check_reach=True))

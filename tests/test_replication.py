@@ -4,9 +4,9 @@ import json
 
 import pytest
 
-from pattern.models import MODEL_NAMES
-from pattern.scenarios import PAPER_SCENARIOS, get_scenario
-from training.cli import main
+from residual_gait.pattern.models import MODEL_NAMES
+from residual_gait.pattern.scenarios import PAPER_SCENARIOS, get_scenario
+from residual_gait.training.cli import main
 
 
 def test_scenario_windows():

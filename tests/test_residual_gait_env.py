@@ -9,12 +9,19 @@ import pytest
 from gymnasium.utils.env_checker import check_env as gym_check_env
 from stable_baselines3.common.env_checker import check_env as sb3_check_env
 
-import envs
-from envs import nominal, step_kernels
-from envs.residual_gait import OBS_LAYOUT, OBS_SIZE, OBS_SLICES, REWARD_TERMS, TERMINATION_REASONS, ResidualGaitEnv
-from pattern.errors import UnreachableError
-from pattern.kinematics import leg_ik_point
-from pattern.models import MODEL_NAMES
+from residual_gait import envs
+from residual_gait.envs import nominal, step_kernels
+from residual_gait.envs.residual_gait import (
+    OBS_LAYOUT,
+    OBS_SIZE,
+    OBS_SLICES,
+    REWARD_TERMS,
+    TERMINATION_REASONS,
+    ResidualGaitEnv,
+)
+from residual_gait.pattern.errors import UnreachableError
+from residual_gait.pattern.kinematics import leg_ik_point
+from residual_gait.pattern.models import MODEL_NAMES
 
 
 def _rollout(env, seed, n=60, action_seed=0):
@@ -41,7 +48,7 @@ def test_registered_ids():
     """The env is registered with a TimeLimit, under both import styles."""
     env = gym.make(envs.ENV_ID)
     assert env.spec.max_episode_steps == envs.MAX_EPISODE_STEPS
-    assert isinstance(gym.make("envs:ResidualGait-v0").unwrapped, ResidualGaitEnv)
+    assert isinstance(gym.make("residual_gait.envs:ResidualGait-v0").unwrapped, ResidualGaitEnv)
 
 
 @pytest.mark.float_paths

@@ -3,12 +3,12 @@
 import numpy as np
 import pytest
 
-from envs import stabilizer as stab
-from envs import step_kernels
-from envs.residual_gait import ResidualGaitEnv
-from envs.stabilizer import GAINS_FILE, StabilizerGains, committed_gains
-from pattern.plan_correction import CORRECTIONS
-from training.tune_stabilizer import standing_cop_errors
+from residual_gait.envs import stabilizer as stab
+from residual_gait.envs import step_kernels
+from residual_gait.envs.residual_gait import ResidualGaitEnv
+from residual_gait.envs.stabilizer import GAINS_FILE, StabilizerGains, committed_gains
+from residual_gait.pattern.plan_correction import CORRECTIONS
+from residual_gait.training.tune_stabilizer import standing_cop_errors
 
 
 def test_quiet_standing_cop_error_falls_with_the_stabilizer():

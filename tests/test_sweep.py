@@ -11,8 +11,8 @@ from pathlib import Path
 import pytest
 import yaml
 
-from training import sweep as sw
-from training.config import load_config
+from residual_gait.training import sweep as sw
+from residual_gait.training.config import load_config
 
 pytest.importorskip("ray.tune", reason="resgait sweep needs the [sweep] extra")
 
@@ -83,7 +83,7 @@ def test_two_trial_sweep_and_a_failing_trial(tiny_config, tmp_path):
 def test_interrupted_sweep_resumes_without_rerunning_finished_trials(tiny_config, tmp_path):
     """A sweep interrupted (Ctrl-C) after its first trial resumes with --resume and runs only the other one."""
     out = tmp_path / "sweep"
-    command = [sys.executable, "-m", "training.cli", "sweep", "--config", str(tiny_config), "--grid",
+    command = [sys.executable, "-m", "residual_gait.training.cli", "sweep", "--config", str(tiny_config), "--grid",
                "total_timesteps=2048,6144", "--max-concurrent", "1", "--out", str(out)]  # fmt: skip
     first = out / "runs" / "total_timesteps=2048_seed0"
     log = (tmp_path / "sweep.log").open("w")

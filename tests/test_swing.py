@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from pattern.swing import swing_x, swing_z
+from residual_gait.pattern.swing import swing_x, swing_z
 
 pytestmark = pytest.mark.float_paths  # also run with numpy's newest SIMD paths off (Makefile)
 

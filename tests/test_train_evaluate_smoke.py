@@ -6,10 +6,10 @@ import numpy as np
 import pytest
 import yaml
 
-from training.config import DEFAULT_CONFIG
-from training.evaluate import main as evaluate_main
-from training.policy import load_policy, read_metadata
-from training.train import train
+from residual_gait.training.config import DEFAULT_CONFIG
+from residual_gait.training.evaluate import main as evaluate_main
+from residual_gait.training.policy import load_policy, read_metadata
+from residual_gait.training.train import train
 
 METRIC_KEYS = {"zmp_rmse_cm", "zmp_rmse_ss_cm", "zmp_rmse_ds_cm", "max_abs_zmp_err_cm", "min_support_margin_cm",
                "fall_rate", "episodes", "mean_speed", "commanded_speed", "phase_rmse_cm"}  # fmt: skip
@@ -90,7 +90,7 @@ def test_evaluate_always_has_the_baseline_and_the_comparators_on_request(run_dir
 
 def test_evaluate_v0_and_v1_policies_side_by_side(run_dir, tmp_path):
     """The shipped v0 policy and a v1 run evaluate together, each in its own env version."""
-    from training.evaluate import build_policies
+    from residual_gait.training.evaluate import build_policies
 
     shipped = "training/pretrained/ppo_task_residual"
     policies = build_policies([shipped, str(run_dir)], None)

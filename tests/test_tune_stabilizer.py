@@ -4,9 +4,9 @@ import json
 
 import pytest
 
-from envs.stabilizer import committed_gains
-from training import tune_stabilizer
-from training.tune_stabilizer import main, score
+from residual_gait.envs.stabilizer import committed_gains
+from residual_gait.training import tune_stabilizer
+from residual_gait.training.tune_stabilizer import main, score
 
 
 def test_score_keys_and_values():

@@ -19,15 +19,15 @@ import mujoco
 import numba
 import numpy as np
 
-import envs
-from envs import step_kernels
-from envs.nominal import N_JOINT_VALUES, NominalTrajectory, tick_joints
-from envs.plan_kernels import compiled_corrector
-from envs.residual_gait import OBS_SIZE, ResidualGaitEnv
-from pattern.generator import WalkingPatternGenerator
-from pattern.params import GaitParams, RobotParams, StepCommand
-from pattern.plan_correction import PlanCorrector
-from training.output import write_json
+from residual_gait import envs
+from residual_gait.envs import step_kernels
+from residual_gait.envs.nominal import N_JOINT_VALUES, NominalTrajectory, tick_joints
+from residual_gait.envs.plan_kernels import compiled_corrector
+from residual_gait.envs.residual_gait import OBS_SIZE, ResidualGaitEnv
+from residual_gait.pattern.generator import WalkingPatternGenerator
+from residual_gait.pattern.params import GaitParams, RobotParams, StepCommand
+from residual_gait.pattern.plan_correction import PlanCorrector
+from residual_gait.training.output import write_json
 
 TARGETS = {
     "env_efficiency": (">=", 0.85),
@@ -225,7 +225,7 @@ def _tick_joints_loop(row: np.ndarray, params: np.ndarray, joints: np.ndarray, n
 
 
 def _tick_joints_us(n: int = 100_000) -> float:
-    """One compiled :func:`envs.nominal.tick_joints` call, as ``measure`` makes it [us]."""
+    """One compiled :func:`residual_gait.envs.nominal.tick_joints` call, as ``measure`` makes it [us]."""
     env = ResidualGaitEnv(scenario="paper-40-0.8")
     env.reset(seed=0)
     row, joints = env._nominal.row(0), np.empty(N_JOINT_VALUES)
@@ -270,8 +270,8 @@ def bench_replan(raw_mj_step: Callable[[], float]) -> dict[str, float]:
     corrector = compiled_corrector(robot, GaitParams())
     _replan_us(robot, corrector, steps=3)  # compile the kernel
     corrected, corrected_per_mj_step = _paired_with_physics(lambda: _replan_us(robot, corrector, 200), raw_mj_step)
-    from pattern.horizon import horizon_gains
-    from pattern.models import make_model
+    from residual_gait.pattern.horizon import horizon_gains
+    from residual_gait.pattern.models import make_model
 
     model = make_model("proposed", robot)
     cold_us = _median_us(lambda: horizon_gains.__wrapped__(model, (0.7, 0.7, 0.7), (0.1, 0.1, 0.1)), number=20)
@@ -384,8 +384,8 @@ def bench_training(
     import torch
     from stable_baselines3.common.buffers import RolloutBuffer
 
-    from training.config import load_config, validate_config
-    from training.train import make_envs, make_model
+    from residual_gait.training.config import load_config, validate_config
+    from residual_gait.training.train import make_envs, make_model
 
     config = load_config(config_path)
     for key, value in (overrides or {}).items():
@@ -495,7 +495,7 @@ def _vec_scaling(steps: int = 2000) -> dict[str, float]:
     from stable_baselines3.common.env_util import make_vec_env
     from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 
-    from training.train import _make_env
+    from residual_gait.training.train import _make_env
 
     out = {}
     for n, cls in ((1, DummyVecEnv), (2, SubprocVecEnv)):
@@ -514,7 +514,7 @@ def _vec_scaling(steps: int = 2000) -> dict[str, float]:
 
 _FIRST_RESET = """
 import time
-from envs.residual_gait import ResidualGaitEnv
+from residual_gait.envs.residual_gait import ResidualGaitEnv
 env = ResidualGaitEnv(scenario="paper-40-0.8")
 start = time.perf_counter(); env.reset(seed=0); first = time.perf_counter() - start
 start = time.perf_counter(); env.reset(seed=0); print(first - (time.perf_counter() - start))
@@ -522,7 +522,8 @@ start = time.perf_counter(); env.reset(seed=0); print(first - (time.perf_counter
 
 
 def kernel_compile_s() -> float:
-    """What the first reset of a fresh process costs over a second one [s]: compiling ``envs.step_kernels``."""
+    """What the first reset of a fresh process costs over a second one [s]: compiling
+    ``residual_gait.envs.step_kernels``."""
     done = subprocess.run([sys.executable, "-c", _FIRST_RESET], capture_output=True, text=True, check=True)
     return float(done.stdout.split()[-1])
 

@@ -9,10 +9,10 @@ from pathlib import Path
 import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback
 
-from envs.residual_gait import REWARD_TERMS
-from training.metrics import summarize
-from training.policy import MODEL_FILE, VECNORMALIZE_FILE, Policy
-from training.rollout import run_episodes
+from residual_gait.envs.residual_gait import REWARD_TERMS
+from residual_gait.training.metrics import summarize
+from residual_gait.training.policy import MODEL_FILE, VECNORMALIZE_FILE, Policy
+from residual_gait.training.rollout import run_episodes
 
 
 class RewardTermsCallback(BaseCallback):

@@ -120,40 +120,40 @@ def main(argv: list[str] | None = None) -> int:
     warnings.filterwarnings("ignore", message=".*ResidualGait-v0 is out of date")
     args = build_parser().parse_args(argv)
     if args.command == "replicate":
-        from training.replicate import main as replicate
+        from residual_gait.training.replicate import main as replicate
 
         return replicate(args.out, args.json_path)
     if args.command == "train":
-        from training.train import train
+        from residual_gait.training.train import train
 
         train(args.config, args.timesteps, args.n_envs, args.seed, args.out, args.resume, not args.no_progress)
         return 0
     if args.command == "evaluate":
-        from training.evaluate import main as evaluate
+        from residual_gait.training.evaluate import main as evaluate
 
         return evaluate(args.policy, args.models, args.scenarios, args.episodes, args.json_path, args.out, args.video,
                         args.domain_randomization, args.comparators)  # fmt: skip
     if args.command == "seeds":
-        from training.seeds import main as seeds
+        from residual_gait.training.seeds import main as seeds
 
         return seeds(args.runs, args.episodes, args.random_episodes, args.json_path, args.out)
     if args.command == "tune-stabilizer":
-        from training.tune_stabilizer import main as tune_stabilizer
+        from residual_gait.training.tune_stabilizer import main as tune_stabilizer
 
         return tune_stabilizer(args.plan_corrections, args.rounds, args.workers, args.json_path, args.write)
     if args.command == "envelope":
-        from training.envelope import main as envelope
+        from residual_gait.training.envelope import main as envelope
 
         return envelope(args.policy, args.comparators, args.episodes, args.json_path, args.out, args.quick,
                         args.step_lengths, args.single_supports, args.impulses, args.workers,
                         not args.no_domain_randomization, args.video)  # fmt: skip
     if args.command == "sweep":
-        from training.sweep import main as sweep
+        from residual_gait.training.sweep import main as sweep
 
         return sweep(args.config, args.seeds, args.grid, args.search, args.trials, args.address, args.cpus_per_trial,
                      args.max_concurrent, args.out, args.resume)  # fmt: skip
     if args.command == "bench":
-        from training.bench import main as bench
+        from residual_gait.training.bench import main as bench
 
         return bench(args.json_path, args.quick)
     raise AssertionError(args.command)  # argparse rejects unknown commands first

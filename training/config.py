@@ -61,12 +61,12 @@ def validate_config(config: dict[str, Any]) -> None:
         raise ValueError(f"torch_threads={threads!r}; valid range is integers [1, 64]")
     from gymnasium.envs.registration import registry
 
-    import envs  # noqa: F401  (registers the ResidualGait ids)
+    from residual_gait import envs  # noqa: F401  (registers the ResidualGait ids)
 
     if config["env_id"] not in registry or not str(config["env_id"]).startswith("ResidualGait-"):
         valid = ", ".join(sorted(k for k in registry if k.startswith("ResidualGait-")))
         raise ValueError(f"env_id={config['env_id']!r} is unknown; valid ids are {valid}")
-    from envs.residual_gait import ResidualGaitEnv
+    from residual_gait.envs.residual_gait import ResidualGaitEnv
 
     _known("env_kwargs", config["env_kwargs"], _parameters(ResidualGaitEnv.__init__))
     _known("normalize", config["normalize"], NORMALIZE_KEYS)

@@ -35,14 +35,14 @@ from typing import Any
 
 from tqdm import tqdm
 
-from envs.push import DEFAULT_DURATION, MAX_IMPULSE
-from pattern.errors import require_range
-from pattern.params import StepCommand
-from training.evaluate import build_policies, policy_name
-from training.metrics import summarize
-from training.output import write_json
-from training.policy import Policy, load_policy
-from training.rollout import make_eval_env, run_episode
+from residual_gait.envs.push import DEFAULT_DURATION, MAX_IMPULSE
+from residual_gait.pattern.errors import require_range
+from residual_gait.pattern.params import StepCommand
+from residual_gait.training.evaluate import build_policies, policy_name
+from residual_gait.training.metrics import summarize
+from residual_gait.training.output import write_json
+from residual_gait.training.policy import Policy, load_policy
+from residual_gait.training.rollout import make_eval_env, run_episode
 
 DOUBLE_SUPPORT = 0.1
 """T_ds of every envelope walk [s]."""
@@ -285,7 +285,7 @@ def main(
     if json_path:
         write_json(result, json_path)
     if out:
-        from training.plots import plot_push_survival, plot_speed_grid
+        from residual_gait.training.plots import plot_push_survival, plot_speed_grid
 
         out_dir = Path(out)
         out_dir.mkdir(parents=True, exist_ok=True)
@@ -305,7 +305,7 @@ VIDEO_PUSH = ("mid-ss", 40.0)
 
 def write_push_videos(controllers: list[Controller], out_dir: Path) -> list[Path]:
     """A GIF of each controller on the push walk, pushed as :data:`VIDEO_PUSH` says (seed 0, nominal physics)."""
-    from training.evaluate import write_videos
+    from residual_gait.training.evaluate import write_videos
 
     phase, impulse = VIDEO_PUSH
     policies = [_policy(c) for c in controllers]

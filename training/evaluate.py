@@ -7,13 +7,13 @@ from typing import Any
 
 from tqdm import tqdm
 
-from envs.random_walk import WALKS
-from pattern.models import MODEL_NAMES
-from pattern.scenarios import PAPER_SCENARIOS, SCENARIOS
-from training.metrics import Episode, summarize
-from training.output import write_json
-from training.policy import Policy, baseline, load_policy
-from training.rollout import make_eval_env, run_episode
+from residual_gait.envs.random_walk import WALKS
+from residual_gait.pattern.models import MODEL_NAMES
+from residual_gait.pattern.scenarios import PAPER_SCENARIOS, SCENARIOS
+from residual_gait.training.metrics import Episode, summarize
+from residual_gait.training.output import write_json
+from residual_gait.training.policy import Policy, baseline, load_policy
+from residual_gait.training.rollout import make_eval_env, run_episode
 
 TABLE_KEYS = (
     ("zmp_rmse_cm", "RMSE", "{:6.2f}"),
@@ -127,7 +127,7 @@ def write_videos(
 ) -> list[Path]:
     """An animated GIF of each policy walking ``scenario`` (seed 0, reset ``options``), named after ``tag`` (default:
     the scenario's name)."""
-    from training.plots import save_gif
+    from residual_gait.training.plots import save_gif
 
     paths = []
     for policy in policies:
@@ -162,7 +162,7 @@ def main(
     if json_path:
         write_json(results, json_path)
     if out:
-        from training.plots import plot_phase_profiles, plot_summary, plot_zmp_traces
+        from residual_gait.training.plots import plot_phase_profiles, plot_summary, plot_zmp_traces
 
         out_dir = Path(out)
         out_dir.mkdir(parents=True, exist_ok=True)

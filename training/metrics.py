@@ -53,7 +53,7 @@ def rms_cm(error_m: np.ndarray) -> float:
 
 
 def support_margin_cm(zmp: np.ndarray, low: np.ndarray, high: np.ndarray) -> float:
-    """Smallest distance of the ZMP inside [low, high] [cm]; negative if it left the support."""
+    """Smallest distance of the ZMP inside ``[low, high]`` [cm]; negative if it left the support."""
     margin = np.minimum(zmp - low, high - zmp)
     finite = margin[np.isfinite(margin)]
     return float(100.0 * finite.min()) if finite.size else float("nan")

@@ -1,6 +1,6 @@
 """The paper's reported mean-square ZMP errors (Tables 2-5), read as cm^2.
 
-Transcribed from METHOD.md section 7. These are the paper's numbers, shown next
+Transcribed from Eslami et al. 2016, Tables 2-5. These are the paper's numbers, shown next
 to ours; nothing in the project computes them.
 """
 

@@ -12,8 +12,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from pattern.replication import ZmpComparison  # noqa: E402
-from training.metrics import Episode  # noqa: E402
+from residual_gait.pattern.replication import ZmpComparison  # noqa: E402
+from residual_gait.training.metrics import Episode  # noqa: E402
 
 MODEL_COLOURS = {"one_mass": "tab:red", "three_mass": "tab:orange", "proposed": "tab:blue", "corrected": "tab:green"}
 

@@ -71,7 +71,7 @@ def load_policy(run_dir: str | Path, name: str = "residual") -> Policy:
     from stable_baselines3 import PPO
     from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
 
-    import envs  # noqa: F401  (registers the env)
+    from residual_gait import envs  # noqa: F401  (registers the env)
 
     run = Path(run_dir)
     for required in (MODEL_FILE, VECNORMALIZE_FILE, CONFIG_FILE):

@@ -4,17 +4,18 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from pattern.models import MODEL_NAMES
-from pattern.params import GaitParams, RobotParams
-from pattern.plan_correction import PlanCorrector
-from pattern.replication import ZmpComparison, compare_zmp
-from pattern.scenarios import PAPER_SCENARIOS
-from training.output import write_json
-from training.paper_results import PAPER_MSE_CM2
+from residual_gait.pattern.models import MODEL_NAMES
+from residual_gait.pattern.params import GaitParams, RobotParams
+from residual_gait.pattern.plan_correction import PlanCorrector
+from residual_gait.pattern.replication import ZmpComparison, compare_zmp
+from residual_gait.pattern.scenarios import PAPER_SCENARIOS
+from residual_gait.training.output import write_json
+from residual_gait.training.paper_results import PAPER_MSE_CM2
 
 METRIC_KEYS = ("mse_cm2", "mse_ss_cm2", "mse_ds_cm2", "max_abs_err_cm")
 CORRECTED = "corrected"
-"""The proposed model's plan corrected by its multibody ZMP (``pattern.plan_correction``, default passes)."""
+"""The proposed model's plan corrected by its multibody ZMP (``residual_gait.pattern.plan_correction``, default
+passes)."""
 PASSES = (1, 2, 3, 4)
 """Correction passes whose kinematic error ``corrected_passes`` reports."""
 
@@ -67,7 +68,7 @@ def main(out: str | None, json_path: str | None) -> int:
     results, comparisons = run_replication()
     print(format_table(results))
     if out:
-        from training.plots import plot_model_errors, plot_replication
+        from residual_gait.training.plots import plot_model_errors, plot_replication
 
         out_dir = Path(out)
         out_dir.mkdir(parents=True, exist_ok=True)

@@ -7,9 +7,9 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-import envs  # noqa: F401  (registers the envs)
-from training.metrics import Episode
-from training.policy import Policy
+from residual_gait import envs  # noqa: F401  (registers the envs)
+from residual_gait.training.metrics import Episode
+from residual_gait.training.policy import Policy
 
 RECORDED = ("zmp_error", "zmp_measured", "zmp_desired", "support_min", "support_max", "support_progress", "time",
             "commanded_speed")  # fmt: skip

@@ -14,10 +14,10 @@ from typing import Any
 
 import numpy as np
 
-from pattern.scenarios import PAPER_SCENARIOS
-from training.evaluate import evaluate
-from training.output import write_json
-from training.policy import load_policy, read_metadata
+from residual_gait.pattern.scenarios import PAPER_SCENARIOS
+from residual_gait.training.evaluate import evaluate
+from residual_gait.training.output import write_json
+from residual_gait.training.policy import load_policy, read_metadata
 
 RANDOM_DR = "random + DR"
 """Name of the random-walk, domain-randomised entry."""
@@ -102,7 +102,7 @@ def main(runs: list[str], episodes: int, random_episodes: int, json_path: str | 
     if json_path:
         write_json(report, json_path)
     if out:
-        from training.plots import plot_learning_curves
+        from residual_gait.training.plots import plot_learning_curves
 
         Path(out).mkdir(parents=True, exist_ok=True)
         plot_learning_curves(report, Path(out) / "learning_curve.png")

@@ -31,8 +31,8 @@ from typing import Any
 
 import yaml
 
-from training.config import load_config, validate_config
-from training.output import write_json
+from residual_gait.training.config import load_config, validate_config
+from residual_gait.training.output import write_json
 
 SPEC_FILE = "sweep_spec.json"
 TUNE_DIR = "tune"
@@ -109,7 +109,7 @@ def _check_env(config: dict[str, Any], built: set[str]) -> None:
     here, before Ray starts."""
     import gymnasium as gym
 
-    import envs  # noqa: F401  (registers the env ids)
+    from residual_gait import envs  # noqa: F401  (registers the env ids)
 
     key = json.dumps([config["env_id"], config["env_kwargs"]], sort_keys=True, default=str)
     if key not in built:
@@ -164,7 +164,7 @@ def run_trial(params: dict[str, Any], base_config: dict[str, Any], runs_dir: str
     """
     from ray import tune
 
-    from training.train import train
+    from residual_gait.training.train import train
 
     overrides = {k: v for k, v in params.items() if k != "seed"}
     config = apply_overrides(base_config, overrides)
@@ -392,7 +392,7 @@ def write_csv(table: dict[str, Any], path: Path) -> None:
 
 def write_outputs(table: dict[str, Any], out: Path) -> None:
     """sweep.json, sweep.csv and learning_curves.png in ``out``."""
-    from training.plots import plot_sweep_curves
+    from residual_gait.training.plots import plot_sweep_curves
 
     write_json(table, out / "sweep.json")
     write_csv(table, out / "sweep.csv")

@@ -1,4 +1,4 @@
-"""What ``resgait sweep`` costs over plain trainings: ``python -m training.sweep_bench [--timesteps N]``.
+"""What ``resgait sweep`` costs over plain trainings: ``python -m residual_gait.training.sweep_bench [--timesteps N]``.
 
 Runs, on this machine and in one go, two ``resgait train`` runs of the v1 config (seeds 0 and 1) back to back, then
 the same two as one sweep with one trial at a time (``--cpus-per-trial`` = all cores: like for like), then as one
@@ -19,7 +19,7 @@ from pathlib import Path
 
 import yaml
 
-from training.config import load_config
+from residual_gait.training.config import load_config
 
 
 def _timed(command: list[str]) -> float:
@@ -30,7 +30,7 @@ def _timed(command: list[str]) -> float:
 
 def measure(timesteps: int) -> dict[str, float]:
     """Wall times [s] of the three ways of running the two trainings, and the sweeps' ratios to back to back."""
-    cli = [sys.executable, "-m", "training.cli"]
+    cli = [sys.executable, "-m", "residual_gait.training.cli"]
     cores = os.cpu_count() or 1
     with tempfile.TemporaryDirectory() as tmp:
         config = load_config(None, total_timesteps=timesteps)

@@ -17,10 +17,10 @@ from stable_baselines3.common.callbacks import CallbackList, CheckpointCallback
 from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv, VecNormalize
 
-import envs  # noqa: F401  (registers the env in this process)
-from training.callbacks import PaperScenarioEvalCallback, RewardTermsCallback
-from training.config import dump_config, load_config, validate_config
-from training.policy import CONFIG_FILE, METADATA_FILE, MODEL_FILE, VECNORMALIZE_FILE, evaluation_kwargs
+from residual_gait import envs  # noqa: F401  (registers the env in this process)
+from residual_gait.training.callbacks import PaperScenarioEvalCallback, RewardTermsCallback
+from residual_gait.training.config import dump_config, load_config, validate_config
+from residual_gait.training.policy import CONFIG_FILE, METADATA_FILE, MODEL_FILE, VECNORMALIZE_FILE, evaluation_kwargs
 
 ACTIVATIONS = {"tanh": torch.nn.Tanh, "relu": torch.nn.ReLU, "elu": torch.nn.ELU}
 

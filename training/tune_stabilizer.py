@@ -22,9 +22,9 @@ import numpy as np
 import yaml
 from tqdm import tqdm
 
-from envs.stabilizer import GAINS_FILE, StabilizerGains, committed_gains, gains_document
-from pattern.plan_correction import CORRECTIONS
-from training.output import write_json
+from residual_gait.envs.stabilizer import GAINS_FILE, StabilizerGains, committed_gains, gains_document
+from residual_gait.pattern.plan_correction import CORRECTIONS
+from residual_gait.training.output import write_json
 
 TUNING_SEEDS = range(1000, 1020)
 """Episode seeds of the tuning walks (the evaluation uses 0-19)."""
@@ -41,7 +41,7 @@ GRID: dict[str, tuple[float, ...]] = {
     "max_height_correction": (0.01, 0.02, 0.04),
     "cop_margin": (0.0, 0.02),
 }
-"""Values tried per gain (units as in :class:`envs.stabilizer.StabilizerGains`)."""
+"""Values tried per gain (units as in :class:`residual_gait.envs.stabilizer.StabilizerGains`)."""
 
 
 def score(plan_correction: str, gains: dict[str, float], seeds: range | None = None) -> dict[str, float]:
@@ -52,9 +52,9 @@ def score(plan_correction: str, gains: dict[str, float], seeds: range | None = N
     oscillate standing still, count as falls there. ``seeds`` defaults to :data:`TUNING_SEEDS`.
     """
     seeds = TUNING_SEEDS if seeds is None else seeds
-    from training.metrics import summarize
-    from training.policy import Policy
-    from training.rollout import make_eval_env, run_episode
+    from residual_gait.training.metrics import summarize
+    from residual_gait.training.policy import Policy
+    from residual_gait.training.rollout import make_eval_env, run_episode
 
     policy = Policy("stabilized", {"model": "proposed", "plan_correction": plan_correction, "stabilizer": "kajita",
                                    "stabilizer_gains": gains})  # fmt: skip
@@ -78,9 +78,9 @@ def standing_cop_errors(stabilizer: str, seconds: float = 3.0, settle: float = 2
     Raises:
         RuntimeError: the robot fell while standing.
     """
-    from envs import step_kernels
-    from envs.residual_gait import ResidualGaitEnv
-    from envs.stabilizer import foot_reading
+    from residual_gait.envs import step_kernels
+    from residual_gait.envs.residual_gait import ResidualGaitEnv
+    from residual_gait.envs.stabilizer import foot_reading
 
     env = ResidualGaitEnv(scenario=[(0.2, 0.7, 0.1)], start="rest", rest_duration=seconds + 0.5,
                           stabilizer=stabilizer, reset_noise_scale=0.0)  # fmt: skip

@@ -1,8 +1,9 @@
-"""Rewrite the README's result tables from the JSON files the README's commands write.
+"""Rewrite the result tables of the README and of the docs pages from the JSON files their commands write.
 
-``python -m training.readme_tables`` replaces the text between ``<!-- name -->`` and ``<!-- /name -->`` for the
-models, shipped-policy, comparators, stabilizer-sweep, v1, seeds, envelope and bench tables. The prose around them
-is written by hand from the same files.
+``python -m residual_gait.training.doc_tables`` replaces the text between ``<!-- name -->`` and ``<!-- /name -->``
+in each file of :func:`tables`: the README's headline table, and the models, shipped-policy, comparators,
+stabilizer-sweep, v1, seeds, envelope and bench tables of ``docs/``. The prose around them is written by hand from the
+same files. A repository tool: it reads ``training/results/``, which the installed package does not ship.
 """
 
 from __future__ import annotations
@@ -12,12 +13,13 @@ import re
 from pathlib import Path
 from typing import Any
 
-from training.bench import TARGETS
-from training.envelope import push_ratio
-from training.seeds import RANDOM_DR
+from residual_gait.training.bench import TARGETS
+from residual_gait.training.envelope import push_ratio
+from residual_gait.training.seeds import RANDOM_DR
 
 ROOT = Path(__file__).resolve().parent.parent
 README = ROOT / "README.md"
+DOCS = ROOT / "docs"
 MODELS_JSON = ROOT / "training/results/models_physics/models_physics.json"
 SHIPPED_JSON = ROOT / "training/pretrained/ppo_task_residual/eval.json"
 SHIPPED_DR_JSON = ROOT / "training/pretrained/ppo_task_residual/eval_random_dr.json"
@@ -209,30 +211,61 @@ def _ratio_text(ratio: float) -> str:
     return "inf" if ratio == float("inf") else f"{ratio:.2f}"
 
 
+def headline_table(report: dict[str, Any], comparators: dict[str, dict[str, Any]]) -> str:
+    """Per scenario: the RMSE of the open-loop baseline, of each model-based comparator and of the v1 residual over
+    its seeds (mean, min-max)."""
+    names = [name for name in COMPARATOR_ROWS if name != "residual"]
+    lines = [f"| scenario | {' | '.join(names)} | v1 residual, {len(report['runs'])} seeds |",
+             "|---" * (len(names) + 2) + "|"]  # fmt: skip
+    for scenario, entry in report["aggregate"].items():
+        rmse, rows = entry["zmp_rmse_cm"], comparators[scenario]
+        cells = " | ".join(f"{rows[name]['zmp_rmse_cm']:.2f}" for name in names)
+        lines.append(f"| {scenario} | {cells} | **{rmse['mean']:.2f}** ({rmse['min']:.2f}-{rmse['max']:.2f}) |")
+    return "\n".join(lines)
+
+
 def replace_section(text: str, name: str, body: str) -> str:
     """``text`` with the part between ``<!-- name -->`` and ``<!-- /name -->`` replaced by ``body``."""
     pattern = re.compile(rf"(<!-- {re.escape(name)} -->\n).*?(<!-- /{re.escape(name)} -->)", re.DOTALL)
     if not pattern.search(text):
-        raise ValueError(f"README has no <!-- {name} --> section")
+        raise ValueError(f"no <!-- {name} --> section")
     return pattern.sub(lambda m: m.group(1) + body + "\n" + m.group(2), text)
 
 
-def main() -> None:
-    text = README.read_text()
-    text = replace_section(text, "models-table", models_table(_load(MODELS_JSON)))
-    text = replace_section(text, "shipped-table", shipped_table(_load(SHIPPED_JSON), _load(SHIPPED_DR_JSON)))
-    text = replace_section(text, "bench-table", bench_table(_load(BENCH_JSON)))
-    text = replace_section(text, "comparators-table",
-                           comparators_table(_load(COMPARATORS_JSON), _load(COMPARATORS_DR_JSON)))  # fmt: skip
-    text = replace_section(text, "stabilizer-sweep", sweep_table(_load(TUNE_JSON)))
+def tables() -> dict[Path, dict[str, str]]:
+    """Each file's tables: {file: {section name: rendered table}}."""
     v1, v1_dr = _load(V1_JSON), _load(V1_DR_JSON)
-    text = replace_section(text, "v1-table", comparators_table(v1, v1_dr))
-    text = replace_section(text, "seeds-table", seeds_table(_load(SEEDS_JSON), _with_random_dr(v1, v1_dr)))
-    text = replace_section(text, "envelope-table", envelope_table(_load(ENVELOPE_JSON)))
-    text = replace_section(text, "envelope-seeds-table",
-                           seeds_comparison_table(_load(SEEDS_JSON), _load(ENVELOPE_SEEDS_JSON)))  # fmt: skip
-    README.write_text(text)
-    print(f"rewrote the tables in {README}")
+    v1_rows, seeds = _with_random_dr(v1, v1_dr), _load(SEEDS_JSON)
+    return {
+        README: {"headline-table": headline_table(seeds, v1_rows)},
+        DOCS / "physics.md": {"models-table": models_table(_load(MODELS_JSON))},
+        DOCS / "policies.md": {
+            "v1-table": comparators_table(v1, v1_dr),
+            "seeds-table": seeds_table(seeds, v1_rows),
+            "shipped-table": shipped_table(_load(SHIPPED_JSON), _load(SHIPPED_DR_JSON)),
+        },
+        DOCS / "comparators.md": {
+            "comparators-table": comparators_table(_load(COMPARATORS_JSON), _load(COMPARATORS_DR_JSON)),
+            "stabilizer-sweep": sweep_table(_load(TUNE_JSON)),
+        },
+        DOCS / "envelope.md": {
+            "envelope-table": envelope_table(_load(ENVELOPE_JSON)),
+            "envelope-seeds-table": seeds_comparison_table(seeds, _load(ENVELOPE_SEEDS_JSON)),
+        },
+        DOCS / "performance.md": {"bench-table": bench_table(_load(BENCH_JSON))},
+    }
+
+
+def main() -> None:
+    for path, sections in tables().items():
+        text = path.read_text()
+        for name, body in sections.items():
+            try:
+                text = replace_section(text, name, body)
+            except ValueError as error:
+                raise ValueError(f"{path.relative_to(ROOT)}: {error}") from None
+        path.write_text(text)
+        print(f"rewrote {', '.join(sections)} in {path.relative_to(ROOT)}")
 
 
 if __name__ == "__main__":
