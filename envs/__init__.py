@@ -1,6 +1,7 @@
 """Gymnasium environments. Importing this package registers ``ResidualGait-v0`` and ``ResidualGait-v1``.
 
-``gym.make("ResidualGait-v1")`` after ``import envs``, or ``gym.make("residual_gait.envs:ResidualGait-v1")`` without it.
+``gym.make("ResidualGait-v1")`` after ``import residual_gait.envs``, or
+``gym.make("residual_gait.envs:ResidualGait-v1")`` without it (a fresh interpreter, a subprocess worker).
 Both ids are the same class, :class:`residual_gait.envs.residual_gait.ResidualGaitEnv`; they differ in their defaults:
 
 * ``ResidualGait-v0``: the class's own defaults (the open-loop proposed-model gait, joint residuals).

@@ -1,8 +1,7 @@
 """The observation's layout: named blocks of ``ResidualGaitEnv``'s 55-float observation, in order.
 
-The env's class docstring documents each block; :func:`residual_gait.envs.step_kernels.measure` writes them at the
-start indices
-below.
+The env's class docstring documents each block; :func:`residual_gait.envs.step_kernels.measure` writes them
+at the start indices below.
 """
 
 from __future__ import annotations

@@ -35,14 +35,13 @@ def correction_passes_compiled(interval: np.ndarray, tau: np.ndarray, basis: np.
                                com_forcing: np.ndarray, zmp_forcing: np.ndarray, footprints: np.ndarray,
                                robot: np.ndarray, iterations: int, forcing: np.ndarray,
                                history: np.ndarray) -> int:  # fmt: skip
-    """:func:`residual_gait.pattern.plan_correction.correction_passes`, compiled, with the compiled IK and node
-    kernel."""
+    """:func:`residual_gait.pattern.plan_correction.correction_passes`, compiled, with the compiled IK and
+    node kernel."""
     return _correction_passes(interval, tau, basis, swing, feet, fit, com, zmp, com_forcing, zmp_forcing, footprints,
                               robot, iterations, forcing, history, leg_ik, _node_errors)  # fmt: skip
 
 
 def compiled_corrector(robot: RobotParams, gait: GaitParams, iterations: int = DEFAULT_ITERATIONS) -> PlanCorrector:
-    """A :class:`~residual_gait.pattern.plan_correction.PlanCorrector` running the compiled loops (the Python results,
-    about
-    100x faster)."""
+    """A :class:`~residual_gait.pattern.plan_correction.PlanCorrector` running the compiled loops (the Python
+    results, about 100x faster)."""
     return PlanCorrector(robot, gait, iterations, kernel=node_errors_compiled, passes=correction_passes_compiled)

@@ -177,12 +177,10 @@ class ResidualGaitEnv(gym.Env):
     | argument | default | meaning |
     |---|---|---|
     | model | "proposed" | CoM model of the planner: "one_mass", "three_mass", "proposed" |
-    | scenario | "random" | "random", "random-envelope" (``residual_gait.envs.random_walk``), a scenario name, or
-    steps |
+    | scenario | "random" | "random", "random-envelope" (``envs/random_walk.py``), a scenario name, or steps |
     | plan_correction | "none" | "none", or "multibody": each replan corrected by its multibody ZMP (see below) |
     | stabilizer | "none" | "none", or "kajita": the ZMP stabilizer of ``residual_gait.envs.stabilizer`` (see below) |
-    | stabilizer_gains | None | overrides of the committed gains by name
-    (``residual_gait.envs.stabilizer.StabilizerGains``) |
+    | stabilizer_gains | None | overrides of the committed gains by name (``envs/stabilizer.py``, ``StabilizerGains``) |
     | start | "walking" | "walking" or "rest" |
     | rest_duration | 0.5 | standing time before a rest start [s] |
     | action_mode | "joint" | "joint" or "task" (see Action Space) |
@@ -232,8 +230,7 @@ class ResidualGaitEnv(gym.Env):
       ``stabilizer`` and ``stabilizer_gains`` keywords, the model's whole-body CoM sensors (no change to the
       dynamics), the ``push_*`` keywords, steps up to 1 m where the legs reach them, and the legs' colours.
     * v1: the same class registered with the defaults of the shipped v1 residual (``residual_gait.envs.V1_DEFAULTS``):
-    the
-      multibody-corrected plan (``plan_correction="multibody"``) with the ZMP stabilizer (``stabilizer="kajita"``),
+      the multibody-corrected plan (``plan_correction="multibody"``) with the ZMP stabilizer (``stabilizer="kajita"``),
       task-space residuals of 3 cm with a 0.7 low-pass, and a 6 cm ZMP kernel with weight 2 (alive 1, smoothness
       0.2, tracking 0.3 with a 0.1 m body kernel). The table above lists the class's (v0) defaults.
     """
@@ -628,8 +625,8 @@ class ResidualGaitEnv(gym.Env):
         return self._obs.copy(), out[step_kernels.REWARD], terminated, walk_complete and not terminated, info
 
     def _apply_push(self) -> None:
-        """Set the torso's external force for this control step (``residual_gait.envs.push``); untouched when none
-        acts."""
+        """Set the torso's external force for this control step (``residual_gait.envs.push``); untouched when
+        none acts."""
         previous, push = self._push, self._pushes.at(self._tick, self.np_random)
         if push is not previous:
             self.data.xfrc_applied[self._torso, 0] = push.force if push is not None else 0.0
@@ -638,9 +635,8 @@ class ResidualGaitEnv(gym.Env):
     def _measure(self, failed: bool) -> list[float]:
         """Nominal joints, contact, ZMP, reward terms and observation of the current MuJoCo state at the current row.
 
-        Fills ``self._joints``, ``self._obs`` and ``self._out`` (``residual_gait.envs.step_kernels.measure``) and
-        returns
-        ``self._out`` as floats.
+        Fills ``self._joints``, ``self._obs`` and ``self._out`` (``residual_gait.envs.step_kernels.measure``)
+        and returns ``self._out`` as floats.
         """
         assert self._generator is not None
         upcoming = self._generator.command(max(int(self._row[STEP]), 0) + 1)

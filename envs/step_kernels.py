@@ -90,9 +90,8 @@ def command_servos(action: np.ndarray, row: np.ndarray, joints: np.ndarray, para
     Clips the action to [-1, 1] into ``state[ACTION:]``, low-passes it into ``state[APPLIED:]`` and maps the
     applied action to the joint residual (joint mode: ``scale * a`` [rad]; task mode: hip and ankle offsets of
     ``scale * a`` [m] through IK, a leg out of reach keeping its nominal target). The stabilizer's corrections
-    (``stabilizer``: the state of :mod:`residual_gait.envs.stabilizer`, all 0 when it is off) add hip and ankle height
-    offsets,
-    through the same IK, and an ankle-pitch offset. Returns a return code.
+    (``stabilizer``: the state of :mod:`residual_gait.envs.stabilizer`, all 0 when it is off) add hip and ankle
+    height offsets, through the same IK, and an ankle-pitch offset. Returns a return code.
 
     The actuators are MuJoCo ``intvelocity`` servos: the activation ``act`` is the position target and the control
     its rate, so within a control step the target moves with the plan's velocity instead of jumping at 100 Hz.
@@ -146,16 +145,14 @@ def measure(qpos: np.ndarray, qvel: np.ndarray, sensordata: np.ndarray, row: np.
     Args:
         qpos, qvel, sensordata: MuJoCo's arrays.
         row: the nominal row of this tick.
-        joints: (18,) written: the nominal joints of ``row`` (:func:`residual_gait.envs.nominal.tick_joints`), which
-        the next
-            :func:`command_servos` uses.
+        joints: (18,) written: the nominal joints of ``row`` (:func:`residual_gait.envs.nominal.tick_joints`),
+            which the next :func:`command_servos` uses.
         upcoming_length, upcoming_single, upcoming_double: the next step's command [m], [s], [s].
         params, addresses, state: the arrays laid out above.
         failed: the physics diverged: no contact is read, the reward terms are 0, the state's actions are kept
             and non-finite observation entries become 0.
-        stabilizer_params, stabilizer: the stabilizer's arrays (:mod:`residual_gait.envs.stabilizer`); its state is
-        updated from
-            this step's contact forces for the next :func:`command_servos` (not when ``failed``).
+        stabilizer_params, stabilizer: the stabilizer's arrays (:mod:`residual_gait.envs.stabilizer`); its state
+            is updated from this step's contact forces for the next :func:`command_servos` (not when ``failed``).
         obs: (55,) float32 observation, written in :mod:`residual_gait.envs.observation`'s layout.
         out: (N_OUT,) results.
 

@@ -1,4 +1,6 @@
-"""Plans corrected by their own multibody ZMP: the feed-forward fix of the reduced models' error (docs/method.md, "The error no model removes").
+"""Plans corrected by their own multibody ZMP: the feed-forward fix of the reduced models' error.
+
+The error is the one no reduced model removes (docs/method.md, "The error no model removes").
 
 The reduced models leave an error ``e(t) = ZMP_multibody(plan) - ZMP_designed``
 (the swing leg's vertical acceleration, the bent-knee legs' CoM). Kajita et
@@ -237,8 +239,8 @@ def correction_passes(interval: np.ndarray, tau: np.ndarray, basis: np.ndarray, 
         iterations: at most this many passes.
         forcing: (42,) written: the kept forcing.
         history: written: the RMS node error [m] before and after each kept pass.
-        ik, errors: :func:`residual_gait.pattern.kinematics.planar_leg_ik` and :func:`node_errors`, or compiled
-        versions.
+        ik, errors: :func:`residual_gait.pattern.kinematics.planar_leg_ik` and :func:`node_errors`, or
+            compiled versions.
 
     Returns:
         The number of kept passes, or -1 if a plan puts an ankle out of reach.
