@@ -6,6 +6,8 @@ at the start indices below.
 
 from __future__ import annotations
 
+from residual_gait.envs.layout import Layout
+
 OBS_LAYOUT: tuple[tuple[str, int], ...] = (
     ("phase_cos", 1),
     ("phase_sin", 1),
@@ -32,14 +34,11 @@ OBS_LAYOUT: tuple[tuple[str, int], ...] = (
 )
 """Observation blocks in order: (name, size). The class docstring's table documents them."""
 
-OBS_SLICES: dict[str, slice] = {}
-_start = 0
-for _name, _size in OBS_LAYOUT:
-    OBS_SLICES[_name] = slice(_start, _start + _size)
-    _start += _size
-OBS_SIZE = _start
+OBS = Layout(OBS_LAYOUT)
+OBS_SLICES: dict[str, slice] = OBS.slices
+OBS_SIZE = OBS.size
 
-_START = {name: block.start for name, block in OBS_SLICES.items()}
+_START = OBS.start
 PHASE_COS, PHASE_SIN, DOUBLE_SUPPORT, STANCE_IS_LEFT = (_START[n] for n in ("phase_cos", "phase_sin", "double_support",
                                                                           "stance_is_left"))  # fmt: skip
 JOINT_POS, JOINT_VEL, NOMINAL_POS, NOMINAL_VEL = (_START[n] for n in ("joint_pos", "joint_vel", "nominal_pos",

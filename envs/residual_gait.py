@@ -10,7 +10,7 @@ import mujoco
 import numpy as np
 from gymnasium import spaces
 
-from residual_gait.envs import names, step_kernels
+from residual_gait.envs import layout, names, step_kernels
 from residual_gait.envs import stabilizer as stab
 from residual_gait.envs.contact import MAX_CONTACTS, ContactSensorLayout
 from residual_gait.envs.mjcf import ActuatorGains, load_model
@@ -20,15 +20,10 @@ from residual_gait.envs.plan_kernels import compiled_corrector
 from residual_gait.envs.push import DEFAULT_DURATION as DEFAULT_PUSH_DURATION
 from residual_gait.envs.push import NO_PUSH_TIME, Push, PushSchedule
 from residual_gait.envs.random_walk import MAX_REDRAWS, WALKS, sample_walk
+from residual_gait.envs.rewards import REWARD_PARAMETERS, REWARD_TERMS, parameter_array, reward_parameters
 from residual_gait.envs.stabilizer import N_STATE as N_STABILIZER_STATE
 from residual_gait.envs.stabilizer import STABILIZERS, StabilizerGains, committed_gains, stabilizer_params
-from residual_gait.envs.step_kernels import (
-    OUT_COMMANDED_SPEED,
-    OUT_DOUBLE_SUPPORT,
-    OUT_PHASE,
-    OUT_STEP,
-    OUT_SUPPORT_PROGRESS,
-)
+from residual_gait.envs.step_kernels import FALL_REASONS, INFO_VALUES, OUT, OUT_DOUBLE_SUPPORT, OUT_STEP
 from residual_gait.pattern.errors import InvalidParameterError, require_range
 from residual_gait.pattern.generator import STARTS, WalkingPatternGenerator
 from residual_gait.pattern.joints import joint_targets
@@ -37,11 +32,14 @@ from residual_gait.pattern.params import GaitParams, RobotParams, StepCommand
 from residual_gait.pattern.plan_correction import CORRECTIONS
 from residual_gait.pattern.scenarios import SCENARIOS
 
-__all__ = ["OBS_LAYOUT", "OBS_SIZE", "OBS_SLICES", "REWARD_TERMS", "TERMINATION_REASONS", "ResidualGaitEnv"]
+__all__ = [
+    "OBS_LAYOUT", "OBS_SIZE", "OBS_SLICES", "REWARD_PARAMETERS", "REWARD_TERMS", "TERMINATION_REASONS",
+    "ResidualGaitEnv",
+]  # fmt: skip
 
 ACTION_MODES = ("joint", "task")
-REWARD_TERMS = ("zmp", "tracking", "pitch", "action", "smoothness", "alive")
-TERMINATION_REASONS = ("none", "torso_height", "torso_pitch", "body_contact", "non_finite_state", "mujoco_warning")
+TERMINATION_REASONS = (*FALL_REASONS, "non_finite_state", "mujoco_warning")
+"""``info["termination_reason"]``: the compiled fall checks' reasons, then the physics' failures."""
 
 TORSO_HEIGHT_RANGE = (0.40, 0.85)
 """Hip height outside this range [m] ends the episode as a fall."""
@@ -62,6 +60,14 @@ ZMP_MARKER_RADIUS = 0.03
 PUSH_RGBA = np.array([1.0, 0.85, 0.0, 1.0], dtype=np.float32)
 PUSH_ARROW_M_PER_N = 0.002
 """Push arrow length per newton of push force [m/N] (at most 0.6 m)."""
+
+
+def env_keywords() -> set[str]:
+    """Every keyword argument :class:`ResidualGaitEnv` takes: its signature's and the reward's."""
+    import inspect
+
+    named = set(inspect.signature(ResidualGaitEnv.__init__).parameters) - {"self", "reward_kwargs"}
+    return named | set(REWARD_PARAMETERS)
 
 
 class ResidualGaitEnv(gym.Env):
@@ -136,7 +142,10 @@ class ResidualGaitEnv(gym.Env):
     Every term is bounded and ``alive_weight > action_weight +
     smoothness_weight`` is enforced, so a surviving step always earns more than
     ending the episode: falling never pays. Each term is in ``info`` as
-    ``reward_<name>``; they add up to the reward exactly.
+    ``reward_<name>``; they add up to the reward exactly. The terms and their
+    keywords are defined in ``residual_gait.envs.rewards`` (``REWARD_TERMS``,
+    ``REWARD_PARAMETERS``); an unknown keyword raises ``ValueError`` naming the
+    valid ones.
 
     ## Starting State
     ``start="walking"`` (default, as in the paper): the robot is mid-walk at
@@ -251,16 +260,6 @@ class ResidualGaitEnv(gym.Env):
         task_residual_scale: float = 0.03,
         action_filter: float = 0.0,
         frame_skip: int = 10,
-        zmp_weight: float = 1.0,
-        zmp_sigma: float = 0.05,
-        tracking_weight: float = 0.5,
-        tracking_joint_sigma: float = 0.15,
-        tracking_body_sigma: float = 0.05,
-        pitch_weight: float = 0.3,
-        pitch_sigma: float = 0.1,
-        action_weight: float = 0.05,
-        smoothness_weight: float = 0.05,
-        alive_weight: float = 0.5,
         reset_noise_scale: float = 5e-3,
         domain_randomization: bool = False,
         push_impulse: Sequence[float] = (0.0, 0.0),
@@ -269,6 +268,7 @@ class ResidualGaitEnv(gym.Env):
         render_mode: str | None = None,
         width: int = 640,
         height: int = 480,
+        **reward_kwargs: float,
     ) -> None:
         if model not in MODEL_NAMES:
             raise InvalidParameterError(f"model={model!r} is unknown; valid models are {', '.join(MODEL_NAMES)}")
@@ -297,14 +297,7 @@ class ResidualGaitEnv(gym.Env):
         require_range("action_filter", action_filter, 0.0, 0.95)
         require_range("rest_duration", rest_duration, 0.0, 10.0)
         require_range("reset_noise_scale", reset_noise_scale, 0.0, 0.1)
-        for name, value in (("zmp_sigma", zmp_sigma), ("tracking_joint_sigma", tracking_joint_sigma),
-                            ("tracking_body_sigma", tracking_body_sigma), ("pitch_sigma", pitch_sigma)):  # fmt: skip
-            require_range(name, value, 0.0, 10.0, low_open=True)
-        for name, value in (("zmp_weight", zmp_weight), ("tracking_weight", tracking_weight),
-                            ("pitch_weight", pitch_weight), ("action_weight", action_weight),
-                            ("smoothness_weight", smoothness_weight)):  # fmt: skip
-            require_range(name, value, 0.0, 100.0)
-        require_range("alive_weight", alive_weight, action_weight + smoothness_weight, 100.0, low_open=True)
+        self.reward_parameters = reward_parameters(reward_kwargs)
         require_range("width", width, 16, 4096)
         require_range("height", height, 16, 4096)
 
@@ -325,16 +318,6 @@ class ResidualGaitEnv(gym.Env):
         self.task_residual_scale = float(task_residual_scale)
         self.action_filter = float(action_filter)
         self.frame_skip = int(frame_skip)
-        self.weights = {
-            "zmp": zmp_weight, "tracking": tracking_weight, "pitch": pitch_weight,
-            "action": action_weight, "smoothness": smoothness_weight, "alive": alive_weight,
-        }  # fmt: skip
-        self.sigmas = {
-            "zmp": zmp_sigma,
-            "joint": tracking_joint_sigma,
-            "body": tracking_body_sigma,
-            "pitch": pitch_sigma,
-        }
         self.reset_noise_scale = float(reset_noise_scale)
         self.domain_randomization = bool(domain_randomization)
         self.render_mode = render_mode
@@ -362,6 +345,7 @@ class ResidualGaitEnv(gym.Env):
         self._feedforward = np.array([gains.kv[i] / gains.kp[i] for i in range(3)] * 2)
         self._feedforward.setflags(write=False)  # typed as the kernels' slice of params: one compiled variant
         self._params = self._kernel_params()
+        self._reward_params = parameter_array(self.reward_parameters)
         self._stabilizer_params = stabilizer_params(
             gains_used, make_model(model, self.robot).time_constant, self.control_dt, self.robot.ankle_to_heel,
             self.robot.ankle_to_toe,
@@ -490,33 +474,27 @@ class ResidualGaitEnv(gym.Env):
         sensor = [int(m.sensor_adr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SENSOR, n)]) for n in
                   (*names.ANKLE_SENSORS, names.COM_POSITION_SENSOR, names.COM_VELOCITY_SENSOR)]  # fmt: skip
         contact = ContactSensorLayout(m)
-        k = step_kernels
-        addresses = np.zeros(k.N_ADDRESSES, dtype=np.int64)
-        addresses[[k.ROOT_X, k.ROOT_Z, k.ROOT_PITCH, k.JOINT0]] = *root, joints[0]
-        addresses[[k.SOLES, k.ROBOT_FLOOR]] = contact.soles, contact.robot_floor
-        addresses[[k.RIGHT_ANKLE_X, k.LEFT_ANKLE_X, k.COM_X, k.COM_XD]] = sensor
+        values = dict(zip(("root_x", "root_z", "root_pitch"), root), joint0=joints[0], soles=contact.soles,
+                      robot_floor=contact.robot_floor, **dict(zip(("right_ankle_x", "left_ankle_x", "com_x", "com_xd"),
+                                                                  sensor)))  # fmt: skip
+        addresses = np.array([values[name] for name in layout.ADDRESSES.names], dtype=np.int64)
         addresses.setflags(write=False)
         self._addresses = addresses
 
     def _kernel_params(self) -> np.ndarray:
         """The env's constants in the layout of ``residual_gait.envs.step_kernels``."""
-        k = step_kernels
-        params = np.zeros(k.N_PARAMS)
-        w, s = self.weights, self.sigmas
         task = self.action_mode == "task"
         values = {
-            k.W_ZMP: w["zmp"], k.W_TRACKING: w["tracking"], k.W_PITCH: w["pitch"], k.W_ACTION: w["action"],
-            k.W_SMOOTHNESS: w["smoothness"], k.W_ALIVE: w["alive"], k.SIGMA_ZMP: s["zmp"],
-            k.SIGMA_JOINT: s["joint"], k.SIGMA_BODY: s["body"], k.SIGMA_PITCH: s["pitch"],
-            k.ACTION_FILTER: self.action_filter, k.TASK_MODE: float(task),
-            k.RESIDUAL_SCALE: self.task_residual_scale if task else self.residual_scale,
-            k.THIGH: self.robot.thigh_length, k.SHANK: self.robot.shank_length,
-            k.HEIGHT_MIN: TORSO_HEIGHT_RANGE[0], k.HEIGHT_MAX: TORSO_HEIGHT_RANGE[1], k.PITCH_LIMIT: TORSO_PITCH_LIMIT,
-            k.CONTACT_FORCE_MIN: CONTACT_FORCE_MIN, k.ZMP_ERROR_MEMORY: ZMP_ERROR_MEMORY,
+            "action_filter": self.action_filter, "task_mode": float(task),
+            "residual_scale": self.task_residual_scale if task else self.residual_scale,
+            "thigh": self.robot.thigh_length, "shank": self.robot.shank_length,
+            "height_min": TORSO_HEIGHT_RANGE[0], "height_max": TORSO_HEIGHT_RANGE[1], "pitch_limit": TORSO_PITCH_LIMIT,
+            "contact_force_min": CONTACT_FORCE_MIN, "zmp_error_memory": ZMP_ERROR_MEMORY,
+            "feedforward": self._feedforward,
         }  # fmt: skip
-        for index, value in values.items():
-            params[index] = value
-        params[k.FEEDFORWARD : k.FEEDFORWARD + 6] = self._feedforward
+        params = np.zeros(step_kernels.PARAMS.size)
+        for name, block in step_kernels.PARAMS.slices.items():
+            params[block] = values[name]
         params.setflags(write=False)
         return params
 
@@ -643,7 +621,8 @@ class ResidualGaitEnv(gym.Env):
         status = step_kernels.measure(
             self._qpos, self._qvel, self._sensordata, self._row, self._joints,
             float(upcoming.length), float(upcoming.single_support), float(upcoming.double_support),
-            self._params, self._addresses, self._state, failed, self._stabilizer_params, self._stabilizer_state,
+            self._params, self._reward_params, self._addresses, self._state, failed, self._stabilizer_params,
+            self._stabilizer_state,
             self._obs, self._out,
         )  # fmt: skip
         if status == step_kernels.TOO_MANY_CONTACTS:
@@ -675,30 +654,16 @@ class ResidualGaitEnv(gym.Env):
     # ------------------------------------------------------------------ info
     def _info(self, reason: str) -> dict[str, Any]:
         """The info dict of the last :meth:`_measure` (see the class docstring)."""
-        k = step_kernels
         v = self._values
-        info = {
+        info: dict[str, Any] = {
             "time": self.data.time,
             "step_index": int(v[OUT_STEP]),
-            "phase": v[OUT_PHASE],
             "support_phase": "double" if v[OUT_DOUBLE_SUPPORT] else "single",
-            "support_progress": v[OUT_SUPPORT_PROGRESS],
-            "zmp_measured": v[k.ZMP_MEASURED],
-            "zmp_desired": v[k.ZMP_DESIRED],
-            "zmp_error": v[k.ZMP_ERROR],
-            "support_min": v[k.SUPPORT_MIN],
-            "support_max": v[k.SUPPORT_MAX],
-            "base_velocity": v[k.BASE_VELOCITY],
-            "commanded_speed": v[OUT_COMMANDED_SPEED],
+            **{name: v[OUT[name]] for name in INFO_VALUES},
             "termination_reason": reason,
             "push_impulse": self._push.impulse if self._push is not None else 0.0,
             "push_time": self._push.time if self._push is not None else NO_PUSH_TIME,
-            "reward_zmp": v[k.REWARD_ZMP],
-            "reward_tracking": v[k.REWARD_TRACKING],
-            "reward_pitch": v[k.REWARD_PITCH],
-            "reward_action": v[k.REWARD_ACTION],
-            "reward_smoothness": v[k.REWARD_SMOOTHNESS],
-            "reward_alive": v[k.REWARD_ALIVE],
+            **{f"reward_{term}": v[OUT[f"reward_{term}"]] for term in REWARD_TERMS},
         }
         if self.stabilizer != "none":
             st = self._stabilizer_state.tolist()

@@ -8,11 +8,11 @@
 * :func:`measure`: maps the tick's nominal row to joints
   (:func:`residual_gait.envs.nominal.tick_joints`), reads the contact sensors (measured
   ZMP), maps the planned ZMP onto the actual feet, computes the reward terms
-  and the fall checks, and writes the observation.
+  (:func:`residual_gait.envs.rewards.reward_terms`) and the fall checks, and writes the observation.
 
 The formulas are the ones the env's class docstring documents; each block
 below names the part it implements. Everything is plain loops over small
-float64 arrays, the arrays are laid out by the index constants of this module
+float64 arrays, laid out by the named layouts of this module, of :mod:`residual_gait.envs.layout`
 and of :mod:`residual_gait.envs.nominal`, and nothing allocates. Compiled, the two calls
 take about 2.5 us per step next to 80-90 us of physics (``resgait bench``:
 ``breakdown_action_servos_us`` and ``breakdown_measure_us``).
@@ -33,36 +33,62 @@ from residual_gait.envs import nominal as nom
 from residual_gait.envs import observation as ob
 from residual_gait.envs import stabilizer as stab
 from residual_gait.envs.contact import FIELDS, LOADED, MAX_CONTACTS, NORMAL, POS_X
+from residual_gait.envs.layout import (
+    ACTION,
+    ADDRESSES,
+    APPLIED,
+    COM_X,
+    COM_XD,
+    JOINT0,
+    LEFT_ANKLE_X,
+    PREVIOUS,
+    RIGHT_ANKLE_X,
+    ROBOT_FLOOR,
+    ROOT_PITCH,
+    ROOT_X,
+    ROOT_Z,
+    SOLES,
+    STATE,
+    ZMP_ERROR_RECENT,
+    Layout,
+    scalars,
+)
 from residual_gait.envs.nominal import leg_ik, tick_joints
+from residual_gait.envs.rewards import REWARD_TERMS, reward_terms
 
-# ---------------------------------------------------------------- parameters
-# params: one float64 array of the env's constants, set at construction.
-(W_ZMP, W_TRACKING, W_PITCH, W_ACTION, W_SMOOTHNESS, W_ALIVE, SIGMA_ZMP, SIGMA_JOINT, SIGMA_BODY, SIGMA_PITCH,
- ACTION_FILTER, RESIDUAL_SCALE, TASK_MODE, THIGH, SHANK, HEIGHT_MIN, HEIGHT_MAX, PITCH_LIMIT, CONTACT_FORCE_MIN,
- ZMP_ERROR_MEMORY) = range(20)  # fmt: skip
-FEEDFORWARD = 20  # 6: the servos' velocity feed-forward kv / kp [s]
-N_PARAMS = 26
+PARAMS = Layout((
+    ("action_filter", 1), ("residual_scale", 1), ("task_mode", 1), ("thigh", 1), ("shank", 1), ("height_min", 1),
+    ("height_max", 1), ("pitch_limit", 1), ("contact_force_min", 1), ("zmp_error_memory", 1), ("feedforward", 6),
+))  # fmt: skip
+"""The float64 ``params`` array of the env's constants, set at construction (the reward's are
+:mod:`residual_gait.envs.rewards`'): the action filter, the residual's scale and mode (1: task space), the thigh and
+shank lengths [m], the fall limits (hip height [m], pitch [rad]), the contact threshold [N], the recent-ZMP-error
+decay, and the servos' velocity feed-forward kv / kp [s]."""
+(ACTION_FILTER, RESIDUAL_SCALE, TASK_MODE, THIGH, SHANK, HEIGHT_MIN, HEIGHT_MAX, PITCH_LIMIT, CONTACT_FORCE_MIN,
+ ZMP_ERROR_MEMORY, FEEDFORWARD) = (PARAMS[n] for n in PARAMS.names)  # fmt: skip
+N_PARAMS = PARAMS.size
+N_ADDRESSES = ADDRESSES.size
+N_STATE = STATE.size
 
-# addresses: int64 array of MuJoCo indices: qpos/qvel of the root (x, z, pitch) and of the first leg joint
-# (the six are contiguous), sensordata of the right sole's contact sensor (the left one follows it), of the
-# robot-floor contact counter, of the ankles' framepos x and of the whole-body CoM's position and velocity x.
-ROOT_X, ROOT_Z, ROOT_PITCH, JOINT0, SOLES, ROBOT_FLOOR, RIGHT_ANKLE_X, LEFT_ANKLE_X, COM_X, COM_XD = range(10)
-N_ADDRESSES = 10
+INFO_VALUES = ("zmp_measured", "zmp_desired", "zmp_error", "support_min", "support_max", "base_velocity", "phase",
+               "support_progress", "commanded_speed")  # fmt: skip
+"""Entries of ``out`` that the env's ``info`` reports as they are, under the same names."""
+OUT = scalars(("reward", *(f"reward_{t}" for t in REWARD_TERMS), *INFO_VALUES, "step", "double_support", "fall",
+               "body_contact", "normal_force"))  # fmt: skip
+"""The float64 ``out`` array of this step's results, read into ``info``: the reward, its terms, the values of
+:data:`INFO_VALUES`, the step index, 1 in double support, the fall code, 1 if another body touches the floor, and the
+soles' total normal force [N]."""
+REWARD, REWARD_TERMS_START = OUT["reward"], OUT[f"reward_{REWARD_TERMS[0]}"]
+ZMP_MEASURED, ZMP_DESIRED, ZMP_ERROR = OUT["zmp_measured"], OUT["zmp_desired"], OUT["zmp_error"]
+SUPPORT_MIN, SUPPORT_MAX, BASE_VELOCITY = OUT["support_min"], OUT["support_max"], OUT["base_velocity"]
+OUT_STEP, OUT_PHASE, OUT_DOUBLE_SUPPORT = OUT["step"], OUT["phase"], OUT["double_support"]
+OUT_SUPPORT_PROGRESS, OUT_COMMANDED_SPEED = OUT["support_progress"], OUT["commanded_speed"]
+FALL, BODY_CONTACT, NORMAL_FORCE = OUT["fall"], OUT["body_contact"], OUT["normal_force"]
+N_OUT = OUT.size
 
-# state: float64 array carried from step to step.
-APPLIED = 0  # 6: the applied (filtered) action
-PREVIOUS = 6  # 6: the previous step's clipped action, for the smoothness term
-ACTION = 12  # 6: this step's clipped action
-ZMP_ERROR_RECENT = 18  # exponential average of the ZMP error [m]
-N_STATE = 19
-
-# out: float64 array of this step's results, read into info.
-(REWARD, REWARD_ZMP, REWARD_TRACKING, REWARD_PITCH, REWARD_ACTION, REWARD_SMOOTHNESS, REWARD_ALIVE, ZMP_MEASURED,
- ZMP_DESIRED, ZMP_ERROR, SUPPORT_MIN, SUPPORT_MAX, BASE_VELOCITY, OUT_STEP, OUT_PHASE, OUT_DOUBLE_SUPPORT,
- OUT_SUPPORT_PROGRESS, OUT_COMMANDED_SPEED, FALL, BODY_CONTACT, NORMAL_FORCE) = range(21)  # fmt: skip
-N_OUT = 21
-FALL_NONE, FALL_HEIGHT, FALL_PITCH, FALL_BODY_CONTACT = range(4)
-"""Codes in ``out[FALL]``: indices of the env's TERMINATION_REASONS."""
+FALL_REASONS = ("none", "torso_height", "torso_pitch", "body_contact")
+"""What ``out[FALL]`` codes, by index: the first entries of the env's ``TERMINATION_REASONS``."""
+FALL_NONE, FALL_HEIGHT, FALL_PITCH, FALL_BODY_CONTACT = range(len(FALL_REASONS))
 
 # Return codes.
 OK = 0
@@ -137,7 +163,7 @@ def command_servos(action: np.ndarray, row: np.ndarray, joints: np.ndarray, para
 @numba.njit
 def measure(qpos: np.ndarray, qvel: np.ndarray, sensordata: np.ndarray, row: np.ndarray, joints: np.ndarray,
             upcoming_length: float, upcoming_single: float, upcoming_double: float,
-            params: np.ndarray, addresses: np.ndarray, state: np.ndarray, failed: bool,
+            params: np.ndarray, reward_params: np.ndarray, addresses: np.ndarray, state: np.ndarray, failed: bool,
             stabilizer_params: np.ndarray, stabilizer: np.ndarray, obs: np.ndarray,
             out: np.ndarray) -> int:  # fmt: skip
     """Nominal joints, contact, ZMP, reward terms, fall check and observation of the state after the physics step.
@@ -148,7 +174,8 @@ def measure(qpos: np.ndarray, qvel: np.ndarray, sensordata: np.ndarray, row: np.
         joints: (18,) written: the nominal joints of ``row`` (:func:`residual_gait.envs.nominal.tick_joints`),
             which the next :func:`command_servos` uses.
         upcoming_length, upcoming_single, upcoming_double: the next step's command [m], [s], [s].
-        params, addresses, state: the arrays laid out above.
+        params, addresses, state: the arrays laid out above and in :mod:`residual_gait.envs.layout`.
+        reward_params: :func:`residual_gait.envs.rewards.parameter_array`.
         failed: the physics diverged: no contact is read, the reward terms are 0, the state's actions are kept
             and non-finite observation entries become 0.
         stabilizer_params, stabilizer: the stabilizer's arrays (:mod:`residual_gait.envs.stabilizer`); its state
@@ -174,11 +201,12 @@ def measure(qpos: np.ndarray, qvel: np.ndarray, sensordata: np.ndarray, row: np.
         stab.update(sensordata, addresses[SOLES], ankles, sensordata[addresses[COM_X]], sensordata[addresses[COM_XD]],
                     row, zmp_desired, zmp_measured, stabilizer_params, stabilizer)  # fmt: skip
     zmp_error = zmp_measured - zmp_desired
+    terms = out[REWARD_TERMS_START : REWARD_TERMS_START + len(REWARD_TERMS)]
     if failed:
-        for k in range(REWARD, REWARD_ALIVE + 1):
-            out[k] = 0.0
+        out[REWARD] = 0.0
+        terms[:] = 0.0
     else:
-        reward_terms(qpos, row, joints, params, addresses, state, zmp_error, out)
+        out[REWARD] = reward_terms(qpos, row, joints, addresses, state, zmp_error, reward_params, terms)
         for i in range(6):
             state[PREVIOUS + i] = state[ACTION + i]
     if math.isfinite(zmp_error):
@@ -253,33 +281,6 @@ def desired_zmp(sensordata: np.ndarray, addresses: np.ndarray, row: np.ndarray) 
     if row[nom.DOUBLE_SUPPORT] != 0.0 and front - rear > 1e-6:
         return stance_x + (zmp_plan - rear) / (front - rear) * (swing_x - stance_x), stance_x
     return stance_x + zmp_plan - rear, stance_x
-
-
-@numba.njit
-def reward_terms(qpos: np.ndarray, row: np.ndarray, joints: np.ndarray, params: np.ndarray, addresses: np.ndarray,
-                 state: np.ndarray, zmp_error: float, out: np.ndarray) -> None:  # fmt: skip
-    """The reward terms and their sum into ``out`` (the formulas of the env's class docstring)."""
-    j0, pitch = addresses[JOINT0], qpos[addresses[ROOT_PITCH]]
-    joint_sq, action_sq, change_sq = 0.0, 0.0, 0.0
-    for i in range(6):
-        error = qpos[j0 + i] - joints[nom.Q + i]
-        joint_sq += error * error
-    for i in range(6):
-        a = state[ACTION + i]
-        change = a - state[PREVIOUS + i]
-        action_sq += a * a
-        change_sq += change * change
-    s_zmp, s_pitch = params[SIGMA_ZMP], params[SIGMA_PITCH]
-    body_error = qpos[addresses[ROOT_X]] - row[nom.BODY_X]
-    track = joint_sq / params[SIGMA_JOINT] ** 2 + body_error**2 / params[SIGMA_BODY] ** 2
-    out[REWARD_ZMP] = params[W_ZMP] * math.exp(-((zmp_error / s_zmp) ** 2)) if math.isfinite(zmp_error) else 0.0
-    out[REWARD_TRACKING] = params[W_TRACKING] * math.exp(-track)
-    out[REWARD_PITCH] = params[W_PITCH] * math.exp(-((pitch / s_pitch) ** 2))
-    out[REWARD_ACTION] = -params[W_ACTION] * action_sq / 6.0
-    out[REWARD_SMOOTHNESS] = -params[W_SMOOTHNESS] * change_sq / 24.0
-    out[REWARD_ALIVE] = params[W_ALIVE]
-    reward = out[REWARD_ZMP] + out[REWARD_TRACKING] + out[REWARD_PITCH] + out[REWARD_ACTION]
-    out[REWARD] = reward + out[REWARD_SMOOTHNESS] + out[REWARD_ALIVE]
 
 
 @numba.njit

@@ -6,6 +6,7 @@ import pytest
 
 from residual_gait.training import envelope as en
 from residual_gait.training.cli import main as cli
+from residual_gait.training.comparators import COMPARATORS
 
 
 def _cell(speed, fall_rate, reachable=True):
@@ -72,7 +73,7 @@ def test_tiny_envelope_end_to_end(tmp_path):
     result = json.loads(path.read_text())
     assert set(result) == {"settings", "controllers"}
     assert result["settings"]["step_lengths"] == [0.4, 0.6] and result["settings"]["impulses"] == [0.0, 60.0]
-    assert list(result["controllers"]) == ["baseline", "corrected", "stabilized", "corrected+stabilized"]
+    assert list(result["controllers"]) == ["baseline", *COMPARATORS]
     for controller in result["controllers"].values():
         assert set(controller) == {"max_speed_no_falls", "speed_no_falls_below", "push_survived_ns",
                                    "push_half_survived_ns", "speed_grid", "push_grid"}  # fmt: skip

@@ -60,7 +60,8 @@ def test_v1_is_registered_with_the_shipped_defaults_and_v0_is_unchanged():
     assert envs.V1_DEFAULTS.items() <= v1.spec.kwargs.items()
     inner = v1.unwrapped
     d = envs.V1_DEFAULTS
-    assert (inner.plan_correction, inner.stabilizer, inner.action_mode, inner.action_filter, inner.sigmas["zmp"]) == (
+    assert (inner.plan_correction, inner.stabilizer, inner.action_mode, inner.action_filter,
+            inner.reward_parameters["zmp_sigma"]) == (
         d["plan_correction"],
         d["stabilizer"],
         d["action_mode"],

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 import yaml
 
+from residual_gait.training.comparators import COMPARATORS
 from residual_gait.training.config import DEFAULT_CONFIG
 from residual_gait.training.evaluate import main as evaluate_main
 from residual_gait.training.policy import load_policy, read_metadata
@@ -82,7 +83,7 @@ def test_evaluate_always_has_the_baseline_and_the_comparators_on_request(run_dir
     path = tmp_path / "eval.json"
     evaluate_main([str(run_dir)], None, ["paper-40-0.6"], 1, str(path), None, False, comparators=True)
     entry = json.loads(path.read_text())["scenarios"]["paper-40-0.6"]
-    assert list(entry) == ["baseline", "corrected", "stabilized", "corrected+stabilized", "residual"]
+    assert list(entry) == ["baseline", *COMPARATORS, "residual"]
     for metrics in entry.values():
         assert METRIC_KEYS <= set(metrics)
     assert entry["stabilized"]["zmp_rmse_cm"] != entry["baseline"]["zmp_rmse_cm"]

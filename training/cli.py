@@ -11,6 +11,8 @@ import os
 import sys
 import warnings
 
+from residual_gait.training.comparators import COMPARATOR_LIST
+
 if "DISPLAY" not in os.environ and "WAYLAND_DISPLAY" not in os.environ:
     # Headless machine: MuJoCo's renderer (evaluate --video) needs an offscreen GL backend, chosen before import.
     os.environ.setdefault("MUJOCO_GL", "egl")
@@ -43,7 +45,7 @@ def build_parser() -> argparse.ArgumentParser:
     ev.add_argument("--policy", nargs="+", default=["none"], metavar="RUN|none",
                     help="run directories; the zero-residual baseline is always evaluated too")  # fmt: skip
     ev.add_argument("--comparators", action="store_true",
-                    help="add the model-based rows: corrected, stabilized, corrected+stabilized")  # fmt: skip
+                    help=f"add the model-based rows: {COMPARATOR_LIST}")  # fmt: skip
     ev.add_argument("--models", nargs="+", help="evaluate the zero residual on these models' nominal gaits")
     ev.add_argument("--scenarios", nargs="+",
                     help="paper-*, fast-*, random or random-envelope (default: the paper's four)")  # fmt: skip
@@ -70,7 +72,7 @@ def build_parser() -> argparse.ArgumentParser:
     en = sub.add_parser("envelope", help="speed grid and push recovery of the baseline, comparators and policies")
     en.add_argument("--policy", nargs="+", default=["none"], metavar="[NAME=]RUN",
                     help="run directories, optionally named; the zero-residual baseline is always swept")  # fmt: skip
-    en.add_argument("--comparators", action="store_true", help="add corrected, stabilized, corrected+stabilized")
+    en.add_argument("--comparators", action="store_true", help=f"add {COMPARATOR_LIST}")
     en.add_argument("--episodes", type=int, help="episodes per grid cell and push trials per cell (default: 10)")
     en.add_argument("--quick", action="store_true", help="a coarse grid with 2 episodes per cell (under 2 minutes)")
     en.add_argument("--step-lengths", type=_floats, metavar="L1,L2,...", help="grid step lengths [m]")

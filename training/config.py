@@ -66,9 +66,9 @@ def validate_config(config: dict[str, Any]) -> None:
     if config["env_id"] not in registry or not str(config["env_id"]).startswith("ResidualGait-"):
         valid = ", ".join(sorted(k for k in registry if k.startswith("ResidualGait-")))
         raise ValueError(f"env_id={config['env_id']!r} is unknown; valid ids are {valid}")
-    from residual_gait.envs.residual_gait import ResidualGaitEnv
+    from residual_gait.envs.residual_gait import env_keywords
 
-    _known("env_kwargs", config["env_kwargs"], _parameters(ResidualGaitEnv.__init__))
+    _known("env_kwargs", config["env_kwargs"], env_keywords())
     _known("normalize", config["normalize"], NORMALIZE_KEYS)
     _known("policy", config["policy"], POLICY_KEYS)
     _known("eval", config.get("eval") or {}, EVAL_KEYS)

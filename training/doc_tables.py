@@ -14,6 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from residual_gait.training.bench import TARGETS
+from residual_gait.training.comparators import BASELINE, BEST_NOMINAL, COMPARATORS
 from residual_gait.training.envelope import push_ratio
 from residual_gait.training.seeds import RANDOM_DR
 
@@ -87,7 +88,7 @@ def shipped_table(paper: dict[str, Any], random_dr: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
-COMPARATOR_ROWS = ("baseline", "corrected", "stabilized", "corrected+stabilized", "residual")
+COMPARATOR_ROWS = (BASELINE, *COMPARATORS, "residual")
 
 
 def comparators_table(paper: dict[str, Any], random_dr: dict[str, Any]) -> str:
@@ -118,7 +119,7 @@ def seeds_table(report: dict[str, Any], comparators: dict[str, dict[str, Any]]) 
     for scenario, entry in report["aggregate"].items():
         rmse = entry["zmp_rmse_cm"]
         rows = comparators[scenario]
-        best = min(("corrected", "stabilized", "corrected+stabilized"), key=lambda n: rows[n]["zmp_rmse_cm"])
+        best = min(COMPARATORS, key=lambda n: rows[n]["zmp_rmse_cm"])
         best_rmse = rows[best]["zmp_rmse_cm"]
         cells = " | ".join(f"{v:.2f}" for v in rmse["per_seed"])
         lines.append(f"| {scenario} | {cells} | {rmse['mean']:.2f} | {rmse['min']:.2f}-{rmse['max']:.2f} | "
@@ -171,7 +172,7 @@ def envelope_table(result: dict[str, Any]) -> str:
     """One row per controller: the speed figures, the falls at 1.0 m/s, the pushes survived and their ratio to the
     open-loop gait's and to the best comparator's."""
     controllers = result["controllers"]
-    best = "corrected+stabilized" if "corrected+stabilized" in controllers else "baseline"
+    best = BEST_NOMINAL if BEST_NOMINAL in controllers else BASELINE
     lines = ["| controller | no falls below [m/s] | fastest cell without falls [m/s] | falls at 1.0 m/s (0.5 m / 0.4 "
              "s, 0.6 m / 0.5 s) | push survived fwd / bwd [N s], 90 % (50 %) | vs open loop, 90 % (50 %) | vs " + best +
              ", 90 % (50 %) |", "|---|---|---|---|---|---|---|"]  # fmt: skip

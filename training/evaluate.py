@@ -10,6 +10,7 @@ from tqdm import tqdm
 from residual_gait.envs.random_walk import WALKS
 from residual_gait.pattern.models import MODEL_NAMES
 from residual_gait.pattern.scenarios import PAPER_SCENARIOS, SCENARIOS
+from residual_gait.training.comparators import COMPARATORS
 from residual_gait.training.metrics import Episode, summarize
 from residual_gait.training.output import write_json
 from residual_gait.training.policy import Policy, baseline, load_policy
@@ -27,15 +28,6 @@ TABLE_KEYS = (
     ("commanded_speed", "v_cmd", "{:5.2f}"),
     ("mean_abs_action", "|a|", "{:5.3f}"),
 )
-
-
-COMPARATORS: dict[str, dict[str, Any]] = {
-    "corrected": {"plan_correction": "multibody"},
-    "stabilized": {"stabilizer": "kajita"},
-    "corrected+stabilized": {"plan_correction": "multibody", "stabilizer": "kajita"},
-}
-"""The model-based comparators: zero-residual rows on the proposed model's nominal, with the committed stabilizer
-gains of each nominal (``envs/assets/stabilizer_kajita.yaml``)."""
 
 
 def build_policies(policy_args: list[str], models: list[str] | None, comparators: bool = False) -> list[Policy]:

@@ -24,6 +24,7 @@ from tqdm import tqdm
 
 from residual_gait.envs.stabilizer import GAINS_FILE, StabilizerGains, committed_gains, gains_document
 from residual_gait.pattern.plan_correction import CORRECTIONS
+from residual_gait.training.comparators import stabilized_comparator
 from residual_gait.training.output import write_json
 
 TUNING_SEEDS = range(1000, 1020)
@@ -56,8 +57,9 @@ def score(plan_correction: str, gains: dict[str, float], seeds: range | None = N
     from residual_gait.training.policy import Policy
     from residual_gait.training.rollout import make_eval_env, run_episode
 
-    policy = Policy("stabilized", {"model": "proposed", "plan_correction": plan_correction, "stabilizer": "kajita",
-                                   "stabilizer_gains": gains})  # fmt: skip
+    kwargs = {"model": "proposed", "plan_correction": plan_correction, "stabilizer": "kajita",
+              "stabilizer_gains": gains}  # fmt: skip
+    policy = Policy(stabilized_comparator(plan_correction), kwargs)
     walking = make_eval_env(policy, "random")
     standing = make_eval_env(policy, "random", overrides={"start": "rest", "rest_duration": STANDING})
     try:
