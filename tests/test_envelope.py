@@ -95,9 +95,10 @@ def test_tiny_envelope_end_to_end(tmp_path):
     assert (out / "envelope_speed.png").stat().st_size > 0 and (out / "envelope_push.png").stat().st_size > 0
 
 
-def test_bad_policy_fails_before_the_sweep(tmp_path):
-    with pytest.raises(ValueError, match="policy"):
+def test_bad_policy_fails_before_the_sweep(tmp_path, capsys):
+    with pytest.raises(SystemExit) as exit_info:
         cli(["envelope", "--quick", "--policy", str(tmp_path), "--workers", "1"])
+    assert exit_info.value.code == 2 and "policy" in capsys.readouterr().err
 
 
 def test_push_video(tmp_path):

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 import yaml
 
+from residual_gait.training.cli import main as cli_main
 from residual_gait.training.comparators import COMPARATORS
 from residual_gait.training.config import DEFAULT_CONFIG
 from residual_gait.training.evaluate import main as evaluate_main
@@ -110,3 +111,18 @@ def test_evaluate_rejects_bad_input():
         evaluate_main(["none"], None, ["paper-1-1"], 1, None, None, False)
     with pytest.raises(ValueError, match="episodes"):
         evaluate_main(["none"], None, ["paper-40-0.8"], 0, None, None, False)
+
+
+def test_a_user_error_is_one_line_and_status_2(capsys, monkeypatch):
+    """resgait with a bad value prints `resgait: error: <message>` alone and exits 2; --debug raises instead."""
+    monkeypatch.delenv("RESGAIT_DEBUG", raising=False)
+    with pytest.raises(SystemExit) as exit_info:
+        cli_main(["evaluate", "--scenarios", "bogus"])
+    err = capsys.readouterr().err
+    assert exit_info.value.code == 2
+    assert err.startswith("resgait: error: ") and "bogus" in err and err.count("\n") == 1
+    with pytest.raises(ValueError, match="bogus"):
+        cli_main(["--debug", "evaluate", "--scenarios", "bogus"])
+    monkeypatch.setenv("RESGAIT_DEBUG", "1")
+    with pytest.raises(ValueError, match="bogus"):
+        cli_main(["evaluate", "--scenarios", "bogus"])

@@ -1,7 +1,9 @@
 """The ``resgait`` command line: one tool, one subcommand per job.
 
 Heavy libraries (MuJoCo, torch) are imported inside each subcommand, so
-``resgait replicate`` stays quick.
+``resgait replicate`` stays quick. A user's mistake (a ``ValueError`` naming the bad parameter, or a missing file)
+prints one line, ``resgait: error: <message>``, and exits with status 2, as argparse does for bad arguments;
+``--debug`` (or ``RESGAIT_DEBUG=1``) shows the traceback instead. Real crashes always show it.
 """
 
 from __future__ import annotations
@@ -18,6 +20,12 @@ if "DISPLAY" not in os.environ and "WAYLAND_DISPLAY" not in os.environ:
     os.environ.setdefault("MUJOCO_GL", "egl")
 
 
+DEBUG_VARIABLE = "RESGAIT_DEBUG"
+USER_ERRORS = (ValueError, FileNotFoundError)
+"""What a user's mistake raises: bad parameters (the project's ``InvalidParameterError`` is a ``ValueError``) and
+missing files or run folders."""
+
+
 def _floats(text: str) -> list[float]:
     """``0.3,0.4`` -> [0.3, 0.4] (argparse names the option on a ValueError)."""
     return [float(v) for v in text.split(",") if v.strip()]
@@ -26,6 +34,8 @@ def _floats(text: str) -> list[float]:
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser with every subcommand."""
     parser = argparse.ArgumentParser(prog="resgait", description=__doc__.splitlines()[0])
+    parser.add_argument("--debug", action="store_true",
+                        help=f"show the traceback of a user error too (or set {DEBUG_VARIABLE}=1)")  # fmt: skip
     sub = parser.add_subparsers(dest="command", required=True)
 
     rep = sub.add_parser("replicate", help="recompute the paper's Tables 2-5 and Figs. 5-9 (kinematic, no physics)")
@@ -120,7 +130,18 @@ def main(argv: list[str] | None = None) -> int:
     import gymnasium.logger  # noqa: F401
 
     warnings.filterwarnings("ignore", message=".*ResidualGait-v0 is out of date")
-    args = build_parser().parse_args(argv)
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return _run(args)
+    except USER_ERRORS as error:
+        if args.debug or os.environ.get(DEBUG_VARIABLE, "") not in ("", "0"):
+            raise
+        parser.exit(2, f"{parser.prog}: error: {error}\n")
+
+
+def _run(args: argparse.Namespace) -> int:
+    """Run the subcommand ``args.command``; returns its exit status."""
     if args.command == "replicate":
         from residual_gait.training.replicate import main as replicate
 

@@ -11,6 +11,8 @@ import gymnasium as gym
 import numpy as np
 import yaml
 
+PRETRAINED = Path(__file__).parent / "pretrained"
+"""The shipped policies, installed with the package: ``--policy ppo_residual_v1`` finds them by name."""
 MODEL_FILE = "model.zip"
 VECNORMALIZE_FILE = "vecnormalize.pkl"
 CONFIG_FILE = "config.yaml"
@@ -73,10 +75,12 @@ def load_policy(run_dir: str | Path, name: str = "residual") -> Policy:
 
     from residual_gait import envs  # noqa: F401  (registers the env)
 
-    run = Path(run_dir)
+    run = resolve_run(run_dir)
     for required in (MODEL_FILE, VECNORMALIZE_FILE, CONFIG_FILE):
         if not (run / required).is_file():
-            raise ValueError(f"policy={str(run)!r} has no {required}; give a run directory written by resgait train")
+            shipped = ", ".join(sorted(p.name for p in PRETRAINED.iterdir() if p.is_dir()))
+            raise ValueError(f"policy={str(run_dir)!r} has no {required}; give a run directory written by resgait "
+                             f"train, or a shipped policy: {shipped}")  # fmt: skip
     config = yaml.safe_load((run / CONFIG_FILE).read_text())
     env_kwargs = evaluation_kwargs(config["env_kwargs"])
     venv = DummyVecEnv([lambda: gym.make(config["env_id"], **env_kwargs)])
@@ -85,6 +89,14 @@ def load_policy(run_dir: str | Path, name: str = "residual") -> Policy:
     normalizer.norm_reward = False
     model = PPO.load(str(run / MODEL_FILE), device="cpu")
     return Policy(name=name, env_kwargs=env_kwargs, env_id=config["env_id"], model=model, normalizer=normalizer)
+
+
+def resolve_run(run_dir: str | Path) -> Path:
+    """``run_dir`` itself, or the shipped policy of that name (:data:`PRETRAINED`) when no such folder exists."""
+    run = Path(run_dir)
+    if not run.is_dir() and len(run.parts) == 1 and (PRETRAINED / run).is_dir():
+        return PRETRAINED / run
+    return run
 
 
 def read_metadata(run_dir: str | Path) -> dict[str, Any]:
