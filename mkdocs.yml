@@ -6,6 +6,11 @@ docs_dir: docs
 exclude_docs: |
   *.py
 strict: true
+validation:  # strict turns each of these into a failure: a broken link, anchor or a page left out of nav
+  omitted_files: warn
+  absolute_links: warn
+  unrecognized_links: warn
+  anchors: warn
 theme:
   name: material
   features: [navigation.sections, content.code.copy]

@@ -68,7 +68,8 @@ def test_subprocess_workers_make_the_env_by_module_id(tmp_path):
     code = ("import gymnasium as gym\n"
             "envs = gym.make_vec('residual_gait.envs:ResidualGait-v1', num_envs=2, vectorization_mode='async',\n"
             "                    vector_kwargs={'context': 'spawn'})\n"
-            "obs, _ = envs.reset(seed=0); envs.step(envs.action_space.sample()); envs.close(); print(obs.shape)\n")  # fmt: skip
+            "obs, _ = envs.reset(seed=0); envs.step(envs.action_space.sample()); envs.close()\n"
+            "print(obs.shape)\n")  # fmt: skip
     result = run_python(code, tmp_path)
     assert result.returncode == 0, result.stderr
     assert result.stdout.strip().endswith("(2, 55)")
