@@ -33,9 +33,13 @@ V1_DEFAULTS = {
 """ResidualGait-v1's defaults, where they differ from the class's (see ``ResidualGaitEnv``'s Version History)."""
 
 _ENTRY_POINT = "residual_gait.envs.residual_gait:ResidualGaitEnv"
+_VECTOR_ENTRY_POINT = "residual_gait.envs.vector:ResidualGaitVectorEnv"
+"""``gym.make_vec(id, num_envs=N, vectorization_mode="vector_entry_point")``: N robots in one ``mujoco.batch``."""
 if ENV_ID not in registry:
-    register(id=ENV_ID, entry_point=_ENTRY_POINT, max_episode_steps=MAX_EPISODE_STEPS)
+    register(id=ENV_ID, entry_point=_ENTRY_POINT, vector_entry_point=_VECTOR_ENTRY_POINT,
+             max_episode_steps=MAX_EPISODE_STEPS)  # fmt: skip
 if ENV_ID_V1 not in registry:
-    register(id=ENV_ID_V1, entry_point=_ENTRY_POINT, max_episode_steps=MAX_EPISODE_STEPS, kwargs=dict(V1_DEFAULTS))
+    register(id=ENV_ID_V1, entry_point=_ENTRY_POINT, vector_entry_point=_VECTOR_ENTRY_POINT,
+             max_episode_steps=MAX_EPISODE_STEPS, kwargs=dict(V1_DEFAULTS))  # fmt: skip
 
 __all__ = ["ENV_ID", "ENV_ID_V1", "MAX_EPISODE_STEPS", "V1_DEFAULTS"]

@@ -39,6 +39,10 @@ __all__ = [
 
 ACTION_MODES = ("joint", "task")
 TERMINATION_REASONS = (*FALL_REASONS, "non_finite_state", "mujoco_warning")
+STABILIZER_SCALARS = (("stabilizer_zmp_command", stab.ZMP_COMMAND), ("height_correction", stab.HEIGHT))
+STABILIZER_PAIRS = (("foot_cop", stab.COP), ("foot_cop_desired", stab.COP_DESIRED), ("foot_force", stab.FORCE),
+                    ("foot_force_desired", stab.FORCE_DESIRED), ("ankle_correction", stab.ANKLE_PITCH))  # fmt: skip
+"""``info`` keys of the stabilizer's state (with the stabilizer on): one value, or (right, left)."""
 """``info["termination_reason"]``: the compiled fall checks' reasons, then the physics' failures."""
 
 TORSO_HEIGHT_RANGE = (0.40, 0.85)
@@ -501,9 +505,15 @@ class ResidualGaitEnv(gym.Env):
     def _bind_data_views(self) -> None:
         """Keep numpy views of the MjData arrays read or written every step (they share MuJoCo's memory)."""
         d = self.data
-        self._qpos, self._qvel, self._act, self._ctrl = d.qpos, d.qvel, d.act, d.ctrl
-        self._sensordata = d.sensordata
+        self._bind_views(d.qpos, d.qvel, d.act, d.ctrl, d.xfrc_applied, d.sensordata)
         self._warning_counts = d.warning.number
+
+    def _bind_views(self, qpos: np.ndarray, qvel: np.ndarray, act: np.ndarray, ctrl: np.ndarray,
+                    xfrc_applied: np.ndarray, sensordata: np.ndarray) -> None:  # fmt: skip
+        """Step on these arrays: this env's MjData's, or a row of a batch of simulations
+        (``residual_gait.envs.vector``)."""
+        self._qpos, self._qvel, self._act, self._ctrl = qpos, qvel, act, ctrl
+        self._xfrc_applied, self._sensordata = xfrc_applied, sensordata
 
     # ----------------------------------------------------------------- reset
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> tuple[np.ndarray, dict]:
@@ -549,7 +559,7 @@ class ResidualGaitEnv(gym.Env):
         mujoco.mj_forward(self.model, self.data)
         self._warnings = self._warning_counts.tolist()
         self._measure(failed=False)
-        info = self._info("none")
+        info = self._info("none", self.data.time)
         for term in REWARD_TERMS:
             info[f"reward_{term}"] = 0.0
         if self.render_mode == "human":
@@ -573,6 +583,18 @@ class ResidualGaitEnv(gym.Env):
     # ------------------------------------------------------------------ step
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict]:
         """Advance one control step (``frame_skip`` physics steps)."""
+        status = self._command(action)
+        mujoco.mj_step(self.model, self.data, self.frame_skip)
+        time = self.data.time
+        reward, reason, warning, walk_complete = self._advance(time, self._physics_failure())
+        info = self._step_info(status, reason, warning, walk_complete, time)
+        if self.render_mode == "human":
+            self.render()
+        terminated = reason != "none"
+        return self._obs.copy(), reward, terminated, walk_complete and not terminated, info
+
+    def _command(self, action: np.ndarray) -> int:
+        """Check ``action`` and write the servo targets and the push of this control step; the kernel's status."""
         if self._generator is None:
             raise RuntimeError("call reset() before step()")
         values = np.asarray(action, dtype=np.float64)
@@ -584,30 +606,44 @@ class ResidualGaitEnv(gym.Env):
         if status == step_kernels.NON_FINITE_ACTION:
             raise InvalidParameterError("action contains NaN or inf; valid values are finite, in [-1, 1]")
         self._apply_push()
-        mujoco.mj_step(self.model, self.data, self.frame_skip)
+        return status
+
+    def _advance(self, time: float, failure: tuple[str, str]) -> tuple[float, str, str, bool]:
+        """The step's results after the physics: the next tick, measurements (into the observation and ``_out``),
+        reward and termination.
+
+        Args:
+            time: the simulation time after the step [s].
+            failure: (termination reason, MuJoCo warning) if the physics diverged, else ("none", "").
+
+        Returns:
+            (reward, termination reason or "none", MuJoCo warning or "", the walk is complete).
+        """
+        assert self._generator is not None
         self._tick += 1
         self._row = self._nominal.row(self._tick)
-        reason, warning = self._physics_failure()
+        reason, warning = failure
         out = self._measure(failed=reason != "none")
         if reason == "none":
             reason = TERMINATION_REASONS[int(out[step_kernels.FALL])]
-        terminated = reason != "none"
-        walk_complete = self.data.time >= self._generator.end_time - 1e-9
-        info = self._info(reason)
+        return out[step_kernels.REWARD], reason, warning, time >= self._generator.end_time - 1e-9
+
+    def _step_info(self, status: int, reason: str, warning: str, walk_complete: bool, time: float) -> dict[str, Any]:
+        """The ``info`` of a step: :meth:`_info` and what only a step has (``walk_complete``, ``ik_clamped``, the
+        warning of diverged physics)."""
+        info = self._info(reason, time)
         info["walk_complete"] = walk_complete
         info["ik_clamped"] = status == step_kernels.IK_CLAMPED
         if warning:
             info["mujoco_warning"] = warning
-        if self.render_mode == "human":
-            self.render()
-        return self._obs.copy(), out[step_kernels.REWARD], terminated, walk_complete and not terminated, info
+        return info
 
     def _apply_push(self) -> None:
         """Set the torso's external force for this control step (``residual_gait.envs.push``); untouched when
         none acts."""
         previous, push = self._push, self._pushes.at(self._tick, self.np_random)
         if push is not previous:
-            self.data.xfrc_applied[self._torso, 0] = push.force if push is not None else 0.0
+            self._xfrc_applied[self._torso, 0] = push.force if push is not None else 0.0
             self._push = push
 
     def _measure(self, failed: bool) -> list[float]:
@@ -652,11 +688,11 @@ class ResidualGaitEnv(gym.Env):
         return "mujoco_warning", first.name
 
     # ------------------------------------------------------------------ info
-    def _info(self, reason: str) -> dict[str, Any]:
+    def _info(self, reason: str, time: float) -> dict[str, Any]:
         """The info dict of the last :meth:`_measure` (see the class docstring)."""
         v = self._values
         info: dict[str, Any] = {
-            "time": self.data.time,
+            "time": time,
             "step_index": int(v[OUT_STEP]),
             "support_phase": "double" if v[OUT_DOUBLE_SUPPORT] else "single",
             **{name: v[OUT[name]] for name in INFO_VALUES},
@@ -667,12 +703,10 @@ class ResidualGaitEnv(gym.Env):
         }
         if self.stabilizer != "none":
             st = self._stabilizer_state.tolist()
-            info["stabilizer_zmp_command"] = st[stab.ZMP_COMMAND]
-            for key, index in (("foot_cop", stab.COP), ("foot_cop_desired", stab.COP_DESIRED),
-                               ("foot_force", stab.FORCE), ("foot_force_desired", stab.FORCE_DESIRED),
-                               ("ankle_correction", stab.ANKLE_PITCH)):  # fmt: skip
+            for key, index in STABILIZER_SCALARS:
+                info[key] = st[index]
+            for key, index in STABILIZER_PAIRS:
                 info[key] = (st[index], st[index + 1])
-            info["height_correction"] = st[stab.HEIGHT]
         return info
 
     # ------------------------------------------------------------- rendering
@@ -736,7 +770,7 @@ class ResidualGaitEnv(gym.Env):
         state["_renderer"] = None  # GL contexts do not pickle; they are recreated on demand
         state["_scene_option"] = None
         state["_viewer"] = None
-        for view in ("_qpos", "_qvel", "_act", "_ctrl", "_sensordata", "_warning_counts"):
+        for view in ("_qpos", "_qvel", "_act", "_ctrl", "_xfrc_applied", "_sensordata", "_warning_counts"):
             del state[view]  # views of self.data: rebound to the unpickled data
         return state
 

@@ -10,7 +10,7 @@ import yaml
 
 DEFAULT_CONFIG = Path(__file__).parent / "configs" / "ppo_residual_v1.yaml"
 """``resgait train``'s config without --config: the shipped v1 residual's (the v0 one is ``ppo_residual.yaml``)."""
-VEC_ENVS = ("subproc", "dummy")
+VEC_ENVS = ("batch", "dummy", "subproc")
 
 
 def load_config(path: str | Path | None = None, **overrides: Any) -> dict[str, Any]:

@@ -15,9 +15,10 @@ import torch
 from stable_baselines3 import PPO
 from stable_baselines3.common.callbacks import CallbackList, CheckpointCallback
 from stable_baselines3.common.env_util import make_vec_env
-from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv, VecNormalize
+from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv, VecMonitor, VecNormalize
 
 from residual_gait import envs  # noqa: F401  (registers the env in this process)
+from residual_gait.training.batch_vec_env import BatchVecEnv
 from residual_gait.training.callbacks import PaperScenarioEvalCallback, RewardTermsCallback
 from residual_gait.training.config import dump_config, load_config, validate_config
 from residual_gait.training.policy import CONFIG_FILE, METADATA_FILE, MODEL_FILE, VECNORMALIZE_FILE, evaluation_kwargs
@@ -32,10 +33,15 @@ def _make_env(env_id: str, **kwargs: Any) -> gym.Env:
 
 
 def make_envs(config: dict[str, Any]) -> VecEnv:
-    """The vectorised, observation-normalised training envs."""
-    vec_cls = SubprocVecEnv if config["vec_env"] == "subproc" else DummyVecEnv
-    factory = functools.partial(_make_env, config["env_id"], **config["env_kwargs"])
-    venv = make_vec_env(factory, n_envs=config["n_envs"], seed=config["seed"], vec_env_cls=vec_cls)
+    """The vectorised, observation-normalised training envs: ``vec_env: batch`` steps them in one ``mujoco.batch``
+    (``residual_gait.training.batch_vec_env``), ``dummy`` one after another, ``subproc`` in processes."""
+    venv: VecEnv
+    if config["vec_env"] == "batch":
+        venv = VecMonitor(BatchVecEnv.make(config["env_id"], config["n_envs"], config["seed"], **config["env_kwargs"]))
+    else:
+        vec_cls = SubprocVecEnv if config["vec_env"] == "subproc" else DummyVecEnv
+        factory = functools.partial(_make_env, config["env_id"], **config["env_kwargs"])
+        venv = make_vec_env(factory, n_envs=config["n_envs"], seed=config["seed"], vec_env_cls=vec_cls)
     norm = config["normalize"]
     return VecNormalize(venv, norm_obs=norm["norm_obs"], norm_reward=norm["norm_reward"], clip_obs=norm["clip_obs"],
                         gamma=norm["gamma"])  # fmt: skip

@@ -1,0 +1,260 @@
+"""``ResidualGait`` as a native Gymnasium vector env: N robots stepped together in one ``mujoco.batch.Batch``.
+
+``gym.make_vec("ResidualGait-v1", num_envs=16, vectorization_mode="vector_entry_point")`` builds
+:class:`ResidualGaitVectorEnv`. Each sub-env is a :class:`~residual_gait.envs.residual_gait.ResidualGaitEnv`
+that keeps its own planner, random numbers, pushes and randomised model. Its physics runs as one simulation of
+the batch, on the machine's cores.
+
+What a control step does:
+
+1. For each sub-env, the compiled servo command writes its targets straight into the batch's state rows.
+2. One ``Batch.step(nstep=frame_skip)`` advances every simulation, on ``threads`` threads.
+3. For each sub-env, the compiled measurement reads the batch's rows: ZMP, reward, falls and observation.
+
+``mujoco.batch`` is bit-identical to a loop of ``mj_step`` over one ``MjData`` per simulation. Sub-env i is
+therefore bitwise the single env with seed ``seed + i`` and the same actions, through resets and autoresets
+(tested). A sub-env resets on its own ``MjData``, exactly as the single env does, and hands the state to the batch.
+
+Autoreset is ``SAME_STEP``: the step that ends an episode returns the next episode's first observation, with
+``info["final_obs"]`` and ``info["final_info"]`` for the one that ended. Truncation after ``max_episode_steps``
+(15 s by default) is counted here, as ``TimeLimit`` does for the single env.
+"""
+
+from __future__ import annotations
+
+import os
+from typing import Any
+
+import mujoco
+import mujoco.batch
+import numpy as np
+from gymnasium.vector import AutoresetMode, VectorEnv
+from gymnasium.vector.utils import batch_space
+
+from residual_gait.envs import step_kernels
+from residual_gait.envs.push import NO_PUSH_TIME
+from residual_gait.envs.residual_gait import STABILIZER_PAIRS, STABILIZER_SCALARS, ResidualGaitEnv
+from residual_gait.envs.rewards import REWARD_TERMS
+from residual_gait.envs.step_kernels import INFO_VALUES, OUT
+from residual_gait.pattern.errors import InvalidParameterError
+
+STATE = mujoco.mjtState.mjSTATE_INTEGRATION
+TIME = 0
+"""Where the time is in a state row (mjSTATE_TIME is the first component)."""
+"""The state a sub-env hands to the batch after a reset: everything ``mj_step`` integrates from."""
+
+
+class ResidualGaitVectorEnv(VectorEnv):
+    """``num_envs`` ResidualGait robots in one ``mujoco.batch.Batch``.
+
+    Args:
+        num_envs: number of sub-envs, >= 1.
+        threads: threads of the batch's pool, >= 1 (default: the machine's cores).
+        max_episode_steps: truncation after this many steps (the registered id's, 1500, by default); ``None`` for none.
+        render_env: the sub-env that ``render`` draws.
+        **kwargs: keyword arguments of ``ResidualGaitEnv``, the same for every sub-env (``render_mode`` included).
+
+    The spaces are the single env's, batched: actions (num_envs, 6) in [-1, 1], observations (num_envs, 55). ``info``
+    has every key of the single env's ``info``, as arrays with ``_key`` masks (Gymnasium's vector convention).
+    """
+
+    metadata = {**ResidualGaitEnv.metadata, "autoreset_mode": AutoresetMode.SAME_STEP}
+
+    def __init__(self, num_envs: int, threads: int | None = None, max_episode_steps: int | None = 1500,
+                 render_env: int = 0, **kwargs: Any) -> None:  # fmt: skip
+        if not isinstance(num_envs, (int, np.integer)) or num_envs < 1:
+            raise InvalidParameterError(f"num_envs={num_envs!r}; valid values are integers >= 1")
+        threads = (os.cpu_count() or 1) if threads is None else threads
+        if not isinstance(threads, (int, np.integer)) or threads < 1:
+            raise InvalidParameterError(f"threads={threads!r}; valid values are integers >= 1")
+        if max_episode_steps is not None and max_episode_steps < 1:
+            raise InvalidParameterError(f"max_episode_steps={max_episode_steps!r}; valid values are >= 1 or None")
+        if not 0 <= render_env < num_envs:
+            raise InvalidParameterError(f"render_env={render_env!r}; valid range is [0, {num_envs - 1}]")
+        self.num_envs = int(num_envs)
+        self.threads = int(threads)
+        self.max_episode_steps = max_episode_steps
+        self.render_env = int(render_env)
+        self.envs = [ResidualGaitEnv(**kwargs) for _ in range(self.num_envs)]
+        first = self.envs[0]
+        self.render_mode = first.render_mode
+        self.metadata = {**self.metadata, "render_fps": first.metadata["render_fps"]}
+        self.single_observation_space = first.observation_space
+        self.single_action_space = first.action_space
+        self.observation_space = batch_space(first.observation_space, self.num_envs)
+        self.action_space = batch_space(first.action_space, self.num_envs)
+
+        # Not persistent: the threads' MjData serve every simulation (persistent MjData scale worse on 2 threads:
+        # 50 against 34 us per simulation and control step, measured by hand).
+        self.batch = mujoco.batch.Batch(first.model, self.num_envs, nthread=self.threads)
+        self._randomized = first.domain_randomization
+        self.batch.set_models([env.model for env in self.envs])
+        b = self.batch
+        self._rows = {name: b.bind(name) for name in ("qpos", "qvel", "act", "ctrl", "xfrc_applied", "sensordata")}
+        self._time = b.bind("time")
+        self._elapsed = np.zeros(self.num_envs, dtype=np.int64)
+        # The sub-envs' kernel buffers, stacked: the kernels write row i in place, info reads columns.
+        self._observations = np.zeros(self.observation_space.shape, dtype=np.float32)
+        self._out = np.zeros((self.num_envs, step_kernels.N_OUT))
+        self._stabilizer_state = np.zeros((self.num_envs, first._stabilizer_state.size))
+        for i, env in enumerate(self.envs):
+            env._obs, env._out, env._stabilizer_state = self._observations[i], self._out[i], self._stabilizer_state[i]
+        self._stabilized = first.stabilizer != "none"
+        self._frame_skip = first.frame_skip
+        self._started = False
+
+    # ------------------------------------------------------------------ api
+    def reset(self, *, seed: int | list[int | None] | None = None,
+              options: dict[str, Any] | None = None) -> tuple[np.ndarray, dict[str, Any]]:  # fmt: skip
+        """Reset every sub-env: sub-env i with ``seed + i`` (or ``seed[i]``), each with ``options``."""
+        if seed is None or isinstance(seed, (int, np.integer)):
+            seeds = [None if seed is None else int(seed) + i for i in range(self.num_envs)]
+        else:
+            seeds = list(seed)
+            if len(seeds) != self.num_envs:
+                raise InvalidParameterError(f"seed has {len(seeds)} entries; valid: one per sub-env ({self.num_envs})")
+        for i in range(self.num_envs):
+            self._reset_env(i, seeds[i], options)
+        self._sync_models()
+        self._started = True
+        everyone = np.ones(self.num_envs, dtype=bool)
+        return self._observations.copy(), self._infos(["none"] * self.num_envs, self._time.copy(), everyone)
+
+    def step(self, actions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
+        """One control step of every sub-env; an ended episode resets in the same step (``SAME_STEP``)."""
+        if not self._started:
+            raise RuntimeError("call reset() before step()")
+        actions = np.asarray(actions, dtype=np.float64)
+        if actions.shape != self.action_space.shape:
+            raise InvalidParameterError(f"actions have shape {actions.shape}; valid shape is {self.action_space.shape}"
+                                        " with values in [-1, 1]")  # fmt: skip
+        statuses = [env._command(actions[i]) for i, env in enumerate(self.envs)]
+        before = self.batch.state.copy()  # to replay a simulation that diverges (_failure)
+        self.batch.step(nstep=self._frame_skip)
+        times = self._time.copy()
+        n = self.num_envs
+        rewards, reasons, walk_complete = np.zeros(n), ["none"] * n, np.zeros(n, dtype=bool)
+        warnings: dict[int, str] = {}
+        for i, env in enumerate(self.envs):
+            failure = self._failure(i, before[i]) if times[i] <= before[i, TIME] else ("none", "")
+            rewards[i], reasons[i], warning, walk_complete[i] = env._advance(float(times[i]), failure)
+            if warning:
+                warnings[i] = warning
+        self._elapsed += 1
+        terminated = np.array([reason != "none" for reason in reasons])
+        timed_out = self._elapsed >= self.max_episode_steps if self.max_episode_steps is not None else False
+        truncated = ~terminated & (walk_complete | timed_out)
+        infos = self._infos(reasons, times, np.zeros(n, dtype=bool))
+        infos["walk_complete"], infos["_walk_complete"] = walk_complete, np.ones(n, dtype=bool)
+        infos["ik_clamped"] = np.array(statuses) == step_kernels.IK_CLAMPED
+        infos["_ik_clamped"] = np.ones(n, dtype=bool)
+        if warnings:
+            infos["mujoco_warning"] = np.array([warnings.get(i, "") for i in range(n)], dtype=object)
+            infos["_mujoco_warning"] = np.array([i in warnings for i in range(n)])
+        ended = np.flatnonzero(terminated | truncated)
+        if ended.size:
+            infos = self._autoreset(ended, infos)
+        return self._observations.copy(), rewards, terminated, truncated, infos
+
+    def render(self) -> np.ndarray | None:
+        """Draw sub-env ``render_env`` (``render_mode`` as the single env's)."""
+        env = self.envs[self.render_env]
+        self.batch.get_data(self.render_env, env.data)
+        mujoco.mj_forward(env.model, env.data)
+        return env.render()
+
+    def close_extras(self, **kwargs: Any) -> None:
+        for env in self.envs:
+            env.close()
+
+    def call(self, name: str, *args: Any, **kwargs: Any) -> tuple[Any, ...]:
+        """Call (or read) attribute ``name`` of every sub-env."""
+        values = [getattr(env, name) for env in self.envs]
+        return tuple(v(*args, **kwargs) if callable(v) else v for v in values)
+
+    def get_attr(self, name: str) -> tuple[Any, ...]:
+        """Attribute ``name`` of every sub-env."""
+        return tuple(getattr(env, name) for env in self.envs)
+
+    def set_attr(self, name: str, values: Any) -> None:
+        """Set attribute ``name`` of every sub-env (one value for all, or one each)."""
+        if not isinstance(values, (list, tuple)):
+            values = [values] * self.num_envs
+        for env, value in zip(self.envs, values):
+            setattr(env, name, value)
+
+    # ------------------------------------------------------------- internals
+    def _reset_env(self, i: int, seed: int | None, options: dict[str, Any] | None) -> None:
+        """Reset sub-env i on its own MjData, as the single env does, then hand its state to the batch."""
+        env = self.envs[i]
+        env._bind_data_views()
+        env.reset(seed=seed, options=options)
+        mujoco.mj_getState(env.model, env.data, self.batch.state[i], STATE)
+        env._bind_views(**{name: rows[i] for name, rows in self._rows.items()})
+        self._elapsed[i] = 0
+
+    def _autoreset(self, ended: np.ndarray, infos: dict[str, Any]) -> dict[str, Any]:
+        """Reset the sub-envs ``ended`` in this step: ``final_obs`` and ``final_info`` keep what their episode ended
+        with, and their entries of ``infos`` become their reset's, as the single env's ``reset`` gives them."""
+        final: dict[str, Any] = {}
+        final_obs = np.full(self.num_envs, None, dtype=object)
+        for i in ended:
+            final_obs[i] = self._observations[i].copy()
+            final = self._add_info(final, {key: infos[key][i] for key in infos
+                                           if not key.startswith("_") and infos[f"_{key}"][i]}, int(i))  # fmt: skip
+            self._reset_env(int(i), None, None)
+        self._sync_models()
+        mask = np.zeros(self.num_envs, dtype=bool)
+        mask[ended] = True
+        reset = self._infos(["none"] * self.num_envs, self._time.copy(), mask)
+        for key, values in reset.items():
+            if not key.startswith("_"):
+                infos[key][mask] = values[mask]
+        for key in ("walk_complete", "ik_clamped", "mujoco_warning"):  # a reset's info has none of these
+            if key in infos:
+                infos[f"_{key}"] = infos[f"_{key}"] & ~mask
+        infos["final_obs"], infos["_final_obs"] = final_obs, mask
+        infos["final_info"], infos["_final_info"] = final, mask.copy()
+        return infos
+
+    def _infos(self, reasons: list[str], times: np.ndarray, reset: np.ndarray) -> dict[str, Any]:
+        """Every sub-env's ``info`` of the last measurement, as arrays with ``_key`` masks: the single env's keys,
+        built by column from the stacked kernel buffers. ``reset`` marks sub-envs whose reward terms are a reset's
+        (0)."""
+        out, n = self._out, self.num_envs
+        pushes = [env._push for env in self.envs]
+        infos: dict[str, Any] = {
+            "time": times,
+            "step_index": out[:, OUT["step"]].astype(np.int64),
+            "support_phase": np.where(out[:, OUT["double_support"]] != 0, "double", "single").astype(object),
+            **{name: out[:, OUT[name]].copy() for name in INFO_VALUES},
+            "termination_reason": np.array(reasons, dtype=object),
+            "push_impulse": np.array([0.0 if p is None else p.impulse for p in pushes]),
+            "push_time": np.array([NO_PUSH_TIME if p is None else p.time for p in pushes]),
+            **{f"reward_{term}": np.where(reset, 0.0, out[:, OUT[f"reward_{term}"]]) for term in REWARD_TERMS},
+        }
+        if self._stabilized:
+            st = self._stabilizer_state
+            infos.update({key: st[:, index].copy() for key, index in STABILIZER_SCALARS})
+            infos.update({key: st[:, index : index + 2].copy() for key, index in STABILIZER_PAIRS})
+        everyone = np.ones(n, dtype=bool)
+        return {**infos, **{f"_{key}": everyone.copy() for key in infos}}
+
+    def _sync_models(self) -> None:
+        """After resets that randomised models: the batch reads each sub-env's model again."""
+        if self._randomized:
+            self.batch.set_models([env.model for env in self.envs])
+
+    def _failure(self, i: int, state: np.ndarray) -> tuple[str, str]:
+        """Why simulation i diverged in the last step, as the single env's check says it.
+
+        MuJoCo resets a diverged simulation silently and counts a warning. The batch's rows hold no warning counters,
+        but the reset sets the time back to 0, so :meth:`step` asks here only for a simulation whose time did not
+        advance. The step is replayed from ``state`` on the sub-env's own MjData (bit-identical to the batch), whose
+        warning counters then tell which warning.
+        """
+        env = self.envs[i]
+        mujoco.mj_setState(env.model, env.data, state, STATE)
+        mujoco.mj_step(env.model, env.data, self._frame_skip)
+        reason, warning = env._physics_failure()
+        return (reason, warning) if reason != "none" else ("mujoco_warning", "the simulation was reset")
