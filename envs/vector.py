@@ -38,6 +38,10 @@ from residual_gait.envs.rewards import REWARD_TERMS
 from residual_gait.envs.step_kernels import INFO_VALUES, OUT
 from residual_gait.pattern.errors import InvalidParameterError
 
+INFO_COLUMNS = [OUT[name] for name in INFO_VALUES]
+REWARD_KEYS = [f"reward_{term}" for term in REWARD_TERMS]
+REWARD_COLUMNS = [OUT[key] for key in REWARD_KEYS]
+SUPPORT_PHASES = np.array(["single", "double"], dtype=object)
 STATE = mujoco.mjtState.mjSTATE_INTEGRATION
 TIME = 0
 """Where the time is in a state row (mjSTATE_TIME is the first component)."""
@@ -100,7 +104,7 @@ class ResidualGaitVectorEnv(VectorEnv):
         for i, env in enumerate(self.envs):
             env._obs, env._out, env._stabilizer_state = self._observations[i], self._out[i], self._stabilizer_state[i]
         self._stabilized = first.stabilizer != "none"
-        self._frame_skip = first.frame_skip
+        self._frame_skip, self._timestep = first.frame_skip, first.model.opt.timestep
         self._started = False
 
     # ------------------------------------------------------------------ api
@@ -132,11 +136,14 @@ class ResidualGaitVectorEnv(VectorEnv):
         before = self.batch.state.copy()  # to replay a simulation that diverges (_failure)
         self.batch.step(nstep=self._frame_skip)
         times = self._time.copy()
+        expected = before[:, TIME]
+        for _ in range(self._frame_skip):  # mj_step adds the timestep once per substep: the same float sums
+            expected = expected + self._timestep
         n = self.num_envs
         rewards, reasons, walk_complete = np.zeros(n), ["none"] * n, np.zeros(n, dtype=bool)
         warnings: dict[int, str] = {}
         for i, env in enumerate(self.envs):
-            failure = self._failure(i, before[i]) if times[i] <= before[i, TIME] else ("none", "")
+            failure = self._failure(i, before[i]) if times[i] != expected[i] else ("none", "")
             rewards[i], reasons[i], warning, walk_complete[i] = env._advance(float(times[i]), failure)
             if warning:
                 warnings[i] = warning
@@ -221,24 +228,27 @@ class ResidualGaitVectorEnv(VectorEnv):
         """Every sub-env's ``info`` of the last measurement, as arrays with ``_key`` masks: the single env's keys,
         built by column from the stacked kernel buffers. ``reset`` marks sub-envs whose reward terms are a reset's
         (0)."""
-        out, n = self._out, self.num_envs
+        n = self.num_envs
+        values = self._out[:, INFO_COLUMNS].T.copy()  # one gather: a row per key
+        rewards = self._out[:, REWARD_COLUMNS].T.copy()
+        rewards[:, reset] = 0.0
         pushes = [env._push for env in self.envs]
         infos: dict[str, Any] = {
             "time": times,
-            "step_index": out[:, OUT["step"]].astype(np.int64),
-            "support_phase": np.where(out[:, OUT["double_support"]] != 0, "double", "single").astype(object),
-            **{name: out[:, OUT[name]].copy() for name in INFO_VALUES},
+            "step_index": self._out[:, OUT["step"]].astype(np.int64),
+            "support_phase": SUPPORT_PHASES[(self._out[:, OUT["double_support"]] != 0).astype(np.int64)],
+            **dict(zip(INFO_VALUES, values)),
             "termination_reason": np.array(reasons, dtype=object),
             "push_impulse": np.array([0.0 if p is None else p.impulse for p in pushes]),
             "push_time": np.array([NO_PUSH_TIME if p is None else p.time for p in pushes]),
-            **{f"reward_{term}": np.where(reset, 0.0, out[:, OUT[f"reward_{term}"]]) for term in REWARD_TERMS},
+            **dict(zip(REWARD_KEYS, rewards)),
         }
         if self._stabilized:
-            st = self._stabilizer_state
-            infos.update({key: st[:, index].copy() for key, index in STABILIZER_SCALARS})
-            infos.update({key: st[:, index : index + 2].copy() for key, index in STABILIZER_PAIRS})
-        everyone = np.ones(n, dtype=bool)
-        return {**infos, **{f"_{key}": everyone.copy() for key in infos}}
+            st = self._stabilizer_state.copy()
+            infos.update({key: st[:, index] for key, index in STABILIZER_SCALARS})
+            infos.update({key: st[:, index : index + 2] for key, index in STABILIZER_PAIRS})
+        masks = np.ones((len(infos), n), dtype=bool)
+        return {**infos, **{f"_{key}": mask for key, mask in zip(infos, masks)}}
 
     def _sync_models(self) -> None:
         """After resets that randomised models: the batch reads each sub-env's model again."""
@@ -250,8 +260,10 @@ class ResidualGaitVectorEnv(VectorEnv):
 
         MuJoCo resets a diverged simulation silently and counts a warning. The batch's rows hold no warning counters,
         but the reset sets the time back to 0, so :meth:`step` asks here only for a simulation whose time did not
-        advance. The step is replayed from ``state`` on the sub-env's own MjData (bit-identical to the batch), whose
-        warning counters then tell which warning.
+        advance by the control step's substeps. The step is replayed from ``state`` on the sub-env's own MjData
+        (bit-identical to the batch), whose warning counters then tell which warning. A simulation that diverges in
+        the very first substep of an episode, at time 0, keeps its time and is not seen here: it falls from MuJoCo's
+        reset pose instead.
         """
         env = self.envs[i]
         mujoco.mj_setState(env.model, env.data, state, STATE)

@@ -3,6 +3,7 @@
 import pytest
 
 from residual_gait.training.bench import (
+    bench_batch,
     bench_env,
     bench_replan,
     bench_training,
@@ -53,3 +54,11 @@ def test_full_bench_quick_mode():
     for key in ("mj_step_us", "env_step_us", "env_efficiency", "replan_us", "replan_per_mj_step", "traj_eval_us",
                 "ppo_fps", "vec_scaling", "walker2d_env_efficiency", "kernel_compile_s"):  # fmt: skip
         assert key in result
+
+
+def test_batch_bench_smoke():
+    """The batched env's speed-up over one env, and its physics' share of its step, are measured and in range."""
+    result = bench_batch(steps=30)
+    assert result["batch_speedup"] == pytest.approx(
+        result["batch_env_steps_per_s"] / result["batch_single_env_steps_per_s"])
+    assert 0 < result["batch_efficiency"] < 1.5 and result["batch_threads"] >= 1

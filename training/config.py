@@ -34,7 +34,7 @@ def load_config(path: str | Path | None = None, **overrides: Any) -> dict[str, A
 
 
 TOP_LEVEL_KEYS = {"env_id", "env_kwargs", "seed", "total_timesteps", "n_envs", "vec_env", "normalize", "ppo", "policy",
-                  "eval", "checkpoint_freq", "torch_threads"}  # fmt: skip
+                  "eval", "checkpoint_freq", "torch_threads", "batch_threads"}  # fmt: skip
 NORMALIZE_KEYS = {"norm_obs", "norm_reward", "clip_obs", "gamma"}
 POLICY_KEYS = {"net_arch", "activation", "log_std_init", "last_layer_gain"}
 EVAL_KEYS = {"freq", "episodes", "scenarios"}
@@ -56,9 +56,10 @@ def validate_config(config: dict[str, Any]) -> None:
         raise ValueError(f"vec_env={config['vec_env']!r}; valid values are {', '.join(VEC_ENVS)}")
     if not isinstance(config["seed"], int):
         raise ValueError(f"seed={config['seed']!r}; valid values are integers")
-    threads = config.get("torch_threads")
-    if threads is not None and (not isinstance(threads, int) or not 1 <= threads <= 64):
-        raise ValueError(f"torch_threads={threads!r}; valid range is integers [1, 64]")
+    for key in ("torch_threads", "batch_threads"):
+        threads = config.get(key)
+        if threads is not None and (not isinstance(threads, int) or not 1 <= threads <= 64):
+            raise ValueError(f"{key}={threads!r}; valid range is integers [1, 64]")
     from gymnasium.envs.registration import registry
 
     from residual_gait import envs  # noqa: F401  (registers the ResidualGait ids)

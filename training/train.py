@@ -37,7 +37,9 @@ def make_envs(config: dict[str, Any]) -> VecEnv:
     (``residual_gait.training.batch_vec_env``), ``dummy`` one after another, ``subproc`` in processes."""
     venv: VecEnv
     if config["vec_env"] == "batch":
-        venv = VecMonitor(BatchVecEnv.make(config["env_id"], config["n_envs"], config["seed"], **config["env_kwargs"]))
+        threads = {"threads": config["batch_threads"]} if config.get("batch_threads") else {}
+        venv = VecMonitor(BatchVecEnv.make(config["env_id"], config["n_envs"], config["seed"], **threads,
+                                           **config["env_kwargs"]))  # fmt: skip
     else:
         vec_cls = SubprocVecEnv if config["vec_env"] == "subproc" else DummyVecEnv
         factory = functools.partial(_make_env, config["env_id"], **config["env_kwargs"])

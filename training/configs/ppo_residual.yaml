@@ -18,7 +18,7 @@ env_kwargs:
 seed: 0
 total_timesteps: 2000000
 n_envs: 4
-vec_env: dummy             # dummy or subproc; dummy is faster on 2 cores (README, "Training")
+vec_env: batch             # one mujoco.batch on all cores; the same run, bitwise, as dummy (docs/training.md)
 normalize:
   norm_obs: true
   norm_reward: true

@@ -10,7 +10,8 @@ env_kwargs:
 seed: 0
 total_timesteps: 3000000   # v1's learning curve flattens after about 3M steps
 n_envs: 16
-vec_env: dummy
+vec_env: batch            # one mujoco.batch on all cores; the same run, bitwise, as dummy (docs/training.md)
+batch_threads: null       # the batch's threads (null: all cores; 1 for trials side by side in a sweep)
 torch_threads: 1
 normalize:
   norm_obs: true

@@ -8,7 +8,8 @@ env_kwargs:
 seed: 0
 total_timesteps: 4000000   # the shipped seeds: 2M, then `resgait train --resume RUN --timesteps 2000000`
 n_envs: 16                 # one forward pass serves 16 envs (README, "Training speed")
-vec_env: dummy
+vec_env: batch            # one mujoco.batch on all cores; the same run, bitwise, as dummy (docs/training.md)
+batch_threads: null       # the batch's threads (null: all cores; 1 for trials side by side in a sweep)
 torch_threads: 1           # a 64-unit MLP on 2 cores: one thread beats two
 normalize:
   norm_obs: true
