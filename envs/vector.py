@@ -92,7 +92,8 @@ class ResidualGaitVectorEnv(VectorEnv):
         # 50 against 34 us per simulation and control step, measured by hand).
         self.batch = mujoco.batch.Batch(first.model, self.num_envs, nthread=self.threads)
         self._randomized = first.domain_randomization
-        self.batch.set_models([env.model for env in self.envs])
+        if self._randomized:  # each simulation runs on its sub-env's randomised model; else all share the batch's
+            self.batch.set_models([env.model for env in self.envs])
         b = self.batch
         self._rows = {name: b.bind(name) for name in ("qpos", "qvel", "act", "ctrl", "xfrc_applied", "sensordata")}
         self._time = b.bind("time")

@@ -58,7 +58,7 @@ def test_full_bench_quick_mode():
 
 def test_batch_bench_smoke():
     """The batched env's speed-up over one env, and its physics' share of its step, are measured and in range."""
-    result = bench_batch(steps=30)
+    result = bench_batch(steps=20, blocks=1)
     assert result["batch_speedup"] == pytest.approx(
         result["batch_env_steps_per_s"] / result["batch_single_env_steps_per_s"])
     assert 0 < result["batch_efficiency"] < 1.5 and result["batch_threads"] >= 1

@@ -92,11 +92,13 @@ class BatchVecEnv(VecEnv):
         return self.vector_env.render()
 
     def _info_dicts(self, infos: dict[str, Any]) -> list[dict[str, Any]]:
-        """Gymnasium's vector ``info`` (arrays with ``_key`` masks) as one dict per env."""
-        dicts: list[dict[str, Any]] = [{} for _ in range(self.num_envs)]
-        for key, values in infos.items():
-            if key.startswith("_") or key in ("final_obs", "final_info"):
-                continue
-            for i in np.flatnonzero(infos[f"_{key}"]):
-                dicts[i][key] = values[i]
+        """Gymnasium's vector ``info`` (arrays with ``_key`` masks) as one dict per env, with Python values."""
+        keys = [k for k in infos if not k.startswith("_") and k not in ("final_obs", "final_info")]
+        everywhere = [k for k in keys if infos[f"_{k}"].all()]
+        columns = [infos[k].tolist() for k in everywhere]  # one conversion per key, not per env and key
+        dicts = [dict(zip(everywhere, row)) for row in zip(*columns)] if columns else [{} for _ in range(self.num_envs)]
+        for key in keys:
+            if key not in everywhere:
+                for i in np.flatnonzero(infos[f"_{key}"]):
+                    dicts[i][key] = infos[key][i]
         return dicts

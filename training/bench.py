@@ -498,65 +498,81 @@ BATCH_ENVS = 16
 """Sub-envs of the batched env in ``resgait bench`` (the v1 config's ``n_envs``)."""
 
 
-def bench_batch(steps: int = 300) -> dict[str, float]:
+def bench_batch(steps: int = 100, blocks: int = 3) -> dict[str, float]:
     """The batched vector env (``residual_gait.envs.vector``) against one single env and against its own physics.
 
     ``batch_speedup``: env steps per second of :data:`BATCH_ENVS` batched ResidualGait-v1 envs on all threads, over
     one single env's, both at zero action. ``batch_efficiency``: a raw ``Batch.step`` from each state the batched env
-    met, over the batched env's whole step (the physics' share of it). ``steps`` control steps of the batch.
+    met, over the batched env's whole step (the physics' share of it). Both are medians over ``blocks`` alternating
+    blocks of ``steps`` batched steps, so that a slow spell of the machine hits both sides.
     """
     from residual_gait.envs.vector import ResidualGaitVectorEnv
 
     vector = gym.make_vec(envs.ENV_ID_V1, num_envs=BATCH_ENVS, vectorization_mode="vector_entry_point")
     assert isinstance(vector, ResidualGaitVectorEnv)
+    single = gym.make(envs.ENV_ID_V1)
     vector.reset(seed=0)
-    actions = np.zeros((BATCH_ENVS, 6), dtype=np.float32)
+    single.reset(seed=0)
+    actions, zero = np.zeros((BATCH_ENVS, 6), dtype=np.float32), np.zeros(6, dtype=np.float32)
     for _ in range(20):  # warm-up: compiled kernels, the first replans
         vector.step(actions)
-    states = []
-    start = time.perf_counter()
-    for _ in range(steps):
-        states.append(vector.batch.state.copy())
-        vector.step(actions)
-    batch_step_us = (time.perf_counter() - start) / steps * 1e6
-    raw = 0.0
-    for state in states:
-        vector.batch.state[:] = state
-        tic = time.perf_counter()
-        vector.batch.step(nstep=vector.envs[0].frame_skip)
-        raw += time.perf_counter() - tic
-    raw_us = raw / steps * 1e6
+        single.step(zero)
+
+    def batched_block() -> tuple[float, float]:
+        states = []
+        start = time.perf_counter()
+        for _ in range(steps):
+            states.append(vector.batch.state.copy())
+            vector.step(actions)
+        env_us = (time.perf_counter() - start) / steps * 1e6
+        kept, raw = vector.batch.state.copy(), 0.0
+        for state in states:
+            vector.batch.state[:] = state
+            tic = time.perf_counter()
+            vector.batch.step(nstep=vector.envs[0].frame_skip)
+            raw += time.perf_counter() - tic
+        vector.batch.state[:] = kept  # the envs continue from where they were
+        return env_us, raw / steps * 1e6
+
+    def single_block(n: int) -> float:
+        start = time.perf_counter()
+        for _ in range(n):
+            _, _, term, trunc, _ = single.step(zero)
+            if term or trunc:
+                single.reset()
+        return n / (time.perf_counter() - start)
+
+    rows = []
+    for _ in range(blocks):
+        env_us, raw_us = batched_block()
+        rows.append((BATCH_ENVS / env_us * 1e6, single_block(steps * BATCH_ENVS // 2), env_us, raw_us))
     threads = vector.threads
     vector.close()
-    single = gym.make(envs.ENV_ID_V1)
-    single.reset(seed=0)
-    zero = np.zeros(6, dtype=np.float32)
-    n = steps * 4
-    start = time.perf_counter()
-    for _ in range(n):
-        _, _, term, trunc, _ = single.step(zero)
-        if term or trunc:
-            single.reset()
-    single_sps = n / (time.perf_counter() - start)
-    batch_sps = BATCH_ENVS / batch_step_us * 1e6
+    batch_sps, single_sps, env_us, raw_us = (float(np.median(column)) for column in zip(*rows))
     return {
         "batch_env_steps_per_s": batch_sps,
         "batch_single_env_steps_per_s": single_sps,
-        "batch_speedup": batch_sps / single_sps,
+        "batch_speedup": float(np.median([b / s for b, s, _, _ in rows])),
         "batch_raw_step_us": raw_us,
-        "batch_env_step_us": batch_step_us,
-        "batch_efficiency": raw_us / batch_step_us,
+        "batch_env_step_us": env_us,
+        "batch_efficiency": float(np.median([r / e for _, _, e, r in rows])),
         "batch_threads": threads,
     }
 
 
-def bench_training_batch(timesteps: int) -> dict[str, float]:
-    """``train_fps`` of the v1 config on ``vec_env: dummy`` and on ``batch`` (same PPO settings, one run after the
-    other), and their ratio ``train_fps_batch_ratio``."""
-    dummy = bench_training(timesteps, overrides={"vec_env": "dummy"})
-    batch = bench_training(timesteps, overrides={"vec_env": "batch"})
-    return {**dummy, "train_fps_batch": batch["train_fps"], "train_share_env_batch": batch["train_share_env"],
-            "train_fps_batch_ratio": batch["train_fps"] / dummy["train_fps"]}  # fmt: skip
+def bench_training_batch(timesteps: int, pairs: int = 3) -> dict[str, float]:
+    """``train_fps`` of the v1 config on ``vec_env: dummy`` and on ``batch`` (same PPO settings), in ``pairs``
+    alternating pairs of runs; ``train_fps_batch_ratio`` is the median of the pairs' ratios. The other
+    ``train_*`` keys are the median dummy run's."""
+    runs = [(bench_training(timesteps, overrides={"vec_env": "dummy"}),
+             bench_training(timesteps, overrides={"vec_env": "batch"})) for _ in range(pairs)]  # fmt: skip
+    ratios = [batch["train_fps"] / dummy["train_fps"] for dummy, batch in runs]
+    dummies = sorted((dummy for dummy, _ in runs), key=lambda r: r["train_fps"])
+    batches = [batch for _, batch in runs]
+    return {**dummies[len(dummies) // 2],
+            "train_fps_batch": float(np.median([b["train_fps"] for b in batches])),
+            "train_share_env_batch": float(np.median([b["train_share_env"] for b in batches])),
+            "train_fps_batch_ratio": float(np.median(ratios))}  # fmt: skip
 
 
 def _vec_scaling(steps: int = 2000) -> dict[str, float]:
@@ -608,8 +624,8 @@ def run_bench(quick: bool = False) -> dict[str, Any]:
     results.update(bench_replan(raw_mj_step))
     results.update(bench_traj_eval(raw_mj_step))
     results.update(bench_ppo(timesteps=2048 if quick else 8192, pairs=1 if quick else 3))
-    results.update(bench_training_batch(timesteps=4096 if quick else 32768))
-    results.update(bench_batch(steps=100 if quick else 300))
+    results.update(bench_training_batch(timesteps=4096 if quick else 16384, pairs=1 if quick else 3))
+    results.update(bench_batch(steps=30 if quick else 100, blocks=1 if quick else 3))
     results["vec_scaling"] = _vec_scaling(500 if quick else 2000)
     results.update(bench_walker2d(500 if quick else 3000))
     results["kernel_compile_s"] = kernel_compile_s()
