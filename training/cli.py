@@ -42,7 +42,7 @@ def build_parser() -> argparse.ArgumentParser:
     rep.add_argument("--out", help="folder for the PNG figures")
     rep.add_argument("--json", dest="json_path", help="write the results as JSON to this file")
 
-    tr = sub.add_parser("train", help="train a PPO residual policy (default config: ResidualGait-v1)")
+    tr = sub.add_parser("train", help="train a residual policy with PPO (the default config), SAC, TQC or CrossQ")
     tr.add_argument("--config", help="YAML config (default: training/configs/ppo_residual_v1.yaml)")
     tr.add_argument("--timesteps", type=int, help="timesteps to train (overrides the config)")
     tr.add_argument("--n-envs", type=int, help="parallel envs (overrides the config)")

@@ -8,6 +8,8 @@ from typing import Any
 
 import yaml
 
+from residual_gait.training.algorithms import ALGORITHMS, configurable
+
 DEFAULT_CONFIG = Path(__file__).parent / "configs" / "ppo_residual_v1.yaml"
 """``resgait train``'s config without --config: the shipped v1 residual's (the v0 one is ``ppo_residual.yaml``)."""
 VEC_ENVS = ("batch", "dummy", "subproc")
@@ -33,8 +35,9 @@ def load_config(path: str | Path | None = None, **overrides: Any) -> dict[str, A
     return config
 
 
-TOP_LEVEL_KEYS = {"env_id", "env_kwargs", "seed", "total_timesteps", "n_envs", "vec_env", "normalize", "ppo", "policy",
-                  "eval", "checkpoint_freq", "torch_threads", "batch_threads"}  # fmt: skip
+TOP_LEVEL_KEYS = {"env_id", "env_kwargs", "seed", "total_timesteps", "n_envs", "vec_env", "normalize", "algo", "ppo",
+                  "sac", "tqc", "crossq", "policy", "eval", "checkpoint_freq", "torch_threads",
+                  "batch_threads"}  # fmt: skip
 NORMALIZE_KEYS = {"norm_obs", "norm_reward", "clip_obs", "gamma"}
 POLICY_KEYS = {"net_arch", "activation", "log_std_init", "last_layer_gain"}
 EVAL_KEYS = {"freq", "episodes", "scenarios"}
@@ -43,7 +46,10 @@ EVAL_KEYS = {"freq", "episodes", "scenarios"}
 def validate_config(config: dict[str, Any]) -> None:
     """Check every key the trainer reads, before any env or model is built: unknown keys at any level and values
     out of range are errors that name the key and its valid range."""
-    required = ("env_id", "env_kwargs", "seed", "total_timesteps", "n_envs", "vec_env", "normalize", "ppo", "policy")
+    algo = config.get("algo", "ppo")
+    if algo not in ALGORITHMS:
+        raise ValueError(f"algo={algo!r} is unknown; valid values are {', '.join(ALGORITHMS)}")
+    required = ("env_id", "env_kwargs", "seed", "total_timesteps", "n_envs", "vec_env", "normalize", algo, "policy")
     missing = [k for k in required if k not in config]
     if missing:
         raise ValueError(f"config is missing keys: {', '.join(missing)}")
@@ -73,27 +79,18 @@ def validate_config(config: dict[str, Any]) -> None:
     _known("normalize", config["normalize"], NORMALIZE_KEYS)
     _known("policy", config["policy"], POLICY_KEYS)
     _known("eval", config.get("eval") or {}, EVAL_KEYS)
-    from stable_baselines3 import PPO
-
-    _known("ppo", config["ppo"], _parameters(PPO.__init__) - {"policy", "env", "seed", "device", "tensorboard_log",
-                                                                 "policy_kwargs", "verbose", "_init_setup_model"})
-    for key in ("learning_rate", "gamma", "gae_lambda", "clip_range"):
-        value = config["ppo"].get(key)
+    _known(algo, config[algo], configurable(algo))
+    for key in ("learning_rate", "gamma", "gae_lambda", "clip_range", "tau"):
+        value = config[algo].get(key)
         if value is not None and not (isinstance(value, (int, float)) and 0 < value <= 1):
-            raise ValueError(f"ppo.{key}={value!r} is out of range; valid range is (0, 1]")
-    for key in ("n_steps", "batch_size", "n_epochs"):
-        value = config["ppo"].get(key)
+            raise ValueError(f"{algo}.{key}={value!r} is out of range; valid range is (0, 1]")
+    for key in ("n_steps", "batch_size", "n_epochs", "buffer_size", "gradient_steps"):
+        value = config[algo].get(key)
         if value is not None and (not isinstance(value, int) or value < 1):
-            raise ValueError(f"ppo.{key}={value!r} is out of range; valid range is integers >= 1")
+            raise ValueError(f"{algo}.{key}={value!r} is out of range; valid range is integers >= 1")
     eval_cfg = config.get("eval") or {}
     if eval_cfg.get("freq") is not None and (not isinstance(eval_cfg["freq"], int) or eval_cfg["freq"] < 0):
         raise ValueError(f"eval.freq={eval_cfg['freq']!r}; valid range is integers >= 0")
-
-
-def _parameters(function: Any) -> set[str]:
-    import inspect
-
-    return set(inspect.signature(function).parameters) - {"self"}
 
 
 def _known(section: str, values: dict[str, Any], valid: set[str]) -> None:

@@ -70,10 +70,10 @@ def load_policy(run_dir: str | Path, name: str = "residual") -> Policy:
     Raises:
         ValueError: a file is missing.
     """
-    from stable_baselines3 import PPO
     from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
 
     from residual_gait import envs  # noqa: F401  (registers the env)
+    from residual_gait.training.algorithms import algorithm_class
 
     run = resolve_run(run_dir)
     for required in (MODEL_FILE, VECNORMALIZE_FILE, CONFIG_FILE):
@@ -87,7 +87,7 @@ def load_policy(run_dir: str | Path, name: str = "residual") -> Policy:
     normalizer = VecNormalize.load(str(run / VECNORMALIZE_FILE), venv)
     normalizer.training = False
     normalizer.norm_reward = False
-    model = PPO.load(str(run / MODEL_FILE), device="cpu")
+    model = algorithm_class(config.get("algo", "ppo")).load(str(run / MODEL_FILE), device="cpu")
     return Policy(name=name, env_kwargs=env_kwargs, env_id=config["env_id"], model=model, normalizer=normalizer)
 
 

@@ -1,4 +1,5 @@
-"""``resgait train``: PPO on ResidualGait-v0, with VecNormalize statistics saved next to every model."""
+"""``resgait train``: PPO (or SAC, TQC, CrossQ) on ResidualGait, with VecNormalize statistics saved next to every
+model."""
 
 from __future__ import annotations
 
@@ -12,12 +13,13 @@ from typing import Any
 
 import gymnasium as gym
 import torch
-from stable_baselines3 import PPO
+from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.callbacks import CallbackList, CheckpointCallback
 from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv, VecMonitor, VecNormalize
 
 from residual_gait import envs  # noqa: F401  (registers the env in this process)
+from residual_gait.training.algorithms import algorithm_class, start_at_nominal
 from residual_gait.training.batch_vec_env import BatchVecEnv
 from residual_gait.training.callbacks import PaperScenarioEvalCallback, RewardTermsCallback
 from residual_gait.training.config import dump_config, load_config, validate_config
@@ -49,12 +51,15 @@ def make_envs(config: dict[str, Any]) -> VecEnv:
                         gamma=norm["gamma"])  # fmt: skip
 
 
-def make_model(config: dict[str, Any], venv: VecEnv, tensorboard_dir: Path | None, verbose: int = 0) -> PPO:
-    """PPO whose policy starts at the nominal gait: near-zero mean action, small std."""
+def make_model(config: dict[str, Any], venv: VecEnv, tensorboard_dir: Path | None,
+               verbose: int = 0) -> BaseAlgorithm:  # fmt: skip
+    """The config's algorithm (``algo``, default PPO) with a policy that starts at the nominal gait: near-zero mean
+    action, small std."""
     pol = config["policy"]
     if pol["activation"] not in ACTIVATIONS:
         raise ValueError(f"policy.activation={pol['activation']!r}; valid values are {', '.join(ACTIVATIONS)}")
-    model = PPO(
+    algo = config.get("algo", "ppo")
+    model = algorithm_class(algo)(
         "MlpPolicy",
         venv,
         seed=config["seed"],
@@ -66,20 +71,13 @@ def make_model(config: dict[str, Any], venv: VecEnv, tensorboard_dir: Path | Non
             "activation_fn": ACTIVATIONS[pol["activation"]],
             "log_std_init": float(pol["log_std_init"]),
         },
-        **config["ppo"],
+        **config[algo],
     )
-    scale_last_layer(model, float(pol.get("last_layer_gain", 0.01)))
+    start_at_nominal(model, float(pol.get("last_layer_gain", 0.01)), float(pol["log_std_init"]))
     return model
 
 
-def scale_last_layer(model: PPO, gain: float) -> None:
-    """Re-initialise the action mean layer orthogonally with ``gain`` and zero bias (residual RL practice)."""
-    layer = model.policy.action_net
-    torch.nn.init.orthogonal_(layer.weight, gain=gain)
-    torch.nn.init.zeros_(layer.bias)
-
-
-def metadata(config: dict[str, Any], model: PPO, wall_time: float, previous: dict | None) -> dict[str, Any]:
+def metadata(config: dict[str, Any], model: BaseAlgorithm, wall_time: float, previous: dict | None) -> dict[str, Any]:
     """What the run directory records about how the model was made."""
     import importlib.metadata as im
 
@@ -152,7 +150,8 @@ def train(
     venv = make_envs(config)
     if resume:
         venv = VecNormalize.load(str(run / VECNORMALIZE_FILE), venv.venv)
-        model = PPO.load(str(run / MODEL_FILE), env=venv, device="cpu", tensorboard_log=str(run / "tb"))
+        model = algorithm_class(config.get("algo", "ppo")).load(str(run / MODEL_FILE), env=venv, device="cpu",
+                                                                 tensorboard_log=str(run / "tb"))  # fmt: skip
     else:
         model = make_model(config, venv, run / "tb", verbose=0 if progress_bar else verbose)
     dump_config(config, run / CONFIG_FILE)
@@ -176,7 +175,7 @@ def train(
 
     start = time.perf_counter()
     model.learn(steps, callback=CallbackList(callbacks), progress_bar=progress_bar, reset_num_timesteps=not resume,
-                tb_log_name="ppo")  # fmt: skip
+                tb_log_name=config.get("algo", "ppo"))  # fmt: skip
     wall = time.perf_counter() - start
     model.save(run / MODEL_FILE)
     venv.save(str(run / VECNORMALIZE_FILE))
