@@ -66,6 +66,12 @@ PUSH_ARROW_M_PER_N = 0.002
 """Push arrow length per newton of push force [m/N] (at most 0.6 m)."""
 
 
+def check_action_status(status: int) -> None:
+    """Raise for an action the servo command refused (``residual_gait.envs.step_kernels.command_servos``)."""
+    if status == step_kernels.NON_FINITE_ACTION:
+        raise InvalidParameterError("action contains NaN or inf; valid values are finite, in [-1, 1]")
+
+
 def env_keywords() -> set[str]:
     """Every keyword argument :class:`ResidualGaitEnv` takes: its signature's and the reward's."""
     import inspect
@@ -603,8 +609,7 @@ class ResidualGaitEnv(gym.Env):
         status = step_kernels.command_servos(
             values, self._row, self._joints, self._params, self._state, self._stabilizer_state, self._act, self._ctrl
         )
-        if status == step_kernels.NON_FINITE_ACTION:
-            raise InvalidParameterError("action contains NaN or inf; valid values are finite, in [-1, 1]")
+        check_action_status(status)
         self._apply_push()
         return status
 
@@ -620,8 +625,7 @@ class ResidualGaitEnv(gym.Env):
             (reward, termination reason or "none", MuJoCo warning or "", the walk is complete).
         """
         assert self._generator is not None
-        self._tick += 1
-        self._row = self._nominal.row(self._tick)
+        self._next_row()
         reason, warning = failure
         out = self._measure(failed=reason != "none")
         if reason == "none":
@@ -652,21 +656,34 @@ class ResidualGaitEnv(gym.Env):
         Fills ``self._joints``, ``self._obs`` and ``self._out`` (``residual_gait.envs.step_kernels.measure``)
         and returns ``self._out`` as floats.
         """
+        length, single, double = self._upcoming()
+        status = step_kernels.measure(
+            self._qpos, self._qvel, self._sensordata, self._row, self._joints, length, single, double,
+            self._params, self._reward_params, self._addresses, self._state, failed, self._stabilizer_params,
+            self._stabilizer_state, self._obs, self._out,
+        )  # fmt: skip
+        self._check_measurement(status)
+        self._values = self._out.tolist()
+        return self._values
+
+    def _upcoming(self) -> tuple[float, float, float]:
+        """The next walking step's command at the current row: length [m], T_ss [s], T_ds [s] (the observation's)."""
         assert self._generator is not None
         upcoming = self._generator.command(max(int(self._row[STEP]), 0) + 1)
-        status = step_kernels.measure(
-            self._qpos, self._qvel, self._sensordata, self._row, self._joints,
-            float(upcoming.length), float(upcoming.single_support), float(upcoming.double_support),
-            self._params, self._reward_params, self._addresses, self._state, failed, self._stabilizer_params,
-            self._stabilizer_state,
-            self._obs, self._out,
-        )  # fmt: skip
+        return float(upcoming.length), float(upcoming.single_support), float(upcoming.double_support)
+
+    def _check_measurement(self, status: int) -> None:
+        """Raise for a failed measurement (``status`` of ``residual_gait.envs.step_kernels.measure``)."""
         if status == step_kernels.TOO_MANY_CONTACTS:
             raise RuntimeError(f"a sole has more than {MAX_CONTACTS} floor contacts; the sensor misses some")
         if status == step_kernels.NOMINAL_UNREACHABLE:
             self._nominal.joints(self._row, self._joints)  # raises UnreachableError with the details
-        self._values = self._out.tolist()
-        return self._values
+
+    def _next_row(self) -> None:
+        """Move to the next control tick's nominal row."""
+        assert self._nominal is not None
+        self._tick += 1
+        self._row = self._nominal.row(self._tick)
 
     # -------------------------------------------------------------- physics
     def _physics_failure(self) -> tuple[str, str]:

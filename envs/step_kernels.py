@@ -314,3 +314,26 @@ def fill_observation(qpos: np.ndarray, qvel: np.ndarray, row: np.ndarray, joints
     obs[ob.BASE_VEL_X], obs[ob.BASE_VEL_Z] = qvel[x], qvel[z]
     obs[ob.BODY_X_ERROR], obs[ob.BODY_VEL_ERROR] = qpos[x] - row[nom.BODY_X], qvel[x] - row[nom.BODY_XD]
     obs[ob.ZMP_ERROR_RECENT] = state[ZMP_ERROR_RECENT]
+
+
+@numba.njit
+def command_servos_all(actions: np.ndarray, rows: np.ndarray, joints: np.ndarray, params: np.ndarray,
+                       state: np.ndarray, stabilizer: np.ndarray, act: np.ndarray, ctrl: np.ndarray,
+                       statuses: np.ndarray) -> None:  # fmt: skip
+    """:func:`command_servos` for every env of a batch: row i of each array is env i's (``statuses`` (N,) written)."""
+    for i in range(actions.shape[0]):
+        statuses[i] = command_servos(actions[i], rows[i], joints[i], params[i], state[i], stabilizer[i], act[i],
+                                     ctrl[i])  # fmt: skip
+
+
+@numba.njit
+def measure_all(qpos: np.ndarray, qvel: np.ndarray, sensordata: np.ndarray, rows: np.ndarray, joints: np.ndarray,
+                upcoming: np.ndarray, params: np.ndarray, reward_params: np.ndarray, addresses: np.ndarray,
+                state: np.ndarray, failed: np.ndarray, stabilizer_params: np.ndarray, stabilizer: np.ndarray,
+                obs: np.ndarray, out: np.ndarray, statuses: np.ndarray) -> None:  # fmt: skip
+    """:func:`measure` for every env of a batch: row i of each array is env i's, ``upcoming`` (N, 3) the next
+    steps' commands, ``addresses`` shared (``statuses`` (N,) written)."""
+    for i in range(qpos.shape[0]):
+        statuses[i] = measure(qpos[i], qvel[i], sensordata[i], rows[i], joints[i], upcoming[i, 0], upcoming[i, 1],
+                              upcoming[i, 2], params[i], reward_params[i], addresses, state[i], failed[i],
+                              stabilizer_params[i], stabilizer[i], obs[i], out[i])  # fmt: skip

@@ -31,9 +31,15 @@ import numpy as np
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
-from residual_gait.envs import step_kernels
+from residual_gait.envs import nominal, step_kernels
 from residual_gait.envs.push import NO_PUSH_TIME
-from residual_gait.envs.residual_gait import STABILIZER_PAIRS, STABILIZER_SCALARS, ResidualGaitEnv
+from residual_gait.envs.residual_gait import (
+    STABILIZER_PAIRS,
+    STABILIZER_SCALARS,
+    TERMINATION_REASONS,
+    ResidualGaitEnv,
+    check_action_status,
+)
 from residual_gait.envs.rewards import REWARD_TERMS
 from residual_gait.envs.step_kernels import INFO_VALUES, OUT
 from residual_gait.pattern.errors import InvalidParameterError
@@ -95,15 +101,26 @@ class ResidualGaitVectorEnv(VectorEnv):
         if self._randomized:  # each simulation runs on its sub-env's randomised model; else all share the batch's
             self.batch.set_models([env.model for env in self.envs])
         b = self.batch
-        self._rows = {name: b.bind(name) for name in ("qpos", "qvel", "act", "ctrl", "xfrc_applied", "sensordata")}
+        self._bound = {name: b.bind(name) for name in ("qpos", "qvel", "act", "ctrl", "xfrc_applied", "sensordata")}
         self._time = b.bind("time")
         self._elapsed = np.zeros(self.num_envs, dtype=np.int64)
         # The sub-envs' kernel buffers, stacked: the kernels write row i in place, info reads columns.
         self._observations = np.zeros(self.observation_space.shape, dtype=np.float32)
-        self._out = np.zeros((self.num_envs, step_kernels.N_OUT))
-        self._stabilizer_state = np.zeros((self.num_envs, first._stabilizer_state.size))
+        n = self.num_envs
+        self._out = np.zeros((n, step_kernels.N_OUT))
+        self._stabilizer_state = np.zeros((n, first._stabilizer_state.size))
+        self._state = np.zeros((n, first._state.size))
+        self._joints = np.zeros((n, first._joints.size))
         for i, env in enumerate(self.envs):
             env._obs, env._out, env._stabilizer_state = self._observations[i], self._out[i], self._stabilizer_state[i]
+            env._state, env._joints = self._state[i], self._joints[i]
+        self._params = np.stack([env._params for env in self.envs])
+        self._reward_params = np.stack([env._reward_params for env in self.envs])
+        self._stabilizer_params = np.stack([env._stabilizer_params for env in self.envs])
+        self._addresses = first._addresses
+        self._rows = np.zeros((n, nominal.WIDTH))  # each sub-env's current nominal row, gathered for the kernels
+        self._upcoming = np.zeros((n, 3))
+        self._statuses = np.zeros(n, dtype=np.int64)
         self._stabilized = first.stabilizer != "none"
         self._frame_skip, self._timestep = first.frame_skip, first.model.opt.timestep
         self._started = False
@@ -133,7 +150,16 @@ class ResidualGaitVectorEnv(VectorEnv):
         if actions.shape != self.action_space.shape:
             raise InvalidParameterError(f"actions have shape {actions.shape}; valid shape is {self.action_space.shape}"
                                         " with values in [-1, 1]")  # fmt: skip
-        statuses = [env._command(actions[i]) for i, env in enumerate(self.envs)]
+        if not np.isfinite(actions).all():
+            check_action_status(step_kernels.NON_FINITE_ACTION)
+        bound, rows = self._bound, self._rows
+        for i, env in enumerate(self.envs):
+            rows[i] = env._row
+        step_kernels.command_servos_all(actions, rows, self._joints, self._params, self._state, self._stabilizer_state,
+                                        bound["act"], bound["ctrl"], self._statuses)  # fmt: skip
+        statuses = self._statuses.copy()
+        for env in self.envs:
+            env._apply_push()
         before = self.batch.state.copy()  # to replay a simulation that diverges (_failure)
         self.batch.step(nstep=self._frame_skip)
         times = self._time.copy()
@@ -141,13 +167,26 @@ class ResidualGaitVectorEnv(VectorEnv):
         for _ in range(self._frame_skip):  # mj_step adds the timestep once per substep: the same float sums
             expected = expected + self._timestep
         n = self.num_envs
-        rewards, reasons, walk_complete = np.zeros(n), ["none"] * n, np.zeros(n, dtype=bool)
-        warnings: dict[int, str] = {}
+        failures: dict[int, tuple[str, str]] = {}
         for i, env in enumerate(self.envs):
-            failure = self._failure(i, before[i]) if times[i] != expected[i] else ("none", "")
-            rewards[i], reasons[i], warning, walk_complete[i] = env._advance(float(times[i]), failure)
-            if warning:
-                warnings[i] = warning
+            if times[i] != expected[i]:
+                failures[i] = self._failure(i, before[i])
+            env._next_row()
+            rows[i] = env._row
+            self._upcoming[i] = env._upcoming()
+        failed = np.zeros(n, dtype=np.bool_)
+        failed[list(failures)] = True
+        step_kernels.measure_all(bound["qpos"], bound["qvel"], bound["sensordata"], rows, self._joints, self._upcoming,
+                                 self._params, self._reward_params, self._addresses, self._state, failed,
+                                 self._stabilizer_params, self._stabilizer_state, self._observations, self._out,
+                                 self._statuses)  # fmt: skip
+        for i in np.flatnonzero(self._statuses):
+            self.envs[i]._check_measurement(int(self._statuses[i]))
+        rewards = self._out[:, step_kernels.REWARD].copy()
+        codes = self._out[:, step_kernels.FALL].astype(np.int64)
+        reasons = [failures[i][0] if i in failures else TERMINATION_REASONS[codes[i]] for i in range(n)]
+        warnings = {i: warning for i, (_, warning) in failures.items() if warning}
+        walk_complete = times >= np.array([env._generator.end_time for env in self.envs]) - 1e-9
         self._elapsed += 1
         terminated = np.array([reason != "none" for reason in reasons])
         timed_out = self._elapsed >= self.max_episode_steps if self.max_episode_steps is not None else False
@@ -167,6 +206,7 @@ class ResidualGaitVectorEnv(VectorEnv):
     def render(self) -> np.ndarray | None:
         """Draw sub-env ``render_env`` (``render_mode`` as the single env's)."""
         env = self.envs[self.render_env]
+        env._values = self._out[self.render_env].tolist()  # the ZMP markers of the last step
         self.batch.get_data(self.render_env, env.data)
         mujoco.mj_forward(env.model, env.data)
         return env.render()
@@ -198,7 +238,7 @@ class ResidualGaitVectorEnv(VectorEnv):
         env._bind_data_views()
         env.reset(seed=seed, options=options)
         mujoco.mj_getState(env.model, env.data, self.batch.state[i], STATE)
-        env._bind_views(**{name: rows[i] for name, rows in self._rows.items()})
+        env._bind_views(**{name: rows[i] for name, rows in self._bound.items()})
         self._elapsed[i] = 0
 
     def _autoreset(self, ended: np.ndarray, infos: dict[str, Any]) -> dict[str, Any]:
