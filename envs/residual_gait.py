@@ -66,6 +66,11 @@ PUSH_ARROW_M_PER_N = 0.002
 """Push arrow length per newton of push force [m/N] (at most 0.6 m)."""
 
 
+def termination_reason(fall_code: float, failure: str) -> str:
+    """``info["termination_reason"]``: the physics' failure if it diverged, else the compiled fall check's reason."""
+    return failure if failure != "none" else TERMINATION_REASONS[int(fall_code)]
+
+
 def check_action_status(status: int) -> None:
     """Raise for an action the servo command refused (``residual_gait.envs.step_kernels.command_servos``)."""
     if status == step_kernels.NON_FINITE_ACTION:
@@ -626,11 +631,15 @@ class ResidualGaitEnv(gym.Env):
         """
         assert self._generator is not None
         self._next_row()
-        reason, warning = failure
-        out = self._measure(failed=reason != "none")
-        if reason == "none":
-            reason = TERMINATION_REASONS[int(out[step_kernels.FALL])]
-        return out[step_kernels.REWARD], reason, warning, time >= self._generator.end_time - 1e-9
+        failed, warning = failure
+        out = self._measure(failed=failed != "none")
+        return out[step_kernels.REWARD], termination_reason(out[step_kernels.FALL], failed), warning, \
+            self._walk_complete(time)
+
+    def _walk_complete(self, time: float) -> bool:
+        """The walk's last step has ended at simulation time ``time`` [s]."""
+        assert self._generator is not None
+        return time >= self._generator.end_time - 1e-9
 
     def _step_info(self, status: int, reason: str, warning: str, walk_complete: bool, time: float) -> dict[str, Any]:
         """The ``info`` of a step: :meth:`_info` and what only a step has (``walk_complete``, ``ik_clamped``, the

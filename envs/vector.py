@@ -36,9 +36,9 @@ from residual_gait.envs.push import NO_PUSH_TIME
 from residual_gait.envs.residual_gait import (
     STABILIZER_PAIRS,
     STABILIZER_SCALARS,
-    TERMINATION_REASONS,
     ResidualGaitEnv,
     check_action_status,
+    termination_reason,
 )
 from residual_gait.envs.rewards import REWARD_TERMS
 from residual_gait.envs.step_kernels import INFO_VALUES, OUT
@@ -183,10 +183,10 @@ class ResidualGaitVectorEnv(VectorEnv):
         for i in np.flatnonzero(self._statuses):
             self.envs[i]._check_measurement(int(self._statuses[i]))
         rewards = self._out[:, step_kernels.REWARD].copy()
-        codes = self._out[:, step_kernels.FALL].astype(np.int64)
-        reasons = [failures[i][0] if i in failures else TERMINATION_REASONS[codes[i]] for i in range(n)]
+        codes = self._out[:, step_kernels.FALL]
+        reasons = [termination_reason(codes[i], failures.get(i, ("none", ""))[0]) for i in range(n)]
         warnings = {i: warning for i, (_, warning) in failures.items() if warning}
-        walk_complete = times >= np.array([env._generator.end_time for env in self.envs]) - 1e-9
+        walk_complete = np.array([env._walk_complete(float(times[i])) for i, env in enumerate(self.envs)])
         self._elapsed += 1
         terminated = np.array([reason != "none" for reason in reasons])
         timed_out = self._elapsed >= self.max_episode_steps if self.max_episode_steps is not None else False
