@@ -43,7 +43,8 @@ def test_unknown_keys_named(tmp_path, section, key):
 @pytest.mark.parametrize(
     ("change", "name"),
     [({"ppo": {"learning_rate": 3.0}}, "learning_rate"), ({"ppo": {"n_epochs": 0}}, "n_epochs"),
-     ({"torch_threads": 0}, "torch_threads"), ({"env_id": "Walker2d-v5"}, "env_id")],
+     ({"torch_threads": 0}, "torch_threads"), ({"env_id": "Walker2d-v5"}, "env_id"),
+     ({"max_wall_time_s": 0}, "max_wall_time_s"), ({"max_wall_time_s": "5m"}, "max_wall_time_s")],
 )  # fmt: skip
 def test_out_of_range_values_named(tmp_path, change, name):
     """Values out of range fail before training, naming the key and its valid range."""

@@ -62,6 +62,21 @@ def test_resume_continues_timesteps(run_dir):
     assert meta["eval_history"][-1]["wall_time_s"] >= before  # the resumed evaluations continue the run's clock
 
 
+def test_wall_time_budget_stops_the_run_and_evaluates_its_last_policy(tmp_path):
+    """max_wall_time_s ends training early; the run is saved and its learning curve ends at the stopping step."""
+    config = yaml.safe_load(DEFAULT_CONFIG.read_text())
+    config.update(n_envs=1, vec_env="dummy", total_timesteps=10**6, max_wall_time_s=1.0, checkpoint_freq=None)
+    config["ppo"].update(n_steps=64, batch_size=64, n_epochs=1)
+    config["policy"]["net_arch"] = [16]
+    config["eval"] = {"freq": 10**6, "episodes": 1, "scenarios": ["paper-40-0.6"]}
+    run = train(config=config, out=str(tmp_path / "run"), progress_bar=False, verbose=0)
+    meta = read_metadata(run)
+    assert meta["stopped_by_wall_time_budget"]
+    assert 0 < meta["timesteps"] < 10**6
+    assert [e["timesteps"] for e in meta["eval_history"]] == [0, meta["timesteps"]]
+    assert (run / "model.zip").is_file()
+
+
 def test_evaluate_json_schema(run_dir, tmp_path):
     """evaluate writes {"scenarios": {NAME: {"baseline": {...}, "residual": {...}}}} with every metric key."""
     path = tmp_path / "eval.json"

@@ -31,6 +31,29 @@ class RewardTermsCallback(BaseCallback):
         return True
 
 
+class WallTimeBudgetCallback(BaseCallback):
+    """Stops training once the run has spent ``budget_s`` of wall time (``max_wall_time_s`` in the config).
+
+    Args:
+        budget_s: the run's wall-time budget [s], the time before this session included.
+        spent_s: wall time the run had already spent before this session [s] (on ``--resume``).
+    """
+
+    def __init__(self, budget_s: float, spent_s: float = 0.0) -> None:
+        super().__init__()
+        self.budget_s = budget_s
+        self.spent_s = spent_s
+        self.stopped = False
+        self._start = time.perf_counter()
+
+    def _on_training_start(self) -> None:
+        self._start = time.perf_counter()
+
+    def _on_step(self) -> bool:
+        self.stopped = self.spent_s + time.perf_counter() - self._start >= self.budget_s
+        return not self.stopped
+
+
 class PaperScenarioEvalCallback(BaseCallback):
     """At the start of a new run and every ``eval_freq`` timesteps, walks the paper scenarios deterministically and
     logs ZMP RMSE and fall rate (``history`` also records the wall time since the start and each scenario's RMSE).

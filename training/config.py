@@ -37,7 +37,7 @@ def load_config(path: str | Path | None = None, **overrides: Any) -> dict[str, A
 
 TOP_LEVEL_KEYS = {"env_id", "env_kwargs", "seed", "total_timesteps", "n_envs", "vec_env", "normalize", "algo", "ppo",
                   "sac", "tqc", "crossq", "policy", "eval", "checkpoint_freq", "torch_threads",
-                  "batch_threads"}  # fmt: skip
+                  "batch_threads", "max_wall_time_s"}  # fmt: skip
 NORMALIZE_KEYS = {"norm_obs", "norm_reward", "clip_obs", "gamma"}
 POLICY_KEYS = {"net_arch", "activation", "log_std_init", "last_layer_gain"}
 EVAL_KEYS = {"freq", "episodes", "scenarios"}
@@ -66,6 +66,9 @@ def validate_config(config: dict[str, Any]) -> None:
         threads = config.get(key)
         if threads is not None and (not isinstance(threads, int) or not 1 <= threads <= 64):
             raise ValueError(f"{key}={threads!r}; valid range is integers [1, 64]")
+    budget = config.get("max_wall_time_s")
+    if budget is not None and (isinstance(budget, bool) or not isinstance(budget, (int, float)) or budget <= 0):
+        raise ValueError(f"max_wall_time_s={budget!r}; valid values are null or a number of seconds > 0")
     from gymnasium.envs.registration import registry
 
     from residual_gait import envs  # noqa: F401  (registers the ResidualGait ids)

@@ -172,18 +172,19 @@ def run_trial(params: dict[str, Any], base_config: dict[str, Any], runs_dir: str
     name = trial_directory_name(overrides, config["seed"])
     run = Path(runs_dir) / (f"{name}_{tune.get_context().get_trial_id()}" if unique else name)
 
-    final: list[dict[str, Any]] = []
+    # Each evaluation is reported when the next one arrives, the last once the model is saved: Tune may end the
+    # trial on its last report (the end of the steps or of the wall-time budget), before the run is written.
+    pending: list[dict[str, Any]] = []
 
     def report(entry: dict[str, Any]) -> None:
         if not math.isfinite(entry["zmp_rmse_cm"]):
             raise RuntimeError(f"evaluation at {entry['timesteps']} timesteps is not finite: the env diverged")
-        if entry["timesteps"] >= config["total_timesteps"]:
-            final.append(entry)  # reported once the model is saved: Tune may end the trial on its last report
-        else:
-            tune.report(_metrics(entry, run))
+        if pending:
+            tune.report(_metrics(pending.pop(), run))
+        pending.append(entry)
 
     train(config=config, out=str(run), progress_bar=False, verbose=0, on_evaluation=report)
-    for entry in final:
+    for entry in pending:
         tune.report(_metrics(entry, run))
 
 
@@ -284,7 +285,8 @@ def collect(results: Any, spec: dict[str, Any]) -> dict[str, Any]:
             continue
         history = result.metrics_dataframe
         curve = [] if history is None or METRIC not in history else [
-            {"timesteps": int(t), METRIC: float(r)} for t, r in zip(history["timesteps"], history[METRIC])
+            {"timesteps": int(t), METRIC: float(r), "wall_time_s": float(w)}
+            for t, r, w in zip(history["timesteps"], history[METRIC], history["wall_time_s"])
         ]  # fmt: skip
         metrics = result.metrics or {}
         reached = int(metrics.get("timesteps", 0))

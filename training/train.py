@@ -21,7 +21,7 @@ from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv,
 from residual_gait import envs  # noqa: F401  (registers the env in this process)
 from residual_gait.training.algorithms import algorithm_class, start_at_nominal
 from residual_gait.training.batch_vec_env import BatchVecEnv
-from residual_gait.training.callbacks import PaperScenarioEvalCallback, RewardTermsCallback
+from residual_gait.training.callbacks import PaperScenarioEvalCallback, RewardTermsCallback, WallTimeBudgetCallback
 from residual_gait.training.config import dump_config, load_config, validate_config
 from residual_gait.training.policy import CONFIG_FILE, METADATA_FILE, MODEL_FILE, VECNORMALIZE_FILE, evaluation_kwargs
 
@@ -170,17 +170,25 @@ def train(
         callbacks.append(
             CheckpointCallback(every, str(run / "checkpoints"), name_prefix="model", save_vecnormalize=True)
         )
+    budget = None
+    if config.get("max_wall_time_s"):
+        budget = WallTimeBudgetCallback(float(config["max_wall_time_s"]), (previous or {}).get("wall_time_s", 0.0))
+        callbacks.append(budget)
     for cb in callbacks:
         cb.verbose = verbose
 
     start = time.perf_counter()
     model.learn(steps, callback=CallbackList(callbacks), progress_bar=progress_bar, reset_num_timesteps=not resume,
                 tb_log_name=config.get("algo", "ppo"))  # fmt: skip
+    eval_cb = next((cb for cb in callbacks if isinstance(cb, PaperScenarioEvalCallback)), None)
+    evaluated_last = eval_cb is not None and eval_cb.history and eval_cb.history[-1]["timesteps"] == model.num_timesteps
+    if budget is not None and budget.stopped and eval_cb is not None and not evaluated_last:
+        eval_cb.evaluate()  # the run's last policy, at the end of its budget, is on the learning curve too
     wall = time.perf_counter() - start
     model.save(run / MODEL_FILE)
     venv.save(str(run / VECNORMALIZE_FILE))
     meta = metadata(config, model, wall, previous)
-    eval_cb = next((cb for cb in callbacks if isinstance(cb, PaperScenarioEvalCallback)), None)
+    meta["stopped_by_wall_time_budget"] = bool(budget is not None and budget.stopped)
     if eval_cb is not None:
         meta["eval_history"] = (previous or {}).get("eval_history", []) + eval_cb.history
     (run / METADATA_FILE).write_text(json.dumps(meta, indent=2))
