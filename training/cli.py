@@ -117,6 +117,13 @@ def build_parser() -> argparse.ArgumentParser:
     sw.add_argument("--out", help="sweep folder: runs/, Tune's state, the tables and plot (default: runs/sweep)")
     sw.add_argument("--resume", metavar="DIR", help="continue the interrupted sweep in DIR (finished trials stay)")
 
+    cs = sub.add_parser("compare-sweeps", help="several sweeps side by side: steps and minutes to an RMSE, curves")
+    cs.add_argument("sweeps", nargs="+", metavar="DIR", help="`resgait sweep` folders (each with sweep.json)")
+    cs.add_argument("--labels", nargs="+", help="one name per sweep (default: the folders' names)")
+    cs.add_argument("--wall-time", type=float, metavar="S",
+                    help="read every RMSE at this wall time [s] (default: the shortest run's end)")  # fmt: skip
+    cs.add_argument("--out", help="folder for comparison.json, comparison.md and curves.png (default: runs/comparison)")
+
     be = sub.add_parser("bench", help="measure env, planner and PPO costs as ratios to raw MuJoCo")
     be.add_argument("--json", dest="json_path", help="write the results as JSON to this file")
     be.add_argument("--quick", action="store_true", help="shorter runs (noisier)")
@@ -175,6 +182,10 @@ def _run(args: argparse.Namespace) -> int:
 
         return sweep(args.config, args.seeds, args.grid, args.search, args.trials, args.address, args.cpus_per_trial,
                      args.max_concurrent, args.out, args.resume)  # fmt: skip
+    if args.command == "compare-sweeps":
+        from residual_gait.training.compare_sweeps import main as compare_sweeps
+
+        return compare_sweeps(args.sweeps, args.labels, args.out, args.wall_time)
     if args.command == "bench":
         from residual_gait.training.bench import main as bench
 

@@ -238,6 +238,20 @@ def plot_push_survival(result: Mapping, path: Path) -> None:
     _finish_panels(fig, axes, image, "survival rate", "Push recovery (0.1 s pushes on the torso)", path)
 
 
+def _seed_band(ax: plt.Axes, curves: Sequence[Sequence[Mapping]], x_key: str, x_scale: float, colour: str,
+               label: str) -> None:  # fmt: skip
+    """The mean over seeds of learning curves as a line against ``x_key`` (times ``x_scale``), their min-max
+    shaded; each seed's curve ends at its last evaluation."""
+    grid = sorted({p[x_key] for curve in curves for p in curve})
+    values = np.array([np.interp(grid, [p[x_key] for p in c], [p["zmp_rmse_cm"] for p in c], right=np.nan)
+                       for c in curves])  # fmt: skip
+    x = np.array(grid) * x_scale
+    with np.errstate(all="ignore"):
+        ax.plot(x, np.nanmean(values, axis=0), color=colour, lw=1.6, label=f"{label} ({len(curves)} seeds)")
+        if len(curves) > 1:
+            ax.fill_between(x, np.nanmin(values, axis=0), np.nanmax(values, axis=0), color=colour, alpha=0.2)
+
+
 def plot_sweep_curves(table: Mapping, path: Path) -> None:
     """``resgait sweep``'s learning curves: evaluation RMSE against timesteps, one colour per config, the mean over
     its seeds as a line and their min-max shaded."""
@@ -248,19 +262,32 @@ def plot_sweep_curves(table: Mapping, path: Path) -> None:
         if trial["curve"]:
             groups.setdefault(label, []).append(trial["curve"])
     for index, (label, curves) in enumerate(groups.items()):
-        grid = sorted({p["timesteps"] for curve in curves for p in curve})
-        values = np.array([np.interp(grid, [p["timesteps"] for p in c], [p["zmp_rmse_cm"] for p in c], right=np.nan)
-                           for c in curves])  # fmt: skip
-        colour = f"C{index % 10}"
-        x = np.array(grid) / 1e6
-        with np.errstate(all="ignore"):
-            ax.plot(x, np.nanmean(values, axis=0), color=colour, lw=1.6, label=f"{label} ({len(curves)} seeds)")
-            if len(curves) > 1:
-                ax.fill_between(x, np.nanmin(values, axis=0), np.nanmax(values, axis=0), color=colour, alpha=0.2)
+        _seed_band(ax, curves, "timesteps", 1e-6, f"C{index % 10}", label)
     ax.set_xlabel("timesteps [M]")
     ax.set_ylabel("evaluation ZMP RMSE [cm]")
     ax.set_title("resgait sweep: mean over seeds, min-max shaded", fontsize=10)
     if groups:
         ax.legend(fontsize=7)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def plot_comparison_curves(result: Mapping, path: Path) -> None:
+    """``resgait compare-sweeps``: evaluation RMSE against wall time and against timesteps, one colour per config,
+    the mean over its seeds as a line and their min-max shaded; the thresholds dotted and the common wall time
+    dashed."""
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2), sharey=True, layout="constrained")
+    for index, (label, curves) in enumerate(result["curves"].items()):
+        _seed_band(axes[0], curves, "wall_time_s", 1 / 60, f"C{index % 10}", label)
+        _seed_band(axes[1], curves, "timesteps", 1e-6, f"C{index % 10}", label)
+    for ax in axes:
+        for threshold in result["thresholds_cm"]:
+            ax.axhline(threshold, color="0.5", lw=0.8, ls=":")
+    axes[0].axvline(result["wall_time_s"] / 60, color="0.3", lw=0.8, ls="--")
+    axes[0].set_xlabel("wall time [min]")
+    axes[1].set_xlabel("timesteps [M]")
+    axes[0].set_ylabel("evaluation ZMP RMSE [cm] (paper scenarios)")
+    axes[0].legend(fontsize=7)
+    fig.suptitle("resgait compare-sweeps: mean over seeds, min-max shaded", fontsize=10)
     fig.savefig(path, dpi=110)
     plt.close(fig)
