@@ -22,8 +22,9 @@ import mujoco
 
 from residual_gait.envs import names
 
-MAX_CONTACTS = 4
-"""Contacts per sole a sensor reports: MuJoCo's box-plane collision makes at most 4."""
+MAX_CONTACTS = 8
+"""Contacts per sole a sensor reports: MuJoCo's box-plane collision makes at most 4, a sole across the edge of a
+terrain box (``residual_gait.envs.terrain``) more."""
 FIELDS = 7
 """Values per contact: found, force (3), pos (3)."""
 NORMAL, POS_X = 1, 4

@@ -199,18 +199,33 @@ SCENE = """<mujoco model="residual_gait_scene">
   </worldbody>
   <sensor>
     <!-- Measured ZMP: each sole-floor contact force (contact frame, normal first) and position; a box on
-         a plane makes at most 4 contacts. robot_floor counts all robot-floor contacts. -->
-    <contact name="right_sole_floor" geom1="right_sole" geom2="floor" data="found force pos" num="4"/>
-    <contact name="left_sole_floor" geom1="left_sole" geom2="floor" data="found force pos" num="4"/>
+         a plane makes at most 4 contacts, a box on a box's edge more. robot_floor counts all robot-floor
+         contacts. -->
+    <contact name="right_sole_floor" geom1="right_sole" geom2="floor" data="found force pos" num="8"/>
+    <contact name="left_sole_floor" geom1="left_sole" geom2="floor" data="found force pos" num="8"/>
     <contact name="robot_floor" subtree1="torso" geom2="floor" data="found"/>
   </sensor>
 </mujoco>
 """
 
 
-def load_model(robot: RobotParams | None = None, gains: ActuatorGains | None = None) -> mujoco.MjModel:
-    """Compile the scene for these parameters (the robot file is passed to MuJoCo as an in-memory asset)."""
-    return mujoco.MjModel.from_xml_string(SCENE, assets={"biped.xml": biped_xml(robot, gains).encode()})
+def scene_xml(terrain: bool = False) -> str:
+    """The scene; with ``terrain``, also the terrain boxes of :mod:`residual_gait.envs.terrain`, and contact sensors
+    that read every world geom instead of the floor plane alone."""
+    if not terrain:
+        return SCENE
+    from residual_gait.envs.terrain import geoms_xml
+
+    scene = SCENE.replace('geom2="floor"', 'body2="world"')
+    return scene.replace('friction="1.0 0.02 0.001"/>\n  </worldbody>',
+                         'friction="1.0 0.02 0.001"/>\n' + geoms_xml() + "\n  </worldbody>")  # fmt: skip
+
+
+def load_model(robot: RobotParams | None = None, gains: ActuatorGains | None = None,
+               terrain: bool = False) -> mujoco.MjModel:  # fmt: skip
+    """Compile the scene for these parameters (the robot file is passed to MuJoCo as an in-memory asset); see
+    :func:`scene_xml` for ``terrain``."""
+    return mujoco.MjModel.from_xml_string(scene_xml(terrain), assets={"biped.xml": biped_xml(robot, gains).encode()})
 
 
 def write_assets() -> None:

@@ -10,7 +10,7 @@ import mujoco
 import numpy as np
 from gymnasium import spaces
 
-from residual_gait.envs import layout, names, step_kernels
+from residual_gait.envs import layout, names, sensing, step_kernels, terrain
 from residual_gait.envs import stabilizer as stab
 from residual_gait.envs.contact import MAX_CONTACTS, ContactSensorLayout
 from residual_gait.envs.mjcf import ActuatorGains, load_model
@@ -18,8 +18,10 @@ from residual_gait.envs.nominal import N_JOINT_VALUES, STEP, NominalTick, Nomina
 from residual_gait.envs.observation import OBS_LAYOUT, OBS_SIZE, OBS_SLICES
 from residual_gait.envs.plan_kernels import compiled_corrector
 from residual_gait.envs.push import DEFAULT_DURATION as DEFAULT_PUSH_DURATION
+from residual_gait.envs.latency import APPLY, Latency
 from residual_gait.envs.push import NO_PUSH_TIME, Push, PushSchedule
 from residual_gait.envs.random_walk import MAX_REDRAWS, WALKS, sample_walk
+from residual_gait.envs.realism import REALISM_PARAMETERS, Realism, delay_steps, resolve_realism
 from residual_gait.envs.rewards import REWARD_PARAMETERS, REWARD_TERMS, parameter_array, reward_parameters
 from residual_gait.envs.stabilizer import N_STATE as N_STABILIZER_STATE
 from residual_gait.envs.stabilizer import STABILIZERS, StabilizerGains, committed_gains, stabilizer_params
@@ -78,11 +80,12 @@ def check_action_status(status: int) -> None:
 
 
 def env_keywords() -> set[str]:
-    """Every keyword argument :class:`ResidualGaitEnv` takes: its signature's and the reward's."""
+    """Every keyword argument :class:`ResidualGaitEnv` takes: its signature's, the reward's and the realism
+    ones."""
     import inspect
 
-    named = set(inspect.signature(ResidualGaitEnv.__init__).parameters) - {"self", "reward_kwargs"}
-    return named | set(REWARD_PARAMETERS)
+    named = set(inspect.signature(ResidualGaitEnv.__init__).parameters) - {"self", "kwargs"}
+    return named | set(REWARD_PARAMETERS) | set(REALISM_PARAMETERS)
 
 
 class ResidualGaitEnv(gym.Env):
@@ -280,10 +283,12 @@ class ResidualGaitEnv(gym.Env):
         push_impulse: Sequence[float] = (0.0, 0.0),
         push_probability: float = 0.0,
         push_duration: float = DEFAULT_PUSH_DURATION,
+        realism: str | None = None,
+        realism_randomization: bool = False,
         render_mode: str | None = None,
         width: int = 640,
         height: int = 480,
-        **reward_kwargs: float,
+        **kwargs: float,
     ) -> None:
         if model not in MODEL_NAMES:
             raise InvalidParameterError(f"model={model!r} is unknown; valid models are {', '.join(MODEL_NAMES)}")
@@ -312,7 +317,11 @@ class ResidualGaitEnv(gym.Env):
         require_range("action_filter", action_filter, 0.0, 0.95)
         require_range("rest_duration", rest_duration, 0.0, 10.0)
         require_range("reset_noise_scale", reset_noise_scale, 0.0, 0.1)
-        self.reward_parameters = reward_parameters(reward_kwargs)
+        self.reward_parameters = reward_parameters({k: v for k, v in kwargs.items() if k not in REALISM_PARAMETERS})
+        self.realism = resolve_realism(realism, {k: v for k, v in kwargs.items() if k in REALISM_PARAMETERS})
+        """The perturbations' setting (``residual_gait.envs.realism``); :attr:`episode_realism` is this episode's."""
+        self.realism_randomization = bool(realism_randomization)
+        self.episode_realism = self.realism
         require_range("width", width, 16, 4096)
         require_range("height", height, 16, 4096)
 
@@ -342,9 +351,11 @@ class ResidualGaitEnv(gym.Env):
         if self._fixed_steps is not None:
             self._check_reachable(self._fixed_steps)
 
-        self.model = load_model(self.robot)
+        self.model = load_model(self.robot, terrain=self.realism.ground)
         self.data = mujoco.MjData(self.model)
         self.control_dt = self.model.opt.timestep * self.frame_skip
+        self.ground = terrain.Ground()
+        """This episode's ground (``residual_gait.envs.terrain``; flat without the ground keywords)."""
         self._pushes = PushSchedule(self.control_dt, push_duration, push_impulse, push_probability)
         self._push: Push | None = None  # the push acting in the current control step (its force is on the torso)
         self.metadata = {**self.metadata, "render_fps": int(round(1.0 / self.control_dt))}
@@ -366,6 +377,16 @@ class ResidualGaitEnv(gym.Env):
             self.robot.ankle_to_toe,
         )  # fmt: skip
         self._bind_data_views()
+        # What the controllers read (residual_gait.envs.sensing) and the delay lines (residual_gait.envs.latency), per
+        # episode; with every perturbation off the controllers read the true arrays.
+        m = self.model
+        self._sensed_qpos, self._sensed_qvel = np.zeros(m.nq), np.zeros(m.nv)
+        self._sensed_sensordata = np.zeros(m.nsensordata)
+        self._sensing_params = sensing.sensing_params(self.realism, self.control_dt)
+        self._sensing_state = np.zeros(sensing.N_STATE)
+        self._draws = np.zeros(sensing.N_DRAWS)
+        self._latency: Latency | None = None
+        self._step_tick = 0  # the control tick of the last physics step
 
         self.action_space = spaces.Box(-1.0, 1.0, shape=(6,), dtype=np.float32)
         self.observation_space = spaces.Box(-np.inf, np.inf, shape=(OBS_SIZE,), dtype=np.float32)
@@ -545,8 +566,9 @@ class ResidualGaitEnv(gym.Env):
         self._nominal = NominalTrajectory(
             self._generator, self.robot, self.control_dt, self._feedforward, com_reference=self._com_reference
         )
-        self._tick = 0
+        self._tick = self._step_tick = 0
         self._randomize_physics()
+        self._start_realism()
         mujoco.mj_resetData(self.model, self.data)
         row = self._row = self._nominal.row(0)
         self._nominal.joints(row, self._joints)
@@ -568,6 +590,8 @@ class ResidualGaitEnv(gym.Env):
             np.zeros(6), row, self._joints, self._params, self._state, self._stabilizer_state, self._act, self._ctrl
         )
         mujoco.mj_forward(self.model, self.data)
+        if self._latency is not None:
+            self._latency.reset(self._act, self._ctrl, self._qpos, self._qvel, self._sensordata)
         self._warnings = self._warning_counts.tolist()
         self._measure(failed=False)
         info = self._info("none", self.data.time)
@@ -591,11 +615,32 @@ class ResidualGaitEnv(gym.Env):
         self.model.actuator_gainprm[:, 0] *= gain
         self.model.actuator_biasprm[:, 1:3] *= gain[:, None]
 
+    def _start_realism(self) -> None:
+        """This episode's perturbations (``residual_gait.envs.realism``): drawn under ``realism_randomization``, the
+        ground placed, the force sensors' biases drawn, the delay lines made. Draws nothing when all are off."""
+        realism = self.realism
+        if realism.active and self.realism_randomization:
+            realism = realism.drawn(self.np_random, self.model.opt.timestep)
+            self._sensing_params = sensing.sensing_params(realism, self.control_dt)
+        self.episode_realism = realism
+        if self.realism.ground:
+            assert self._generator is not None
+            footholds = np.cumsum([0.0, *(c.length for c in self._generator.commands)])
+            self.ground = terrain.draw_ground(realism, self.np_random, footholds) if realism.ground else terrain.Ground()
+            terrain.place(self.model, self.ground)
+        sensing.reset_state(self._sensing_state, realism, self.np_random)
+        self._latency = None
+        if realism.delayed:
+            m, timestep = self.model, self.model.opt.timestep
+            self._latency = Latency(delay_steps(realism.action_delay, timestep),
+                                    delay_steps(realism.observation_delay, timestep), self.frame_skip,
+                                    (m.nu, m.nq, m.nv, m.nsensordata))  # fmt: skip
+
     # ------------------------------------------------------------------ step
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict]:
         """Advance one control step (``frame_skip`` physics steps)."""
         status = self._command(action)
-        mujoco.mj_step(self.model, self.data, self.frame_skip)
+        self._physics()
         time = self.data.time
         reward, reason, warning, walk_complete = self._advance(time, self._physics_failure())
         info = self._step_info(status, reason, warning, walk_complete, time)
@@ -611,12 +656,63 @@ class ResidualGaitEnv(gym.Env):
         values = np.asarray(action, dtype=np.float64)
         if values.shape != (6,):
             raise InvalidParameterError(f"action has shape {values.shape}; valid shape is (6,) with values in [-1, 1]")
+        act, ctrl = self._command_targets()
         status = step_kernels.command_servos(
-            values, self._row, self._joints, self._params, self._state, self._stabilizer_state, self._act, self._ctrl
+            values, self._row, self._joints, self._params, self._state, self._stabilizer_state, act, ctrl
         )
         check_action_status(status)
         self._apply_push()
         return status
+
+    def _command_targets(self) -> tuple[np.ndarray, np.ndarray]:
+        """Where this tick's servo command goes: MuJoCo's ``act`` and ``ctrl``, or the delay line's rows when the
+        command reaches the servos late (``action_delay``)."""
+        if self._latency is not None and self._latency.action_steps:
+            return self._latency.command(self._tick)
+        return self._act, self._ctrl
+
+    def _physics(self) -> None:
+        """``frame_skip`` physics steps, split where a delayed command arrives or the state is recorded for a
+        delayed observation (``residual_gait.envs.latency``)."""
+        self._step_tick = self._tick
+        if self._latency is None:
+            mujoco.mj_step(self.model, self.data, self.frame_skip)
+            return
+        done = 0
+        for substep, event in self._latency.events:
+            if substep > done:
+                mujoco.mj_step(self.model, self.data, substep - done)
+                done = substep
+            self._latency_event(event)
+        if done < self.frame_skip:
+            mujoco.mj_step(self.model, self.data, self.frame_skip - done)
+
+    def _latency_event(self, event: int) -> None:
+        """A delayed command reaches the servos (``APPLY``), or the state is recorded (``SNAPSHOT``)."""
+        assert self._latency is not None
+        if event == APPLY:
+            self._latency.apply(self._step_tick, self._act, self._ctrl)
+        else:
+            self._latency.snapshot(self._step_tick, self._qpos, self._qvel, self._sensordata)
+
+    def _sensed(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """What the controllers read after this step: (qpos, qvel, sensordata), delayed and perturbed by this
+        episode's sensor model (``residual_gait.envs.sensing``); the true arrays when nothing perturbs them."""
+        realism = self.episode_realism
+        if not realism.sensing:
+            return self._qpos, self._qvel, self._sensordata
+        if realism.observation_delay:
+            assert self._latency is not None
+            source = self._latency.observed(self._step_tick)
+        else:
+            source = (self._qpos, self._qvel, self._sensordata)
+        if not (realism.sensor_noise or realism.force_sensor):
+            return source
+        if realism.sensor_noise or realism.force_noise or realism.torque_noise:
+            self._draws[:] = self.np_random.standard_normal(sensing.N_DRAWS)
+        sensing.sense(*source, self._addresses, self._sensing_params, self._draws, self._sensing_state,
+                      self._sensed_qpos, self._sensed_qvel, self._sensed_sensordata)  # fmt: skip
+        return self._sensed_qpos, self._sensed_qvel, self._sensed_sensordata
 
     def _advance(self, time: float, failure: tuple[str, str]) -> tuple[float, str, str, bool]:
         """The step's results after the physics: the next tick, measurements (into the observation and ``_out``),
@@ -667,7 +763,7 @@ class ResidualGaitEnv(gym.Env):
         """
         length, single, double = self._upcoming()
         status = step_kernels.measure(
-            self._qpos, self._qvel, self._sensordata, self._row, self._joints, length, single, double,
+            self._qpos, self._qvel, self._sensordata, *self._sensed(), self._row, self._joints, length, single, double,
             self._params, self._reward_params, self._addresses, self._state, failed, self._stabilizer_params,
             self._stabilizer_state, self._obs, self._out,
         )  # fmt: skip

@@ -70,8 +70,8 @@ N_PARAMS = PARAMS.size
 N_ADDRESSES = ADDRESSES.size
 N_STATE = STATE.size
 
-INFO_VALUES = ("zmp_measured", "zmp_desired", "zmp_error", "support_min", "support_max", "base_velocity", "phase",
-               "support_progress", "commanded_speed")  # fmt: skip
+INFO_VALUES = ("zmp_measured", "zmp_desired", "zmp_error", "zmp_sensed", "support_min", "support_max",
+               "base_velocity", "phase", "support_progress", "commanded_speed")  # fmt: skip
 """Entries of ``out`` that the env's ``info`` reports as they are, under the same names."""
 OUT = scalars(("reward", *(f"reward_{t}" for t in REWARD_TERMS), *INFO_VALUES, "step", "double_support", "fall",
                "body_contact", "normal_force"))  # fmt: skip
@@ -80,6 +80,7 @@ OUT = scalars(("reward", *(f"reward_{t}" for t in REWARD_TERMS), *INFO_VALUES, "
 soles' total normal force [N]."""
 REWARD, REWARD_TERMS_START = OUT["reward"], OUT[f"reward_{REWARD_TERMS[0]}"]
 ZMP_MEASURED, ZMP_DESIRED, ZMP_ERROR = OUT["zmp_measured"], OUT["zmp_desired"], OUT["zmp_error"]
+ZMP_SENSED = OUT["zmp_sensed"]
 SUPPORT_MIN, SUPPORT_MAX, BASE_VELOCITY = OUT["support_min"], OUT["support_max"], OUT["base_velocity"]
 OUT_STEP, OUT_PHASE, OUT_DOUBLE_SUPPORT = OUT["step"], OUT["phase"], OUT["double_support"]
 OUT_SUPPORT_PROGRESS, OUT_COMMANDED_SPEED = OUT["support_progress"], OUT["commanded_speed"]
@@ -161,15 +162,20 @@ def command_servos(action: np.ndarray, row: np.ndarray, joints: np.ndarray, para
 
 
 @numba.njit
-def measure(qpos: np.ndarray, qvel: np.ndarray, sensordata: np.ndarray, row: np.ndarray, joints: np.ndarray,
+def measure(qpos: np.ndarray, qvel: np.ndarray, sensordata: np.ndarray, sensed_qpos: np.ndarray,
+            sensed_qvel: np.ndarray, sensed_sensordata: np.ndarray, row: np.ndarray, joints: np.ndarray,
             upcoming_length: float, upcoming_single: float, upcoming_double: float,
             params: np.ndarray, reward_params: np.ndarray, addresses: np.ndarray, state: np.ndarray, failed: bool,
             stabilizer_params: np.ndarray, stabilizer: np.ndarray, obs: np.ndarray,
             out: np.ndarray) -> int:  # fmt: skip
     """Nominal joints, contact, ZMP, reward terms, fall check and observation of the state after the physics step.
 
+    The reward, the fall checks and ``out`` read the true state; the observation and the stabilizer read the sensed
+    one (:mod:`residual_gait.envs.sensing`; the true arrays themselves when nothing perturbs them).
+
     Args:
         qpos, qvel, sensordata: MuJoCo's arrays.
+        sensed_qpos, sensed_qvel, sensed_sensordata: what the controllers read, laid out as MuJoCo's.
         row: the nominal row of this tick.
         joints: (18,) written: the nominal joints of ``row`` (:func:`residual_gait.envs.nominal.tick_joints`),
             which the next :func:`command_servos` uses.
@@ -191,16 +197,20 @@ def measure(qpos: np.ndarray, qvel: np.ndarray, sensordata: np.ndarray, row: np.
     nan = math.nan
     if failed:
         zmp_measured, right, left, low, high, other_contact = nan, 0.0, 0.0, nan, nan, False
-        zmp_desired, stance_x = nan, 0.0
+        zmp_desired, zmp_sensed, sensed_right, sensed_left, sensed_desired, stance_x = nan, nan, 0.0, 0.0, nan, 0.0
     else:
         found_ok, zmp_measured, right, left, low, high, other_contact = contact_reading(sensordata, addresses)
         if not found_ok:
             return TOO_MANY_CONTACTS
-        zmp_desired, stance_x = desired_zmp(sensordata, addresses, row)
-        ankles = (sensordata[addresses[RIGHT_ANKLE_X]], sensordata[addresses[LEFT_ANKLE_X]])
-        stab.update(sensordata, addresses[SOLES], ankles, sensordata[addresses[COM_X]], sensordata[addresses[COM_XD]],
-                    row, zmp_desired, zmp_measured, stabilizer_params, stabilizer)  # fmt: skip
+        zmp_desired, _ = desired_zmp(sensordata, addresses, row)
+        sd = sensed_sensordata
+        _, zmp_sensed, sensed_right, sensed_left, _, _, _ = contact_reading(sd, addresses)
+        sensed_desired, stance_x = desired_zmp(sd, addresses, row)
+        ankles = (sd[addresses[RIGHT_ANKLE_X]], sd[addresses[LEFT_ANKLE_X]])
+        stab.update(sd, addresses[SOLES], ankles, sd[addresses[COM_X]], sd[addresses[COM_XD]], row, sensed_desired,
+                    zmp_sensed, stabilizer_params, stabilizer)  # fmt: skip
     zmp_error = zmp_measured - zmp_desired
+    sensed_error = zmp_sensed - sensed_desired
     terms = out[REWARD_TERMS_START : REWARD_TERMS_START + len(REWARD_TERMS)]
     if failed:
         out[REWARD] = 0.0
@@ -209,14 +219,14 @@ def measure(qpos: np.ndarray, qvel: np.ndarray, sensordata: np.ndarray, row: np.
         out[REWARD] = reward_terms(qpos, row, joints, addresses, state, zmp_error, reward_params, terms)
         for i in range(6):
             state[PREVIOUS + i] = state[ACTION + i]
-    if math.isfinite(zmp_error):
+    if math.isfinite(sensed_error):
         memory = params[ZMP_ERROR_MEMORY]
-        state[ZMP_ERROR_RECENT] = memory * state[ZMP_ERROR_RECENT] + (1 - memory) * zmp_error
-    fill_observation(qpos, qvel, row, joints, params, addresses, state, obs)
-    obs[ob.ZMP_MEASURED] = zmp_measured - stance_x if math.isfinite(zmp_measured) else 0.0
-    obs[ob.ZMP_DESIRED] = zmp_desired - stance_x
-    obs[ob.FOOT_CONTACT] = 1.0 if right > params[CONTACT_FORCE_MIN] else 0.0
-    obs[ob.FOOT_CONTACT + 1] = 1.0 if left > params[CONTACT_FORCE_MIN] else 0.0
+        state[ZMP_ERROR_RECENT] = memory * state[ZMP_ERROR_RECENT] + (1 - memory) * sensed_error
+    fill_observation(sensed_qpos, sensed_qvel, row, joints, params, addresses, state, obs)
+    obs[ob.ZMP_MEASURED] = zmp_sensed - stance_x if math.isfinite(zmp_sensed) else 0.0
+    obs[ob.ZMP_DESIRED] = sensed_desired - stance_x
+    obs[ob.FOOT_CONTACT] = 1.0 if sensed_right > params[CONTACT_FORCE_MIN] else 0.0
+    obs[ob.FOOT_CONTACT + 1] = 1.0 if sensed_left > params[CONTACT_FORCE_MIN] else 0.0
     obs[ob.NEXT_STEP], obs[ob.NEXT_STEP + 1], obs[ob.NEXT_STEP + 2] = upcoming_length, upcoming_single, upcoming_double
     if failed:
         for i in range(obs.shape[0]):
@@ -224,6 +234,7 @@ def measure(qpos: np.ndarray, qvel: np.ndarray, sensordata: np.ndarray, row: np.
                 obs[i] = 0.0
 
     out[ZMP_MEASURED], out[ZMP_DESIRED], out[ZMP_ERROR] = zmp_measured, zmp_desired, zmp_error
+    out[ZMP_SENSED] = zmp_sensed
     out[SUPPORT_MIN], out[SUPPORT_MAX], out[BASE_VELOCITY] = low, high, qvel[addresses[ROOT_X]]
     out[OUT_STEP], out[OUT_PHASE], out[OUT_DOUBLE_SUPPORT] = row[nom.STEP], row[nom.PHASE], row[nom.DOUBLE_SUPPORT]
     out[OUT_SUPPORT_PROGRESS], out[OUT_COMMANDED_SPEED] = row[nom.SUPPORT_PROGRESS], row[nom.COMMANDED_SPEED]
@@ -327,13 +338,15 @@ def command_servos_all(actions: np.ndarray, rows: np.ndarray, joints: np.ndarray
 
 
 @numba.njit
-def measure_all(qpos: np.ndarray, qvel: np.ndarray, sensordata: np.ndarray, rows: np.ndarray, joints: np.ndarray,
+def measure_all(qpos: np.ndarray, qvel: np.ndarray, sensordata: np.ndarray, sensed_qpos: np.ndarray,
+                sensed_qvel: np.ndarray, sensed_sensordata: np.ndarray, rows: np.ndarray, joints: np.ndarray,
                 upcoming: np.ndarray, params: np.ndarray, reward_params: np.ndarray, addresses: np.ndarray,
                 state: np.ndarray, failed: np.ndarray, stabilizer_params: np.ndarray, stabilizer: np.ndarray,
                 obs: np.ndarray, out: np.ndarray, statuses: np.ndarray) -> None:  # fmt: skip
     """:func:`measure` for every env of a batch: row i of each array is env i's, ``upcoming`` (N, 3) the next
     steps' commands, ``addresses`` shared (``statuses`` (N,) written)."""
     for i in range(qpos.shape[0]):
-        statuses[i] = measure(qpos[i], qvel[i], sensordata[i], rows[i], joints[i], upcoming[i, 0], upcoming[i, 1],
+        statuses[i] = measure(qpos[i], qvel[i], sensordata[i], sensed_qpos[i], sensed_qvel[i], sensed_sensordata[i],
+                              rows[i], joints[i], upcoming[i, 0], upcoming[i, 1],
                               upcoming[i, 2], params[i], reward_params[i], addresses, state[i], failed[i],
                               stabilizer_params[i], stabilizer[i], obs[i], out[i])  # fmt: skip

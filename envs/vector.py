@@ -32,6 +32,7 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from residual_gait.envs import nominal, step_kernels
+from residual_gait.envs.latency import schedule
 from residual_gait.envs.push import NO_PUSH_TIME
 from residual_gait.envs.residual_gait import (
     STABILIZER_PAIRS,
@@ -97,8 +98,8 @@ class ResidualGaitVectorEnv(VectorEnv):
         # Not persistent: the threads' MjData serve every simulation (persistent MjData scale worse on 2 threads:
         # 50 against 34 us per simulation and control step, measured by hand).
         self.batch = mujoco.batch.Batch(first.model, self.num_envs, nthread=self.threads)
-        self._randomized = first.domain_randomization
-        if self._randomized:  # each simulation runs on its sub-env's randomised model; else all share the batch's
+        self._randomized = first.domain_randomization or first.realism.ground
+        if self._randomized:  # each simulation runs on its sub-env's model (randomised, its ground); else one model
             self.batch.set_models([env.model for env in self.envs])
         b = self.batch
         self._bound = {name: b.bind(name) for name in ("qpos", "qvel", "act", "ctrl", "xfrc_applied", "sensordata")}
@@ -122,6 +123,9 @@ class ResidualGaitVectorEnv(VectorEnv):
         self._upcoming = np.zeros((n, 3))
         self._statuses = np.zeros(n, dtype=np.int64)
         self._stabilized = first.stabilizer != "none"
+        self._senses = first.realism.sensing  # what the controllers read is a sensed copy, gathered here
+        m = first.model
+        self._sensed_arrays = (np.zeros((n, m.nq)), np.zeros((n, m.nv)), np.zeros((n, m.nsensordata)))
         self._frame_skip, self._timestep = first.frame_skip, first.model.opt.timestep
         self._started = False
 
@@ -155,13 +159,12 @@ class ResidualGaitVectorEnv(VectorEnv):
         bound, rows = self._bound, self._rows
         for i, env in enumerate(self.envs):
             rows[i] = env._row
-        step_kernels.command_servos_all(actions, rows, self._joints, self._params, self._state, self._stabilizer_state,
-                                        bound["act"], bound["ctrl"], self._statuses)  # fmt: skip
+        self._command(actions)
         statuses = self._statuses.copy()
         for env in self.envs:
             env._apply_push()
         before = self.batch.state.copy()  # to replay a simulation that diverges (_failure)
-        self.batch.step(nstep=self._frame_skip)
+        self._physics()
         times = self._time.copy()
         expected = before[:, TIME]
         for _ in range(self._frame_skip):  # mj_step adds the timestep once per substep: the same float sums
@@ -176,7 +179,8 @@ class ResidualGaitVectorEnv(VectorEnv):
             self._upcoming[i] = env._upcoming()
         failed = np.zeros(n, dtype=np.bool_)
         failed[list(failures)] = True
-        step_kernels.measure_all(bound["qpos"], bound["qvel"], bound["sensordata"], rows, self._joints, self._upcoming,
+        step_kernels.measure_all(bound["qpos"], bound["qvel"], bound["sensordata"], *self._sensed(), rows,
+                                 self._joints, self._upcoming,
                                  self._params, self._reward_params, self._addresses, self._state, failed,
                                  self._stabilizer_params, self._stabilizer_state, self._observations, self._out,
                                  self._statuses)  # fmt: skip
@@ -232,6 +236,46 @@ class ResidualGaitVectorEnv(VectorEnv):
             setattr(env, name, value)
 
     # ------------------------------------------------------------- internals
+    def _command(self, actions: np.ndarray) -> None:
+        """Every sub-env's servo command in one compiled call, or one call each where a command goes to a delay
+        line (``action_delay``, ``residual_gait.envs.latency``); the statuses into ``_statuses``."""
+        if not any(env._latency is not None and env._latency.action_steps for env in self.envs):
+            step_kernels.command_servos_all(actions, self._rows, self._joints, self._params, self._state,
+                                            self._stabilizer_state, self._bound["act"], self._bound["ctrl"],
+                                            self._statuses)  # fmt: skip
+            return
+        for i, env in enumerate(self.envs):
+            act, ctrl = env._command_targets()
+            self._statuses[i] = step_kernels.command_servos(actions[i], self._rows[i], self._joints[i],
+                                                            self._params[i], self._state[i],
+                                                            self._stabilizer_state[i], act, ctrl)  # fmt: skip
+
+    def _physics(self) -> None:
+        """One control step of every simulation: one ``Batch.step``, split where a sub-env's delayed command
+        arrives or its state is recorded (the union of the sub-envs' split points; ``residual_gait.envs.latency``)."""
+        for env in self.envs:
+            env._step_tick = env._tick
+        points = schedule([env._latency for env in self.envs])
+        done = 0
+        for substep, events in points:
+            if substep > done:
+                self.batch.step(nstep=substep - done)
+                done = substep
+            for i, event in events:
+                self.envs[i]._latency_event(event)
+        if done < self._frame_skip:
+            self.batch.step(nstep=self._frame_skip - done)
+
+    def _sensed(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """What the sub-envs' controllers read after this step, stacked: the batch's own arrays when nothing is
+        perturbed, else each sub-env's sensed copy (``ResidualGaitEnv._sensed``)."""
+        if not self._senses:
+            return self._bound["qpos"], self._bound["qvel"], self._bound["sensordata"]
+        qpos, qvel, sensordata = self._sensed_arrays
+        for i, env in enumerate(self.envs):
+            qpos[i], qvel[i], sensordata[i] = env._sensed()
+        return self._sensed_arrays
+
     def _reset_env(self, i: int, seed: int | None, options: dict[str, Any] | None) -> None:
         """Reset sub-env i on its own MjData, as the single env does, then hand its state to the batch."""
         env = self.envs[i]

@@ -1,0 +1,113 @@
+"""Ground the planner does not know: a step, a slope and bumps, as static boxes beside MuJoCo's floor plane.
+
+The plan always walks a flat floor at height 0. With any ground keyword of :mod:`residual_gait.envs.realism` on,
+the scene has :data:`GEOMS` on the world body and the sole contact sensors read contacts with every world geom
+(``body2="world"``); with all of them 0 the scene is the flat one. Each episode :func:`draw_ground` places the
+features along the walk and :func:`place` moves the boxes there (box sizes never change, so MuJoCo's bounding
+volumes stay valid):
+
+* a step of height ``h`` at ``x_s``: for ``h > 0`` a box whose top is at ``h`` from ``x_s`` on; for ``h < 0`` a
+  box whose top is at 0 up to ``x_s``, with the floor plane lowered to ``h``;
+* a slope of ``theta`` from ``x_s``: a tilted box whose top face starts at (``x_s``, 0); downhill, a box at 0 up to
+  ``x_s`` and the floor plane out of reach below;
+* bumps: :data:`N_BUMPS` boxes :data:`BUMP_LENGTH` long, their tops uniformly up to ``ground_bumps`` above the
+  ground around them, at random places along the walk (before the slope, if there is one).
+
+The place of the step or slope and of the bumps is uniform over the walk's footholds' span, from
+:data:`MARGIN` past the first stance ankle to the last foothold.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from residual_gait.envs.realism import Realism
+
+HALF_LENGTH, HALF_WIDTH, HALF_HEIGHT = 20.0, 0.5, 0.5
+"""Half-sizes of the step, plateau and ramp boxes [m]."""
+N_BUMPS = 8
+BUMP_LENGTH = 0.08
+"""Length of a bump along x [m]."""
+MARGIN = 0.15
+"""Features start at least this far [m] in front of the first stance ankle."""
+PARKED = np.array([-100.0, 0.0, -10.0])
+"""Where an unused box waits [m]: far behind and below the robot."""
+FLOOR_OUT_OF_REACH = -2.0
+"""The floor plane's height [m] when the ground goes downhill."""
+GEOMS = ("terrain_plateau", "terrain_step", "terrain_ramp", *(f"terrain_bump{i}" for i in range(N_BUMPS)))
+
+
+def geoms_xml() -> str:
+    """The terrain boxes for the scene's worldbody (parked; :func:`place` moves them)."""
+    sizes = {"terrain_plateau": (HALF_LENGTH, HALF_WIDTH, HALF_HEIGHT), "terrain_step": (HALF_LENGTH, HALF_WIDTH,
+             HALF_HEIGHT), "terrain_ramp": (HALF_LENGTH, HALF_WIDTH, HALF_HEIGHT)}  # fmt: skip
+    lines = []
+    for name in GEOMS:
+        size = sizes.get(name, (BUMP_LENGTH / 2, HALF_WIDTH, HALF_HEIGHT))
+        pos = " ".join(f"{v:g}" for v in PARKED)
+        lines.append(f'    <geom name="{name}" type="box" size="{size[0]:g} {size[1]:g} {size[2]:g}" pos="{pos}" '
+                     'material="groundplane" contype="0" conaffinity="1" friction="1.0 0.02 0.001"/>')  # fmt: skip
+    return "\n".join(lines)
+
+
+@dataclass(frozen=True)
+class Ground:
+    """One episode's ground.
+
+    Attributes:
+        start: x where the step or slope begins [m].
+        step: the step's height [m] (0: none).
+        slope: the slope [rad] (0: none).
+        bumps: (x centre [m], height above the ground around it [m]) of each bump.
+    """
+
+    start: float = 0.0
+    step: float = 0.0
+    slope: float = 0.0
+    bumps: tuple[tuple[float, float], ...] = ()
+
+    def height(self, x: float) -> float:
+        """The ground's height at ``x`` [m], bumps excluded."""
+        if x < self.start:
+            return 0.0
+        return self.step if self.step else (x - self.start) * math.tan(self.slope)
+
+
+def draw_ground(realism: Realism, rng: np.random.Generator, footholds: np.ndarray) -> Ground:
+    """The ground of one episode, its features placed uniformly over the walk's ``footholds`` (ankle x [m])."""
+    low, high = MARGIN, max(float(np.max(footholds)), MARGIN + BUMP_LENGTH)
+    start = float(rng.uniform(low, high)) if realism.ground_step or realism.ground_slope else 0.0
+    bumps: list[tuple[float, float]] = []
+    if realism.ground_bumps:
+        end = start if realism.ground_slope else high
+        for x in rng.uniform(low, max(end, low + BUMP_LENGTH), N_BUMPS):
+            bumps.append((float(x), float(rng.uniform(0.0, realism.ground_bumps))))
+    return Ground(start, realism.ground_step, math.radians(realism.ground_slope), tuple(bumps))
+
+
+def place(model: mujoco.MjModel, ground: Ground) -> None:
+    """Move the terrain boxes and the floor plane of ``model`` to ``ground``."""
+    ids = {name: mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, name) for name in (*GEOMS, "floor")}
+    for name in GEOMS:
+        model.geom_pos[ids[name]] = PARKED
+        model.geom_quat[ids[name]] = (1.0, 0.0, 0.0, 0.0)
+    model.geom_pos[ids["floor"]] = 0.0
+    x = ground.start
+    below = ground.step < 0.0 or ground.slope < 0.0
+    if below:  # the robot starts on a box at 0; the floor plane is the lower level, or out of reach
+        model.geom_pos[ids["terrain_plateau"]] = (x - HALF_LENGTH, 0.0, -HALF_HEIGHT)
+        model.geom_pos[ids["floor"], 2] = ground.step if ground.step else FLOOR_OUT_OF_REACH
+    if ground.step > 0.0:
+        model.geom_pos[ids["terrain_step"]] = (x + HALF_LENGTH, 0.0, ground.step - HALF_HEIGHT)
+    if ground.slope:
+        c, s = math.cos(ground.slope), math.sin(ground.slope)
+        # The top face's left edge at (x, 0), running along (c, s); its normal is (-s, c).
+        model.geom_pos[ids["terrain_ramp"]] = (x + HALF_LENGTH * c + HALF_HEIGHT * s, 0.0,
+                                               HALF_LENGTH * s - HALF_HEIGHT * c)  # fmt: skip
+        model.geom_quat[ids["terrain_ramp"]] = (math.cos(-ground.slope / 2), 0.0, math.sin(-ground.slope / 2), 0.0)
+    for i, (centre, height) in enumerate(ground.bumps):
+        model.geom_pos[ids[f"terrain_bump{i}"]] = (centre, 0.0, ground.height(centre) + height - HALF_HEIGHT)
