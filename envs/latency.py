@@ -1,4 +1,6 @@
-"""Latency: servo commands that reach the servos late, and a sensed state that is old (:mod:`residual_gait.envs.realism`).
+"""Latency: servo commands that reach the servos late, and a sensed state that is old.
+
+The delays are :mod:`residual_gait.envs.realism`'s ``action_delay`` and ``observation_delay``.
 
 Both delays are whole physics steps. A control step of ``frame_skip`` physics steps is split where something
 happens inside it:

@@ -201,8 +201,8 @@ SCENE = """<mujoco model="residual_gait_scene">
     <!-- Measured ZMP: each sole-floor contact force (contact frame, normal first) and position; a box on
          a plane makes at most 4 contacts, a box on a box's edge more. robot_floor counts all robot-floor
          contacts. -->
-    <contact name="right_sole_floor" geom1="right_sole" geom2="floor" data="found force pos" num="8"/>
-    <contact name="left_sole_floor" geom1="left_sole" geom2="floor" data="found force pos" num="8"/>
+    <contact name="right_sole_floor" geom1="right_sole" geom2="floor" data="found force pos" num="16"/>
+    <contact name="left_sole_floor" geom1="left_sole" geom2="floor" data="found force pos" num="16"/>
     <contact name="robot_floor" subtree1="torso" geom2="floor" data="found"/>
   </sensor>
 </mujoco>
@@ -210,15 +210,17 @@ SCENE = """<mujoco model="residual_gait_scene">
 
 
 def scene_xml(terrain: bool = False) -> str:
-    """The scene; with ``terrain``, also the terrain boxes of :mod:`residual_gait.envs.terrain`, and contact sensors
-    that read every world geom instead of the floor plane alone."""
+    """The scene; with ``terrain``, the ground of :mod:`residual_gait.envs.terrain` (its boxes, the floor plane as a
+    safety net below) and contact sensors that read every geom outside the robot instead of the floor plane."""
     if not terrain:
         return SCENE
-    from residual_gait.envs.terrain import geoms_xml
+    from residual_gait.envs.terrain import SAFETY_FLOOR, bodies_xml
 
-    scene = SCENE.replace('geom2="floor"', 'body2="world"')
+    scene = SCENE.replace('geom2="floor"', 'subtree2="world"')
+    floor = '<geom name="floor" size="0 0 0.05"'
+    scene = scene.replace(floor, floor.replace('size=', f'pos="0 0 {SAFETY_FLOOR:g}" size='))
     return scene.replace('friction="1.0 0.02 0.001"/>\n  </worldbody>',
-                         'friction="1.0 0.02 0.001"/>\n' + geoms_xml() + "\n  </worldbody>")  # fmt: skip
+                         'friction="1.0 0.02 0.001"/>\n' + bodies_xml() + "\n  </worldbody>")  # fmt: skip
 
 
 def load_model(robot: RobotParams | None = None, gains: ActuatorGains | None = None,

@@ -13,15 +13,15 @@ from gymnasium import spaces
 from residual_gait.envs import layout, names, sensing, step_kernels, terrain
 from residual_gait.envs import stabilizer as stab
 from residual_gait.envs.contact import MAX_CONTACTS, ContactSensorLayout
+from residual_gait.envs.latency import APPLY, Latency
 from residual_gait.envs.mjcf import ActuatorGains, load_model
 from residual_gait.envs.nominal import N_JOINT_VALUES, STEP, NominalTick, NominalTrajectory
 from residual_gait.envs.observation import OBS_LAYOUT, OBS_SIZE, OBS_SLICES
 from residual_gait.envs.plan_kernels import compiled_corrector
 from residual_gait.envs.push import DEFAULT_DURATION as DEFAULT_PUSH_DURATION
-from residual_gait.envs.latency import APPLY, Latency
 from residual_gait.envs.push import NO_PUSH_TIME, Push, PushSchedule
 from residual_gait.envs.random_walk import MAX_REDRAWS, WALKS, sample_walk
-from residual_gait.envs.realism import REALISM_PARAMETERS, Realism, delay_steps, resolve_realism
+from residual_gait.envs.realism import REALISM_PARAMETERS, delay_steps, resolve_realism
 from residual_gait.envs.rewards import REWARD_PARAMETERS, REWARD_TERMS, parameter_array, reward_parameters
 from residual_gait.envs.stabilizer import N_STATE as N_STABILIZER_STATE
 from residual_gait.envs.stabilizer import STABILIZERS, StabilizerGains, committed_gains, stabilizer_params
@@ -626,7 +626,8 @@ class ResidualGaitEnv(gym.Env):
         if self.realism.ground:
             assert self._generator is not None
             footholds = np.cumsum([0.0, *(c.length for c in self._generator.commands)])
-            self.ground = terrain.draw_ground(realism, self.np_random, footholds) if realism.ground else terrain.Ground()
+            flat = not realism.ground
+            self.ground = terrain.Ground() if flat else terrain.draw_ground(realism, self.np_random, footholds)
             terrain.place(self.model, self.ground)
         sensing.reset_state(self._sensing_state, realism, self.np_random)
         self._latency = None

@@ -1,4 +1,4 @@
-"""What the controllers read: a sensed copy of the MuJoCo state, with the sensor model of :mod:`residual_gait.envs.realism`.
+"""What the controllers read: a sensed copy of the MuJoCo state, with the sensor model of ``realism``.
 
 :func:`sense` copies ``qpos``, ``qvel`` and ``sensordata`` (the true state, or the delayed one,
 :mod:`residual_gait.envs.latency`) into the sensed arrays and perturbs them in place:

@@ -1,16 +1,17 @@
-"""Ground the planner does not know: a step, a slope and bumps, as static boxes beside MuJoCo's floor plane.
+"""Ground the planner does not know: a step, a slope and bumps, as boxes on mocap bodies.
 
 The plan always walks a flat floor at height 0. With any ground keyword of :mod:`residual_gait.envs.realism` on,
-the scene has :data:`GEOMS` on the world body and the sole contact sensors read contacts with every world geom
-(``body2="world"``); with all of them 0 the scene is the flat one. Each episode :func:`draw_ground` places the
-features along the walk and :func:`place` moves the boxes there (box sizes never change, so MuJoCo's bounding
-volumes stay valid):
+the scene's ground is made of boxes (:data:`BODIES`, each a mocap body with one box geom), the floor plane waits
+:data:`SAFETY_FLOOR` below as a safety net, and the sole contact sensors read contacts with every geom outside the
+robot (``subtree2="world"``); with all of them 0 the scene is the flat one. Each episode :func:`draw_ground` places
+the features along the walk and :func:`place` moves the bodies there. Mocap bodies, because MuJoCo's collision
+bounding volumes follow bodies, not geoms moved inside one; their poses are part of the simulation state, so a batch
+of simulations (``residual_gait.envs.vector``) gives each its own ground.
 
-* a step of height ``h`` at ``x_s``: for ``h > 0`` a box whose top is at ``h`` from ``x_s`` on; for ``h < 0`` a
-  box whose top is at 0 up to ``x_s``, with the floor plane lowered to ``h``;
-* a slope of ``theta`` from ``x_s``: a tilted box whose top face starts at (``x_s``, 0); downhill, a box at 0 up to
-  ``x_s`` and the floor plane out of reach below;
-* bumps: :data:`N_BUMPS` boxes :data:`BUMP_LENGTH` long, their tops uniformly up to ``ground_bumps`` above the
+* ground at 0 (where the robot starts) is a box whose top is at 0 up to ``x_s``;
+* a step of height ``h`` (up or down) at ``x_s``: a box whose top is at ``h`` from ``x_s`` on;
+* a slope of ``theta`` from ``x_s``: a tilted box whose top face starts at (``x_s``, 0);
+* bumps: :data:`N_BUMPS` boxes :data:`BUMP_LENGTH` long, their tops 25-100 % of ``ground_bumps`` above the
   ground around them, at random places along the walk (before the slope, if there is one).
 
 The place of the step or slope and of the bumps is uniform over the walk's footholds' span, from
@@ -36,21 +37,22 @@ MARGIN = 0.15
 """Features start at least this far [m] in front of the first stance ankle."""
 PARKED = np.array([-100.0, 0.0, -10.0])
 """Where an unused box waits [m]: far behind and below the robot."""
-FLOOR_OUT_OF_REACH = -2.0
-"""The floor plane's height [m] when the ground goes downhill."""
-GEOMS = ("terrain_plateau", "terrain_step", "terrain_ramp", *(f"terrain_bump{i}" for i in range(N_BUMPS)))
+SAFETY_FLOOR = -2.0
+"""Height of the floor plane under a terrain [m]: out of reach of a walking robot."""
+FLAT_END = 30.0
+"""Where the ground at 0 ends when there is no step or slope [m]."""
+BODIES = ("terrain_plateau", "terrain_step", "terrain_ramp", *(f"terrain_bump{i}" for i in range(N_BUMPS)))
 
 
-def geoms_xml() -> str:
-    """The terrain boxes for the scene's worldbody (parked; :func:`place` moves them)."""
-    sizes = {"terrain_plateau": (HALF_LENGTH, HALF_WIDTH, HALF_HEIGHT), "terrain_step": (HALF_LENGTH, HALF_WIDTH,
-             HALF_HEIGHT), "terrain_ramp": (HALF_LENGTH, HALF_WIDTH, HALF_HEIGHT)}  # fmt: skip
+def bodies_xml() -> str:
+    """The terrain's mocap bodies for the scene's worldbody (parked; :func:`place` moves them)."""
     lines = []
-    for name in GEOMS:
-        size = sizes.get(name, (BUMP_LENGTH / 2, HALF_WIDTH, HALF_HEIGHT))
+    for name in BODIES:
+        length = BUMP_LENGTH / 2 if name.startswith("terrain_bump") else HALF_LENGTH
         pos = " ".join(f"{v:g}" for v in PARKED)
-        lines.append(f'    <geom name="{name}" type="box" size="{size[0]:g} {size[1]:g} {size[2]:g}" pos="{pos}" '
-                     'material="groundplane" contype="0" conaffinity="1" friction="1.0 0.02 0.001"/>')  # fmt: skip
+        lines.append(f'    <body name="{name}" mocap="true" pos="{pos}"><geom type="box" '
+                     f'size="{length:g} {HALF_WIDTH:g} {HALF_HEIGHT:g}" material="groundplane" contype="0" '
+                     'conaffinity="1" friction="1.0 0.02 0.001"/></body>')  # fmt: skip
     return "\n".join(lines)
 
 
@@ -85,29 +87,26 @@ def draw_ground(realism: Realism, rng: np.random.Generator, footholds: np.ndarra
     if realism.ground_bumps:
         end = start if realism.ground_slope else high
         for x in rng.uniform(low, max(end, low + BUMP_LENGTH), N_BUMPS):
-            bumps.append((float(x), float(rng.uniform(0.0, realism.ground_bumps))))
+            bumps.append((float(x), float(rng.uniform(0.25, 1.0)) * realism.ground_bumps))
     return Ground(start, realism.ground_step, math.radians(realism.ground_slope), tuple(bumps))
 
 
 def place(model: mujoco.MjModel, ground: Ground) -> None:
-    """Move the terrain boxes and the floor plane of ``model`` to ``ground``."""
-    ids = {name: mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, name) for name in (*GEOMS, "floor")}
-    for name in GEOMS:
-        model.geom_pos[ids[name]] = PARKED
-        model.geom_quat[ids[name]] = (1.0, 0.0, 0.0, 0.0)
-    model.geom_pos[ids["floor"]] = 0.0
-    x = ground.start
-    below = ground.step < 0.0 or ground.slope < 0.0
-    if below:  # the robot starts on a box at 0; the floor plane is the lower level, or out of reach
-        model.geom_pos[ids["terrain_plateau"]] = (x - HALF_LENGTH, 0.0, -HALF_HEIGHT)
-        model.geom_pos[ids["floor"], 2] = ground.step if ground.step else FLOOR_OUT_OF_REACH
-    if ground.step > 0.0:
-        model.geom_pos[ids["terrain_step"]] = (x + HALF_LENGTH, 0.0, ground.step - HALF_HEIGHT)
+    """Move the terrain bodies of ``model`` to ``ground`` (``mj_resetData`` then copies them into the state)."""
+    ids = {name: mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, name) for name in BODIES}
+    for name in BODIES:
+        model.body_pos[ids[name]] = PARKED
+        model.body_quat[ids[name]] = (1.0, 0.0, 0.0, 0.0)
+    featured = bool(ground.step or ground.slope)
+    x = ground.start if featured else FLAT_END
+    model.body_pos[ids["terrain_plateau"]] = (x - HALF_LENGTH, 0.0, -HALF_HEIGHT)
+    if ground.step:
+        model.body_pos[ids["terrain_step"]] = (x + HALF_LENGTH, 0.0, ground.step - HALF_HEIGHT)
     if ground.slope:
         c, s = math.cos(ground.slope), math.sin(ground.slope)
         # The top face's left edge at (x, 0), running along (c, s); its normal is (-s, c).
-        model.geom_pos[ids["terrain_ramp"]] = (x + HALF_LENGTH * c + HALF_HEIGHT * s, 0.0,
+        model.body_pos[ids["terrain_ramp"]] = (x + HALF_LENGTH * c + HALF_HEIGHT * s, 0.0,
                                                HALF_LENGTH * s - HALF_HEIGHT * c)  # fmt: skip
-        model.geom_quat[ids["terrain_ramp"]] = (math.cos(-ground.slope / 2), 0.0, math.sin(-ground.slope / 2), 0.0)
+        model.body_quat[ids["terrain_ramp"]] = (math.cos(-ground.slope / 2), 0.0, math.sin(-ground.slope / 2), 0.0)
     for i, (centre, height) in enumerate(ground.bumps):
-        model.geom_pos[ids[f"terrain_bump{i}"]] = (centre, 0.0, ground.height(centre) + height - HALF_HEIGHT)
+        model.body_pos[ids[f"terrain_bump{i}"]] = (centre, 0.0, ground.height(centre) + height - HALF_HEIGHT)
