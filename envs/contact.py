@@ -22,7 +22,7 @@ import mujoco
 
 from residual_gait.envs import names
 
-MAX_CONTACTS = 16
+MAX_CONTACTS = 32
 """Contacts per sole a sensor reports: MuJoCo's box-plane collision makes at most 4, a sole across the edge of a
 terrain box (``residual_gait.envs.terrain``) more."""
 FIELDS = 7

@@ -568,7 +568,6 @@ class ResidualGaitEnv(gym.Env):
         )
         self._tick = self._step_tick = 0
         self._randomize_physics()
-        self._start_realism()
         mujoco.mj_resetData(self.model, self.data)
         row = self._row = self._nominal.row(0)
         self._nominal.joints(row, self._joints)
@@ -584,6 +583,7 @@ class ResidualGaitEnv(gym.Env):
         noise = self.reset_noise_scale
         self.data.qpos[self._qpos_joints] += self.np_random.uniform(-noise, noise, 6)
         self.data.qvel[self._qvel_joints] += self.np_random.uniform(-noise, noise, 6)
+        self._start_realism()  # after every draw of the clean env: the same walk and start as the clean env's
         self._state[:] = 0.0
         self._stabilizer_state[:] = 0.0
         step_kernels.command_servos(
@@ -628,7 +628,7 @@ class ResidualGaitEnv(gym.Env):
             footholds = np.cumsum([0.0, *(c.length for c in self._generator.commands)])
             flat = not realism.ground
             self.ground = terrain.Ground() if flat else terrain.draw_ground(realism, self.np_random, footholds)
-            terrain.place(self.model, self.ground)
+            terrain.place(self.model, self.data, self.ground)
         sensing.reset_state(self._sensing_state, realism, self.np_random)
         self._latency = None
         if realism.delayed:

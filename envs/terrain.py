@@ -3,10 +3,12 @@
 The plan always walks a flat floor at height 0. With any ground keyword of :mod:`residual_gait.envs.realism` on,
 the scene's ground is made of boxes (:data:`BODIES`, each a mocap body with one box geom), the floor plane waits
 :data:`SAFETY_FLOOR` below as a safety net, and the sole contact sensors read contacts with every geom outside the
-robot (``subtree2="world"``); with all of them 0 the scene is the flat one. Each episode :func:`draw_ground` places
-the features along the walk and :func:`place` moves the bodies there. Mocap bodies, because MuJoCo's collision
-bounding volumes follow bodies, not geoms moved inside one; their poses are part of the simulation state, so a batch
-of simulations (``residual_gait.envs.vector``) gives each its own ground.
+robot (``subtree2="world"``); with all of them 0 the scene is the flat one. Each episode :func:`draw_ground`
+places the features along the walk and :func:`place` moves the bodies there (in ``MjData``). Mocap bodies, because
+MuJoCo's collision bounding volumes follow bodies, not geoms moved inside one; their poses are part of the
+simulation state, so a batch of simulations (``residual_gait.envs.vector``) gives each its own ground. A sole on
+boxes meets slightly different contact physics than on the plane: with features of 0.1 mm, the v1 nominal's RMSE on
+``paper-40-0.8`` is 4.08-4.27 cm against 4.20 cm on the plane (measured by hand).
 
 * ground at 0 (where the robot starts) is a box whose top is at 0 up to ``x_s``;
 * a step of height ``h`` (up or down) at ``x_s``: a box whose top is at ``h`` from ``x_s`` on;
@@ -91,22 +93,22 @@ def draw_ground(realism: Realism, rng: np.random.Generator, footholds: np.ndarra
     return Ground(start, realism.ground_step, math.radians(realism.ground_slope), tuple(bumps))
 
 
-def place(model: mujoco.MjModel, ground: Ground) -> None:
-    """Move the terrain bodies of ``model`` to ``ground`` (``mj_resetData`` then copies them into the state)."""
-    ids = {name: mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, name) for name in BODIES}
+def place(model: mujoco.MjModel, data: mujoco.MjData, ground: Ground) -> None:
+    """Move the terrain's mocap bodies in ``data`` to ``ground``."""
+    pos, quat = data.mocap_pos, data.mocap_quat
+    mocap = {name: int(model.body_mocapid[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, name)]) for name in BODIES}
     for name in BODIES:
-        model.body_pos[ids[name]] = PARKED
-        model.body_quat[ids[name]] = (1.0, 0.0, 0.0, 0.0)
+        pos[mocap[name]] = PARKED
+        quat[mocap[name]] = (1.0, 0.0, 0.0, 0.0)
     featured = bool(ground.step or ground.slope)
     x = ground.start if featured else FLAT_END
-    model.body_pos[ids["terrain_plateau"]] = (x - HALF_LENGTH, 0.0, -HALF_HEIGHT)
+    pos[mocap["terrain_plateau"]] = (x - HALF_LENGTH, 0.0, -HALF_HEIGHT)
     if ground.step:
-        model.body_pos[ids["terrain_step"]] = (x + HALF_LENGTH, 0.0, ground.step - HALF_HEIGHT)
+        pos[mocap["terrain_step"]] = (x + HALF_LENGTH, 0.0, ground.step - HALF_HEIGHT)
     if ground.slope:
         c, s = math.cos(ground.slope), math.sin(ground.slope)
         # The top face's left edge at (x, 0), running along (c, s); its normal is (-s, c).
-        model.body_pos[ids["terrain_ramp"]] = (x + HALF_LENGTH * c + HALF_HEIGHT * s, 0.0,
-                                               HALF_LENGTH * s - HALF_HEIGHT * c)  # fmt: skip
-        model.body_quat[ids["terrain_ramp"]] = (math.cos(-ground.slope / 2), 0.0, math.sin(-ground.slope / 2), 0.0)
+        pos[mocap["terrain_ramp"]] = (x + HALF_LENGTH * c + HALF_HEIGHT * s, 0.0, HALF_LENGTH * s - HALF_HEIGHT * c)
+        quat[mocap["terrain_ramp"]] = (math.cos(-ground.slope / 2), 0.0, math.sin(-ground.slope / 2), 0.0)
     for i, (centre, height) in enumerate(ground.bumps):
-        model.body_pos[ids[f"terrain_bump{i}"]] = (centre, 0.0, ground.height(centre) + height - HALF_HEIGHT)
+        pos[mocap[f"terrain_bump{i}"]] = (centre, 0.0, ground.height(centre) + height - HALF_HEIGHT)

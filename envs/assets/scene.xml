@@ -20,8 +20,8 @@
     <!-- Measured ZMP: each sole-floor contact force (contact frame, normal first) and position; a box on
          a plane makes at most 4 contacts, a box on a box's edge more. robot_floor counts all robot-floor
          contacts. -->
-    <contact name="right_sole_floor" geom1="right_sole" geom2="floor" data="found force pos" num="16"/>
-    <contact name="left_sole_floor" geom1="left_sole" geom2="floor" data="found force pos" num="16"/>
+    <contact name="right_sole_floor" geom1="right_sole" geom2="floor" data="found force pos" num="32"/>
+    <contact name="left_sole_floor" geom1="left_sole" geom2="floor" data="found force pos" num="32"/>
     <contact name="robot_floor" subtree1="torso" geom2="floor" data="found"/>
   </sensor>
 </mujoco>
