@@ -4,7 +4,7 @@ Every perturbation is a keyword of ``ResidualGaitEnv`` (and of the vector env), 
 :data:`REALISM_PARAMETERS` with its unit and valid range, and 0 by default: at 0 the env is bitwise the clean one.
 ``realism="default"`` turns on :data:`PRESETS`'s middle setting of all of them (keywords given with it override it);
 ``realism_randomization=True`` draws each magnitude per episode, uniformly between 0 and its setting (the ground's
-signed ones between -setting and +setting; delays in whole physics steps).
+signed ones between -setting and +setting; delays in whole physics steps; the force filter's cut-off stays).
 
 What each perturbation does, and what it leaves alone:
 
@@ -139,11 +139,12 @@ class Realism:
 
     def drawn(self, rng: np.random.Generator, timestep: float) -> Realism:
         """This setting with every magnitude drawn for one episode: uniform in [0, value] ([-|v|, |v|] for the
-        signed ground keywords), delays in whole physics steps of ``timestep`` [s], 0 staying 0."""
+        signed ground keywords), delays in whole physics steps of ``timestep`` [s], 0 staying 0; the force filter's
+        cut-off, a property of the sensor, stays as set."""
         values = {}
         for name, value in self.as_dict().items():
-            if value == 0.0:
-                values[name] = 0.0
+            if value == 0.0 or name == "force_filter_hz":
+                values[name] = value
             elif name in DELAYS:
                 values[name] = int(rng.integers(0, delay_steps(value, timestep) + 1)) * timestep
             elif name in SIGNED:

@@ -7,9 +7,9 @@
   and the whole-body CoM sensors (x, x velocity); ``draws`` holds this step's standard normal numbers;
 * each sole's force/torque sensor: from the contact sensor's points, the foot's normal force ``F`` and pitch moment
   ``M = sum f_n (x - x_ankle)`` about its ankle; ``F + bias + noise`` and ``M + bias + noise``, low-passed, are
-  written back as one equivalent contact point per sole (normal force ``F``, at ``x_ankle + M / F``), so that every
-  reader of the contact sensors (the measured ZMP, the stabilizer's CoPs and forces, the contact flags) reads the
-  sensed forces. Both soles together give the sensed ZMP ``sum (F x_ankle + M) / sum F``.
+  written back as equivalent contact points per sole (``F`` at the ankle and ``M`` as a force couple), so that
+  every reader of the contact sensors (the measured ZMP, the stabilizer's CoPs and forces, the contact flags) reads
+  the sensed forces. Both soles together give the sensed ZMP ``sum (F x_ankle + M) / sum F``.
 
 With every setting 0 the env does not call this: the controllers then read the true arrays themselves.
 """
@@ -51,6 +51,8 @@ STATE = Layout((("bias", 4), ("filtered", 4), ("started", 1)))
 once the filter has its first reading."""
 BIAS, FILTERED, STARTED = STATE["bias"], STATE["filtered"], STATE["started"]
 N_PARAMS, N_STATE = PARAMS.size, STATE.size
+COUPLE_ARM = 0.1
+"""Arm of the force couple that carries a sole's sensed moment [m]."""
 
 
 def sensing_params(realism: Realism, control_dt: float) -> np.ndarray:
@@ -119,6 +121,12 @@ def sense(qpos: np.ndarray, qvel: np.ndarray, sensordata: np.ndarray, addresses:
         state[FILTERED + 2 * foot], state[FILTERED + 2 * foot + 1] = force, moment
         for slot in range(MAX_CONTACTS):
             sensed_sensordata[start + slot * FIELDS + NORMAL] = 0.0
-        sensed_sensordata[start + NORMAL] = force
-        sensed_sensordata[start + POS_X] = ankle + moment / force if abs(force) > 1e-9 else ankle
+        # The force at the ankle, and the moment as a couple of +-M/d at ankle + d and at the ankle (no net force):
+        # every reader's sums give F and F x_ankle + M, also for an unloaded sole that reads a moment.
+        couple = moment / COUPLE_ARM
+        sensed_sensordata[start + NORMAL], sensed_sensordata[start + POS_X] = force, ankle
+        sensed_sensordata[start + FIELDS + NORMAL] = couple
+        sensed_sensordata[start + FIELDS + POS_X] = ankle + COUPLE_ARM
+        sensed_sensordata[start + 2 * FIELDS + NORMAL] = -couple
+        sensed_sensordata[start + 2 * FIELDS + POS_X] = ankle
     state[STARTED] = 1.0
