@@ -60,6 +60,7 @@ def build_parser() -> argparse.ArgumentParser:
     ev.add_argument("--scenarios", nargs="+",
                     help="paper-*, fast-*, random or random-envelope (default: the paper's four)")  # fmt: skip
     ev.add_argument("--domain-randomization", action="store_true", help="randomise masses, friction, gains per episode")
+    ev.add_argument("--realism", metavar="PRESET", help="sensor noise, latency and unknown ground (preset: default)")
     ev.add_argument("--episodes", type=int, default=10, help="episodes per scenario and policy (default: 10)")
     ev.add_argument("--json", dest="json_path", help="write the results as JSON to this file")
     ev.add_argument("--out", help="folder for the PNG plots (and videos)")
@@ -90,6 +91,7 @@ def build_parser() -> argparse.ArgumentParser:
     en.add_argument("--impulses", type=_floats, metavar="J1,J2,...", help="push sizes [N s], increasing")
     en.add_argument("--workers", type=int, help="parallel processes (default: the machine's cores)")
     en.add_argument("--no-domain-randomization", action="store_true", help="nominal physics in every episode")
+    en.add_argument("--realism", metavar="PRESET", help="sensor noise, latency and unknown ground (preset: default)")
     en.add_argument("--json", dest="json_path", help="write the envelope as JSON to this file")
     en.add_argument("--out", help="folder for the heat maps")
     en.add_argument("--video", action="store_true", help="a GIF of each controller under a 40 N s push (needs --out)")
@@ -123,6 +125,16 @@ def build_parser() -> argparse.ArgumentParser:
     cs.add_argument("--wall-time", type=float, metavar="S",
                     help="read every RMSE at this wall time [s] (default: the shortest run's end)")  # fmt: skip
     cs.add_argument("--out", help="folder for comparison.json, comparison.md and curves.png (default: runs/comparison)")
+
+    re_ = sub.add_parser("realism", help="every controller under sensor noise, latency and unknown ground")
+    re_.add_argument("--policy", nargs="+", default=["none"], metavar="RUN|NAME=RUN",
+                     help="policies besides the baseline (run folders or shipped names)")  # fmt: skip
+    re_.add_argument("--comparators", action="store_true", help=f"add the model-based rows: {COMPARATOR_LIST}")
+    re_.add_argument("--preset", default="default", help="the realism preset of the last row (default: default)")
+    re_.add_argument("--episodes", type=int, default=10, help="random walks per cell (default: 10)")
+    re_.add_argument("--workers", type=int, help="worker processes (default: the machine's cores)")
+    re_.add_argument("--json", dest="json_path", help="write the results as JSON to this file")
+    re_.add_argument("--out", help="folder for realism.png")
 
     be = sub.add_parser("bench", help="measure env, planner and PPO costs as ratios to raw MuJoCo")
     be.add_argument("--json", dest="json_path", help="write the results as JSON to this file")
@@ -162,7 +174,7 @@ def _run(args: argparse.Namespace) -> int:
         from residual_gait.training.evaluate import main as evaluate
 
         return evaluate(args.policy, args.models, args.scenarios, args.episodes, args.json_path, args.out, args.video,
-                        args.domain_randomization, args.comparators)  # fmt: skip
+                        args.domain_randomization, args.comparators, args.realism)  # fmt: skip
     if args.command == "seeds":
         from residual_gait.training.seeds import main as seeds
 
@@ -176,12 +188,17 @@ def _run(args: argparse.Namespace) -> int:
 
         return envelope(args.policy, args.comparators, args.episodes, args.json_path, args.out, args.quick,
                         args.step_lengths, args.single_supports, args.impulses, args.workers,
-                        not args.no_domain_randomization, args.video)  # fmt: skip
+                        not args.no_domain_randomization, args.video, args.realism)  # fmt: skip
     if args.command == "sweep":
         from residual_gait.training.sweep import main as sweep
 
         return sweep(args.config, args.seeds, args.grid, args.search, args.trials, args.address, args.cpus_per_trial,
                      args.max_concurrent, args.out, args.resume)  # fmt: skip
+    if args.command == "realism":
+        from residual_gait.training.realism_study import main as realism
+
+        return realism(args.policy, args.comparators, args.preset, args.episodes, args.json_path, args.out,
+                       args.workers)  # fmt: skip
     if args.command == "compare-sweeps":
         from residual_gait.training.compare_sweeps import main as compare_sweeps
 

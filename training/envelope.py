@@ -100,7 +100,8 @@ class Controller:
 _POLICIES: dict[str, Policy] = {}  # per worker process
 
 
-def _policy(controller: Controller) -> Policy:
+def controller_policy(controller: Controller) -> Policy:
+    """The controller's policy, built once per worker process."""
     if controller.name not in _POLICIES:
         if controller.run is not None:
             _POLICIES[controller.name] = load_policy(controller.run, controller.name)
@@ -109,7 +110,8 @@ def _policy(controller: Controller) -> Policy:
     return _POLICIES[controller.name]
 
 
-def _init_worker() -> None:
+def init_worker() -> None:
+    """A worker process of the sweeps: one torch thread (the processes share the cores)."""
     import torch
 
     torch.set_num_threads(1)
@@ -120,7 +122,7 @@ def speed_cell(controller: Controller, length: float, single_support: float, epi
     command = StepCommand(length, single_support, DOUBLE_SUPPORT)
     cell: dict[str, Any] = {"step_length": length, "single_support": single_support,
                             "commanded_speed": command.speed}  # fmt: skip
-    policy = _policy(controller)
+    policy = controller_policy(controller)
     try:
         env = make_eval_env(policy, [command] * SPEED_WALK_STEPS, overrides=overrides)
     except ValueError as err:
@@ -141,7 +143,7 @@ def push_onset(phase: str) -> float:
 
 def push_cell(controller: Controller, direction: str, phase: str, impulse: float, trials: int, overrides: dict) -> dict:
     """Survival of ``trials`` pushes of one size, direction and phase."""
-    policy = _policy(controller)
+    policy = controller_policy(controller)
     env = make_eval_env(policy, [PUSH_WALK] * PUSH_WALK_STEPS, overrides=overrides)
     pushes = {"pushes": [(push_onset(phase), DIRECTIONS[direction] * impulse)]}
     try:
@@ -204,10 +206,13 @@ def controllers_for(policy_args: list[str], comparators: bool) -> list[Controlle
 
 def envelope(
     controllers: list[Controller], grid: Grid, workers: int = 2, domain_randomization: bool = True,
-    progress: bool = True,
+    progress: bool = True, realism: str | None = None,
 ) -> dict[str, Any]:  # fmt: skip
-    """Run both sweeps for every controller. Returns the JSON-ready result (see the module docstring)."""
-    overrides = {"domain_randomization": domain_randomization}
+    """Run both sweeps for every controller (``realism``: a preset of ``residual_gait.envs.realism`` on every env).
+    Returns the JSON-ready result (see the module docstring)."""
+    from residual_gait.training.evaluate import realism_overrides
+
+    overrides = {"domain_randomization": domain_randomization, **realism_overrides(False, realism)}
     tasks: list[tuple] = []
     for c in controllers:
         tasks += [("speed", c, length, single, grid.episodes, overrides) for single in grid.single_supports
@@ -215,7 +220,7 @@ def envelope(
         tasks += [("push", c, direction, phase, impulse, grid.episodes, overrides) for direction in DIRECTIONS
                   for phase in PUSH_PHASES for impulse in grid.impulses]  # fmt: skip
     grids: dict[str, dict[str, list]] = {c.name: {"speed": [], "push": []} for c in controllers}
-    pool = ProcessPoolExecutor(workers, initializer=_init_worker) if workers > 1 else None
+    pool = ProcessPoolExecutor(workers, initializer=init_worker) if workers > 1 else None
     try:
         results = pool.map(_run, tasks, chunksize=1) if pool is not None else map(_run, tasks)
         for name, kind, cell in tqdm(results, total=len(tasks), desc="envelope", unit="cell", disable=not progress):
@@ -235,6 +240,7 @@ def envelope(
             "push_duration": controllers[0].env_kwargs.get("push_duration", DEFAULT_DURATION),
             "survival_threshold": SURVIVAL_THRESHOLD,
             "domain_randomization": domain_randomization,
+            "realism": realism,
         },  # fmt: skip
         "controllers": {
             name: {
@@ -266,7 +272,7 @@ def main(
     policy_args: list[str], comparators: bool, episodes: int | None, json_path: str | None, out: str | None,
     quick: bool = False, step_lengths: list[float] | None = None, single_supports: list[float] | None = None,
     impulses: list[float] | None = None, workers: int | None = None, domain_randomization: bool = True,
-    video: bool = False,
+    video: bool = False, realism: str | None = None,
 ) -> int:  # fmt: skip
     """The CLI: validate everything, run the sweeps, print the summary, write JSON and heat maps."""
     base = QUICK_GRID if quick else Grid()
@@ -280,7 +286,7 @@ def main(
     workers = workers if workers is not None else min(os.cpu_count() or 1, 8)
     if workers < 1:
         raise ValueError(f"workers={workers}; valid range is integers >= 1")
-    result = envelope(controllers, grid, workers, domain_randomization)
+    result = envelope(controllers, grid, workers, domain_randomization, realism=realism)
     print(format_summary(result))
     if json_path:
         write_json(result, json_path)
@@ -308,7 +314,7 @@ def write_push_videos(controllers: list[Controller], out_dir: Path) -> list[Path
     from residual_gait.training.evaluate import write_videos
 
     phase, impulse = VIDEO_PUSH
-    policies = [_policy(c) for c in controllers]
+    policies = [controller_policy(c) for c in controllers]
     options = {"pushes": [(push_onset(phase), impulse)]}
     return write_videos(policies, [PUSH_WALK] * PUSH_WALK_STEPS, out_dir, options, f"push_{impulse:g}Ns_{phase}")
 

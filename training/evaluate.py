@@ -99,6 +99,21 @@ def evaluate(
     return results, recorded
 
 
+def realism_overrides(domain_randomization: bool, realism: str | None) -> dict[str, Any]:
+    """The env keywords of ``--domain-randomization`` and ``--realism PRESET``.
+
+    Raises:
+        ValueError: an unknown preset (before any simulation).
+    """
+    from residual_gait.envs.realism import resolve_realism
+
+    overrides: dict[str, Any] = {"domain_randomization": True} if domain_randomization else {}
+    if realism is not None:
+        resolve_realism(realism, {})
+        overrides["realism"] = realism
+    return overrides
+
+
 def format_table(results: dict[str, Any]) -> str:
     """One row per scenario and policy; lengths in cm, speeds in m/s."""
     header = f"{'scenario':<14} {'policy':<22} " + " ".join(f"{label:>6}" for _, label, _ in TABLE_KEYS)
@@ -143,13 +158,16 @@ def main(
     video: bool,
     domain_randomization: bool = False,
     comparators: bool = False,
+    realism: str | None = None,
 ) -> int:
-    """The CLI: evaluate, print the table, write JSON, plots and videos."""
+    """The CLI: evaluate, print the table, write JSON, plots and videos (``realism``: a preset of
+    ``residual_gait.envs.realism`` on every env)."""
     scenarios = scenarios or list(PAPER_SCENARIOS)
     policies = build_policies(policy_args, models, comparators)
-    overrides = {"domain_randomization": True} if domain_randomization else None
-    results, recorded = evaluate(policies, scenarios, episodes, overrides)
+    overrides = realism_overrides(domain_randomization, realism)
+    results, recorded = evaluate(policies, scenarios, episodes, overrides or None)
     results["domain_randomization"] = domain_randomization
+    results["realism"] = realism
     print(format_table(results))
     if json_path:
         write_json(results, json_path)

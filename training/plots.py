@@ -291,3 +291,44 @@ def plot_comparison_curves(result: Mapping, path: Path) -> None:
     fig.suptitle("resgait compare-sweeps: mean over seeds, min-max shaded", fontsize=10)
     fig.savefig(path, dpi=110)
     plt.close(fig)
+
+
+def plot_realism(result: Mapping, path: Path) -> None:
+    """``resgait realism``: each controller's ZMP RMSE as each perturbation grows (one panel per perturbation, the
+    clean env at 0; a cross and the fall rate where walks fell), and clean against the preset."""
+    controllers = result["controllers"]
+    axes_settings = result["settings"]["axes"]
+    fig, axes = _panels(len(axes_settings) + 1, 4.2, 3.2)
+    for ax, (axis, setting) in zip(axes, axes_settings.items()):
+        for index, (name, cells) in enumerate(controllers.items()):
+            rows = sorted([c for c in cells if c["axis"] in ("clean", axis)], key=lambda c: c["level"])
+            x = [c["level"] for c in rows]
+            y = [c["zmp_rmse_cm"] for c in rows]
+            ax.plot(x, y, "o-", color=f"C{index}", ms=3.5, lw=1.3, label=name)
+            for c in rows:
+                if c["fall_rate"]:
+                    ax.plot(c["level"], c["zmp_rmse_cm"], "x", color=f"C{index}", ms=8, mew=2)
+                    ax.annotate(f"{c['fall_rate']:.0%}", (c["level"], c["zmp_rmse_cm"]), fontsize=6,
+                                xytext=(3, 3), textcoords="offset points", color=f"C{index}")  # fmt: skip
+        ax.set_xlabel(f"{axis} [{setting['unit']}]")
+        ax.set_ylabel("ZMP RMSE [cm]")
+        ax.grid(alpha=0.3)
+    ax = axes[len(axes_settings)]
+    names = list(controllers)
+    for offset, axis in ((-0.2, "clean"), (0.2, "preset")):
+        values = [next(c for c in controllers[n] if c["axis"] == axis) for n in names]
+        bars = ax.bar(np.arange(len(names)) + offset, [v["zmp_rmse_cm"] for v in values], 0.4,
+                      color="0.7" if axis == "clean" else "tab:red", label=axis)  # fmt: skip
+        for bar, v in zip(bars, values):
+            if v["fall_rate"]:
+                ax.text(bar.get_x() + bar.get_width() / 2, bar.get_height(), f"{v['fall_rate']:.0%}", ha="center",
+                        va="bottom", fontsize=6)  # fmt: skip
+    ax.set_xticks(range(len(names)), names, rotation=30, ha="right", fontsize=7)
+    ax.set_ylabel("ZMP RMSE [cm]")
+    ax.set_title(f"clean vs realism={result['settings']['preset']!r} (labels: fall rate)", fontsize=8)
+    ax.legend(fontsize=7)
+    axes[0].legend(fontsize=6)
+    fig.suptitle(f"resgait realism: {result['settings']['episodes']} random walks per point, true-CoP ZMP RMSE; "
+                 "crosses: walks fell", fontsize=10)  # fmt: skip
+    fig.savefig(path, dpi=110)
+    plt.close(fig)

@@ -11,15 +11,19 @@ import gymnasium as gym
 import numpy as np
 import yaml
 
+from residual_gait.envs.realism import REALISM_PARAMETERS
+
 PRETRAINED = Path(__file__).parent / "pretrained"
 """The shipped policies, installed with the package: ``--policy ppo_residual_v1`` finds them by name."""
 MODEL_FILE = "model.zip"
 VECNORMALIZE_FILE = "vecnormalize.pkl"
 CONFIG_FILE = "config.yaml"
 METADATA_FILE = "metadata.json"
-TRAINING_ONLY_KWARGS = ("scenario", "push_impulse", "push_probability")
+TRAINING_ONLY_KWARGS = ("scenario", "push_impulse", "push_probability", "realism", "realism_randomization",
+                        *REALISM_PARAMETERS)  # fmt: skip
 """Env keywords of a training config that evaluation leaves out: evaluations walk the scenario they name, with no
-random pushes (``resgait envelope`` pushes on purpose)."""
+random pushes (``resgait envelope`` pushes on purpose) and clean sensors and ground (``--realism PRESET`` asks for
+them)."""
 
 
 def evaluation_kwargs(env_kwargs: dict[str, Any]) -> dict[str, Any]:
