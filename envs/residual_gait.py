@@ -199,6 +199,8 @@ class ResidualGaitEnv(gym.Env):
       offset target was out of reach).
     * ``push_impulse``: signed impulse [N s] of the push acting during this step, 0 if none; ``push_time``: its
       onset [s], -1 if none.
+    * ``zmp_sensed``: the ZMP that the controllers see [m]: ``zmp_measured`` without realism, else the sensed sole
+      forces' centre of pressure, delayed (see Realism).
 
     ## Arguments
     | argument | default | meaning |
@@ -225,6 +227,9 @@ class ResidualGaitEnv(gym.Env):
     | push_impulse | (0, 0) | size range of random pushes [N s], 0 <= low <= high <= 500 (see Pushes) |
     | push_probability | 0.0 | chance per control step that a random push starts, in [0, 1] |
     | push_duration | 0.1 | push duration [s], in (0, 1], rounded to whole control steps |
+    | realism | None | a preset of sensor noise, latency and unknown ground: "none" or "default" (see Realism) |
+    | realism_randomization | False | draw every realism magnitude per episode in [0, its setting] |
+    | joint_position_noise, ... | 0 | the realism keywords of ``residual_gait.envs.realism`` (see Realism) |
     | render_mode | None | "human" or "rgb_array" |
     | width, height | 640, 480 | rgb_array image size [px] |
 
@@ -238,6 +243,16 @@ class ResidualGaitEnv(gym.Env):
     ``push_impulse``; ``reset(options={"pushes": [(time [s], impulse [N s]), ...]})`` schedules pushes for one
     episode (``residual_gait.envs.push``). The push is not in the observation (a robot does not see it coming); it is in
     ``info``. With no push the rollout is bitwise that of an env without the push keywords.
+
+    ## Realism
+    The keywords of ``residual_gait.envs.realism.REALISM_PARAMETERS``, each 0 (off) by default, with units:
+    Gaussian noise on joint angles [rad] and rates [rad/s], torso pitch [rad] and rate [rad/s], the CoM and hip
+    position [m] and velocity [m/s]; the soles' force/torque sensors' noise [N], [N m], per-episode bias [N], [N m]
+    and low-pass [Hz]; ``observation_delay`` and ``action_delay`` [s], in whole physics steps; ``ground_step`` [m],
+    ``ground_slope`` [deg] and ``ground_bumps`` [m], the ground the planner does not know. The observation and the
+    stabilizer read the sensed state; the reward, the fall checks and ``info["zmp_measured"]`` the true one.
+    ``realism="default"`` sets a documented middle setting of all of them (keywords given with it override it).
+    With everything 0 the env is bitwise the clean one. ``episode_realism`` and ``ground`` are this episode's.
 
     ## Model-based comparators
     ``plan_correction="multibody"`` plans every step with the reduced model's
@@ -255,7 +270,8 @@ class ResidualGaitEnv(gym.Env):
     ## Version History
     * v0: initial release. Later additions keep v0's behaviour at their defaults: the ``plan_correction``,
       ``stabilizer`` and ``stabilizer_gains`` keywords, the model's whole-body CoM sensors (no change to the
-      dynamics), the ``push_*`` keywords, steps up to 1 m where the legs reach them, and the legs' colours.
+      dynamics), the ``push_*`` keywords, steps up to 1 m where the legs reach them, the legs' colours, the
+      realism keywords (``info["zmp_sensed"]``), and contact sensors of 32 contacts per sole.
     * v1: the same class registered with the defaults of the shipped v1 residual (``residual_gait.envs.V1_DEFAULTS``):
       the multibody-corrected plan (``plan_correction="multibody"``) with the ZMP stabilizer (``stabilizer="kajita"``),
       task-space residuals of 3 cm with a 0.7 low-pass, and a 6 cm ZMP kernel with weight 2 (alive 1, smoothness
@@ -317,6 +333,12 @@ class ResidualGaitEnv(gym.Env):
         require_range("action_filter", action_filter, 0.0, 0.95)
         require_range("rest_duration", rest_duration, 0.0, 10.0)
         require_range("reset_noise_scale", reset_noise_scale, 0.0, 0.1)
+        unknown = sorted(set(kwargs) - set(REWARD_PARAMETERS) - set(REALISM_PARAMETERS))
+        if unknown:
+            raise InvalidParameterError(
+                f"unknown keyword argument(s) {', '.join(unknown)}; the reward's are {', '.join(REWARD_PARAMETERS)}, "
+                f"the realism ones {', '.join(REALISM_PARAMETERS)}"
+            )
         self.reward_parameters = reward_parameters({k: v for k, v in kwargs.items() if k not in REALISM_PARAMETERS})
         self.realism = resolve_realism(realism, {k: v for k, v in kwargs.items() if k in REALISM_PARAMETERS})
         """The perturbations' setting (``residual_gait.envs.realism``); :attr:`episode_realism` is this episode's."""

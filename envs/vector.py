@@ -346,7 +346,8 @@ class ResidualGaitVectorEnv(VectorEnv):
         MuJoCo resets a diverged simulation silently and counts a warning. The batch's rows hold no warning counters,
         but the reset sets the time back to 0, so :meth:`step` asks here only for a simulation whose time did not
         advance by the control step's substeps. The step is replayed from ``state`` on the sub-env's own MjData
-        (bit-identical to the batch), whose warning counters then tell which warning. A simulation that diverges in
+        (bit-identical to the batch, without the split of a latency: with one, the warning's name may be the
+        fallback's), whose warning counters then tell which warning. A simulation that diverges in
         the very first substep of an episode, at time 0, keeps its time and is not seen here: it falls from MuJoCo's
         reset pose instead.
         """
