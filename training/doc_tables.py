@@ -33,6 +33,8 @@ V1_DR_JSON = ROOT / "training/pretrained/ppo_residual_v1/eval_random_dr.json"
 SEEDS_JSON = ROOT / "training/results/v1_seeds/seeds.json"
 ENVELOPE_JSON = ROOT / "training/results/envelope/envelope.json"
 ENVELOPE_SEEDS_JSON = ROOT / "training/results/envelope_seeds/seeds.json"
+REALISM_JSON = ROOT / "training/results/realism/realism.json"
+COMPARISON_JSON = ROOT / "training/results/algorithms/comparison.json"
 MODELS = ("one_mass", "three_mass", "proposed")
 
 
@@ -151,10 +153,16 @@ def sweep_table(tune: dict[str, Any]) -> str:
     return "\n".join(lines).rstrip()
 
 
-def bench_table(results: dict[str, Any]) -> str:
-    """Every bench key with its target, if it has one."""
+BATCH_KEYS = ("batch_speedup", "batch_efficiency", "train_fps_batch_ratio")
+"""The batched env's bench keys that the README shows."""
+
+
+def bench_table(results: dict[str, Any], keys: tuple[str, ...] | None = None) -> str:
+    """Every bench key (or those of ``keys``) with its target, if it has one."""
     lines = ["| key | value | target |", "|---|---|---|"]
     for key, value in results.items():
+        if keys is not None and key not in keys:
+            continue
         if isinstance(value, dict):
             lines += [f"| {key}.{sub} | {v:.0f} | |" for sub, v in value.items()]
             continue
@@ -225,6 +233,37 @@ def headline_table(report: dict[str, Any], comparators: dict[str, dict[str, Any]
     return "\n".join(lines)
 
 
+def realism_keywords_table() -> str:
+    """Every realism keyword with its unit, valid range, meaning and the default preset's value."""
+    from residual_gait.envs.realism import PRESETS, REALISM_PARAMETERS
+
+    preset = PRESETS["default"].as_dict()
+    lines = ["| keyword | unit | valid range | meaning | `default` preset |", "|---|---|---|---|---|"]
+    for name, (low, high, unit, meaning) in REALISM_PARAMETERS.items():
+        lines.append(f"| `{name}` | {unit} | [{low:g}, {high:g}] | {meaning} | {preset[name]:g} |")
+    return "\n".join(lines)
+
+
+def realism_table(result: dict[str, Any]) -> str:
+    """``resgait realism``'s table: RMSE [cm] (fall rate) per setting and controller."""
+    from residual_gait.training.realism_study import format_table
+
+    return format_table(result)
+
+
+def realism_headline(result: dict[str, Any]) -> str:
+    """The clean and preset rows of ``resgait realism``'s table (the README's)."""
+    table = realism_table(result).splitlines()
+    return "\n".join(table[:2] + [line for line in table[2:] if line.startswith(("| clean", "| preset"))])
+
+
+def comparison_table(result: dict[str, Any]) -> str:
+    """``resgait compare-sweeps``'s table."""
+    from residual_gait.training.compare_sweeps import format_table
+
+    return format_table(result)
+
+
 def replace_section(text: str, name: str, body: str) -> str:
     """``text`` with the part between ``<!-- name -->`` and ``<!-- /name -->`` replaced by ``body``."""
     pattern = re.compile(rf"(<!-- {re.escape(name)} -->\n).*?(<!-- /{re.escape(name)} -->)", re.DOTALL)
@@ -238,7 +277,10 @@ def tables() -> dict[Path, dict[str, str]]:
     v1, v1_dr = _load(V1_JSON), _load(V1_DR_JSON)
     v1_rows, seeds = _with_random_dr(v1, v1_dr), _load(SEEDS_JSON)
     return {
-        README: {"headline-table": headline_table(seeds, v1_rows)},
+        README: {"headline-table": headline_table(seeds, v1_rows),
+                 "algorithms-table": comparison_table(_load(COMPARISON_JSON)),
+                 "bench-batch-table": bench_table(_load(BENCH_JSON), BATCH_KEYS),
+                 "realism-headline": realism_headline(_load(REALISM_JSON))},  # fmt: skip
         DOCS / "physics.md": {"models-table": models_table(_load(MODELS_JSON))},
         DOCS / "policies.md": {
             "v1-table": comparators_table(v1, v1_dr),
@@ -254,7 +296,10 @@ def tables() -> dict[Path, dict[str, str]]:
             "envelope-seeds-table": seeds_comparison_table(seeds, _load(ENVELOPE_SEEDS_JSON)),
         },
         DOCS / "performance.md": {"bench-table": bench_table(_load(BENCH_JSON))},
-    }
+        DOCS / "realism.md": {"realism-keywords": realism_keywords_table(),
+                              "realism-table": realism_table(_load(REALISM_JSON))},
+        DOCS / "training.md": {"algorithms-table": comparison_table(_load(COMPARISON_JSON))},
+    }  # fmt: skip
 
 
 def main() -> None:

@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import math
 import os
+from collections.abc import Callable, Iterator
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -115,6 +116,31 @@ def init_worker() -> None:
     import torch
 
     torch.set_num_threads(1)
+
+
+def worker_count(workers: int | None) -> int:
+    """``workers``, or the machine's cores (at most 8) when None.
+
+    Raises:
+        ValueError: fewer than 1.
+    """
+    workers = workers if workers is not None else min(os.cpu_count() or 1, 8)
+    if workers < 1:
+        raise ValueError(f"workers={workers}; valid range is integers >= 1")
+    return workers
+
+
+def run_tasks(function: Callable[[tuple], Any], tasks: list[tuple], workers: int, desc: str,
+              progress: bool = True) -> Iterator[Any]:  # fmt: skip
+    """``function`` of each task, in order, on ``workers`` processes (:func:`init_worker`; in this process if 1),
+    with a progress bar."""
+    pool = ProcessPoolExecutor(workers, initializer=init_worker) if workers > 1 else None
+    try:
+        results = pool.map(function, tasks, chunksize=1) if pool is not None else map(function, tasks)
+        yield from tqdm(results, total=len(tasks), desc=desc, unit="cell", disable=not progress)
+    finally:
+        if pool is not None:
+            pool.shutdown()
 
 
 def speed_cell(controller: Controller, length: float, single_support: float, episodes: int, overrides: dict) -> dict:
@@ -220,14 +246,8 @@ def envelope(
         tasks += [("push", c, direction, phase, impulse, grid.episodes, overrides) for direction in DIRECTIONS
                   for phase in PUSH_PHASES for impulse in grid.impulses]  # fmt: skip
     grids: dict[str, dict[str, list]] = {c.name: {"speed": [], "push": []} for c in controllers}
-    pool = ProcessPoolExecutor(workers, initializer=init_worker) if workers > 1 else None
-    try:
-        results = pool.map(_run, tasks, chunksize=1) if pool is not None else map(_run, tasks)
-        for name, kind, cell in tqdm(results, total=len(tasks), desc="envelope", unit="cell", disable=not progress):
-            grids[name][kind].append(cell)
-    finally:
-        if pool is not None:
-            pool.shutdown()
+    for name, kind, cell in run_tasks(_run, tasks, workers, "envelope", progress):
+        grids[name][kind].append(cell)
     return {
         "settings": {
             **asdict(grid),
@@ -283,9 +303,7 @@ def main(
         episodes=episodes if episodes is not None else base.episodes,
     )
     controllers = controllers_for(policy_args, comparators)
-    workers = workers if workers is not None else min(os.cpu_count() or 1, 8)
-    if workers < 1:
-        raise ValueError(f"workers={workers}; valid range is integers >= 1")
+    workers = worker_count(workers)
     result = envelope(controllers, grid, workers, domain_randomization, realism=realism)
     print(format_summary(result))
     if json_path:

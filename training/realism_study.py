@@ -20,17 +20,13 @@ then the preset itself, everything at once.
 
 from __future__ import annotations
 
-import os
 from collections.abc import Callable
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from tqdm import tqdm
-
 from residual_gait.envs.realism import FORCE_SENSOR, PRESETS, SENSOR_NOISE, Realism
-from residual_gait.training.envelope import Controller, controller_policy, controllers_for, init_worker
+from residual_gait.training.envelope import Controller, controller_policy, controllers_for, run_tasks, worker_count
 from residual_gait.training.metrics import summarize
 from residual_gait.training.output import write_json
 from residual_gait.training.rollout import make_eval_env, run_episode
@@ -102,14 +98,8 @@ def study(controllers: list[Controller], preset: str = "default", episodes: int 
     settings.append(("preset", 1.0, {"realism": preset}))
     tasks = [(c, name, level, keywords, episodes) for c in controllers for name, level, keywords in settings]
     cells: dict[str, list[dict]] = {c.name: [] for c in controllers}
-    pool = ProcessPoolExecutor(workers, initializer=init_worker) if workers > 1 else None
-    try:
-        results = pool.map(_run, tasks, chunksize=1) if pool is not None else map(_run, tasks)
-        for name, result in tqdm(results, total=len(tasks), desc="realism", unit="cell", disable=not progress):
-            cells[name].append(result)
-    finally:
-        if pool is not None:
-            pool.shutdown()
+    for name, result in run_tasks(_run, tasks, workers, "realism", progress):
+        cells[name].append(result)
     return {
         "settings": {"preset": preset, "preset_values": PRESETS[preset].as_dict(), "episodes": episodes,
                      "first_seed": FIRST_SEED, "scenario": "random", "domain_randomization": False,
@@ -145,10 +135,7 @@ def main(policy_args: list[str], comparators: bool, preset: str, episodes: int, 
          out: str | None, workers: int | None = None) -> int:  # fmt: skip
     """The CLI: run the study, print the table, write JSON and the degradation plot."""
     controllers = controllers_for(policy_args, comparators)
-    workers = workers if workers is not None else min(os.cpu_count() or 1, 8)
-    if workers < 1:
-        raise ValueError(f"workers={workers}; valid range is integers >= 1")
-    result = study(controllers, preset, episodes, workers)
+    result = study(controllers, preset, episodes, worker_count(workers))
     print(format_table(result))
     if json_path:
         write_json(result, json_path)
