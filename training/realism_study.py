@@ -1,8 +1,8 @@
 """``resgait realism``: every controller under each perturbation alone, as it grows, and under a preset.
 
 The controllers are those of ``resgait envelope`` (the open-loop ``baseline``, the model-based comparators, each
-policy). Every cell walks :data:`WALK_SEEDS`'s random walks (``scenario="random"``, seeds from 1000: walks no training
-env starts with) with one setting of :mod:`residual_gait.envs.realism` on top of the controller's own env, no domain
+policy). Every cell walks ``episodes`` random walks (``scenario="random"``, seeds from :data:`FIRST_SEED`: walks that neither
+training nor the stabilizer's tuning used) with one setting of :mod:`residual_gait.envs.realism` on top of the controller's own env, no domain
 randomisation, and reports the ZMP RMSE [cm] against the true centre of pressure, the fall rate and the tipping (the
 fraction of contact time with the centre of pressure within 5 mm of the support edge).
 
@@ -31,8 +31,9 @@ from residual_gait.training.metrics import summarize
 from residual_gait.training.output import write_json
 from residual_gait.training.rollout import make_eval_env, run_episode
 
-FIRST_SEED = 1000
-"""The first walk's seed: above every seed a training env starts with (``make_vec_env`` uses seed + 0..63)."""
+FIRST_SEED = 2000
+"""The first walk's seed: walks that no training env starts with (``make_vec_env`` uses seed + 0..63) and that the
+stabilizer was not tuned on (``residual_gait.training.tune_stabilizer.TUNING_SEEDS``, 1000-1019)."""
 METRICS = ("zmp_rmse_cm", "fall_rate", "edge_fraction")
 
 
