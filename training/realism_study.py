@@ -1,10 +1,11 @@
 """``resgait realism``: every controller under each perturbation alone, as it grows, and under a preset.
 
 The controllers are those of ``resgait envelope`` (the open-loop ``baseline``, the model-based comparators, each
-policy). Every cell walks ``episodes`` random walks (``scenario="random"``, seeds from :data:`FIRST_SEED`: walks that neither
-training nor the stabilizer's tuning used) with one setting of :mod:`residual_gait.envs.realism` on top of the controller's own env, no domain
-randomisation, and reports the ZMP RMSE [cm] against the true centre of pressure, the fall rate and the tipping (the
-fraction of contact time with the centre of pressure within 5 mm of the support edge).
+policy). Every cell walks ``episodes`` random walks (``scenario="random"``, seeds from :data:`FIRST_SEED`: walks
+that neither training nor the stabilizer's tuning used) with one setting of :mod:`residual_gait.envs.realism` on
+top of the controller's own env, no domain randomisation, and reports the ZMP RMSE [cm] against the true centre of
+pressure, the fall rate and the tipping (the fraction of contact time with the centre of pressure within 5 mm of
+the support edge).
 
 The axes (:data:`AXES`), each from 0 (the clean env, one shared cell):
 
