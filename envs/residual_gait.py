@@ -629,9 +629,11 @@ class ResidualGaitEnv(gym.Env):
         if not self.domain_randomization:
             return
         rng = self.np_random
-        scale = rng.uniform(0.9, 1.1, self.model.nbody)
-        self.model.body_mass[:] *= scale
-        self.model.body_inertia[:] *= scale[:, None]
+        # The terrain's mocap bodies come last and keep their mass: the draws are the flat scene's.
+        bodies = self.model.nbody - (len(terrain.BODIES) if self.realism.ground else 0)
+        scale = rng.uniform(0.9, 1.1, bodies)
+        self.model.body_mass[:bodies] *= scale
+        self.model.body_inertia[:bodies] *= scale[:, None]
         self.model.geom_friction[:, 0] *= rng.uniform(0.7, 1.3)
         gain = rng.uniform(0.8, 1.2, self.model.nu)
         self.model.actuator_gainprm[:, 0] *= gain

@@ -304,3 +304,16 @@ def test_vector_env_with_the_preset_is_bitwise_the_single_env():
             assert rewards[i] == r and terminated[i] == te and truncated[i] == tr
             if not (te or tr):  # else the vector info is the next episode's first
                 np.testing.assert_array_equal(infos["zmp_sensed"][i], info["zmp_sensed"])
+
+
+def test_a_seed_gives_the_clean_envs_walk_start_and_masses_under_realism():
+    """Realism draws come after the clean env's: the same walk, initial state and randomised masses per seed."""
+    clean = gym.make("ResidualGait-v1", domain_randomization=True)
+    realistic = gym.make("ResidualGait-v1", domain_randomization=True, realism="default")
+    for seed in (0, 1):
+        clean.reset(seed=seed)
+        realistic.reset(seed=seed)
+        a, b = clean.unwrapped, realistic.unwrapped
+        assert a._generator.commands == b._generator.commands
+        np.testing.assert_array_equal(a.data.qpos, b.data.qpos)
+        np.testing.assert_array_equal(a.model.body_mass, b.model.body_mass[: a.model.nbody])
