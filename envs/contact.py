@@ -27,7 +27,8 @@ MAX_CONTACTS = 32
 terrain box (``residual_gait.envs.terrain``) more."""
 FIELDS = 7
 """Values per contact: found, force (3), pos (3)."""
-NORMAL, POS_X = 1, 4
+FOUND, NORMAL, POS_X = 0, 1, 4
+"""Offsets in a sole's sensor: the number of contacts found (in its first slot), a slot's normal force and x."""
 LOADED = 1e-3
 """A contact point with more normal force than this [N] is part of the support polygon."""
 

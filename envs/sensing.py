@@ -21,7 +21,7 @@ import math
 import numba
 import numpy as np
 
-from residual_gait.envs.contact import FIELDS, MAX_CONTACTS, NORMAL, POS_X
+from residual_gait.envs.contact import FIELDS, FOUND, MAX_CONTACTS, NORMAL, POS_X
 from residual_gait.envs.layout import (
     COM_X,
     COM_XD,
@@ -109,7 +109,7 @@ def sense(qpos: np.ndarray, qvel: np.ndarray, sensordata: np.ndarray, addresses:
         ankle = sensordata[addresses[RIGHT_ANKLE_X] if foot == 0 else addresses[LEFT_ANKLE_X]]
         start = base + foot * MAX_CONTACTS * FIELDS
         force, moment = 0.0, 0.0
-        for slot in range(MAX_CONTACTS):
+        for slot in range(min(int(sensordata[start]), MAX_CONTACTS)):  # the sole's `found` contacts
             normal = sensordata[start + slot * FIELDS + NORMAL]
             force += normal
             moment += normal * (sensordata[start + slot * FIELDS + POS_X] - ankle)
@@ -124,6 +124,7 @@ def sense(qpos: np.ndarray, qvel: np.ndarray, sensordata: np.ndarray, addresses:
         # The force at the ankle, and the moment as a couple of +-M/d at ankle + d and at the ankle (no net force):
         # every reader's sums give F and F x_ankle + M, also for an unloaded sole that reads a moment.
         couple = moment / COUPLE_ARM
+        sensed_sensordata[start + FOUND] = 3.0  # the three equivalent points below
         sensed_sensordata[start + NORMAL], sensed_sensordata[start + POS_X] = force, ankle
         sensed_sensordata[start + FIELDS + NORMAL] = couple
         sensed_sensordata[start + FIELDS + POS_X] = ankle + COUPLE_ARM

@@ -185,7 +185,7 @@ def foot_reading(sensordata: np.ndarray, soles: int, foot: int) -> tuple[float, 
     """One sole's normal force [N] and centre of pressure x [m] (NaN without force) from its contact sensor."""
     force, moment = 0.0, 0.0
     base = soles + foot * MAX_CONTACTS * FIELDS
-    for slot in range(MAX_CONTACTS):
+    for slot in range(min(int(sensordata[base]), MAX_CONTACTS)):  # the slots past `found` are empty (0)
         normal = sensordata[base + slot * FIELDS + NORMAL]
         force += normal
         moment += normal * sensordata[base + slot * FIELDS + POS_X]

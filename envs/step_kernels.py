@@ -259,18 +259,18 @@ def contact_reading(sensordata: np.ndarray, addresses: np.ndarray) -> tuple[bool
     other_contact = sensordata[addresses[ROBOT_FLOOR]] > found_right + found_left
     if found_right > MAX_CONTACTS or found_left > MAX_CONTACTS:
         return False, nan, 0.0, 0.0, nan, nan, other_contact
-    right, left, moment, low, high = 0.0, 0.0, 0.0, nan, nan
-    for slot in range(2 * MAX_CONTACTS):
-        normal = sensordata[base + slot * FIELDS + NORMAL]
-        x = sensordata[base + slot * FIELDS + POS_X]
-        if slot < MAX_CONTACTS:
-            right += normal
-        else:
-            left += normal
-        moment += normal * x
-        if normal > LOADED:
-            low = x if math.isnan(low) else min(low, x)
-            high = x if math.isnan(high) else max(high, x)
+    forces, moment, low, high = np.zeros(2), 0.0, nan, nan
+    for foot in range(2):  # the slots past a sole's `found` contacts are empty (0)
+        start = base + foot * MAX_CONTACTS * FIELDS
+        for slot in range(int(sensordata[start])):
+            normal = sensordata[start + slot * FIELDS + NORMAL]
+            x = sensordata[start + slot * FIELDS + POS_X]
+            forces[foot] += normal
+            moment += normal * x
+            if normal > LOADED:
+                low = x if math.isnan(low) else min(low, x)
+                high = x if math.isnan(high) else max(high, x)
+    right, left = forces[0], forces[1]
     total = right + left
     if total > 1e-6:
         return True, moment / total, right, left, low, high, other_contact

@@ -241,15 +241,15 @@ def plot_push_survival(result: Mapping, path: Path) -> None:
 def _seed_band(ax: plt.Axes, curves: Sequence[Sequence[Mapping]], x_key: str, x_scale: float, colour: str,
                label: str) -> None:  # fmt: skip
     """The mean over seeds of learning curves as a line against ``x_key`` (times ``x_scale``), their min-max
-    shaded; each seed's curve ends at its last evaluation."""
+    shaded, up to where the first seed's curve ends (so that the mean never jumps as seeds drop out)."""
     grid = sorted({p[x_key] for curve in curves for p in curve})
     values = np.array([np.interp(grid, [p[x_key] for p in c], [p["zmp_rmse_cm"] for p in c], right=np.nan)
                        for c in curves])  # fmt: skip
-    x = np.array(grid) * x_scale
-    with np.errstate(all="ignore"):
-        ax.plot(x, np.nanmean(values, axis=0), color=colour, lw=1.6, label=f"{label} ({len(curves)} seeds)")
-        if len(curves) > 1:
-            ax.fill_between(x, np.nanmin(values, axis=0), np.nanmax(values, axis=0), color=colour, alpha=0.2)
+    every = ~np.isnan(values).any(axis=0)
+    x, values = np.array(grid)[every] * x_scale, values[:, every]
+    ax.plot(x, values.mean(axis=0), color=colour, lw=1.6, label=f"{label} ({len(curves)} seeds)")
+    if len(curves) > 1:
+        ax.fill_between(x, values.min(axis=0), values.max(axis=0), color=colour, alpha=0.2)
 
 
 def plot_sweep_curves(table: Mapping, path: Path) -> None:
