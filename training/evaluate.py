@@ -130,15 +130,16 @@ def format_table(results: dict[str, Any]) -> str:
 
 
 def write_videos(
-    policies: list[Policy], scenario: Any, out_dir: Path, options: dict[str, Any] | None = None, tag: str | None = None
+    policies: list[Policy], scenario: Any, out_dir: Path, options: dict[str, Any] | None = None, tag: str | None = None,
+    overrides: dict[str, Any] | None = None,
 ) -> list[Path]:
-    """An animated GIF of each policy walking ``scenario`` (seed 0, reset ``options``), named after ``tag`` (default:
-    the scenario's name)."""
+    """An animated GIF of each policy walking ``scenario`` (seed 0, reset ``options``, env ``overrides`` as the
+    evaluation's), named after ``tag`` (default: the scenario's name)."""
     from residual_gait.training.plots import save_gif
 
     paths = []
     for policy in policies:
-        env = make_eval_env(policy, scenario, render=True)
+        env = make_eval_env(policy, scenario, render=True, overrides=overrides)
         frames: list = []
         run_episode(env, policy, seed=0, frames=frames, options=options)
         env.close()
@@ -181,7 +182,7 @@ def main(
         plot_phase_profiles(results, out_dir / "phase_profile.png")
         plot_summary(results, out_dir / "summary.png")
         if video:
-            write_videos(policies, scenarios[0], out_dir)
+            write_videos(policies, scenarios[0], out_dir, overrides=overrides or None)
         print(f"plots written to {out_dir}/")
     elif video:
         print("--video needs --out DIR; no video written")
