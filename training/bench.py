@@ -203,6 +203,11 @@ def bench_env(steps: int = 2000) -> dict[str, float]:
     _, stabilized_us, stabilized_efficiency = paired_step_costs(stabilized, steps, blocks=3)
     both = ResidualGaitEnv(scenario="paper-40-0.8", stabilizer="kajita", plan_correction="multibody")
     _, both_us, both_efficiency = paired_step_costs(both, steps, blocks=3)
+    # The same under the realism preset (residual_gait.envs.realism): the sensed copy, the split physics of the
+    # delays and the terrain boxes, against raw mj_step on that model.
+    realism = ResidualGaitEnv(scenario="paper-40-0.8", stabilizer="kajita", plan_correction="multibody",
+                              realism="default")  # fmt: skip
+    _, realism_us, realism_efficiency = paired_step_costs(realism, steps, blocks=3)
     return {
         "mj_step_us": mj_step_us,
         "env_step_us": env_step_us,
@@ -217,6 +222,8 @@ def bench_env(steps: int = 2000) -> dict[str, float]:
         "env_efficiency_stabilized": stabilized_efficiency,
         "env_step_corrected_stabilized_us": both_us,
         "env_efficiency_corrected_stabilized": both_efficiency,
+        "env_step_realism_us": realism_us,
+        "env_efficiency_realism": realism_efficiency,
     }
 
 
