@@ -17,7 +17,7 @@ Before the episode's first command or snapshot, the delay lines hold the reset's
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 import numpy as np
 
@@ -90,3 +90,18 @@ def schedule(latencies: Sequence[Latency | None]) -> list[tuple[int, list[tuple[
         for substep, event in () if latency is None else latency.events:
             points.setdefault(substep, []).append((index, event))
     return sorted(points.items())
+
+
+def step_split(frame_skip: int, points: Sequence[tuple[int, Sequence[tuple[int, int]]]], step: Callable[[int], None],
+               event: Callable[[int, int], None]) -> None:  # fmt: skip
+    """One control step of ``frame_skip`` physics steps, ``step(n)`` at a time, calling ``event(env, event)`` at
+    each split point of :func:`schedule` (one env: its index is 0)."""
+    done = 0
+    for substep, events in points:
+        if substep > done:
+            step(substep - done)
+            done = substep
+        for index, kind in events:
+            event(index, kind)
+    if done < frame_skip:
+        step(frame_skip - done)

@@ -156,6 +156,8 @@ class Realism:
         return replace(self, **values)
 
 
+assert [f.name for f in fields(Realism)] == list(REALISM_PARAMETERS), "Realism's fields are REALISM_PARAMETERS'"
+
 PRESETS: dict[str, Realism] = {
     "none": Realism(),
     "default": Realism(

@@ -13,7 +13,7 @@ from gymnasium import spaces
 from residual_gait.envs import layout, names, sensing, step_kernels, terrain
 from residual_gait.envs import stabilizer as stab
 from residual_gait.envs.contact import MAX_CONTACTS, ContactSensorLayout
-from residual_gait.envs.latency import APPLY, Latency
+from residual_gait.envs.latency import APPLY, Latency, schedule, step_split
 from residual_gait.envs.mjcf import ActuatorGains, load_model
 from residual_gait.envs.nominal import N_JOINT_VALUES, STEP, NominalTick, NominalTrajectory
 from residual_gait.envs.observation import OBS_LAYOUT, OBS_SIZE, OBS_SLICES
@@ -408,7 +408,11 @@ class ResidualGaitEnv(gym.Env):
         self._sensing_state = np.zeros(sensing.N_STATE)
         self._draws = np.zeros(sensing.N_DRAWS)
         self._latency: Latency | None = None
+        self._split_points: list = []  # the latency's split points of a control step (latency.schedule)
         self._step_tick = 0  # the control tick of the last physics step
+        # This episode's sensing, decided once per episode (_start_realism): a sensed copy at all, from the delay
+        # line, through the sensor model, with fresh normal draws.
+        self._sense_copy = self._sense_delayed = self._sense_model = self._sense_draws = False
 
         self.action_space = spaces.Box(-1.0, 1.0, shape=(6,), dtype=np.float32)
         self.observation_space = spaces.Box(-np.inf, np.inf, shape=(OBS_SIZE,), dtype=np.float32)
@@ -660,6 +664,11 @@ class ResidualGaitEnv(gym.Env):
             self._latency = Latency(delay_steps(realism.action_delay, timestep),
                                     delay_steps(realism.observation_delay, timestep), self.frame_skip,
                                     (m.nu, m.nq, m.nv, m.nsensordata))  # fmt: skip
+        self._split_points = schedule([self._latency])
+        self._sense_copy = realism.sensing
+        self._sense_delayed = realism.observation_delay != 0.0
+        self._sense_model = realism.sensor_noise or realism.force_sensor
+        self._sense_draws = realism.sensor_noise or realism.force_noise != 0.0 or realism.torque_noise != 0.0
 
     # ------------------------------------------------------------------ step
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict]:
@@ -700,17 +709,11 @@ class ResidualGaitEnv(gym.Env):
         """``frame_skip`` physics steps, split where a delayed command arrives or the state is recorded for a
         delayed observation (``residual_gait.envs.latency``)."""
         self._step_tick = self._tick
-        if self._latency is None:
+        if not self._split_points:
             mujoco.mj_step(self.model, self.data, self.frame_skip)
             return
-        done = 0
-        for substep, event in self._latency.events:
-            if substep > done:
-                mujoco.mj_step(self.model, self.data, substep - done)
-                done = substep
-            self._latency_event(event)
-        if done < self.frame_skip:
-            mujoco.mj_step(self.model, self.data, self.frame_skip - done)
+        step_split(self.frame_skip, self._split_points, lambda n: mujoco.mj_step(self.model, self.data, n),
+                   lambda _, event: self._latency_event(event))  # fmt: skip
 
     def _latency_event(self, event: int) -> None:
         """A delayed command reaches the servos (``APPLY``), or the state is recorded (``SNAPSHOT``)."""
@@ -723,17 +726,16 @@ class ResidualGaitEnv(gym.Env):
     def _sensed(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """What the controllers read after this step: (qpos, qvel, sensordata), delayed and perturbed by this
         episode's sensor model (``residual_gait.envs.sensing``); the true arrays when nothing perturbs them."""
-        realism = self.episode_realism
-        if not realism.sensing:
+        if not self._sense_copy:
             return self._qpos, self._qvel, self._sensordata
-        if realism.observation_delay:
+        if self._sense_delayed:
             assert self._latency is not None
             source = self._latency.observed(self._step_tick)
         else:
             source = (self._qpos, self._qvel, self._sensordata)
-        if not (realism.sensor_noise or realism.force_sensor):
+        if not self._sense_model:
             return source
-        if realism.sensor_noise or realism.force_noise or realism.torque_noise:
+        if self._sense_draws:
             self._draws[:] = self.np_random.standard_normal(sensing.N_DRAWS)
         sensing.sense(*source, self._addresses, self._sensing_params, self._draws, self._sensing_state,
                       self._sensed_qpos, self._sensed_qvel, self._sensed_sensordata)  # fmt: skip

@@ -32,7 +32,7 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from residual_gait.envs import nominal, step_kernels
-from residual_gait.envs.latency import schedule
+from residual_gait.envs.latency import schedule, step_split
 from residual_gait.envs.push import NO_PUSH_TIME
 from residual_gait.envs.residual_gait import (
     STABILIZER_PAIRS,
@@ -126,6 +126,10 @@ class ResidualGaitVectorEnv(VectorEnv):
         self._senses = first.realism.sensing  # what the controllers read is a sensed copy, gathered here
         m = first.model
         self._sensed_arrays = (np.zeros((n, m.nq)), np.zeros((n, m.nv)), np.zeros((n, m.nsensordata)))
+        for i, env in enumerate(self.envs):  # a sub-env's sensor model writes its row in place
+            env._sensed_qpos, env._sensed_qvel, env._sensed_sensordata = (a[i] for a in self._sensed_arrays)
+        self._split_points: list = []  # the sub-envs' latency split points, kept from their last resets
+        self._delayed_commands = False  # some sub-env's servo commands go to a delay line
         self._frame_skip, self._timestep = first.frame_skip, first.model.opt.timestep
         self._started = False
 
@@ -239,7 +243,7 @@ class ResidualGaitVectorEnv(VectorEnv):
     def _command(self, actions: np.ndarray) -> None:
         """Every sub-env's servo command in one compiled call, or one call each where a command goes to a delay
         line (``action_delay``, ``residual_gait.envs.latency``); the statuses into ``_statuses``."""
-        if not any(env._latency is not None and env._latency.action_steps for env in self.envs):
+        if not self._delayed_commands:
             step_kernels.command_servos_all(actions, self._rows, self._joints, self._params, self._state,
                                             self._stabilizer_state, self._bound["act"], self._bound["ctrl"],
                                             self._statuses)  # fmt: skip
@@ -255,16 +259,8 @@ class ResidualGaitVectorEnv(VectorEnv):
         arrives or its state is recorded (the union of the sub-envs' split points; ``residual_gait.envs.latency``)."""
         for env in self.envs:
             env._step_tick = env._tick
-        points = schedule([env._latency for env in self.envs])
-        done = 0
-        for substep, events in points:
-            if substep > done:
-                self.batch.step(nstep=substep - done)
-                done = substep
-            for i, event in events:
-                self.envs[i]._latency_event(event)
-        if done < self._frame_skip:
-            self.batch.step(nstep=self._frame_skip - done)
+        step_split(self._frame_skip, self._split_points, lambda n: self.batch.step(nstep=n),
+                   lambda i, event: self.envs[i]._latency_event(event))  # fmt: skip
 
     def _sensed(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """What the sub-envs' controllers read after this step, stacked: the batch's own arrays when nothing is
@@ -273,7 +269,9 @@ class ResidualGaitVectorEnv(VectorEnv):
             return self._bound["qpos"], self._bound["qvel"], self._bound["sensordata"]
         qpos, qvel, sensordata = self._sensed_arrays
         for i, env in enumerate(self.envs):
-            qpos[i], qvel[i], sensordata[i] = env._sensed()
+            sensed = env._sensed()
+            if sensed[0] is not env._sensed_qpos:  # the true or the delayed state: copied into the row
+                qpos[i], qvel[i], sensordata[i] = sensed
         return self._sensed_arrays
 
     def _reset_env(self, i: int, seed: int | None, options: dict[str, Any] | None) -> None:
@@ -336,7 +334,10 @@ class ResidualGaitVectorEnv(VectorEnv):
         return {**infos, **{f"_{key}": mask for key, mask in zip(infos, masks)}}
 
     def _sync_models(self) -> None:
-        """After resets that randomised models: the batch reads each sub-env's model again."""
+        """After resets: the batch reads each sub-env's randomised model again, and the sub-envs' new latencies
+        give the control step's split points."""
+        self._split_points = schedule([env._latency for env in self.envs])
+        self._delayed_commands = any(env._latency is not None and env._latency.action_steps for env in self.envs)
         if self._randomized:
             self.batch.set_models([env.model for env in self.envs])
 
