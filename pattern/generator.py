@@ -30,17 +30,19 @@ end state.
 from __future__ import annotations
 
 import bisect
+import math
 from collections.abc import Sequence
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, fields, replace
 
 import numpy as np
 
-from .errors import InvalidParameterError, require_range
+from .errors import InvalidParameterError, UnreachableError, require_range
 from .horizon import N_INPUTS, HorizonGains, com_state, horizon_gains
 from .models import CoMModel, make_model
-from .params import GaitParams, RobotParams, StepCommand
-from .plan_correction import CORRECTIONS, PlanCorrector
-from .swing import swing_profiles, swing_states
+from .params import MAX_STEP_LENGTH, GaitParams, RobotParams, StepCommand
+from .plan_correction import CORRECTIONS, PlanCorrector, nodes
+from .polynomial import N_COEF, boundary_quintic, derivative_matrix, evaluation_rows, shift_matrix
+from .swing import MIN_JERK, WARP_DEGREE, longest_warp, phase_warp, swing_profiles, swing_states, warped_lift
 
 STARTS = ("walking", "rest")
 PERIODIC_CORRECTED_STEPS = 5
@@ -48,6 +50,18 @@ PERIODIC_CORRECTED_STEPS = 5
 10-fold per step)."""
 RIGHT, LEFT = 0, 1
 """Foot indices in every (..., 2) ankle array."""
+MIN_REMAINING_SWING = 0.1
+"""The shortest remaining single support [s] a step adjustment may ask for: the swing foot cannot land sooner (its
+re-planned height profile comes down from mid-swing in 0.1 s at about 3.5 g peak, and the servos lag 20-30 ms)."""
+MAX_SINGLE_SUPPORT = 1.0
+"""The longest single support [s] a step adjustment may make."""
+REACH_MARGIN = 1e-3
+"""How far inside the leg's full length [m] an adjusted plan keeps every ankle (:meth:`WalkingPatternGenerator.
+adjust_step` checks the horizon's hip-ankle distances at the correction's nodes)."""
+_SWING_SPAN = 1.0
+"""An adjusted step's swing enters the horizon as a lift-off footprint this far [m] behind the touchdown, plus its
+difference from the min-jerk blend as a forcing (see :meth:`WalkingPatternGenerator.adjust_step`)."""
+_D = derivative_matrix()
 
 
 @dataclass(frozen=True)
@@ -67,6 +81,13 @@ class StepPlan:
         end_state: CoM x [m], xdot [m/s] and planned ZMP [m] at the step's end.
         correction_rms: with a plan correction, the horizon's multibody ZMP error at the correction's nodes [m],
             before and after each pass (:class:`residual_gait.pattern.plan_correction.Correction`); empty without.
+        origin: the time the ``com`` and ``zmp`` intervals start from [s]: ``start_time``, or the time of the step
+            adjustment that made this plan (:meth:`WalkingPatternGenerator.adjust_step`).
+        swing: for an adjusted step, (2, 7) polynomials in the time since ``origin``, until touchdown: the swing
+            ankle's x [m] (a quintic) and the phase of its height profile
+            (:func:`residual_gait.pattern.swing.phase_warp`); None: the standard swing from ``footprints[0]`` to
+            ``footprints[2]``.
+        previous: for an adjusted step, the plan it replaced, which still holds before ``origin``.
     """
 
     index: int
@@ -80,11 +101,44 @@ class StepPlan:
     time_constant: float
     end_state: tuple[float, float, float]
     correction_rms: tuple[float, ...] = ()
+    origin: float = math.nan
+    swing: np.ndarray | None = None
+    previous: StepPlan | None = None
+
+    def __post_init__(self) -> None:
+        if math.isnan(self.origin):
+            object.__setattr__(self, "origin", self.start_time)
 
     @property
     def end_time(self) -> float:
         """t_(k+1) [s]."""
         return self.start_time + self.command.period
+
+    @property
+    def touchdown_time(self) -> float:
+        """The end of the single support [s]."""
+        return self.start_time + self.command.single_support
+
+
+@dataclass(frozen=True)
+class StepAdjustment:
+    """What :meth:`WalkingPatternGenerator.adjust_step` did.
+
+    Attributes:
+        step: the adjusted step's index.
+        time: when the adjustment took effect [s].
+        landing: the swing ankle's new touchdown x [m].
+        touchdown_time: its new touchdown time [s].
+        clipped: the request was out of the limits and was clipped to them.
+        changed: the plan changed (False: the request was the current plan, which stays as it is).
+    """
+
+    step: int
+    time: float
+    landing: float
+    touchdown_time: float
+    clipped: bool
+    changed: bool
 
 
 @dataclass(frozen=True)
@@ -331,6 +385,182 @@ class WalkingPatternGenerator:
             self.plan(len(self._plans))  # plan ahead until the step containing t exists
         return bisect.bisect_right(self._plan_starts, t) - 1
 
+    # ------------------------------------------------------ step adjustment
+    def step_limits(self, time: float) -> tuple[tuple[float, float], tuple[float, float]]:
+        """The landing x [m] and touchdown time [s] range that :meth:`adjust_step` accepts at ``time`` [s].
+
+        Landing: from the stance ankle to the leg's reach ahead of it (and a step command's longest length).
+        Touchdown: no sooner than :data:`MIN_REMAINING_SWING` from ``time`` (and a single support no shorter
+        than a command's 0.2 s), no later than a single support of :data:`MAX_SINGLE_SUPPORT` (or the step's
+        own, if longer), and no later than the re-timed height profile allows without dipping to the floor
+        before touchdown (:func:`residual_gait.pattern.swing.longest_warp`: twice the remaining time at the
+        current pace).
+
+        Raises:
+            ValueError: no step can be adjusted at ``time`` (before the first step, in a double support, or less
+                than :data:`MIN_REMAINING_SWING` before touchdown).
+        """
+        plan = self.plan(self._adjustable_step(time))
+        stance = plan.footprints[1]
+        earliest = max(time + MIN_REMAINING_SWING, plan.start_time + 0.2)
+        latest = min(plan.start_time + max(MAX_SINGLE_SUPPORT, plan.command.single_support),
+                     time + longest_warp(*self._lift_phase(plan, time)))  # fmt: skip
+        latest = max(latest, earliest)
+        reach = min(2 * self.robot.max_hip_ankle_offset, MAX_STEP_LENGTH)
+        return (float(stance), float(stance + reach)), (float(earliest), float(latest))
+
+    @staticmethod
+    def _lift_phase(plan: StepPlan, time: float) -> tuple[float, float]:
+        """The phase of the swing's height profile at ``time`` [s] and its rate [1/s]."""
+        if plan.swing is None:
+            return (time - plan.start_time) / plan.command.single_support, 1.0 / plan.command.single_support
+        rows = evaluation_rows(time - plan.origin, WARP_DEGREE + 1)[:2] @ plan.swing[1]
+        return float(rows[0]), float(rows[1])
+
+    def _adjustable_step(self, time: float) -> int:
+        k = self.step_at(time)
+        if k < 0:
+            raise InvalidParameterError(f"time={time!r}: no step is running yet (the first starts at {self._time0})")
+        if k >= len(self._commands):
+            raise InvalidParameterError(f"time={time!r} is past the last commanded step ({len(self._commands) - 1})")
+        plan = self.plan(k)
+        if time < plan.origin:
+            raise InvalidParameterError(f"time={time!r} is before step {k}'s last adjustment at {plan.origin} s")
+        if time > plan.touchdown_time - MIN_REMAINING_SWING:
+            raise InvalidParameterError(
+                f"time={time!r}: step {k} lands at {plan.touchdown_time:.4f} s; a step can be adjusted until "
+                f"{MIN_REMAINING_SWING} s before its touchdown"
+            )
+        return k
+
+    def adjust_step(self, time: float, landing: float | None = None, touchdown_time: float | None = None,
+                    clip: bool = False) -> StepAdjustment:  # fmt: skip
+        """Change the running step's landing point and touchdown time in mid-swing, and re-plan from ``time``.
+
+        The swing ankle is re-planned from its planned position, velocity and acceleration at ``time`` as a quintic
+        in x and in z that lands at ``landing`` at ``touchdown_time`` with zero velocity and acceleration. The
+        body's horizon is solved again from the plan's CoM state and ZMP at ``time``: its first single support
+        lasts until the new touchdown, its two-piece ZMP starts from the current planned ZMP, and the later
+        footholds move with the landing point (the later step commands keep their lengths and timing). The plan
+        stays continuous in position and velocity (and the ZMP in value) at ``time``. The swing's difference
+        from the horizon's min-jerk blend enters the reduced model exactly, as a degree-5 forcing; a multibody
+        plan correction is solved again for the new swing. Later plans are dropped and replanned from the
+        adjusted step's end.
+
+        Args:
+            time: when the change takes effect [s]; within the running step's single support, at least
+                :data:`MIN_REMAINING_SWING` before its touchdown.
+            landing: the swing ankle's touchdown x [m]; None keeps the current one.
+            touchdown_time: the touchdown time [s]; None keeps the current one.
+            clip: clip ``landing`` and ``touchdown_time`` to :meth:`step_limits` instead of raising.
+
+        Returns:
+            What was done; a request equal to the current plan changes nothing (the plan stays bitwise as it was).
+
+        Raises:
+            ValueError: ``time`` allows no adjustment, or (without ``clip``) ``landing`` or ``touchdown_time`` is out of
+                :meth:`step_limits` (the message names it and its range).
+            UnreachableError: the re-planned horizon puts an ankle out of the leg's reach; the plan is unchanged.
+        """
+        k = self._adjustable_step(time)
+        plan = self.plan(k)
+        (land_low, land_high), (early, late) = self.step_limits(time)
+        landing = plan.footprints[2] if landing is None else float(landing)
+        touchdown = plan.touchdown_time if touchdown_time is None else float(touchdown_time)
+        clipped = False
+        for name, value, low, high in (("landing", landing, land_low, land_high),
+                                       ("touchdown_time", touchdown, early, late)):  # fmt: skip
+            if not low <= value <= high:
+                if not clip or not math.isfinite(value):
+                    raise InvalidParameterError(
+                        f"{name}={value!r} is out of range at time {time}; valid range is [{low}, {high}]"
+                    )
+                clipped = True
+        landing, touchdown = min(max(landing, land_low), land_high), min(max(touchdown, early), late)
+        touchdown = time + round(touchdown - time, 9)  # whole nanoseconds: the horizon's gains are cached by duration
+        if landing == plan.footprints[2] and touchdown == plan.touchdown_time:
+            return StepAdjustment(k, float(time), landing, touchdown, clipped, changed=False)
+        revised = self._revised_plan(k, plan, float(time), landing, touchdown)
+        self._commands[k] = revised.command
+        del self._footprints[k + 2 :], self._plans[k + 1 :], self._plan_starts[k + 1 :]
+        self._plans[k] = revised
+        self._end_time = None
+        return StepAdjustment(k, float(time), landing, touchdown, clipped, changed=True)
+
+    def _revised_plan(self, k: int, plan: StepPlan, time: float, landing: float, touchdown: float) -> StepPlan:
+        """Step ``k``'s plan from ``time`` on, landing at ``landing`` at ``touchdown`` (see :meth:`adjust_step`)."""
+        now = self._sample_plan(k, plan, np.array([time]))
+        swing_foot = 1 - plan.stance
+        # max(): the limits' sums can round a hair below a command's ranges.
+        command = StepCommand(max(landing - plan.footprints[1], 0.0), max(touchdown - plan.start_time, 0.2),
+                              plan.command.double_support)  # fmt: skip
+        remaining = touchdown - time
+        nxt, after = self.command(k + 1), self.command(k + 2)
+        stance = plan.footprints[1]
+        feet = np.array([landing - _SWING_SPAN, stance, landing, landing + nxt.length,
+                         landing + nxt.length + after.length])  # fmt: skip
+        gains = horizon_gains(self.model, (remaining, nxt.single_support, after.single_support),
+                              (command.double_support, nxt.double_support, after.double_support))  # fmt: skip
+        s = np.concatenate([[now.body_x[0], now.body_xd[0], now.zmp[0]], feet])
+        h0 = self.robot.ankle_height
+        x_start = (now.ankle_x[0, swing_foot], now.ankle_xd[0, swing_foot], now.ankle_xdd[0, swing_foot])
+        swing = np.zeros((2, WARP_DEGREE + 1))
+        swing[0, :N_COEF] = boundary_quintic(x_start, (landing, 0.0, 0.0), remaining)
+        swing[1] = phase_warp(*self._lift_phase(plan, time), remaining)
+        # The horizon's swing is the min-jerk blend from feet[0] to feet[2]; the rest of the real swing is forcing.
+        blend = feet[0] * np.eye(N_COEF)[0] + _SWING_SPAN * MIN_JERK / remaining ** np.arange(N_COEF)
+        difference = swing[0, :N_COEF] - blend
+        first = self.model.alpha * difference + self.model.gamma * (_D @ _D @ difference)
+        forcing = np.zeros(gains.com_forcing.shape[-1])
+        forcing[:N_COEF] = first
+        forcing[N_COEF : 2 * N_COEF] = shift_matrix(remaining / 2, 1.0) @ first
+        history: tuple[float, ...] = ()
+        profiles = self._node_swing(gains, swing, feet[0], h0)
+        if self.corrector is not None:
+            correction = self.corrector(gains, s, forcing=forcing, swing=profiles)
+            forcing, history = np.asarray(correction.forcing), correction.rms_history
+        com_all = gains.com @ s + gains.com_forcing @ forcing
+        self._check_horizon_reach(gains, com_all, feet, profiles)
+        zmp = gains.zmp[:3] @ s + gains.zmp_forcing[:3] @ forcing
+        end = gains.step_end @ s + gains.step_end_forcing @ forcing
+        return replace(
+            plan, command=command, footprints=(plan.footprints[0], stance, landing), com=com_all[:3], zmp=zmp,
+            durations=gains.durations[:3], end_state=tuple(end.tolist()), correction_rms=history, origin=time,
+            swing=swing, previous=plan,
+        )  # fmt: skip
+
+    def _node_swing(self, gains: HorizonGains, swing: np.ndarray, lift_off: float, h0: float) -> np.ndarray:
+        """The correction's node swing profiles (``plan_correction.Nodes.swing``) with the re-planned swing in the
+        first single support, relative to the fictitious lift-off footprint ``lift_off``."""
+        n = nodes(gains.durations, gains.time_constant)
+        profiles = n.swing.copy()
+        first = n.interval < 2
+        local = n.tau[first] + np.where(n.interval[first] == 1, gains.durations[0], 0.0)
+        rows = evaluation_rows(local, WARP_DEGREE + 1) @ swing.T  # (m, 3 derivatives, x and phase)
+        rise = self.gait.swing_height - h0
+        profiles[first, :3] = (rows[:, :, 0] - np.array([lift_off, 0.0, 0.0])) / _SWING_SPAN
+        profiles[first, 3:] = (warped_lift(rows[:, :, 1], h0, self.gait.swing_height) - np.array([h0, 0.0, 0.0])) / rise
+        return profiles
+
+    def _check_horizon_reach(self, gains: HorizonGains, com: np.ndarray, feet: np.ndarray,
+                             profiles: np.ndarray) -> None:  # fmt: skip
+        """Raise ``UnreachableError`` if the horizon puts an ankle farther than the leg's length (less
+        :data:`REACH_MARGIN`) from the hip at one of the correction's nodes."""
+        n = nodes(gains.durations, gains.time_constant)
+        body = np.einsum("ij,ij->i", n.basis[:, 0], com[n.interval])
+        h0, hip = self.robot.ankle_height, self.robot.hip_height
+        start = feet[n.feet[:, 1]]
+        swing_x = start + (feet[n.feet[:, 2]] - start) * profiles[:, 0]
+        swing_z = h0 + (self.gait.swing_height - h0) * profiles[:, 3]
+        reach = self.robot.thigh_length + self.robot.shank_length - REACH_MARGIN
+        stance_far = np.hypot(feet[n.feet[:, 0]] - body, h0 - hip).max()
+        swing_far = np.hypot(swing_x - body, swing_z - hip).max()
+        if max(stance_far, swing_far) > reach:
+            raise UnreachableError(
+                f"the adjusted plan puts an ankle {max(stance_far, swing_far):.3f} m from the hip; the leg reaches "
+                f"{reach:.3f} m"
+            )
+
     # ------------------------------------------------------------ sampling
     def sample(self, times: np.ndarray | float) -> GaitSample:
         """The nominal gait at ``times`` [s] (scalar or 1-D, any order)."""
@@ -350,26 +580,45 @@ class WalkingPatternGenerator:
         Times a rounding error before the step's start count as its start; :meth:`sample` picks the step itself.
         """
         t = np.array(times, dtype=float, ndmin=1)
+        if k < 0:
+            return _standing_sample(t, self._footprint(0), self.robot.hip_height, self.robot.ankle_height)
+        return self._sample_plan(k, self.plan(k), t)
+
+    def _sample_plan(self, k: int, plan: StepPlan, t: np.ndarray) -> GaitSample:
+        """:meth:`sample_step` on one plan of step ``k``: an adjusted plan holds from its origin, the plan it
+        replaced before."""
+        if plan.previous is not None:
+            before = t < plan.origin
+            if before.any():
+                if before.all():
+                    return self._sample_plan(k, plan.previous, t)
+                return _merge(t, [(before, self._sample_plan(k, plan.previous, t[before])),
+                                  (~before, self._sample_plan(k, plan, t[~before]))])  # fmt: skip
         n = t.shape[0]
         h0 = self.robot.ankle_height
-        if k < 0:
-            return _standing_sample(t, self._footprint(0), self.robot.hip_height, h0)
-        plan = self.plan(k)
         tau = np.maximum(t - plan.start_time, 0.0)
         t_ss = plan.command.single_support
         prev, stance, nxt = plan.footprints
         ds = tau >= t_ss
         # CoM and planned ZMP, interval by interval.
         ss1, ds1 = plan.durations[:2]
-        interval = np.searchsorted((ss1, ss1 + ds1), tau, side="right")  # 0, 1, 2; before 0 and after the end clamp
-        local = tau - np.array((0.0, ss1, ss1 + ds1))[interval]
+        since = tau if plan.previous is None else np.maximum(t - plan.origin, 0.0)
+        interval = np.searchsorted((ss1, ss1 + ds1), since, side="right")  # 0, 1, 2; before 0 and after the end clamp
+        local = since - np.array((0.0, ss1, ss1 + ds1))[interval]
         x, xd, xdd = com_state(plan.com[interval], plan.time_constant, local)
         zmp = plan.zmp[interval]
         # Ankles: stance fixed; swing moves over SS and is down at f_(k+1) in DS.
         # feet[:, i, foot]: (x, xd, xdd, z, zd, zdd) of each foot.
         feet = np.empty((n, 6, 2))
         feet[:, :, plan.stance] = (stance, 0.0, 0.0, h0, 0.0, 0.0)
-        feet[:, :, 1 - plan.stance] = swing_states(swing_profiles(tau, t_ss), prev, nxt, h0, self.gait.swing_height)
+        if plan.swing is None:
+            feet[:, :, 1 - plan.stance] = swing_states(swing_profiles(tau, t_ss), prev, nxt, h0,
+                                                       self.gait.swing_height)  # fmt: skip
+        else:  # the adjusted swing until touchdown, where it ends at rest
+            landed = np.minimum(since, plan.touchdown_time - plan.origin)
+            rows = evaluation_rows(landed, WARP_DEGREE + 1) @ plan.swing.T
+            feet[:, :3, 1 - plan.stance] = rows[:, :, 0]
+            feet[:, 3:, 1 - plan.stance] = warped_lift(rows[:, :, 1], h0, self.gait.swing_height)
         return GaitSample(
             time=t,
             step=np.full(n, k),

@@ -169,6 +169,10 @@ class GaitParams:
         require_range("swing_height", self.swing_height, 0.0, 1.0, low_open=True)
 
 
+MAX_STEP_LENGTH = 1.0
+"""The longest step command [m]."""
+
+
 @dataclass(frozen=True)
 class StepCommand:
     """One step: single support followed by double support.
@@ -186,7 +190,7 @@ class StepCommand:
     double_support: float = 0.1
 
     def __post_init__(self) -> None:
-        require_range("length", self.length, 0.0, 1.0)
+        require_range("length", self.length, 0.0, MAX_STEP_LENGTH)
         require_range("single_support", self.single_support, 0.2, 3.0)
         require_range("double_support", self.double_support, 0.02, 3.0)
 

@@ -40,7 +40,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import lru_cache
 
 import numpy as np
@@ -336,13 +336,16 @@ class PlanCorrector:
         self.kernel, self.passes = kernel, passes
         self._robot_vector = robot_vector(robot, gait)
 
-    def errors(self, gains: HorizonGains, inputs: np.ndarray, forcing: np.ndarray) -> np.ndarray:
+    def errors(self, gains: HorizonGains, inputs: np.ndarray, forcing: np.ndarray,
+               swing: np.ndarray | None = None) -> np.ndarray:  # fmt: skip
         """Multibody minus designed ZMP [m] of the horizon's plan with ``forcing`` at the nodes: (7 * NODES,).
+
+        ``swing`` replaces the nodes' swing profiles (see :meth:`__call__`).
 
         Raises:
             UnreachableError: the plan puts an ankle out of the leg's reach.
         """
-        n = nodes(gains.durations, gains.time_constant)
+        n = self._nodes(gains, swing)
         com = gains.com @ inputs + gains.com_forcing @ forcing
         zmp = gains.zmp @ inputs + gains.zmp_forcing @ forcing
         out = np.empty(n.tau.shape)
@@ -351,25 +354,41 @@ class PlanCorrector:
             raise _unreachable()
         return out
 
-    def __call__(self, gains: HorizonGains, inputs: np.ndarray) -> Correction:
+    def __call__(self, gains: HorizonGains, inputs: np.ndarray, forcing: np.ndarray | None = None,
+                 swing: np.ndarray | None = None) -> Correction:  # fmt: skip
         """The forcing that puts one horizon's multibody ZMP on its designed ZMP.
 
         Args:
             gains: the horizon's gains.
             inputs: (8,) the input vector ``s`` of :mod:`residual_gait.pattern.horizon`.
+            forcing: (42,) a forcing the plan already carries (a re-planned swing foot's, see
+                :meth:`residual_gait.pattern.generator.WalkingPatternGenerator.adjust_step`); the correction is
+                added to it. None: 0.
+            swing: (7 * NODES, 6) the swing foot's profiles at the nodes, if not the standard swing
+                (:attr:`Nodes.swing`'s layout, relative to the lift-off and touchdown footprints of ``inputs``).
 
         Raises:
             UnreachableError: a plan on the way puts an ankle out of the leg's reach.
         """
-        n = nodes(gains.durations, gains.time_constant)
-        forcing, history = np.empty(N_FORCING), np.empty(self.iterations + 1)
-        kept = self.passes(n.interval, n.tau, n.basis, n.swing, n.feet, n.fit, gains.com @ inputs, gains.zmp @ inputs,
-                           gains.com_forcing, gains.zmp_forcing, inputs[3:8], self._robot_vector, self.iterations,
-                           forcing, history)  # fmt: skip
+        n = self._nodes(gains, swing)
+        com, zmp = gains.com @ inputs, gains.zmp @ inputs
+        if forcing is not None:
+            com, zmp = com + gains.com_forcing @ forcing, zmp + gains.zmp_forcing @ forcing
+        correction, history = np.empty(N_FORCING), np.empty(self.iterations + 1)
+        kept = self.passes(n.interval, n.tau, n.basis, n.swing, n.feet, n.fit, com, zmp, gains.com_forcing,
+                           gains.zmp_forcing, inputs[3:8], self._robot_vector, self.iterations, correction,
+                           history)  # fmt: skip
         if kept < 0:
             raise _unreachable()
-        forcing.setflags(write=False)
-        return Correction(forcing, tuple(history[: kept + 1].tolist()))
+        if forcing is not None:
+            correction += forcing
+        correction.setflags(write=False)
+        return Correction(correction, tuple(history[: kept + 1].tolist()))
+
+    @staticmethod
+    def _nodes(gains: HorizonGains, swing: np.ndarray | None) -> Nodes:
+        n = nodes(gains.durations, gains.time_constant)
+        return n if swing is None else replace(n, swing=swing)
 
 
 def _unreachable() -> UnreachableError:

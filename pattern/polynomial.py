@@ -54,3 +54,14 @@ def _derivative_factors(n: int) -> tuple[np.ndarray, np.ndarray]:
     i, j = np.indices((3, n))
     factors = np.where(j >= i, [[math.perm(jj, ii) for jj in range(n)] for ii in range(3)], 0).astype(float)
     return factors, np.maximum(j - i, 0)
+
+
+def boundary_quintic(start: tuple[float, float, float], end: tuple[float, float, float], duration: float) -> np.ndarray:
+    """The quintic (N_COEF coefficients in tau) with value, rate and second derivative ``start`` at tau = 0 and
+    ``end`` at tau = ``duration`` (> 0)."""
+    p0, v0, a0 = start
+    coef = np.array([p0, v0, 0.5 * a0, 0.0, 0.0, 0.0])
+    rows = evaluation_rows(duration)
+    known = rows[:, :3] @ coef[:3]
+    coef[3:] = np.linalg.solve(rows[:, 3:], np.asarray(end, dtype=float) - known)
+    return coef

@@ -91,3 +91,49 @@ def swing_states(profiles: np.ndarray, start: float, end: float, ankle_height: f
     """
     span, rise = end - start, peak_height - ankle_height
     return profiles * np.array([span, span, span, rise, rise, rise]) + np.array([start, 0, 0, ankle_height, 0, 0])
+
+
+WARP_DEGREE = 6
+"""Degree of the phase warp of a re-planned swing (:func:`phase_warp`)."""
+_WARP_BLEND = np.array([0.0, 0.0, 0.0, 0.0, 2.5, -3.0, 1.0])
+"""Coefficients in u of the integral of the min-jerk blend, 2.5 u^4 - 3 u^5 + u^6 (0 -> 1/2)."""
+
+
+def phase_warp(phase: float, rate: float, duration: float) -> np.ndarray:
+    """The lift profile's phase as a polynomial in time for a re-timed swing: (WARP_DEGREE + 1,) coefficients in tau.
+
+    The phase ``sigma(tau)`` starts at ``phase`` with rate ``rate`` [1/s] and no acceleration, and reaches 1 at
+    ``duration`` [s], also without acceleration; its rate blends (min-jerk) from ``rate`` to the end rate
+    ``2 (1 - phase) / duration - rate``. The height ``h0 + (h_max - h0) 64 s^3 (1 - s)^3`` at ``s = sigma(tau)``
+    then keeps its current height and vertical velocity and lands with zero vertical velocity and acceleration, and
+    stays in [h0, h_max] while the end rate is >= 0, that is for ``duration <= 2 (1 - phase) / rate``
+    (:func:`longest_warp`).
+    """
+    end_rate = 2.0 * (1.0 - phase) / duration - rate
+    coef = (end_rate - rate) * duration * _WARP_BLEND / duration ** np.arange(WARP_DEGREE + 1)
+    coef[0] += phase
+    coef[1] += rate
+    return coef
+
+
+def longest_warp(phase: float, rate: float) -> float:
+    """The longest ``duration`` [s] for which :func:`phase_warp` keeps the phase rising (the foot off the floor)."""
+    return 2.0 * (1.0 - phase) / rate
+
+
+def warped_lift(warp_rows: np.ndarray, ankle_height: float, peak_height: float) -> np.ndarray:
+    """Swing ankle (z, zdot, zddot) [m, m/s, m/s^2] from the phase's value and two time derivatives: (..., 3).
+
+    Args:
+        warp_rows: (..., 3) sigma, sigma' [1/s], sigma'' [1/s^2] (the phase is clipped to [0, 1]).
+        ankle_height, peak_height: h0 and h_max [m].
+    """
+    s = np.clip(warp_rows[..., 0], 0.0, 1.0)
+    lift = s[..., None] ** _POWERS @ _PROFILES[:, 3:]  # LIFT and its 1st and 2nd derivative in s
+    rate, accel = warp_rows[..., 1], warp_rows[..., 2]
+    rise = peak_height - ankle_height
+    out = np.empty(warp_rows.shape)
+    out[..., 0] = ankle_height + rise * lift[..., 0]
+    out[..., 1] = rise * lift[..., 1] * rate
+    out[..., 2] = rise * (lift[..., 2] * rate * rate + lift[..., 1] * accel)
+    return out
