@@ -146,6 +146,11 @@ class NominalTrajectory:
             i = 0
         return self._table[i]
 
+    def invalidate(self, tick: int) -> None:
+        """Forget the rows from tick ``tick`` on (the plan changed there: ``WalkingPatternGenerator.adjust_step``);
+        :meth:`row` evaluates them again from the generator."""
+        self._table = self._table[: max(0, tick - self._first)]
+
     def joints(self, row: np.ndarray, out: np.ndarray) -> None:
         """Joint angles, rates and servo targets (18,) of a row into ``out``; ``UnreachableError`` out of reach."""
         if not tick_joints(row, self._thigh, self._shank, self.feedforward, out):

@@ -25,6 +25,8 @@ from residual_gait.envs.realism import REALISM_PARAMETERS, delay_steps, resolve_
 from residual_gait.envs.rewards import REWARD_PARAMETERS, REWARD_TERMS, parameter_array, reward_parameters
 from residual_gait.envs.stabilizer import N_STATE as N_STABILIZER_STATE
 from residual_gait.envs.stabilizer import STABILIZERS, StabilizerGains, committed_gains, stabilizer_params
+from residual_gait.envs.stepping import STEPPERS, Stepper, SteppingGains
+from residual_gait.envs.stepping import committed_gains as committed_stepping_gains
 from residual_gait.envs.step_kernels import FALL_REASONS, INFO_VALUES, OUT, OUT_DOUBLE_SUPPORT, OUT_STEP
 from residual_gait.pattern.errors import InvalidParameterError, require_range
 from residual_gait.pattern.generator import STARTS, WalkingPatternGenerator
@@ -287,6 +289,8 @@ class ResidualGaitEnv(gym.Env):
         plan_correction: str = "none",
         stabilizer: str = "none",
         stabilizer_gains: dict[str, float] | None = None,
+        stepping: str = "none",
+        stepping_gains: dict[str, float] | None = None,
         start: str = "walking",
         rest_duration: float = 0.5,
         action_mode: str = "joint",
@@ -322,6 +326,14 @@ class ResidualGaitEnv(gym.Env):
             raise InvalidParameterError("stabilizer_gains is given but stabilizer='none'; set stabilizer='kajita'")
         if stabilizer == "kajita":
             gains_used = StabilizerGains.from_mapping(stabilizer_gains, committed_gains(plan_correction))
+        if stepping not in STEPPERS:
+            valid = ", ".join(STEPPERS)
+            raise InvalidParameterError(f"stepping={stepping!r} is unknown; valid values are {valid}")
+        if stepping == "none" and stepping_gains:
+            raise InvalidParameterError("stepping_gains is given but stepping='none'; set stepping='capture_point'")
+        stepping_used = None
+        if stepping == "capture_point":
+            stepping_used = SteppingGains.from_mapping(stepping_gains, committed_stepping_gains(plan_correction))
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise InvalidParameterError(f"render_mode={render_mode!r} is unknown; valid modes are human, rgb_array")
         if not isinstance(frame_skip, (int, np.integer)) or not 1 <= frame_skip <= 100:
@@ -354,9 +366,12 @@ class ResidualGaitEnv(gym.Env):
         self._corrector = compiled_corrector(self.robot, self.gait) if plan_correction == "multibody" else None
         self.stabilizer = stabilizer
         self.stabilizer_gains = gains_used
-        # The stabilizer's reference CoM is the one the plan is consistent with
+        self.stepping = stepping
+        self.stepping_gains = stepping_used
+        # The stabilizer's and the stepper's reference CoM is the one the plan is consistent with
         # (residual_gait.envs.nominal.NominalTrajectory).
-        self._com_reference = "none" if stabilizer == "none" else "multibody" if self._corrector else "model"
+        uses_reference = stabilizer != "none" or stepping != "none"
+        self._com_reference = "none" if not uses_reference else "multibody" if self._corrector else "model"
         self.start = start
         self.rest_duration = float(rest_duration) if start == "rest" else 0.0
         self.action_mode = action_mode
@@ -394,10 +409,14 @@ class ResidualGaitEnv(gym.Env):
         self._feedforward.setflags(write=False)  # typed as the kernels' slice of params: one compiled variant
         self._params = self._kernel_params()
         self._reward_params = parameter_array(self.reward_parameters)
+        planner_model = make_model(model, self.robot)
         self._stabilizer_params = stabilizer_params(
-            gains_used, make_model(model, self.robot).time_constant, self.control_dt, self.robot.ankle_to_heel,
+            gains_used, planner_model.time_constant, self.control_dt, self.robot.ankle_to_heel,
             self.robot.ankle_to_toe,
         )  # fmt: skip
+        self._stepper = None if stepping_used is None else Stepper(
+            stepping_used, planner_model.time_constant, planner_model.b, self.control_dt, self.robot.ankle_to_heel,
+            self.robot.ankle_to_toe)
         self._bind_data_views()
         # What the controllers read (residual_gait.envs.sensing) and the delay lines (residual_gait.envs.latency), per
         # episode; with every perturbation off the controllers read the true arrays.
@@ -612,6 +631,8 @@ class ResidualGaitEnv(gym.Env):
         self._start_realism()  # after every draw of the clean env: the same walk and start as the clean env's
         self._state[:] = 0.0
         self._stabilizer_state[:] = 0.0
+        if self._stepper is not None:
+            self._stepper.reset()
         step_kernels.command_servos(
             np.zeros(6), row, self._joints, self._params, self._state, self._stabilizer_state, self._act, self._ctrl
         )
@@ -690,6 +711,7 @@ class ResidualGaitEnv(gym.Env):
         values = np.asarray(action, dtype=np.float64)
         if values.shape != (6,):
             raise InvalidParameterError(f"action has shape {values.shape}; valid shape is (6,) with values in [-1, 1]")
+        self._step_plan()
         act, ctrl = self._command_targets()
         status = step_kernels.command_servos(
             values, self._row, self._joints, self._params, self._state, self._stabilizer_state, act, ctrl
@@ -697,6 +719,19 @@ class ResidualGaitEnv(gym.Env):
         check_action_status(status)
         self._apply_push()
         return status
+
+    def _step_plan(self) -> None:
+        """The stepper's turn before this tick's servo command (``residual_gait.envs.stepping``): from the
+        controllers' last reading of the whole-body CoM it may change the running step, and the tick's nominal row
+        and joints are then the new plan's."""
+        if self._stepper is None:
+            return
+        assert self._generator is not None and self._nominal is not None
+        sd, a = self._controller_sensordata, self._addresses
+        if self._stepper.update(self._generator, self._tick, self._row, sd[a[layout.COM_X]], sd[a[layout.COM_XD]]):
+            self._nominal.invalidate(self._tick)
+            self._row = self._nominal.row(self._tick)
+            self._nominal.joints(self._row, self._joints)
 
     def _command_targets(self) -> tuple[np.ndarray, np.ndarray]:
         """Where this tick's servo command goes: MuJoCo's ``act`` and ``ctrl``, or the delay line's rows when the
@@ -789,8 +824,10 @@ class ResidualGaitEnv(gym.Env):
         and returns ``self._out`` as floats.
         """
         length, single, double = self._upcoming()
+        sensed = self._sensed()
+        self._controller_sensordata = sensed[2]
         status = step_kernels.measure(
-            self._qpos, self._qvel, self._sensordata, *self._sensed(), self._row, self._joints, length, single, double,
+            self._qpos, self._qvel, self._sensordata, *sensed, self._row, self._joints, length, single, double,
             self._params, self._reward_params, self._addresses, self._state, failed, self._stabilizer_params,
             self._stabilizer_state, self._obs, self._out,
         )  # fmt: skip
@@ -850,6 +887,8 @@ class ResidualGaitEnv(gym.Env):
             "push_time": self._push.time if self._push is not None else NO_PUSH_TIME,
             **{f"reward_{term}": v[OUT[f"reward_{term}"]] for term in REWARD_TERMS},
         }
+        if self._stepper is not None:
+            info.update(self._stepper.info())
         if self.stabilizer != "none":
             st = self._stabilizer_state.tolist()
             for key, index in STABILIZER_SCALARS:

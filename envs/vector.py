@@ -43,6 +43,7 @@ from residual_gait.envs.residual_gait import (
 )
 from residual_gait.envs.rewards import REWARD_TERMS
 from residual_gait.envs.step_kernels import INFO_VALUES, OUT
+from residual_gait.envs.stepping import INFO_KEYS as STEPPING_INFO_KEYS
 from residual_gait.pattern.errors import InvalidParameterError
 
 INFO_COLUMNS = [OUT[name] for name in INFO_VALUES]
@@ -123,6 +124,7 @@ class ResidualGaitVectorEnv(VectorEnv):
         self._upcoming = np.zeros((n, 3))
         self._statuses = np.zeros(n, dtype=np.int64)
         self._stabilized = first.stabilizer != "none"
+        self._stepping = first.stepping != "none"
         self._senses = first.realism.sensing  # what the controllers read is a sensed copy, gathered here
         m = first.model
         self._sensed_arrays = (np.zeros((n, m.nq)), np.zeros((n, m.nv)), np.zeros((n, m.nsensordata)))
@@ -162,6 +164,7 @@ class ResidualGaitVectorEnv(VectorEnv):
             check_action_status(step_kernels.NON_FINITE_ACTION)
         bound, rows = self._bound, self._rows
         for i, env in enumerate(self.envs):
+            env._step_plan()
             rows[i] = env._row
         self._command(actions)
         statuses = self._statuses.copy()
@@ -183,7 +186,9 @@ class ResidualGaitVectorEnv(VectorEnv):
             self._upcoming[i] = env._upcoming()
         failed = np.zeros(n, dtype=np.bool_)
         failed[list(failures)] = True
-        step_kernels.measure_all(bound["qpos"], bound["qvel"], bound["sensordata"], *self._sensed(), rows,
+        sensed = self._sensed()
+        self._keep_controller_readings(sensed[2])
+        step_kernels.measure_all(bound["qpos"], bound["qvel"], bound["sensordata"], *sensed, rows,
                                  self._joints, self._upcoming,
                                  self._params, self._reward_params, self._addresses, self._state, failed,
                                  self._stabilizer_params, self._stabilizer_state, self._observations, self._out,
@@ -274,6 +279,12 @@ class ResidualGaitVectorEnv(VectorEnv):
                 qpos[i], qvel[i], sensordata[i] = sensed
         return self._sensed_arrays
 
+    def _keep_controller_readings(self, sensordata: np.ndarray) -> None:
+        """Give each stepping sub-env its row of what the controllers read (its stepper's next input)."""
+        if self._stepping:
+            for i, env in enumerate(self.envs):
+                env._controller_sensordata = sensordata[i]
+
     def _reset_env(self, i: int, seed: int | None, options: dict[str, Any] | None) -> None:
         """Reset sub-env i on its own MjData, as the single env does, then hand its state to the batch."""
         env = self.envs[i]
@@ -326,6 +337,9 @@ class ResidualGaitVectorEnv(VectorEnv):
             "push_time": np.array([NO_PUSH_TIME if p is None else p.time for p in pushes]),
             **dict(zip(REWARD_KEYS, rewards)),
         }
+        if self._stepping:
+            steps = [env._stepper.info() for env in self.envs]
+            infos.update({key: np.array([info[key] for info in steps]) for key in STEPPING_INFO_KEYS})
         if self._stabilized:
             st = self._stabilizer_state.copy()
             infos.update({key: st[:, index] for key, index in STABILIZER_SCALARS})

@@ -162,7 +162,7 @@ def particular_operator(model: CoMModel) -> np.ndarray:
     return -total / model.b
 
 
-@lru_cache(maxsize=256)
+@lru_cache(maxsize=1024)
 def horizon_gains(
     model: CoMModel, single: tuple[float, float, float], double: tuple[float, float, float]
 ) -> HorizonGains:

@@ -117,7 +117,7 @@ class Nodes:
     fit: np.ndarray
 
 
-@lru_cache(maxsize=256)
+@lru_cache(maxsize=1024)
 def nodes(durations: tuple[float, ...], time_constant: float) -> Nodes:
     """The :class:`Nodes` of a horizon with these 7 interval durations [s] and model time constant [1/s]."""
     unit = 0.5 * (1.0 - np.cos(np.pi * (np.arange(NODES) + 0.5) / NODES))  # Chebyshev nodes on [0, 1]
