@@ -415,8 +415,7 @@ class ResidualGaitEnv(gym.Env):
             self.robot.ankle_to_toe,
         )  # fmt: skip
         self._stepper = None if stepping_used is None else Stepper(
-            stepping_used, planner_model.time_constant, planner_model.b, self.control_dt, self.robot.ankle_to_heel,
-            self.robot.ankle_to_toe)
+            stepping_used, planner_model, self.control_dt, self.robot.ankle_to_heel, self.robot.ankle_to_toe)
         self._bind_data_views()
         # What the controllers read (residual_gait.envs.sensing) and the delay lines (residual_gait.envs.latency), per
         # episode; with every perturbation off the controllers read the true arrays.

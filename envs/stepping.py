@@ -1,32 +1,35 @@
 """A capture-point stepper: the running step's landing point and touchdown time from the measured DCM.
 
-One axis (sagittal), in the spirit of Khadiv et al. ("Walking control based on step timing adaptation", IEEE
-T-RO 2020) and of DCM replanning (Englsberger et al., IEEE T-RO 2015), through this planner's own horizon. With the
-DCM ``xi = c + c_dot / omega`` of the measured whole-body CoM ``c`` and ``xi_ref`` of the plan's reference CoM (the
-one the stabilizer uses), each control tick of a single support:
+After Khadiv et al. ("Walking control based on step timing adaptation", IEEE T-RO 2020; Humanoids 2016) and the
+capturability analysis of Koolen et al. (IJRR 2012), in one axis (sagittal). With the DCM ``xi = c + c_dot /
+omega`` of the measured whole-body CoM ``c``, and ``xi_ref`` of the step's plan as it was at the step's start (the
+plan's reference CoM, the one the stabilizer uses), the deviation ``dxi = xi - xi_ref`` grows as ``d(dxi)/dt =
+omega (dxi - dp)`` with ``dp`` the centre of pressure's offset from the plan's ZMP. The foot can hold ``dp`` up to
+``r_fwd`` ahead (``r_bwd`` behind): ``ankle_share`` of the room between the plan's ZMP and the toe (the heel). While
+``|dxi|`` is within that, the stabilizer's ankle strategy captures it and nothing changes. Beyond it, with the
+centre of pressure held at the edge, the deviation at the step's planned touchdown ``T_nom`` would be
 
-1. **Trigger.** Nothing changes while ``|xi - xi_ref| <= dcm_deadband``: an unpushed walk keeps its plan.
-2. **Re-plan from the measured DCM.** The plan's body keeps its position and takes the velocity change
-   ``replan_fraction * omega (xi - xi_ref) / B`` (B the planner model's CoM share of the body), which puts the
-   plan's DCM on the measured one: the plan takes the push in. (Re-planned from the planned state alone, the plan
-   would keep the push's DCM error, and its new ZMP would accelerate the body towards a farther foothold: the wrong
-   way.)
-3. **Choose where and when to land.** The re-planned horizon's first single support has a free two-piece ZMP
-   from the current planned ZMP to the stance ankle, so its middle knot (``revised_support_zmp``) is where the
-   plan puts the centre of pressure; it is linear in the landing point for a given touchdown time. For each
-   touchdown time from the plan's, shifted by multiples of 0.05 s up to ``max_timing_shift`` (within the
-   planner's limits), the stepper takes the landing point closest to the plan's whose knot stays inside the sole
-   by ``cop_margin`` and within the leg's reach, and keeps the time and point with the least
-   ``(landing shift)^2 + timing_weight (touchdown shift)^2``; where no landing point can keep the knot inside
-   the sole, the one that brings it closest wins (the request is then reported as clipped). This is the
-   capture condition of the plan's own model: the walk goes on from the new foothold with a centre of pressure
-   the foot can make. A forward push steps longer or sooner, a backward one shorter or later.
-4. **Apply** through :meth:`residual_gait.pattern.generator.WalkingPatternGenerator.adjust_step` (the plan stays
-   continuous in position; a multibody plan correction is solved again). A plan out of the leg's reach is tried
-   with the next-best choice, then given up (``info["step_rejected"]``).
+    e = dp + (dxi - dp) tau_nom,    dp = clip(dxi, -r_bwd, r_fwd),    tau_nom = exp(omega (T_nom - t)),
 
-After a change, the plan's DCM is the measured one, and the stepper acts again only on a new deviation.
-Touchdown times stay on the control ticks (the horizon's gains are cached by duration).
+and the step must take it up: with ``tau = exp(omega (T - t))`` for a new touchdown time ``T``, the landing point
+moves by ``du``, the DCM offset at touchdown by ``db`` and ``tau`` by ``dtau`` such that
+
+    du + db - (xi - u0) dtau = e
+
+(the touchdown condition ``u1 + b = u0 + (xi - u0) tau`` of Khadiv et al., linearised, ``u0`` the stance ankle), at
+the least ``du^2 + db^2 / w_b + dtau^2 / w_tau``: ``lambda = e / (1 + w_b + (xi - u0)^2 w_tau)``, ``du = lambda``,
+``dtau = -(xi - u0) w_tau lambda``. ``w_b`` (``offset_weight``) and ``w_tau`` (``timing_weight``) say how freely the
+offset and the timing move against the landing point. The touchdown is clipped to the planner's limits
+(``step_limits``) and rounded to the control ticks; the landing point then takes its share of what is left, ``du =
+(e + (xi - u0) dtau) / (1 + w_b)``, and is clipped to the legs' reach (the planner steps no shorter than beside the
+stance ankle); a clip is reported. A forward push steps longer and sooner, a backward one shorter and later.
+
+Every tick recomputes the request from the measured DCM against the step's original plan (the generator keeps it:
+``unadjusted_sample``), so the law does not accumulate over ticks. A request within 1 cm and half a tick of the
+current plan, or one whose excess ``|dxi - dp|`` is within ``dcm_deadband``, changes nothing; otherwise the plan is
+re-solved through :meth:`residual_gait.pattern.generator.WalkingPatternGenerator.adjust_step` (continuous in position
+and velocity; a multibody plan correction is solved again). A change the legs cannot reach is refused by the planner
+and the plan stays (``info["step_rejected"]``).
 
 The gains and their ranges: :class:`SteppingGains`; the tuned values are in ``envs/assets/stepping.yaml``
 (``resgait tune-stepping``).
@@ -34,6 +37,7 @@ The gains and their ranges: :class:`SteppingGains`; the tuned values are in ``en
 
 from __future__ import annotations
 
+import math
 from dataclasses import asdict, dataclass, fields
 from pathlib import Path
 from typing import NamedTuple
@@ -43,7 +47,8 @@ import yaml
 
 from residual_gait.envs import nominal as nom
 from residual_gait.pattern.errors import InvalidParameterError, UnreachableError, require_range
-from residual_gait.pattern.generator import MIN_REMAINING_SWING, WalkingPatternGenerator
+from residual_gait.pattern.generator import MIN_REMAINING_SWING, GaitSample, WalkingPatternGenerator
+from residual_gait.pattern.models import CoMModel
 
 STEPPERS = ("none", "capture_point")
 """Accepted ``stepping`` names."""
@@ -56,25 +61,24 @@ class SteppingGains:
     """The capture-point stepper's gains, with their valid ranges.
 
     Attributes:
-        dcm_deadband: the stepper acts when the measured DCM is farther than this from the plan's [m], in [0, 0.5].
-        replan_fraction: the share of the DCM error the re-planned body takes in [-], in [0, 1].
-        cop_margin: the re-planned centre of pressure stays this far inside the sole [m], in [0, 0.05].
-        max_timing_shift: the touchdown moves by at most this much [s], in [0, 0.3]; 0: landing point only.
-        timing_weight: the cost of a touchdown shift against a landing shift [m^2/s^2], in [0, 100].
+        ankle_share: the share of the sole's room around the plan's ZMP counted on to capture a DCM deviation
+            without a step [-], in [0, 1].
+        dcm_deadband: the stepper acts when the DCM deviation exceeds that room by more than this [m], in [0, 0.5].
+        offset_weight: w_b, how freely the DCM offset at touchdown moves against the landing point [-], in [0, 100].
+        timing_weight: w_tau, how freely tau = exp(omega T) moves against the landing point [1/m^2], in [0, 1000];
+            0: landing point only.
     """
 
-    dcm_deadband: float = 0.03
-    replan_fraction: float = 1.0
-    cop_margin: float = 0.02
-    max_timing_shift: float = 0.1
-    timing_weight: float = 1.0
+    ankle_share: float = 0.5
+    dcm_deadband: float = 0.01
+    offset_weight: float = 0.5
+    timing_weight: float = 5.0
 
     def __post_init__(self) -> None:
+        require_range("ankle_share", self.ankle_share, 0.0, 1.0)
         require_range("dcm_deadband", self.dcm_deadband, 0.0, 0.5)
-        require_range("replan_fraction", self.replan_fraction, 0.0, 1.0)
-        require_range("cop_margin", self.cop_margin, 0.0, 0.05)
-        require_range("max_timing_shift", self.max_timing_shift, 0.0, 0.3)
-        require_range("timing_weight", self.timing_weight, 0.0, 100.0)
+        require_range("offset_weight", self.offset_weight, 0.0, 100.0)
+        require_range("timing_weight", self.timing_weight, 0.0, 1000.0)
 
     @classmethod
     def from_mapping(cls, values: dict[str, float] | None, base: SteppingGains) -> SteppingGains:
@@ -92,14 +96,9 @@ class SteppingGains:
         return cls(**current)
 
 
-UNITS = {"dcm_deadband": "m", "replan_fraction": "-", "cop_margin": "m", "max_timing_shift": "s",
-         "timing_weight": "m^2/s^2"}  # fmt: skip
-MAX_TRIES = 3
-"""Choices tried, best first, before a request is given up as out of the leg's reach."""
-TIMING_STEP = 0.05
-"""The touchdown times tried are the plan's shifted by multiples of this [s]."""
-PROBE = 0.1
-"""The second landing point [m] from which the knot's slope in the landing point is taken."""
+UNITS = {"ankle_share": "-", "dcm_deadband": "m", "offset_weight": "-", "timing_weight": "1/m^2"}
+LANDING_RESOLUTION = 0.01
+"""A request within this [m] of the current landing point (and half a tick of its touchdown) changes nothing."""
 
 
 def committed_gains(plan_correction: str = "none") -> SteppingGains:
@@ -113,78 +112,49 @@ def gains_document(gains: SteppingGains) -> dict:
     return {name: {"value": value, "unit": UNITS[name]} for name, value in asdict(gains).items()}
 
 
-class StepChoice(NamedTuple):
-    """A candidate step change: its cost, the landing x [m], the touchdown time [s], and whether the knot could not
-    be kept inside the sole."""
+class StepRequest(NamedTuple):
+    """A step change: the landing x [m] and the touchdown time [s], and whether the law's request was clipped to the
+    planner's limits."""
 
-    cost: float
     landing: float
     touchdown_time: float
-    outside: bool
+    clipped: bool
 
 
-def step_choices(generator: WalkingPatternGenerator, gains: SteppingGains, time: float, velocity_change: float,
-                 heel: float, toe: float, tick: float) -> list[StepChoice]:  # fmt: skip
-    """The stepper's candidate changes at ``time`` [s], best first (see the module docstring, item 3).
+def capture_point_step(gains: SteppingGains, time: float, stance: float, nominal_landing: float,
+                       nominal_touchdown: float, xi: float, deviation: float, cop_room: tuple[float, float],
+                       omega: float, landing_range: tuple[float, float], touchdown_range: tuple[float, float],
+                       tick: float) -> StepRequest | None:  # fmt: skip
+    """The stepper's request at ``time`` (see the module docstring), or None while the ankle captures the deviation.
 
     Args:
-        generator: the walk's planner, in a single support that can still change.
         gains: the stepper's gains.
         time: now [s].
-        velocity_change: the re-plan's body velocity change [m/s].
-        heel, toe: the sole's extent behind and ahead of the ankle [m].
-        tick: the control period [s]; touchdown times stay on ticks from ``time``.
+        stance: the stance ankle x [m].
+        nominal_landing, nominal_touchdown: u1 [m] and T [s] of the step's plan at its start.
+        xi: the measured DCM [m].
+        deviation: its deviation from the step's original plan, ``xi - xi_ref`` [m].
+        cop_room: (behind, ahead) the sole's room around the plan's ZMP [m], both >= 0.
+        omega: the DCM's natural frequency [1/s].
+        landing_range, touchdown_range: the planner's limits at ``time`` (``step_limits``).
+        tick: the control period [s]; the touchdown is rounded to ticks from ``time``.
     """
-    plan = generator.plan(generator.step_at(time))
-    stance, landing, touchdown = plan.footprints[1], plan.footprints[2], plan.touchdown_time
-    (land_low, land_high), (early, late) = generator.step_limits(time)
-    low, high = stance - heel + gains.cop_margin, stance + toe - gains.cop_margin
-    shifts = round(gains.max_timing_shift / TIMING_STEP)
-    times = set()
-    for i in range(-shifts, shifts + 1):
-        t = min(max(touchdown + i * TIMING_STEP, early), late)
-        times.add(time + max(round((t - time) / tick), 1) * tick)
-    choices = []
-    for t in sorted(times):
-        knot = generator.revised_support_zmp(time, landing, t, velocity_change)
-        slope = (generator.revised_support_zmp(time, landing + PROBE, t, velocity_change) - knot) / PROBE
-        if abs(slope) < 1e-9:
-            continue
-        best = _best_landing(knot, slope, landing, low, high, land_low, land_high)
-        choices.append(_choice(gains, landing, touchdown, t, knot, slope, best, low, high))
-    choices.sort()
-    if choices and generator.corrector is not None:
-        # The correction moves the knot: shift the best choice's landing range by what it moved there.
-        top = choices[0]
-        try:
-            corrected = generator.revised_support_zmp(time, top.landing, top.touchdown_time, velocity_change, True)
-        except UnreachableError:  # the choice is out of reach: adjust_step will say so, and the next one is tried
-            return choices
-        plain = generator.revised_support_zmp(time, top.landing, top.touchdown_time, velocity_change)
-        knot = generator.revised_support_zmp(time, landing, top.touchdown_time, velocity_change) + corrected - plain
-        slope = (plain - generator.revised_support_zmp(time, landing, top.touchdown_time, velocity_change))
-        slope = slope / (top.landing - landing) if top.landing != landing else None
-        if slope is not None and abs(slope) > 1e-9:
-            best = _best_landing(knot, slope, landing, low, high, land_low, land_high)
-            choices[0] = _choice(gains, landing, touchdown, top.touchdown_time, knot, slope, best, low, high)
-    return choices
-
-
-def _best_landing(knot: float, slope: float, landing: float, low: float, high: float, land_low: float,
-                  land_high: float) -> float:  # fmt: skip
-    """The landing point closest to ``landing`` whose knot ``knot + slope (x - landing)`` is in [low, high], within
-    [land_low, land_high]; where none is, the reachable one whose knot comes closest."""
-    ends = sorted(((low - knot) / slope + landing, (high - knot) / slope + landing))
-    best = min(max(landing, ends[0]), ends[1])
-    return min(max(best, land_low), land_high)
-
-
-def _choice(gains: SteppingGains, landing: float, touchdown: float, t: float, knot: float, slope: float,
-            best: float, low: float, high: float) -> StepChoice:  # fmt: skip
-    knot_there = knot + slope * (best - landing)
-    miss = max(low - knot_there, knot_there - high, 0.0)
-    cost = (best - landing) ** 2 + gains.timing_weight * (t - touchdown) ** 2 + 1e3 * miss
-    return StepChoice(cost, best, t, miss > 0.0)
+    held = min(max(deviation, -gains.ankle_share * cop_room[0]), gains.ankle_share * cop_room[1])
+    if abs(deviation - held) <= gains.dcm_deadband:
+        return None
+    tau_nominal = math.exp(omega * (nominal_touchdown - time))
+    error = held + (deviation - held) * tau_nominal
+    lever = xi - stance
+    lam = error / (1.0 + gains.offset_weight + lever * lever * gains.timing_weight)
+    tau = tau_nominal - lever * gains.timing_weight * lam
+    low, high = (math.exp(omega * (t - time)) for t in touchdown_range)
+    clipped = not low <= tau <= high
+    remaining = math.log(min(max(tau, low), high)) / omega
+    remaining = max(round(remaining / tick), 1) * tick
+    tau = math.exp(omega * remaining)
+    wanted = nominal_landing + (error + lever * (tau - tau_nominal)) / (1.0 + gains.offset_weight)
+    landing = min(max(wanted, landing_range[0]), landing_range[1])
+    return StepRequest(landing, time + remaining, clipped or landing != wanted)
 
 
 INFO_KEYS = ("step_adjusted", "step_clipped", "step_rejected", "landing_shift", "touchdown_shift")
@@ -199,16 +169,14 @@ class Stepper:
 
     Args:
         gains: the stepper's gains.
-        omega: the DCM's natural frequency [1/s] (the planner model's, as the stabilizer's).
-        body_share: the planner model's B [-].
+        model: the planner's model (its omega, as the stabilizer's, and its CoM shares B and alpha).
         control_dt: the control period [s].
         heel, toe: the sole's extent behind and ahead of the ankle [m].
     """
 
-    def __init__(self, gains: SteppingGains, omega: float, body_share: float, control_dt: float, heel: float,
-                 toe: float) -> None:  # fmt: skip
-        self.gains, self.omega, self.body_share, self.control_dt = gains, omega, body_share, control_dt
-        self.heel, self.toe = heel, toe
+    def __init__(self, gains: SteppingGains, model: CoMModel, control_dt: float, heel: float, toe: float) -> None:
+        self.gains, self.control_dt, self.heel, self.toe = gains, control_dt, heel, toe
+        self.omega, self.body_share, self.feet_share = model.time_constant, model.b, model.alpha
         self.reset()
 
     def reset(self) -> None:
@@ -236,26 +204,39 @@ class Stepper:
         if row[nom.DOUBLE_SUPPORT] != 0.0 or time > plan.touchdown_time - MIN_REMAINING_SWING or time < plan.origin:
             return False
         omega = self.omega
-        error = com + com_velocity / omega - (row[nom.COM_X] + row[nom.COM_XD] / omega)
-        if abs(error) <= self.gains.dcm_deadband:
+        xi = com + com_velocity / omega
+        xi_ref = row[nom.COM_X] + row[nom.COM_XD] / omega
+        if plan.previous is not None:  # the row is the adjusted plan's: the original's reference differs by as much
+            xi_ref -= self._model_dcm(generator.sample(time)) - self._model_dcm(generator.unadjusted_sample(time))
+        stance = plan.footprints[1]
+        zmp = row[nom.ZMP] - stance
+        room = (max(self.heel + zmp, 0.0), max(self.toe - zmp, 0.0))
+        landing_range, touchdown_range = generator.step_limits(time)
+        request = capture_point_step(self.gains, time, stance, self._nominal_landing, self._nominal_touchdown, xi,
+                                     xi - xi_ref, room, omega, landing_range, touchdown_range,
+                                     self.control_dt)  # fmt: skip
+        if request is None or (abs(request.landing - plan.footprints[2]) < LANDING_RESOLUTION
+                               and abs(request.touchdown_time - plan.touchdown_time) < 0.5 * self.control_dt):
+            return False  # fmt: skip
+        try:
+            result = generator.adjust_step(time, request.landing, request.touchdown_time, clip=True)
+        except UnreachableError:
+            self.rejected = True
             return False
-        velocity_change = max(-3.0, min(3.0, self.gains.replan_fraction * omega * error / self.body_share))
-        for choice in step_choices(generator, self.gains, time, velocity_change, self.heel, self.toe,
-                                   self.control_dt)[:MAX_TRIES]:  # fmt: skip
-            try:
-                result = generator.adjust_step(time, choice.landing, choice.touchdown_time, clip=True,
-                                               velocity_change=velocity_change)  # fmt: skip
-            except UnreachableError:
-                continue
-            self.clipped = result.clipped or choice.outside
-            self.adjusted = result.changed
-            self.adjustments += result.changed
-            plan = generator.plan(k)
-            self.landing_shift = plan.footprints[2] - self._nominal_landing
-            self.touchdown_shift = plan.touchdown_time - self._nominal_touchdown
-            return result.changed
-        self.rejected = True
-        return False
+        self.clipped = result.clipped or request.clipped
+        self.adjusted = result.changed
+        self.adjustments += result.changed
+        plan = generator.plan(k)
+        self.landing_shift = plan.footprints[2] - self._nominal_landing
+        self.touchdown_shift = plan.touchdown_time - self._nominal_touchdown
+        return result.changed
+
+    def _model_dcm(self, sample: GaitSample) -> float:
+        """The planner model's CoM DCM ``B x + alpha (x_R + x_L)`` (and rates) of a one-time sample [m]."""
+        b, alpha = self.body_share, self.feet_share
+        com = b * sample.body_x[0] + alpha * sample.ankle_x[0].sum()
+        rate = b * sample.body_xd[0] + alpha * sample.ankle_xd[0].sum()
+        return float(com + rate / self.omega)
 
     def info(self) -> dict[str, float | bool]:
         """This control step's :data:`INFO_KEYS`."""

@@ -24,6 +24,7 @@ lands. Pure numpy, like the rest of ``pattern``.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -71,4 +72,51 @@ def capture_limit(cop_range: float, step_reach: float, step_time: float, omega: 
 def push_limit(mass: float, omega: float, capturable_offset: float, dcm_offset: float) -> float:
     """The largest push [N s] after which the DCM is still within ``capturable_offset`` [m] of the stance ankle,
     when it already sat ``dcm_offset`` [m] from it in the push's direction: ``m omega (d - xi_offset)``, >= 0."""
-    return max(0.0, mass * omega * (capturable_offset - dcm_offset))
+    return float(max(0.0, mass * omega * (capturable_offset - dcm_offset)))
+
+
+@dataclass(frozen=True)
+class PushBound:
+    """The largest push [N s] that ``steps`` steps can absorb in the LIPM, for one robot, walk state and direction.
+
+    Attributes:
+        impulse: the bound [N s] (``push_limit``).
+        steps: the number of steps allowed (None: any number, ``capture_limit``).
+        cop_range: the centre of pressure's reach past the ankle in the push's direction [m].
+        step_reach: how far the next ankle can land from the stance ankle in the push's direction [m].
+        first_step_time, step_time: the time to the first touchdown and between later ones [s].
+        dcm_offset: the walk's own DCM offset from the stance ankle in the push's direction at the push [m].
+        capturable_offset: the largest DCM offset the steps capture [m].
+    """
+
+    impulse: float
+    steps: int | None
+    cop_range: float
+    step_reach: float
+    first_step_time: float
+    step_time: float
+    dcm_offset: float
+    capturable_offset: float
+
+
+def push_bound(mass: float, omega: float, cop_range: float, step_reach: float, first_step_time: float,
+               step_time: float, dcm_offset: float, steps: int | None = None) -> PushBound:  # fmt: skip
+    """The N-step bound of a push (see the module docstring) with a first step after ``first_step_time``.
+
+    With ``steps=None`` the bound of any number of steps: the first step after ``first_step_time``, then
+    ``d_inf`` of the later ones, ``d = cop_range + (d_inf + step_reach - cop_range) exp(-omega first_step_time)``.
+
+    Args:
+        mass: the robot's mass [kg].
+        omega, cop_range, step_reach, step_time, first_step_time: as :func:`capture_offsets`.
+        dcm_offset: the DCM's offset from the stance ankle in the push's direction when the push lands [m].
+        steps: the number of steps, >= 0, or None.
+    """
+    if steps is None:
+        later = capture_limit(cop_range, step_reach, step_time, omega)
+        require_range("first_step_time", first_step_time, 0.0, 10.0)
+        offset = cop_range + (later + step_reach - cop_range) * math.exp(-omega * first_step_time)
+    else:
+        offset = float(capture_offsets(cop_range, step_reach, step_time, omega, steps, first_step_time)[-1])
+    return PushBound(push_limit(mass, omega, offset, dcm_offset), steps, cop_range, step_reach, first_step_time,
+                     step_time, dcm_offset, offset)  # fmt: skip

@@ -448,7 +448,7 @@ class WalkingPatternGenerator:
         return k
 
     def adjust_step(self, time: float, landing: float | None = None, touchdown_time: float | None = None,
-                    clip: bool = False, velocity_change: float = 0.0) -> StepAdjustment:  # fmt: skip
+                    clip: bool = False) -> StepAdjustment:  # fmt: skip
         """Change the running step's landing point and touchdown time in mid-swing, and re-plan from ``time``.
 
         The swing ankle is re-planned from its planned position, velocity and acceleration at ``time`` as a quintic
@@ -467,9 +467,6 @@ class WalkingPatternGenerator:
             landing: the swing ankle's touchdown x [m]; None keeps the current one.
             touchdown_time: the touchdown time [s]; None keeps the current one.
             clip: clip ``landing`` and ``touchdown_time`` to :meth:`step_limits` instead of raising.
-            velocity_change: added to the plan's body velocity at ``time`` before the re-solve [m/s], in [-3, 3]:
-                to re-plan from a measured state (a push that moved the DCM), keeping the planned position. 0
-                keeps the plan continuous in velocity.
 
         Returns:
             What was done; a request equal to the current plan changes nothing (the plan stays bitwise as it was).
@@ -480,7 +477,6 @@ class WalkingPatternGenerator:
             UnreachableError: the re-planned horizon, or the plan through the next step, puts an ankle out of the
                 leg's reach; the plan is unchanged.
         """
-        require_range("velocity_change", velocity_change, -3.0, 3.0)
         k = self._adjustable_step(time)
         plan = self.plan(k)
         (land_low, land_high), (early, late) = self.step_limits(time)
@@ -497,9 +493,9 @@ class WalkingPatternGenerator:
                 clipped = True
         landing, touchdown = min(max(landing, land_low), land_high), min(max(touchdown, early), late)
         touchdown = time + round(touchdown - time, 9)  # whole nanoseconds: the horizon's gains are cached by duration
-        if landing == plan.footprints[2] and touchdown == plan.touchdown_time and velocity_change == 0.0:
+        if landing == plan.footprints[2] and touchdown == plan.touchdown_time:
             return StepAdjustment(k, float(time), landing, touchdown, clipped, changed=False)
-        revised = self._revised_plan(k, plan, float(time), landing, touchdown, float(velocity_change))
+        revised = self._revised_plan(k, plan, float(time), landing, touchdown)
         kept = (list(self._commands), list(self._footprints), list(self._plans), list(self._plan_starts))
         self._commands[k] = revised.command
         del self._footprints[k + 2 :], self._plans[k + 1 :], self._plan_starts[k + 1 :]
@@ -524,30 +520,12 @@ class WalkingPatternGenerator:
             raise UnreachableError(f"the adjusted plan puts an ankle {far:.3f} m from the hip by the end of step "
                                    f"{k + 1}; the leg reaches {reach:.3f} m")  # fmt: skip
 
-    def revised_support_zmp(self, time: float, landing: float, touchdown_time: float, velocity_change: float = 0.0,
-                            corrected: bool = False) -> float:  # fmt: skip
-        """The planned ZMP [m] at the middle of the remaining single support of the plan that :meth:`adjust_step`
-        would make with these arguments (already within :meth:`step_limits`), before the plan correction (or after
-        it, with ``corrected`` and a corrector); nothing changes.
-
-        The first single support's planned ZMP runs in two straight pieces from the current planned ZMP to the stance
-        ankle, so this knot is its extreme: the plan asks for a centre of pressure inside the foot iff it is.
-        """
-        k = self._adjustable_step(time)
-        r = self._revision(k, self.plan(k), float(time), float(landing), float(touchdown_time), float(velocity_change))
-        forcing = r.forcing
-        if corrected and self.corrector is not None:
-            profiles = self._node_swing(r.gains, r.swing, r.feet[0], self.robot.ankle_height)
-            forcing = np.asarray(self.corrector(r.gains, r.inputs, forcing=forcing, swing=profiles).forcing)
-        return float(r.gains.zmp[1, 0] @ r.inputs + r.gains.zmp_forcing[1, 0] @ forcing)
-
-    def _revision(self, k: int, plan: StepPlan, time: float, landing: float, touchdown: float,
-                  velocity_change: float) -> _Revision:  # fmt: skip
+    def _revision(self, k: int, plan: StepPlan, time: float, landing: float, touchdown: float) -> _Revision:
         """The re-planned horizon's parts, before any correction (see :meth:`adjust_step`)."""
         now = self._sample_plan(k, plan, np.array([time]))
         swing_foot = 1 - plan.stance
         # max(): the limits' sums can round a hair below a command's ranges.
-        command = StepCommand(max(landing - plan.footprints[1], 0.0), max(touchdown - plan.start_time, 0.2),
+        command = StepCommand(min(max(landing - plan.footprints[1], 0.0), MAX_STEP_LENGTH), max(touchdown - plan.start_time, 0.2),
                               plan.command.double_support)  # fmt: skip
         remaining = touchdown - time
         nxt, after = self.command(k + 1), self.command(k + 2)
@@ -556,7 +534,7 @@ class WalkingPatternGenerator:
                          landing + nxt.length + after.length])  # fmt: skip
         gains = horizon_gains(self.model, (remaining, nxt.single_support, after.single_support),
                               (command.double_support, nxt.double_support, after.double_support))  # fmt: skip
-        s = np.concatenate([[now.body_x[0], now.body_xd[0] + velocity_change, now.zmp[0]], feet])
+        s = np.concatenate([[now.body_x[0], now.body_xd[0], now.zmp[0]], feet])
         x_start = (now.ankle_x[0, swing_foot], now.ankle_xd[0, swing_foot], now.ankle_xdd[0, swing_foot])
         swing = np.zeros((2, WARP_DEGREE + 1))
         swing[0, :N_COEF] = boundary_quintic(x_start, (landing, 0.0, 0.0), remaining)
@@ -570,10 +548,9 @@ class WalkingPatternGenerator:
         forcing[N_COEF : 2 * N_COEF] = shift_matrix(remaining / 2, 1.0) @ first
         return _Revision(command, gains, s, forcing, swing, feet)
 
-    def _revised_plan(self, k: int, plan: StepPlan, time: float, landing: float, touchdown: float,
-                      velocity_change: float) -> StepPlan:  # fmt: skip
+    def _revised_plan(self, k: int, plan: StepPlan, time: float, landing: float, touchdown: float) -> StepPlan:
         """Step ``k``'s plan from ``time`` on, landing at ``landing`` at ``touchdown`` (see :meth:`adjust_step`)."""
-        command, gains, s, forcing, swing, feet = self._revision(k, plan, time, landing, touchdown, velocity_change)
+        command, gains, s, forcing, swing, feet = self._revision(k, plan, time, landing, touchdown)
         h0, stance = self.robot.ankle_height, plan.footprints[1]
         history: tuple[float, ...] = ()
         profiles = self._node_swing(gains, swing, feet[0], h0)
@@ -644,6 +621,18 @@ class WalkingPatternGenerator:
         if k < 0:
             return _standing_sample(t, self._footprint(0), self.robot.hip_height, self.robot.ankle_height)
         return self._sample_plan(k, self.plan(k), t)
+
+    def unadjusted_sample(self, times: np.ndarray | float) -> GaitSample:
+        """The running step's gait at ``times`` [s] (1-D, within one step) as planned at its start, before any
+        :meth:`adjust_step`."""
+        t = np.array(times, dtype=float, ndmin=1)
+        k = self.step_at(float(t[0]))
+        if k < 0:
+            return self.sample_step(k, t)
+        plan = self.plan(k)
+        while plan.previous is not None:
+            plan = plan.previous
+        return self._sample_plan(k, plan, t)
 
     def _sample_plan(self, k: int, plan: StepPlan, t: np.ndarray) -> GaitSample:
         """:meth:`sample_step` on one plan of step ``k``: an adjusted plan holds from its origin, the plan it

@@ -57,3 +57,23 @@ def test_push_limit_and_bad_input():
         capture_offsets(COP, REACH, 0.0, OMEGA, 2)
     with pytest.raises(ValueError, match="omega"):
         capture_offsets(COP, REACH, STEP_TIME, -1.0, 2)
+
+
+def test_push_bound_against_a_hand_computed_case():
+    """82 kg, omega 4.35 1/s, toe 0.16 m, reach 1.0 m, first touchdown after 0.3 s, 0.1 m of the walk's own offset.
+
+    d_1 = 0.16 + 1.0 e^-1.305 = 0.16 + 0.27117 = 0.43117 m, so J_1 = 82 * 4.35 * (0.43117 - 0.1) = 118.13 N s.
+    """
+    from residual_gait.pattern.capturability import push_bound
+
+    one = push_bound(82.0, 4.35, 0.16, 1.0, 0.3, 0.3, 0.1, steps=1)
+    assert one.capturable_offset == pytest.approx(0.16 + math.exp(-1.305), rel=1e-12)
+    assert one.impulse == pytest.approx(82.0 * 4.35 * (0.16 + 0.271173 - 0.1), rel=1e-5)
+    assert one.impulse == pytest.approx(118.13, abs=0.01)
+    # Any number of steps: the first after 0.3 s, then d_inf; the same as a long finite recursion.
+    many = push_bound(82.0, 4.35, 0.16, 1.0, 0.3, 0.3, 0.1)
+    assert many.impulse == pytest.approx(push_bound(82.0, 4.35, 0.16, 1.0, 0.3, 0.3, 0.1, steps=60).impulse)
+    assert many.impulse > one.impulse
+    # No step: only the foot; a walk already past the edge absorbs nothing.
+    assert push_bound(82.0, 4.35, 0.16, 1.0, 0.3, 0.3, 0.1, steps=0).impulse == pytest.approx(82 * 4.35 * 0.06)
+    assert push_bound(82.0, 4.35, 0.16, 1.0, 0.3, 0.3, 0.2, steps=0).impulse == 0.0

@@ -80,6 +80,13 @@ def build_parser() -> argparse.ArgumentParser:
     ts.add_argument("--json", dest="json_path", help="write every evaluated point as JSON to this file")
     ts.add_argument("--write", action="store_true", help="write the chosen gains to envs/assets/stabilizer_kajita.yaml")
 
+    tp = sub.add_parser("tune-stepping", help="sweep the capture-point stepper's gains on pushed random walks")
+    tp.add_argument("--plan-corrections", nargs="+", metavar="NAME", help="nominals to tune (default: none multibody)")
+    tp.add_argument("--rounds", type=int, default=2, help="coordinate-descent rounds (default: 2)")
+    tp.add_argument("--workers", type=int, default=2, help="parallel processes (default: 2)")
+    tp.add_argument("--json", dest="json_path", help="write every evaluated point as JSON to this file")
+    tp.add_argument("--write", action="store_true", help="write the chosen gains to envs/assets/stepping.yaml")
+
     en = sub.add_parser("envelope", help="speed grid and push recovery of the baseline, comparators and policies")
     en.add_argument("--policy", nargs="+", default=["none"], metavar="[NAME=]RUN",
                     help="run directories, optionally named; the zero-residual baseline is always swept")  # fmt: skip
@@ -183,6 +190,10 @@ def _run(args: argparse.Namespace) -> int:
         from residual_gait.training.tune_stabilizer import main as tune_stabilizer
 
         return tune_stabilizer(args.plan_corrections, args.rounds, args.workers, args.json_path, args.write)
+    if args.command == "tune-stepping":
+        from residual_gait.training.tune_stepping import main as tune_stepping
+
+        return tune_stepping(args.plan_corrections, args.rounds, args.workers, args.json_path, args.write)
     if args.command == "envelope":
         from residual_gait.training.envelope import main as envelope
 

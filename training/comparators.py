@@ -2,7 +2,8 @@
 
 Evaluation (``resgait evaluate --comparators``), the envelope, the stabilizer's tuning, the CLI help, the docs tables
 and the tests all take their rows from :data:`COMPARATORS`. Each is a zero-residual row on the proposed model's
-nominal, with the committed stabilizer gains of that nominal (``envs/assets/stabilizer_kajita.yaml``).
+nominal, with the committed stabilizer gains of that nominal (``envs/assets/stabilizer_kajita.yaml``); ``stepping``
+adds the capture-point stepper to corrected+stabilized, with its committed gains (``envs/assets/stepping.yaml``).
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ COMPARATORS: dict[str, dict[str, Any]] = {
     "corrected": {"plan_correction": "multibody"},
     "stabilized": {"stabilizer": "kajita"},
     "corrected+stabilized": {"plan_correction": "multibody", "stabilizer": "kajita"},
+    "stepping": {"plan_correction": "multibody", "stabilizer": "kajita", "stepping": "capture_point"},
 }
 """Comparator name -> its env keywords over the baseline's."""
 BEST_NOMINAL = "corrected+stabilized"

@@ -22,6 +22,12 @@ Summary figures per controller:
   smallest fails;
 * ``push_half_survived_ns``: the same at a 50 % survival rate (:data:`HALF_SURVIVAL`), which still separates
   controllers when one already falls in more than 10 % of the unpushed walks.
+
+The limit: ``capture_bound_ns`` (:func:`capture_bounds`), per direction and push phase, the largest push the
+linear inverted pendulum can absorb with one step and with any number of steps (Koolen et al., IJRR 2012;
+``residual_gait.pattern.capturability``), from this robot's foot (centre of pressure up to the toe, or the heel),
+its legs' reach, the shortest steps the planner makes and the walk's own DCM at the push; ``bound`` pools the phases
+as the survival figures do, by their weakest. Each controller's push figure is also given as a fraction of it.
 """
 
 from __future__ import annotations
@@ -37,8 +43,11 @@ from typing import Any
 from tqdm import tqdm
 
 from residual_gait.envs.push import DEFAULT_DURATION, MAX_IMPULSE
+from residual_gait.pattern.capturability import push_bound
 from residual_gait.pattern.errors import require_range
-from residual_gait.pattern.params import StepCommand
+from residual_gait.pattern.generator import MIN_REMAINING_SWING, WalkingPatternGenerator
+from residual_gait.pattern.models import make_model
+from residual_gait.pattern.params import MAX_STEP_LENGTH, RobotParams, StepCommand
 from residual_gait.training.evaluate import build_policies, policy_name
 from residual_gait.training.metrics import summarize
 from residual_gait.training.output import write_json
@@ -65,7 +74,7 @@ class Grid:
 
     step_lengths: tuple[float, ...] = (0.3, 0.4, 0.5, 0.55, 0.6, 0.65)
     single_supports: tuple[float, ...] = (0.9, 0.7, 0.6, 0.5, 0.4, 0.35, 0.3)
-    impulses: tuple[float, ...] = (0.0, 10.0, 20.0, 30.0, 40.0, 50.0, 60.0, 70.0, 80.0)
+    impulses: tuple[float, ...] = (0.0, 10.0, 20.0, 30.0, 40.0, 50.0, 60.0, 70.0, 80.0, 90.0, 100.0, 110.0, 120.0)
     episodes: int = 10
 
     def __post_init__(self) -> None:
@@ -230,6 +239,46 @@ def controllers_for(policy_args: list[str], comparators: bool) -> list[Controlle
     return out
 
 
+def capture_bounds(robot: RobotParams | None = None, model: str = "proposed") -> dict[str, Any]:
+    """The capturability bound of the push walk [N s], per direction and push phase (see the module docstring).
+
+    Assumptions, all stated in the result: the LIPM with the planner model's omega; the walk's own DCM from the
+    model's CoM on the plain plan at the push onset; the centre of pressure up to the toe (forward) or the heel
+    (backward) of the stance foot (in double support: of the front foot forward, of the rear foot backward); steps up
+    to the legs' reach either way (twice ``max_hip_ankle_offset``, at most a step command's longest: the robot's
+    reach, although this planner never steps behind the stance ankle); steps every ``swing`` [s] (the fastest
+    single support of the speed grid, a swing the servos are seen to follow) plus T_ds, the first one when the
+    swing in the air lands (at most ``swing`` away, at least
+    :data:`~residual_gait.pattern.generator.MIN_REMAINING_SWING`) or, in double support, a swing after it.
+    """
+    robot = robot or RobotParams()
+    reduced = make_model(model, robot)
+    omega = reduced.time_constant
+    generator = WalkingPatternGenerator(robot, reduced, [PUSH_WALK] * PUSH_WALK_STEPS)
+    reach = min(2 * robot.max_hip_ankle_offset, MAX_STEP_LENGTH)
+    swing = min(Grid().single_supports)
+    later = swing + PUSH_WALK.double_support
+    bounds: dict[str, Any] = {d: {} for d in DIRECTIONS}
+    for phase, fraction in PUSH_PHASES.items():
+        s = generator.sample(push_onset(phase))
+        com = reduced.b * s.body_x[0] + reduced.alpha * s.ankle_x[0].sum()
+        com_rate = reduced.b * s.body_xd[0] + reduced.alpha * s.ankle_xd[0].sum()
+        xi = com + com_rate / omega
+        single = fraction < 1.0
+        remaining = (1.0 - fraction) * PUSH_WALK.single_support
+        first = max(MIN_REMAINING_SWING, min(remaining, swing)) if single else PUSH_WALK.double_support + swing
+        for direction, sign in DIRECTIONS.items():
+            cop = robot.ankle_to_toe if sign > 0 else robot.ankle_to_heel
+            stance = s.rear[0] if single or sign < 0 else s.front[0]
+            offset = sign * (xi - stance)
+            one, many = (push_bound(robot.total_mass, omega, cop, reach, first, later, offset, steps)
+                         for steps in (1, None))  # fmt: skip
+            bounds[direction][phase] = {"one_step": one.impulse, "any_steps": many.impulse,
+                                        **{k: float(v) for k, v in asdict(many).items() if k not in ("impulse", "steps")}}
+    pooled = {d: float(min(b[p]["any_steps"] for p in PUSH_PHASES)) for d, b in bounds.items()}
+    return {"omega": omega, "mass": robot.total_mass, "swing": swing, "per_phase": bounds, "bound": pooled}
+
+
 def envelope(
     controllers: list[Controller], grid: Grid, workers: int = 2, domain_randomization: bool = True,
     progress: bool = True, realism: str | None = None,
@@ -248,7 +297,9 @@ def envelope(
     grids: dict[str, dict[str, list]] = {c.name: {"speed": [], "push": []} for c in controllers}
     for name, kind, cell in run_tasks(_run, tasks, workers, "envelope", progress):
         grids[name][kind].append(cell)
+    bounds = capture_bounds()
     return {
+        "capture_bound_ns": bounds,
         "settings": {
             **asdict(grid),
             "double_support": DOUBLE_SUPPORT,
@@ -268,6 +319,7 @@ def envelope(
                 "speed_no_falls_below": speed_no_falls_below(g["speed"]),
                 "push_survived_ns": {d: push_survived_ns(g["push"], d) for d in DIRECTIONS},
                 "push_half_survived_ns": {d: push_survived_ns(g["push"], d, HALF_SURVIVAL) for d in DIRECTIONS},
+                "push_fraction_of_bound": {d: push_survived_ns(g["push"], d) / bounds["bound"][d] for d in DIRECTIONS},
                 "speed_grid": g["speed"],
                 "push_grid": g["push"],
             }
@@ -278,13 +330,19 @@ def envelope(
 
 def format_summary(result: dict[str, Any]) -> str:
     """One line per controller: the fastest walk without falls and the pushes survived."""
+    bound = result["capture_bound_ns"]["bound"]
     lines = [f"{'controller':<22} {'fastest, no falls':>18} {'no falls below':>15} {'push fwd [N s]':>15} "
              f"{'push bwd [N s]':>15}"]  # fmt: skip
     for name, c in result["controllers"].items():
         top, safe = (f"{v:.2f} m/s" if v is not None else "none" for v in (c["max_speed_no_falls"],
                                                                             c["speed_no_falls_below"]))  # fmt: skip
         pushes = c["push_survived_ns"]
-        lines.append(f"{name:<22} {top:>18} {safe:>15} {pushes['forward']:>15g} {pushes['backward']:>15g}")
+        fwd, bwd = (f"{pushes[d]:g} ({pushes[d] / bound[d]:.2f})" for d in ("forward", "backward"))
+        lines.append(f"{name:<22} {top:>18} {safe:>15} {fwd:>15} {bwd:>15}")
+    lines.append(f"{'limit (capturability)':<22} {'':>18} {'':>15} {bound['forward']:>15.0f} "
+                 f"{bound['backward']:>15.0f}")  # fmt: skip
+    lines.append("(push figures: survived at 90 %, phases pooled; in brackets the fraction of the limit: the LIPM's "
+                 "bound with any number of steps, weakest phase)")
     return "\n".join(lines)
 
 

@@ -14,18 +14,18 @@ JSON holds every evaluated point; the last round's sweeps are the README table.
 
 from __future__ import annotations
 
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import asdict
+from functools import partial
 from typing import Any
 
 import numpy as np
 import yaml
-from tqdm import tqdm
 
 from residual_gait.envs.stabilizer import GAINS_FILE, StabilizerGains, committed_gains, gains_document
 from residual_gait.pattern.plan_correction import CORRECTIONS
 from residual_gait.training.comparators import stabilized_comparator
 from residual_gait.training.output import write_json
+from residual_gait.training.tuning import coordinate_descent
 
 TUNING_SEEDS = range(1000, 1020)
 """Episode seeds of the tuning walks (the evaluation uses 0-19)."""
@@ -113,26 +113,14 @@ def _key(result: dict[str, float]) -> tuple[float, float]:
 
 def tune(plan_correction: str, start: StabilizerGains, rounds: int, workers: int) -> dict[str, Any]:
     """Coordinate descent for one nominal. Returns the chosen gains, the points tried and the last round's sweeps."""
-    best = asdict(start)
-    tried: list[dict[str, Any]] = []
-    sweeps: dict[str, list[dict[str, Any]]] = {}
-    pool = ProcessPoolExecutor(workers) if workers > 1 else None
-    mapper = pool.map if pool is not None else map
-    try:
-        for round_index in range(rounds):
-            for name, values in tqdm(GRID.items(), desc=f"{plan_correction} round {round_index + 1}", unit="gain"):
-                candidates = [{**best, name: value} for value in values]
-                n = len(values)
-                results = list(mapper(score, [plan_correction] * n, candidates, [TUNING_SEEDS] * n))
-                rows = [{"value": v, **r} for v, r in zip(values, results)]
-                tried += [{"round": round_index + 1, "gain": name, **row} for row in rows]
-                sweeps[name] = rows
-                best[name] = min(rows, key=_key)["value"]
-    finally:
-        if pool is not None:
-            pool.shutdown()
-    chosen = StabilizerGains(**best)
-    return {"gains": asdict(chosen), "result": score(plan_correction, asdict(chosen)), "sweeps": sweeps, "tried": tried}
+    search = coordinate_descent(partial(_score_tuning_walks, plan_correction), asdict(start), GRID, rounds, workers,
+                                _key, plan_correction)  # fmt: skip
+    chosen = StabilizerGains(**search["gains"])
+    return {**search, "gains": asdict(chosen), "result": score(plan_correction, asdict(chosen))}
+
+
+def _score_tuning_walks(plan_correction: str, gains: dict[str, float]) -> dict[str, float]:
+    return score(plan_correction, gains, TUNING_SEEDS)
 
 
 def format_sweeps(results: dict[str, Any]) -> str:

@@ -1,0 +1,110 @@
+"""``resgait tune-stepping``: the gain sweep behind ``envs/assets/stepping.yaml``.
+
+The capture-point stepper (``residual_gait.envs.stepping``) is tuned as the stabilizer was, and as the policies are
+trained: on random walks, never on the envelope's push walk or the evaluation's walks, on the stabilizer's tuning
+seeds (:data:`TUNING_SEEDS`, disjoint from the evaluation's 0-19 and the realism study's 2000+), with domain
+randomisation. Each point is scored on those walks twice: with random pushes (:data:`PUSHES`: uniform 30-120 N s,
+forward or backward, about one per 5 s of walking) and without. Best: fewest falls (pushed and unpushed pooled),
+then the lowest ZMP RMSE of the unpushed walks. Coordinate descent (``residual_gait.training.tuning``) from the
+committed gains over :data:`GRID`, two rounds by default, for each nominal; the stepper runs on top of the nominal
+with its committed stabilizer.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict
+from functools import partial
+from typing import Any
+
+import yaml
+
+from residual_gait.envs.stepping import GAINS_FILE, SteppingGains, committed_gains, gains_document
+from residual_gait.pattern.plan_correction import CORRECTIONS
+from residual_gait.training.output import write_json
+from residual_gait.training.tune_stabilizer import TUNING_SEEDS
+from residual_gait.training.tuning import coordinate_descent
+
+PUSHES = {"push_impulse": (30.0, 120.0), "push_probability": 0.002}
+"""The random pushes of the pushed tuning walks (``residual_gait.envs.push``: per control step with no push acting)."""
+GRID: dict[str, tuple[float, ...]] = {
+    "dcm_deadband": (0.0, 0.01, 0.02, 0.04, 0.08),
+    "offset_weight": (0.0, 0.25, 0.5, 1.0, 2.0),
+    "timing_weight": (0.0, 1.0, 5.0, 20.0, 100.0),
+    "ankle_share": (0.0, 0.25, 0.5, 0.75, 1.0),
+}
+"""Values tried per gain (units as in :class:`residual_gait.envs.stepping.SteppingGains`)."""
+
+
+def score(plan_correction: str, gains: dict[str, float], seeds: range = TUNING_SEEDS) -> dict[str, float]:
+    """Zero-residual random walks of the stepping nominal, pushed and unpushed: fall rates and ZMP RMSE [cm]."""
+    from residual_gait.training.metrics import summarize
+    from residual_gait.training.policy import Policy
+    from residual_gait.training.rollout import make_eval_env, run_episode
+
+    kwargs = {"model": "proposed", "plan_correction": plan_correction, "stabilizer": "kajita",
+              "stepping": "capture_point", "stepping_gains": gains, "domain_randomization": True}  # fmt: skip
+    policy = Policy("stepping", kwargs)
+    results: dict[str, float] = {}
+    for label, overrides in (("pushed", PUSHES), ("unpushed", {})):
+        env = make_eval_env(policy, "random", overrides=overrides)
+        try:
+            summary = summarize([run_episode(env, policy, seed) for seed in seeds])
+        finally:
+            env.close()
+        results[f"fall_rate_{label}"] = float(summary["fall_rate"])
+        results[f"zmp_rmse_cm_{label}"] = float(summary["zmp_rmse_cm"])
+    return results
+
+
+def _key(result: dict[str, float]) -> tuple[float, float]:
+    return result["fall_rate_pushed"] + result["fall_rate_unpushed"], result["zmp_rmse_cm_unpushed"]
+
+
+def tune(plan_correction: str, start: SteppingGains, rounds: int, workers: int) -> dict[str, Any]:
+    """Coordinate descent for one nominal: the chosen gains, their result, the last round's sweeps, every point."""
+    search = coordinate_descent(partial(score, plan_correction), asdict(start), GRID, rounds, workers, _key,
+                                plan_correction)  # fmt: skip
+    chosen = SteppingGains(**search["gains"])
+    return {**search, "gains": asdict(chosen), "result": score(plan_correction, asdict(chosen))}
+
+
+def format_sweeps(results: dict[str, Any]) -> str:
+    """The last round's sweep of each gain, per nominal: pushed / unpushed fall rate and unpushed RMSE per value."""
+    lines = []
+    for correction, entry in results["nominals"].items():
+        lines.append(f"plan_correction={correction}: chosen {entry['gains']}")
+        lines.append(f"  result on the tuning walks: {entry['result']}")
+        for name, rows in entry["sweeps"].items():
+            cells = ", ".join(f"{r['value']:g}: {r['fall_rate_pushed']:.0%} / {r['fall_rate_unpushed']:.0%} / "
+                              f"{r['zmp_rmse_cm_unpushed']:.2f} cm" for r in rows)  # fmt: skip
+            lines.append(f"  {name:<16} {cells}")
+    return "\n".join(lines)
+
+
+def main(corrections: list[str] | None, rounds: int, workers: int, json_path: str | None, write: bool) -> int:
+    """The CLI: sweep, print, and optionally write the JSON and the gains file."""
+    corrections = corrections or list(CORRECTIONS)
+    for correction in corrections:
+        if correction not in CORRECTIONS:
+            raise ValueError(f"plan_corrections: {correction!r} is unknown; valid values are {', '.join(CORRECTIONS)}")
+    if rounds < 1:
+        raise ValueError(f"rounds={rounds}; valid range is integers >= 1")
+    results: dict[str, Any] = {"seeds": [TUNING_SEEDS.start, TUNING_SEEDS.stop - 1], "pushes": PUSHES, "grid": GRID,
+                               "nominals": {}}  # fmt: skip
+    for correction in corrections:
+        results["nominals"][correction] = tune(correction, committed_gains(correction), rounds, workers)
+    print(format_sweeps(results))
+    if json_path:
+        write_json(results, json_path)
+    if write:
+        document = yaml.safe_load(GAINS_FILE.read_text())
+        for correction, entry in results["nominals"].items():
+            document[correction] = gains_document(SteppingGains(**entry["gains"]))
+        GAINS_FILE.write_text(_HEADER + yaml.safe_dump(document, sort_keys=False))
+        print(f"wrote {GAINS_FILE}")
+    return 0
+
+
+_HEADER = """# Gains of the capture-point stepper (envs/stepping.py, stepping="capture_point") per nominal plan.
+# Tuned on random walks with random pushes by `resgait tune-stepping --write` (docs/stepping.md).
+"""

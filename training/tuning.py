@@ -1,0 +1,50 @@
+"""Coordinate descent over a grid of gains: the search behind ``resgait tune-stabilizer`` and ``tune-stepping``.
+
+Each round sweeps one gain at a time over its grid, the others held, and keeps the best value by ``key`` (smaller
+is better). Every evaluated point is kept; the last round's sweep of each gain is what the docs tables show.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from concurrent.futures import ProcessPoolExecutor
+from typing import Any
+
+from tqdm import tqdm
+
+
+def coordinate_descent(score: Callable[[dict[str, float]], dict[str, float]], start: dict[str, float],
+                       grid: dict[str, tuple[float, ...]], rounds: int, workers: int,
+                       key: Callable[[dict[str, float]], tuple[float, ...]], desc: str) -> dict[str, Any]:  # fmt: skip
+    """Sweep ``grid`` from ``start`` for ``rounds`` rounds, ``workers`` processes scoring the candidates of a sweep.
+
+    Args:
+        score: gains -> results (a picklable module-level function when ``workers`` > 1).
+        start: the first point (every gain of ``grid`` and any others ``score`` needs).
+        grid: values tried per gain.
+        rounds: rounds of sweeps, >= 1.
+        workers: processes.
+        key: results -> sort key, smaller is better.
+        desc: the progress bar's label.
+
+    Returns:
+        ``{"gains": the best point, "sweeps": {gain: [{"value", **results}, ...]} of the last round, "tried": every
+        point with its round and gain}``.
+    """
+    best = dict(start)
+    tried: list[dict[str, Any]] = []
+    sweeps: dict[str, list[dict[str, Any]]] = {}
+    pool = ProcessPoolExecutor(workers) if workers > 1 else None
+    mapper = pool.map if pool is not None else map
+    try:
+        for round_index in range(rounds):
+            for name, values in tqdm(grid.items(), desc=f"{desc} round {round_index + 1}", unit="gain"):
+                results = list(mapper(score, [{**best, name: value} for value in values]))
+                rows = [{"value": v, **r} for v, r in zip(values, results)]
+                tried += [{"round": round_index + 1, "gain": name, **row} for row in rows]
+                sweeps[name] = rows
+                best[name] = min(rows, key=key)["value"]
+    finally:
+        if pool is not None:
+            pool.shutdown()
+    return {"gains": best, "sweeps": sweeps, "tried": tried}
