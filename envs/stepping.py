@@ -27,9 +27,15 @@ stance ankle); a clip is reported. A forward push steps longer and sooner, a bac
 Every tick recomputes the request from the measured DCM against the step's original plan (the generator keeps it:
 ``unadjusted_sample``), so the law does not accumulate over ticks. A request within 1 cm and half a tick of the
 current plan, or one whose excess ``|dxi - dp|`` is within ``dcm_deadband``, changes nothing; otherwise the plan is
-re-solved through :meth:`residual_gait.pattern.generator.WalkingPatternGenerator.adjust_step` (continuous in position
-and velocity; a multibody plan correction is solved again). A change the legs cannot reach is refused by the planner
-and the plan stays (``info["step_rejected"]``).
+re-solved through :meth:`residual_gait.pattern.generator.WalkingPatternGenerator.adjust_step` (a multibody plan
+correction is solved again), from the plan's body position, and from its velocity plus ``replan_fraction`` of the
+velocity change ``omega (xi - xi_plan) / B`` that would put the plan's DCM on the measured one (B the planner model's
+share of the body in its CoM). Measured on the envelope's push walk with domain randomisation (60, 80 and 100 N s
+forward, 50 and 70 N s backward, three phases, four seeds: 60 trials), re-planning from the plan's own velocity
+(``replan_fraction`` 0, continuous in position and velocity) survives 28 of them, a share of 0.5 of the measured
+DCM 10 and all of it 6 (corrected+stabilized without the stepper: 16): a plan that takes the push in asks the
+stabilizer for a centre of pressure past the toe to slow the body for the farther foothold. A change the legs cannot
+reach is refused by the planner and the plan stays (``info["step_rejected"]``).
 
 The gains and their ranges: :class:`SteppingGains`; the tuned values are in ``envs/assets/stepping.yaml``
 (``resgait tune-stepping``).
@@ -67,18 +73,22 @@ class SteppingGains:
         offset_weight: w_b, how freely the DCM offset at touchdown moves against the landing point [-], in [0, 100].
         timing_weight: w_tau, how freely tau = exp(omega T) moves against the landing point [1/m^2], in [0, 1000];
             0: landing point only.
+        replan_fraction: the share of the DCM's deviation from the current plan that a re-plan takes into the
+            body's velocity [-], in [0, 1] (1: the re-planned DCM is the measured one).
     """
 
     ankle_share: float = 0.5
     dcm_deadband: float = 0.01
     offset_weight: float = 0.5
     timing_weight: float = 5.0
+    replan_fraction: float = 0.0
 
     def __post_init__(self) -> None:
         require_range("ankle_share", self.ankle_share, 0.0, 1.0)
         require_range("dcm_deadband", self.dcm_deadband, 0.0, 0.5)
         require_range("offset_weight", self.offset_weight, 0.0, 100.0)
         require_range("timing_weight", self.timing_weight, 0.0, 1000.0)
+        require_range("replan_fraction", self.replan_fraction, 0.0, 1.0)
 
     @classmethod
     def from_mapping(cls, values: dict[str, float] | None, base: SteppingGains) -> SteppingGains:
@@ -96,7 +106,8 @@ class SteppingGains:
         return cls(**current)
 
 
-UNITS = {"ankle_share": "-", "dcm_deadband": "m", "offset_weight": "-", "timing_weight": "1/m^2"}
+UNITS = {"ankle_share": "-", "dcm_deadband": "m", "offset_weight": "-", "timing_weight": "1/m^2",
+         "replan_fraction": "-"}  # fmt: skip
 LANDING_RESOLUTION = 0.01
 """A request within this [m] of the current landing point (and half a tick of its touchdown) changes nothing."""
 
@@ -205,7 +216,8 @@ class Stepper:
             return False
         omega = self.omega
         xi = com + com_velocity / omega
-        xi_ref = row[nom.COM_X] + row[nom.COM_XD] / omega
+        xi_row = row[nom.COM_X] + row[nom.COM_XD] / omega  # the current plan's reference DCM
+        xi_ref = xi_row  # the step's original plan's
         if plan.previous is not None:  # the row is the adjusted plan's: the original's reference differs by as much
             xi_ref -= self._model_dcm(generator.sample(time)) - self._model_dcm(generator.unadjusted_sample(time))
         stance = plan.footprints[1]
@@ -218,8 +230,10 @@ class Stepper:
         if request is None or (abs(request.landing - plan.footprints[2]) < LANDING_RESOLUTION
                                and abs(request.touchdown_time - plan.touchdown_time) < 0.5 * self.control_dt):
             return False  # fmt: skip
+        velocity_change = self.gains.replan_fraction * omega * (xi - xi_row) / self.body_share
         try:
-            result = generator.adjust_step(time, request.landing, request.touchdown_time, clip=True)
+            result = generator.adjust_step(time, request.landing, request.touchdown_time, clip=True,
+                                           velocity_change=max(-3.0, min(3.0, velocity_change)))  # fmt: skip
         except UnreachableError:
             self.rejected = True
             return False

@@ -448,7 +448,7 @@ class WalkingPatternGenerator:
         return k
 
     def adjust_step(self, time: float, landing: float | None = None, touchdown_time: float | None = None,
-                    clip: bool = False) -> StepAdjustment:  # fmt: skip
+                    clip: bool = False, velocity_change: float = 0.0) -> StepAdjustment:  # fmt: skip
         """Change the running step's landing point and touchdown time in mid-swing, and re-plan from ``time``.
 
         The swing ankle is re-planned from its planned position, velocity and acceleration at ``time`` as a quintic
@@ -467,6 +467,9 @@ class WalkingPatternGenerator:
             landing: the swing ankle's touchdown x [m]; None keeps the current one.
             touchdown_time: the touchdown time [s]; None keeps the current one.
             clip: clip ``landing`` and ``touchdown_time`` to :meth:`step_limits` instead of raising.
+            velocity_change: added to the plan's body velocity at ``time`` before the re-solve [m/s], in [-3, 3]: to
+                re-plan from a measured state (a push that moved the DCM), keeping the planned position. 0 keeps
+                the plan continuous in velocity too.
 
         Returns:
             What was done; a request equal to the current plan changes nothing (the plan stays bitwise as it was).
@@ -477,6 +480,7 @@ class WalkingPatternGenerator:
             UnreachableError: the re-planned horizon, or the plan through the next step, puts an ankle out of the
                 leg's reach; the plan is unchanged.
         """
+        require_range("velocity_change", velocity_change, -3.0, 3.0)
         k = self._adjustable_step(time)
         plan = self.plan(k)
         (land_low, land_high), (early, late) = self.step_limits(time)
@@ -493,9 +497,9 @@ class WalkingPatternGenerator:
                 clipped = True
         landing, touchdown = min(max(landing, land_low), land_high), min(max(touchdown, early), late)
         touchdown = time + round(touchdown - time, 9)  # whole nanoseconds: the horizon's gains are cached by duration
-        if landing == plan.footprints[2] and touchdown == plan.touchdown_time:
+        if landing == plan.footprints[2] and touchdown == plan.touchdown_time and velocity_change == 0.0:
             return StepAdjustment(k, float(time), landing, touchdown, clipped, changed=False)
-        revised = self._revised_plan(k, plan, float(time), landing, touchdown)
+        revised = self._revised_plan(k, plan, float(time), landing, touchdown, float(velocity_change))
         kept = (list(self._commands), list(self._footprints), list(self._plans), list(self._plan_starts))
         self._commands[k] = revised.command
         del self._footprints[k + 2 :], self._plans[k + 1 :], self._plan_starts[k + 1 :]
@@ -520,7 +524,8 @@ class WalkingPatternGenerator:
             raise UnreachableError(f"the adjusted plan puts an ankle {far:.3f} m from the hip by the end of step "
                                    f"{k + 1}; the leg reaches {reach:.3f} m")  # fmt: skip
 
-    def _revision(self, k: int, plan: StepPlan, time: float, landing: float, touchdown: float) -> _Revision:
+    def _revision(self, k: int, plan: StepPlan, time: float, landing: float, touchdown: float,
+                  velocity_change: float) -> _Revision:  # fmt: skip
         """The re-planned horizon's parts, before any correction (see :meth:`adjust_step`)."""
         now = self._sample_plan(k, plan, np.array([time]))
         swing_foot = 1 - plan.stance
@@ -534,7 +539,7 @@ class WalkingPatternGenerator:
                          landing + nxt.length + after.length])  # fmt: skip
         gains = horizon_gains(self.model, (remaining, nxt.single_support, after.single_support),
                               (command.double_support, nxt.double_support, after.double_support))  # fmt: skip
-        s = np.concatenate([[now.body_x[0], now.body_xd[0], now.zmp[0]], feet])
+        s = np.concatenate([[now.body_x[0], now.body_xd[0] + velocity_change, now.zmp[0]], feet])
         x_start = (now.ankle_x[0, swing_foot], now.ankle_xd[0, swing_foot], now.ankle_xdd[0, swing_foot])
         swing = np.zeros((2, WARP_DEGREE + 1))
         swing[0, :N_COEF] = boundary_quintic(x_start, (landing, 0.0, 0.0), remaining)
@@ -548,9 +553,10 @@ class WalkingPatternGenerator:
         forcing[N_COEF : 2 * N_COEF] = shift_matrix(remaining / 2, 1.0) @ first
         return _Revision(command, gains, s, forcing, swing, feet)
 
-    def _revised_plan(self, k: int, plan: StepPlan, time: float, landing: float, touchdown: float) -> StepPlan:
+    def _revised_plan(self, k: int, plan: StepPlan, time: float, landing: float, touchdown: float,
+                      velocity_change: float) -> StepPlan:  # fmt: skip
         """Step ``k``'s plan from ``time`` on, landing at ``landing`` at ``touchdown`` (see :meth:`adjust_step`)."""
-        command, gains, s, forcing, swing, feet = self._revision(k, plan, time, landing, touchdown)
+        command, gains, s, forcing, swing, feet = self._revision(k, plan, time, landing, touchdown, velocity_change)
         h0, stance = self.robot.ankle_height, plan.footprints[1]
         history: tuple[float, ...] = ()
         profiles = self._node_swing(gains, swing, feet[0], h0)

@@ -6,6 +6,7 @@ from residual_gait.training.bench import (
     bench_batch,
     bench_env,
     bench_replan,
+    bench_step_adjust,
     bench_training,
     bench_traj_eval,
     format_table,
@@ -34,6 +35,10 @@ def test_env_bench_smoke():
     assert result["env_efficiency_realism"] > 0
     traj = bench_traj_eval(raw_mj_step)
     assert traj["traj_eval_isolated_us"] > 0
+    adjust = bench_step_adjust(raw_mj_step)
+    assert adjust["step_adjust_corrected_us"] > adjust["step_adjust_us"] > 0
+    assert adjust["step_adjust_per_mj_step"] == pytest.approx(adjust["step_adjust_us"] / result["mj_step_us"],
+                                                              rel=0.5)  # fmt: skip
     assert "env_efficiency" in format_table({**result, **replan, **traj})
 
 
@@ -53,6 +58,7 @@ def test_full_bench_quick_mode():
     """resgait bench --quick: every key of the issue, PPO on both envs."""
     result = run_bench(quick=True)
     for key in ("mj_step_us", "env_step_us", "env_efficiency", "replan_us", "replan_per_mj_step", "traj_eval_us",
+                "step_adjust_corrected_per_mj_step",
                 "ppo_fps", "vec_scaling", "walker2d_env_efficiency", "kernel_compile_s"):  # fmt: skip
         assert key in result
 

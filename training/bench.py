@@ -33,6 +33,7 @@ TARGETS = {
     "env_efficiency": (">=", 0.85),
     "replan_per_mj_step": ("<=", 5.0),
     "replan_corrected_per_mj_step": ("<=", 10.0),
+    "step_adjust_corrected_per_mj_step": ("<=", 10.0),
     "traj_eval_per_mj_step": ("<=", 0.5),
     "ppo_fps_ratio": (">=", 1.0),
     "train_fps_ratio": (">=", 0.5),
@@ -292,6 +293,40 @@ def bench_replan(raw_mj_step: Callable[[], float]) -> dict[str, float]:
         "replan_corrected_us": corrected,
         "replan_corrected_per_mj_step": corrected_per_mj_step,
     }
+
+
+def _step_adjust_us(robot: RobotParams, plan_correction: str | PlanCorrector = "none", number: int = 40) -> float:
+    """One mid-swing step adjustment (``adjust_step``: 10 cm longer, 50 ms sooner), the generator's construction and
+    its plans up to the adjusted step taken out; the horizon's gains already cached, as the env's tick-rounded
+    touchdowns keep them."""
+    commands = [StepCommand(0.4, 0.6, 0.1)] * 8
+
+    def build() -> WalkingPatternGenerator:
+        gen = WalkingPatternGenerator(robot, "proposed", commands, plan_correction=plan_correction)
+        gen.plan(3)
+        return gen
+
+    def adjust(gen: WalkingPatternGenerator) -> None:
+        time = gen.step_start(2) + 0.2
+        plan = gen.plan(2)
+        gen.adjust_step(time, plan.footprints[2] + 0.1, plan.touchdown_time - 0.05)
+
+    adjust(build())  # the gains of the adjusted horizon, once
+    both = _median_us(lambda: adjust(build()), repeats=5, number=number)
+    return both - _median_us(build, repeats=5, number=number)
+
+
+def bench_step_adjust(raw_mj_step: Callable[[], float]) -> dict[str, float]:
+    """A mid-swing step adjustment, on the plain plan and on the corrected one as the env runs it (compiled
+    correction), in raw ``mj_step`` s. It includes the re-planned horizon, its correction, the reach checks and the
+    replan of the next step that the adjustment checks (which the walk would otherwise make at that step's start)."""
+    robot = RobotParams()
+    plain, plain_ratio = _paired_with_physics(lambda: _step_adjust_us(robot), raw_mj_step)
+    corrector = compiled_corrector(robot, GaitParams())
+    _step_adjust_us(robot, corrector, number=2)  # compile the kernel
+    corrected, corrected_ratio = _paired_with_physics(lambda: _step_adjust_us(robot, corrector), raw_mj_step)
+    return {"step_adjust_us": plain, "step_adjust_per_mj_step": plain_ratio, "step_adjust_corrected_us": corrected,
+            "step_adjust_corrected_per_mj_step": corrected_ratio}  # fmt: skip
 
 
 def bench_traj_eval(raw_mj_step: Callable[[], float]) -> dict[str, float]:
@@ -629,6 +664,7 @@ def run_bench(quick: bool = False) -> dict[str, Any]:
         return raw_mj_step_us(env.model, env.data, states, env.frame_skip)
 
     results.update(bench_replan(raw_mj_step))
+    results.update(bench_step_adjust(raw_mj_step))
     results.update(bench_traj_eval(raw_mj_step))
     results.update(bench_ppo(timesteps=2048 if quick else 8192, pairs=1 if quick else 3))
     results.update(bench_training_batch(timesteps=4096 if quick else 16384, pairs=1 if quick else 3))

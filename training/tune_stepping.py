@@ -1,10 +1,10 @@
 """``resgait tune-stepping``: the gain sweep behind ``envs/assets/stepping.yaml``.
 
 The capture-point stepper (``residual_gait.envs.stepping``) is tuned as the stabilizer was, and as the policies are
-trained: on random walks, never on the envelope's push walk or the evaluation's walks, on the stabilizer's tuning
-seeds (:data:`TUNING_SEEDS`, disjoint from the evaluation's 0-19 and the realism study's 2000+), with domain
-randomisation. Each point is scored on those walks twice: with random pushes (:data:`PUSHES`: uniform 30-120 N s,
-forward or backward, about one per 5 s of walking) and without. Best: fewest falls (pushed and unpushed pooled),
+trained: on random walks, never on the envelope's push walk or the evaluation's walks, on seeds of their own
+(:data:`TUNING_SEEDS`, disjoint from the evaluation's 0-19 and the realism study's 2000+), with domain
+randomisation. Each point is scored on those walks twice: with random pushes (:data:`PUSHES`: uniform 40-100 N s,
+forward or backward, about one per walk) and without. Best: fewest falls (pushed and unpushed pooled),
 then the lowest ZMP RMSE of the unpushed walks. Coordinate descent (``residual_gait.training.tuning``) from the
 committed gains over :data:`GRID`, two rounds by default, for each nominal; the stepper runs on top of the nominal
 with its committed stabilizer.
@@ -21,16 +21,21 @@ import yaml
 from residual_gait.envs.stepping import GAINS_FILE, SteppingGains, committed_gains, gains_document
 from residual_gait.pattern.plan_correction import CORRECTIONS
 from residual_gait.training.output import write_json
-from residual_gait.training.tune_stabilizer import TUNING_SEEDS
 from residual_gait.training.tuning import coordinate_descent
 
-PUSHES = {"push_impulse": (30.0, 120.0), "push_probability": 0.002}
-"""The random pushes of the pushed tuning walks (``residual_gait.envs.push``: per control step with no push acting)."""
+TUNING_SEEDS = range(1000, 1060)
+"""Episode seeds of the tuning walks: the stabilizer's tuning walks and more (the evaluation uses 0-19, the realism
+study 2000+)."""
+PUSHES = {"push_impulse": (40.0, 100.0), "push_probability": 0.00125}
+"""The random pushes of the pushed tuning walks (``residual_gait.envs.push``: a push starts with this probability
+at each control step with no push acting, about one per 8 s walk; uniform 40-100 N s, forward or backward): the
+range where the ankle alone stops coping."""
 GRID: dict[str, tuple[float, ...]] = {
     "dcm_deadband": (0.0, 0.01, 0.02, 0.04, 0.08),
     "offset_weight": (0.0, 0.25, 0.5, 1.0, 2.0),
     "timing_weight": (0.0, 1.0, 5.0, 20.0, 100.0),
     "ankle_share": (0.0, 0.25, 0.5, 0.75, 1.0),
+    "replan_fraction": (0.0, 0.25, 0.5, 1.0),
 }
 """Values tried per gain (units as in :class:`residual_gait.envs.stepping.SteppingGains`)."""
 

@@ -5,8 +5,10 @@ none:
   dcm_deadband: {value: 0.01, unit: m}
   offset_weight: {value: 0.5, unit: "-"}
   timing_weight: {value: 5.0, unit: 1/m^2}
+  replan_fraction: {value: 0.0, unit: "-"}
 multibody:
   ankle_share: {value: 0.5, unit: "-"}
   dcm_deadband: {value: 0.01, unit: m}
   offset_weight: {value: 0.5, unit: "-"}
   timing_weight: {value: 5.0, unit: 1/m^2}
+  replan_fraction: {value: 0.0, unit: "-"}

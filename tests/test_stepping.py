@@ -1,0 +1,146 @@
+"""envs.stepping: the capture-point stepper's law, and its place in the env and the vector env."""
+
+import math
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+from residual_gait import envs
+from residual_gait.envs.residual_gait import ResidualGaitEnv
+from residual_gait.envs.stepping import (
+    GAINS_FILE,
+    INFO_KEYS,
+    SteppingGains,
+    capture_point_step,
+    committed_gains,
+)
+from residual_gait.pattern.plan_correction import CORRECTIONS
+from residual_gait.training.envelope import PUSH_WALK, PUSH_WALK_STEPS, push_onset
+
+OMEGA, TICK = 4.35, 0.01
+GAINS = SteppingGains(ankle_share=0.5, dcm_deadband=0.0, offset_weight=0.5, timing_weight=5.0)
+ROOM = (0.09, 0.16)  # heel and toe around a plan's ZMP at the stance ankle
+WIDE = ((0.0, 1.0), (0.0, 10.0))  # limits that never bind: landing and touchdown ranges
+
+
+def _request(deviation, gains=GAINS, limits=WIDE, time=0.2, touchdown=0.6, xi=0.1):
+    return capture_point_step(gains, time, 0.0, 0.4, touchdown, xi, deviation, ROOM, OMEGA, *limits, TICK)
+
+
+def test_no_step_while_the_ankle_captures_the_deviation():
+    for deviation in (-0.045, 0.0, 0.03, 0.08):  # within half the heel (0.045) and half the toe (0.08)
+        assert _request(deviation) is None
+
+
+def test_forward_push_steps_longer_and_sooner_backward_shorter_and_later():
+    forward, backward = _request(0.15), _request(-0.10)
+    assert forward.landing > 0.4 and forward.touchdown_time < 0.6
+    assert backward.landing < 0.4 and backward.touchdown_time > 0.6
+    assert not forward.clipped and not backward.clipped
+    for request in (forward, backward):  # touchdowns on the control ticks from now
+        assert (request.touchdown_time - 0.2) / TICK == pytest.approx(round((request.touchdown_time - 0.2) / TICK))
+
+
+def test_landing_only_law_matches_the_closed_form():
+    """With w_tau = 0 the touchdown stays and the landing moves by e / (1 + w_b), e = dp + (dxi - dp) tau."""
+    gains = SteppingGains(ankle_share=0.5, dcm_deadband=0.0, offset_weight=0.5, timing_weight=0.0)
+    deviation = 0.12
+    request = _request(deviation, gains)
+    held = 0.5 * ROOM[1]
+    error = held + (deviation - held) * math.exp(OMEGA * 0.4)
+    assert request.touchdown_time == pytest.approx(0.6, abs=1e-12)
+    assert request.landing == pytest.approx(0.4 + error / 1.5, rel=1e-12)
+
+
+def test_requests_beyond_the_limits_are_clipped_and_say_so():
+    request = _request(0.3, limits=((0.0, 0.6), (0.3, 0.7)))
+    assert request.clipped
+    assert request.landing == 0.6 and request.touchdown_time >= 0.3 - 1e-12
+
+
+@pytest.mark.parametrize("kwargs, name", [
+    ({"stepping": "dcm"}, "stepping"),
+    ({"stepping_gains": {"ankle_share": 0.5}}, "stepping_gains"),
+    ({"stepping": "capture_point", "stepping_gains": {"gain": 1.0}}, "stepping_gains"),
+    ({"stepping": "capture_point", "stepping_gains": {"ankle_share": 2.0}}, "ankle_share"),
+])  # fmt: skip
+def test_bad_stepping_keywords_name_themselves(kwargs, name):
+    with pytest.raises(ValueError, match=name):
+        ResidualGaitEnv(**kwargs)
+
+
+def test_committed_gains_load_for_every_nominal():
+    text = GAINS_FILE.read_text()
+    for correction in CORRECTIONS:
+        assert isinstance(committed_gains(correction), SteppingGains)
+        assert f"{correction}:" in text
+
+
+def _push_walk(stepping: str, impulse: float, phase: str, seed: int = 0, **kwargs) -> tuple[str, list[dict]]:
+    env = ResidualGaitEnv(plan_correction="multibody", stabilizer="kajita", stepping=stepping,
+                          scenario=[PUSH_WALK] * PUSH_WALK_STEPS, **kwargs)  # fmt: skip
+    env.reset(seed=seed, options={"pushes": [(push_onset(phase), impulse)]})
+    infos = []
+    while True:
+        _, _, terminated, truncated, info = env.step(np.zeros(6))
+        infos.append(info)
+        if terminated or truncated:
+            return info["termination_reason"], infos
+
+
+def test_unpushed_walk_is_bitwise_the_stabilized_nominal():
+    """The stepper never acts on an unpushed walk: every observation and reward is corrected+stabilized's."""
+    plain = ResidualGaitEnv(plan_correction="multibody", stabilizer="kajita", scenario="paper-40-0.6")
+    stepping = ResidualGaitEnv(plan_correction="multibody", stabilizer="kajita", stepping="capture_point",
+                               scenario="paper-40-0.6")  # fmt: skip
+    a, _ = plain.reset(seed=3)
+    b, info = stepping.reset(seed=3)
+    assert np.array_equal(a, b) and set(INFO_KEYS) <= set(info)
+    while True:
+        a, ra, ta, tra, _ = plain.step(np.zeros(6))
+        b, rb, tb, trb, info = stepping.step(np.zeros(6))
+        assert np.array_equal(a, b) and (ra, ta, tra) == (rb, tb, trb)
+        assert not info["step_adjusted"] and info["landing_shift"] == 0.0
+        if ta or tra:
+            break
+    assert stepping._stepper.adjustments == 0
+
+
+def test_stepper_survives_a_push_that_topples_the_stabilized_nominal():
+    """80 N s forward in mid single support: corrected+stabilized falls; with the stepper the pushed step lands
+    longer and sooner and the walk completes."""
+    reason, _ = _push_walk("none", 80.0, "mid-ss")
+    assert reason != "none"
+    reason, infos = _push_walk("capture_point", 80.0, "mid-ss")
+    assert reason == "none"
+    assert any(i["step_adjusted"] for i in infos)
+    assert max(i["landing_shift"] for i in infos) > 0.05
+    assert min(i["touchdown_shift"] for i in infos) < 0.0
+
+
+def test_vector_env_with_the_stepper_is_bitwise_the_single_env():
+    kwargs = {"stepping": "capture_point", "domain_randomization": True, "push_impulse": (40.0, 110.0),
+              "push_probability": 0.02}  # fmt: skip
+    n, steps = 2, 250
+    venv = gym.make_vec(envs.ENV_ID_V1, num_envs=n, vectorization_mode="vector_entry_point", **kwargs)
+    singles = [gym.make(envs.ENV_ID_V1, **kwargs) for _ in range(n)]
+    obs, _ = venv.reset(seed=5)
+    for i, single in enumerate(singles):
+        assert np.array_equal(obs[i], single.reset(seed=5 + i)[0])
+    adjusted = 0
+    rng = np.random.default_rng(0)
+    for k in range(steps):
+        actions = rng.uniform(-1, 1, (n, 6)).astype(np.float32)
+        obs, reward, terminated, truncated, info = venv.step(actions)
+        for i, single in enumerate(singles):
+            expected, expected_reward, term, trunc, expected_info = single.step(actions[i])
+            assert (reward[i], terminated[i], truncated[i]) == (expected_reward, term, trunc), (k, i)
+            for key in INFO_KEYS:
+                assert info[key][i] == expected_info[key], (k, i, key)
+            adjusted += bool(expected_info["step_adjusted"])
+            if term or trunc:
+                expected, _ = single.reset()
+            assert np.array_equal(obs[i], expected), (k, i)
+    assert adjusted > 0  # the pushes made the stepper act
+    venv.close()
