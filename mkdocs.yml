@@ -24,6 +24,7 @@ nav:
       - Model-based comparators: comparators.md
       - Shipped policies: policies.md
       - The walking envelope: envelope.md
+      - Stepping, and a capture-point stepper: stepping.md
       - Noise, latency and unknown ground: realism.md
   - Training: training.md
   - Sweeps: sweeps.md

@@ -8,6 +8,9 @@ distributions (:data:`WALKS`):
   scenarios), T_ds 0.1 s. Every such walk is within the legs' reach.
 * ``"random-envelope"``: step length in [0.1, 0.55] m, T_ss in [0.35, 0.9] s (0.1-1.22 m/s), T_ds 0.1 s, for the
   walking envelope. The env redraws a walk whose plan the legs cannot follow (``WalkDistribution.check_reach``).
+* ``"random-v2"``: the envelope's lengths and T_ss, and T_ds in [0.05, 0.3] s, for the stepping policy (issue 21).
+  A length, T_ss or T_ds inside ``residual_gait.pattern.scenarios.HELD_OUT_BANDS`` is drawn again, so the held-out
+  scenarios' values never appear in these walks.
 
 The change happens at a step drawn uniformly from 2 to N_STEPS - 3.
 """
@@ -19,6 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from residual_gait.pattern.params import StepCommand
+from residual_gait.pattern.scenarios import HELD_OUT_BANDS
 
 N_STEPS = 10
 DOUBLE_SUPPORT = 0.1
@@ -31,24 +35,28 @@ class WalkDistribution:
     Attributes:
         step_length: (low, high) [m].
         single_support: (low, high) T_ss [s].
-        double_support: T_ds [s].
+        double_support: T_ds [s], or its (low, high) range.
         check_reach: the env checks each drawn walk against the legs' reach and redraws it if needed.
+        held_out: draw again a value inside ``HELD_OUT_BANDS``.
     """
 
     step_length: tuple[float, float]
     single_support: tuple[float, float]
-    double_support: float = DOUBLE_SUPPORT
+    double_support: float | tuple[float, float] = DOUBLE_SUPPORT
     check_reach: bool = False
+    held_out: bool = False
 
     @property
     def max_speed(self) -> float:
         """Fastest commanded speed [m/s]."""
-        return self.step_length[1] / (self.single_support[0] + self.double_support)
+        shortest = self.double_support if isinstance(self.double_support, float) else self.double_support[0]
+        return self.step_length[1] / (self.single_support[0] + shortest)
 
 
 WALKS: dict[str, WalkDistribution] = {
     "random": WalkDistribution((0.1, 0.5), (0.6, 0.9)),
     "random-envelope": WalkDistribution((0.1, 0.55), (0.35, 0.9), check_reach=True),
+    "random-v2": WalkDistribution((0.1, 0.55), (0.35, 0.9), (0.05, 0.3), check_reach=True, held_out=True),
 }
 """Random-walk scenarios by name."""
 
@@ -57,9 +65,22 @@ MAX_REDRAWS = 20
 
 
 def _command(rng: np.random.Generator, walk: WalkDistribution) -> StepCommand:
-    """One command: its length, then its T_ss (the draw order the committed results were made with)."""
-    length = float(rng.uniform(*walk.step_length))
-    return StepCommand(length, float(rng.uniform(*walk.single_support)), walk.double_support)
+    """One command: its length, then its T_ss (the draw order the committed results were made with), then a ranged
+    T_ds."""
+    length = _draw(rng, walk.step_length, walk.held_out and HELD_OUT_BANDS["length"])
+    single = _draw(rng, walk.single_support, walk.held_out and HELD_OUT_BANDS["single_support"])
+    double = walk.double_support
+    if not isinstance(double, float):
+        double = _draw(rng, double, walk.held_out and HELD_OUT_BANDS["double_support"])
+    return StepCommand(length, single, double)
+
+
+def _draw(rng: np.random.Generator, bounds: tuple[float, float], band: tuple[float, float] | bool) -> float:
+    """Uniform in ``bounds``, drawn again while inside ``band`` (False: no band)."""
+    while True:
+        value = float(rng.uniform(*bounds))
+        if not band or not band[0] <= value <= band[1]:  # type: ignore[index]
+            return value
 
 
 def sample_walk(rng: np.random.Generator, walk: WalkDistribution = WALKS["random"]) -> list[StepCommand]:

@@ -25,9 +25,9 @@ from residual_gait.envs.realism import REALISM_PARAMETERS, delay_steps, resolve_
 from residual_gait.envs.rewards import REWARD_PARAMETERS, REWARD_TERMS, parameter_array, reward_parameters
 from residual_gait.envs.stabilizer import N_STATE as N_STABILIZER_STATE
 from residual_gait.envs.stabilizer import STABILIZERS, StabilizerGains, committed_gains, stabilizer_params
+from residual_gait.envs.step_kernels import FALL_REASONS, INFO_VALUES, OUT, OUT_DOUBLE_SUPPORT, OUT_STEP
 from residual_gait.envs.stepping import STEPPERS, Stepper, SteppingGains
 from residual_gait.envs.stepping import committed_gains as committed_stepping_gains
-from residual_gait.envs.step_kernels import FALL_REASONS, INFO_VALUES, OUT, OUT_DOUBLE_SUPPORT, OUT_STEP
 from residual_gait.pattern.errors import InvalidParameterError, require_range
 from residual_gait.pattern.generator import STARTS, WalkingPatternGenerator
 from residual_gait.pattern.joints import joint_targets
@@ -41,7 +41,11 @@ __all__ = [
     "ResidualGaitEnv",
 ]  # fmt: skip
 
-ACTION_MODES = ("joint", "task")
+ACTION_MODES = ("joint", "task", "task+step")
+STEP_OBSERVATIONS = 3
+"""Entries appended to the observation in ``action_mode="task+step"``: the running step's landing shift [m] and
+touchdown shift [s] against its plan at the step's start, and the time left to its touchdown [s] (0 in double
+support)."""
 TERMINATION_REASONS = (*FALL_REASONS, "non_finite_state", "mujoco_warning")
 STABILIZER_SCALARS = (("stabilizer_zmp_command", stab.ZMP_COMMAND), ("height_correction", stab.HEIGHT))
 STABILIZER_PAIRS = (("foot_cop", stab.COP), ("foot_cop_desired", stab.COP_DESIRED), ("foot_force", stab.FORCE),
@@ -102,8 +106,8 @@ class ResidualGaitEnv(gym.Env):
     baseline, through the same code path.
 
     ## Action Space
-    ``Box(-1, 1, (6,), float32)``. An action of another shape, or a
-    non-finite one, raises ``ValueError``. Two modes (``action_mode``):
+    ``Box(-1, 1, (6,), float32)`` (``(8,)`` in ``"task+step"`` mode). An action of another shape, or a
+    non-finite one, raises ``ValueError``. Three modes (``action_mode``):
 
     * ``"joint"``: residuals for right hip, knee, ankle, left hip, knee,
       ankle: ``residual = residual_scale * action`` [rad].
@@ -112,6 +116,13 @@ class ResidualGaitEnv(gym.Env):
       joints by the planner's IK with the feet kept flat:
       ``residual = IK(offset plan) - q_nom``. A leg whose offset target is
       out of reach keeps its nominal target (``info["ik_clamped"]``).
+    * ``"task+step"``: the six task-space offsets, then a residual on the running step's landing point,
+      ``step_residual_scale * action[6]`` [m], and on its touchdown time, ``timing_residual_scale * action[7]`` [s],
+      on top of the capture-point stepper's request (``stepping="capture_point"``) or of the step's plan at its
+      start. In single support, while the step can still change, a request 1 cm or half a control tick away from the
+      current plan re-plans the step (``WalkingPatternGenerator.adjust_step``, clipped to its limits; the stepper's
+      ``info`` keys report it); a zero residual without the stepper is exactly ``"task"`` mode. The observation then
+      has :data:`STEP_OBSERVATIONS` more entries (55-57: landing shift [m], touchdown shift [s], time to touchdown [s]).
 
     With ``action_filter = f > 0`` the residual follows a first-order
     low-pass of the actions, ``applied = f * applied_prev + (1 - f) * action``,
@@ -208,15 +219,19 @@ class ResidualGaitEnv(gym.Env):
     | argument | default | meaning |
     |---|---|---|
     | model | "proposed" | CoM model of the planner: "one_mass", "three_mass", "proposed" |
-    | scenario | "random" | "random", "random-envelope" (``envs/random_walk.py``), a scenario name, or steps |
+    | scenario | "random" | "random", "random-envelope", "random-v2" (``envs/random_walk.py``), a scenario, or steps |
     | plan_correction | "none" | "none", or "multibody": each replan corrected by its multibody ZMP (see below) |
     | stabilizer | "none" | "none", or "kajita": the ZMP stabilizer of ``residual_gait.envs.stabilizer`` (see below) |
     | stabilizer_gains | None | overrides of the committed gains by name (``envs/stabilizer.py``, ``StabilizerGains``) |
+    | stepping | "none" | "none", or "capture_point": the stepper of ``residual_gait.envs.stepping`` (see below) |
+    | stepping_gains | None | overrides of the stepper's committed gains by name (``SteppingGains``) |
     | start | "walking" | "walking" or "rest" |
     | rest_duration | 0.5 | standing time before a rest start [s] |
-    | action_mode | "joint" | "joint" or "task" (see Action Space) |
+    | action_mode | "joint" | "joint", "task" or "task+step" (see Action Space) |
     | residual_scale | 0.1 | joint residual per unit action [rad], in (0, 0.5] |
     | task_residual_scale | 0.03 | task-space offset per unit action [m], in (0, 0.1] |
+    | step_residual_scale | 0.25 | ``task+step``: landing residual per unit action [m], in (0, 0.5] |
+    | timing_residual_scale | 0.2 | ``task+step``: touchdown residual per unit action [s], in (0, 0.3] |
     | action_filter | 0.0 | low-pass factor in [0, 0.95]: applied = f * applied_prev + (1 - f) * action |
     | frame_skip | 10 | physics steps (1 ms) per control step: 100 Hz control |
     | zmp_weight, zmp_sigma | 1.0, 0.05 | ZMP term weight and kernel width [m] |
@@ -269,11 +284,21 @@ class ResidualGaitEnv(gym.Env):
     ``foot_force_desired`` [N], ``ankle_correction`` [rad], and
     ``height_correction`` [m].
 
+    ``stepping="capture_point"`` changes the running step's landing point and touchdown time in mid-swing from
+    the measured whole-body DCM (``residual_gait.envs.stepping``), through the planner's
+    ``adjust_step`` (``residual_gait.pattern.generator``): the pushed step lands longer and sooner, or shorter and
+    later. Its gains default to the committed ones for the chosen ``plan_correction`` (``envs/assets/stepping.yaml``).
+    ``info`` then also has ``step_adjusted`` (the plan changed at this control step), ``step_clipped`` (the request
+    was clipped to the planner's limits), ``step_rejected`` (the planner refused it as out of the legs' reach),
+    and ``landing_shift`` [m] and ``touchdown_shift`` [s] of the running step against its plan at the step's
+    start. The observation, built before the stepper acts, shows a change from the next control step on.
+
     ## Version History
     * v0: initial release. Later additions keep v0's behaviour at their defaults: the ``plan_correction``,
       ``stabilizer`` and ``stabilizer_gains`` keywords, the model's whole-body CoM sensors (no change to the
       dynamics), the ``push_*`` keywords, steps up to 1 m where the legs reach them, the legs' colours, the
-      realism keywords (``info["zmp_sensed"]``), and contact sensors of 32 contacts per sole.
+      realism keywords (``info["zmp_sensed"]``), contact sensors of 32 contacts per sole, the ``stepping``
+      keywords and ``action_mode="task+step"``.
     * v1: the same class registered with the defaults of the shipped v1 residual (``residual_gait.envs.V1_DEFAULTS``):
       the multibody-corrected plan (``plan_correction="multibody"``) with the ZMP stabilizer (``stabilizer="kajita"``),
       task-space residuals of 3 cm with a 0.7 low-pass, and a 6 cm ZMP kernel with weight 2 (alive 1, smoothness
@@ -296,6 +321,8 @@ class ResidualGaitEnv(gym.Env):
         action_mode: str = "joint",
         residual_scale: float = 0.1,
         task_residual_scale: float = 0.03,
+        step_residual_scale: float = 0.25,
+        timing_residual_scale: float = 0.2,
         action_filter: float = 0.0,
         frame_skip: int = 10,
         reset_noise_scale: float = 5e-3,
@@ -339,9 +366,13 @@ class ResidualGaitEnv(gym.Env):
         if not isinstance(frame_skip, (int, np.integer)) or not 1 <= frame_skip <= 100:
             raise InvalidParameterError(f"frame_skip={frame_skip!r} is out of range; valid range is integers [1, 100]")
         if action_mode not in ACTION_MODES:
-            raise InvalidParameterError(f"action_mode={action_mode!r} is unknown; valid modes are joint, task")
+            raise InvalidParameterError(
+                f"action_mode={action_mode!r} is unknown; valid modes are {', '.join(ACTION_MODES)}"
+            )
         require_range("residual_scale", residual_scale, 0.0, 0.5, low_open=True)
         require_range("task_residual_scale", task_residual_scale, 0.0, 0.1, low_open=True)
+        require_range("step_residual_scale", step_residual_scale, 0.0, 0.5, low_open=True)
+        require_range("timing_residual_scale", timing_residual_scale, 0.0, 0.3, low_open=True)
         require_range("action_filter", action_filter, 0.0, 0.95)
         require_range("rest_duration", rest_duration, 0.0, 10.0)
         require_range("reset_noise_scale", reset_noise_scale, 0.0, 0.1)
@@ -377,6 +408,9 @@ class ResidualGaitEnv(gym.Env):
         self.action_mode = action_mode
         self.residual_scale = float(residual_scale)
         self.task_residual_scale = float(task_residual_scale)
+        self.step_residual_scale = float(step_residual_scale)
+        self.timing_residual_scale = float(timing_residual_scale)
+        self._steps_by_action = action_mode == "task+step"
         self.action_filter = float(action_filter)
         self.frame_skip = int(frame_skip)
         self.reset_noise_scale = float(reset_noise_scale)
@@ -414,7 +448,7 @@ class ResidualGaitEnv(gym.Env):
             gains_used, planner_model.time_constant, self.control_dt, self.robot.ankle_to_heel,
             self.robot.ankle_to_toe,
         )  # fmt: skip
-        self._stepper = None if stepping_used is None else Stepper(
+        self._stepper = None if stepping_used is None and not self._steps_by_action else Stepper(
             stepping_used, planner_model, self.control_dt, self.robot.ankle_to_heel, self.robot.ankle_to_toe)
         self._bind_data_views()
         # What the controllers read (residual_gait.envs.sensing) and the delay lines (residual_gait.envs.latency), per
@@ -432,15 +466,17 @@ class ResidualGaitEnv(gym.Env):
         # line, through the sensor model, with fresh normal draws.
         self._sense_copy = self._sense_delayed = self._sense_model = self._sense_draws = False
 
-        self.action_space = spaces.Box(-1.0, 1.0, shape=(6,), dtype=np.float32)
-        self.observation_space = spaces.Box(-np.inf, np.inf, shape=(OBS_SIZE,), dtype=np.float32)
+        self._action_size = 8 if self._steps_by_action else 6
+        obs_size = OBS_SIZE + (STEP_OBSERVATIONS if self._steps_by_action else 0)
+        self.action_space = spaces.Box(-1.0, 1.0, shape=(self._action_size,), dtype=np.float32)
+        self.observation_space = spaces.Box(-np.inf, np.inf, shape=(obs_size,), dtype=np.float32)
 
         # Buffers of the compiled step (envs.step_kernels): carried state, this step's results and observation.
         self._state = np.zeros(step_kernels.N_STATE)
         self._stabilizer_state = np.zeros(N_STABILIZER_STATE)
         self._joints = np.zeros(N_JOINT_VALUES)  # nominal q, qd and servo targets of the current tick
         self._out = np.zeros(step_kernels.N_OUT)
-        self._obs = np.zeros(OBS_SIZE, dtype=np.float32)
+        self._obs = np.zeros(obs_size, dtype=np.float32)
         self._values: list[float] = []  # self._out as floats, for info
         self._row = np.zeros(0)  # the nominal row of the current tick
         self._generator: WalkingPatternGenerator | None = None
@@ -563,7 +599,7 @@ class ResidualGaitEnv(gym.Env):
 
     def _kernel_params(self) -> np.ndarray:
         """The env's constants in the layout of ``residual_gait.envs.step_kernels``."""
-        task = self.action_mode == "task"
+        task = self.action_mode != "joint"
         values = {
             "action_filter": self.action_filter, "task_mode": float(task),
             "residual_scale": self.task_residual_scale if task else self.residual_scale,
@@ -708,26 +744,34 @@ class ResidualGaitEnv(gym.Env):
         if self._generator is None:
             raise RuntimeError("call reset() before step()")
         values = np.asarray(action, dtype=np.float64)
-        if values.shape != (6,):
-            raise InvalidParameterError(f"action has shape {values.shape}; valid shape is (6,) with values in [-1, 1]")
-        self._step_plan()
+        if values.shape != (self._action_size,):
+            raise InvalidParameterError(f"action has shape {values.shape}; valid shape is ({self._action_size},) with "
+                                        "values in [-1, 1]")  # fmt: skip
+        if not np.isfinite(values).all():
+            check_action_status(step_kernels.NON_FINITE_ACTION)  # before the step residual touches the plan
+        self._step_plan(values)
         act, ctrl = self._command_targets()
         status = step_kernels.command_servos(
-            values, self._row, self._joints, self._params, self._state, self._stabilizer_state, act, ctrl
+            values[:6], self._row, self._joints, self._params, self._state, self._stabilizer_state, act, ctrl
         )
         check_action_status(status)
         self._apply_push()
         return status
 
-    def _step_plan(self) -> None:
+    def _step_plan(self, action: np.ndarray) -> None:
         """The stepper's turn before this tick's servo command (``residual_gait.envs.stepping``): from the
-        controllers' last reading of the whole-body CoM it may change the running step, and the tick's nominal row
-        and joints are then the new plan's."""
+        controllers' last reading of the whole-body CoM (and, in ``task+step`` mode, the action's step residual) it
+        may change the running step, and the tick's nominal row and joints are then the new plan's."""
         if self._stepper is None:
             return
         assert self._generator is not None and self._nominal is not None
         sd, a = self._controller_sensordata, self._addresses
-        if self._stepper.update(self._generator, self._tick, self._row, sd[a[layout.COM_X]], sd[a[layout.COM_XD]]):
+        residual = (0.0, 0.0)
+        if self._steps_by_action:
+            landing, timing = (min(1.0, max(-1.0, float(v))) for v in action[6:8])
+            residual = (self.step_residual_scale * landing, self.timing_residual_scale * timing)
+        if self._stepper.update(self._generator, self._tick, self._row, sd[a[layout.COM_X]], sd[a[layout.COM_XD]],
+                                residual):  # fmt: skip
             self._nominal.invalidate(self._tick)
             self._row = self._nominal.row(self._tick)
             self._nominal.joints(self._row, self._joints)
@@ -831,8 +875,15 @@ class ResidualGaitEnv(gym.Env):
             self._stabilizer_state, self._obs, self._out,
         )  # fmt: skip
         self._check_measurement(status)
+        if self._steps_by_action:
+            self._step_observation()
         self._values = self._out.tolist()
         return self._values
+
+    def _step_observation(self) -> None:
+        """The ``task+step`` entries of the observation (:data:`STEP_OBSERVATIONS`) at the current row."""
+        assert self._generator is not None and self._stepper is not None
+        self._obs[OBS_SIZE:] = self._stepper.observation(self._generator, self._tick, self._row)
 
     def _upcoming(self) -> tuple[float, float, float]:
         """The next walking step's command at the current row: length [m], T_ss [s], T_ds [s] (the observation's)."""

@@ -51,7 +51,7 @@ the gains that work there differ from those on a corrected plan.
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass, fields
+from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numba
@@ -60,7 +60,8 @@ import yaml
 
 from residual_gait.envs import nominal as nom
 from residual_gait.envs.contact import FIELDS, MAX_CONTACTS, NORMAL, POS_X
-from residual_gait.pattern.errors import InvalidParameterError, require_range
+from residual_gait.envs.gains import override_gains
+from residual_gait.pattern.errors import require_range
 
 STABILIZERS = ("none", "kajita")
 """Accepted ``stabilizer`` names."""
@@ -111,13 +112,7 @@ class StabilizerGains:
         Raises:
             ValueError: an unknown gain name or a value out of range; the message names it.
         """
-        current = asdict(base)
-        unknown = sorted(set(values or {}) - set(current))
-        if unknown:
-            valid = ", ".join(f.name for f in fields(cls))
-            raise InvalidParameterError(f"stabilizer_gains: unknown gains {unknown}; valid gains are {valid}")
-        current.update({k: float(v) for k, v in (values or {}).items()})
-        return cls(**current)
+        return override_gains(cls, values, base, "stabilizer_gains")
 
 
 _RANGES = (

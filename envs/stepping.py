@@ -35,7 +35,8 @@ forward, 50 and 70 N s backward, three phases, four seeds: 60 trials), re-planni
 (``replan_fraction`` 0, continuous in position and velocity) survives 28 of them, a share of 0.5 of the measured
 DCM 10 and all of it 6 (corrected+stabilized without the stepper: 16): a plan that takes the push in asks the
 stabilizer for a centre of pressure past the toe to slow the body for the farther foothold. A change the legs cannot
-reach is refused by the planner and the plan stays (``info["step_rejected"]``).
+reach is refused by the planner (``info["step_rejected"]``) and tried again with half the change, three tries in
+all; then the plan stays.
 
 The gains and their ranges: :class:`SteppingGains`; the tuned values are in ``envs/assets/stepping.yaml``
 (``resgait tune-stepping``).
@@ -44,7 +45,7 @@ The gains and their ranges: :class:`SteppingGains`; the tuned values are in ``en
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass, fields
+from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import NamedTuple
 
@@ -52,8 +53,9 @@ import numpy as np
 import yaml
 
 from residual_gait.envs import nominal as nom
-from residual_gait.pattern.errors import InvalidParameterError, UnreachableError, require_range
-from residual_gait.pattern.generator import MIN_REMAINING_SWING, GaitSample, WalkingPatternGenerator
+from residual_gait.envs.gains import override_gains
+from residual_gait.pattern.errors import UnreachableError, require_range
+from residual_gait.pattern.generator import MIN_REMAINING_SWING, GaitSample, StepPlan, WalkingPatternGenerator
 from residual_gait.pattern.models import CoMModel
 
 STEPPERS = ("none", "capture_point")
@@ -97,17 +99,13 @@ class SteppingGains:
         Raises:
             ValueError: an unknown gain name or a value out of range; the message names it.
         """
-        current = asdict(base)
-        unknown = sorted(set(values or {}) - set(current))
-        if unknown:
-            valid = ", ".join(f.name for f in fields(cls))
-            raise InvalidParameterError(f"stepping_gains: unknown gains {unknown}; valid gains are {valid}")
-        current.update({k: float(v) for k, v in (values or {}).items()})
-        return cls(**current)
+        return override_gains(cls, values, base, "stepping_gains")
 
 
 UNITS = {"ankle_share": "-", "dcm_deadband": "m", "offset_weight": "-", "timing_weight": "1/m^2",
          "replan_fraction": "-"}  # fmt: skip
+MAX_TRIES = 3
+"""A request the legs cannot follow is tried again with half the change, at most this many tries in all."""
 LANDING_RESOLUTION = 0.01
 """A request within this [m] of the current landing point (and half a tick of its touchdown) changes nothing."""
 
@@ -170,8 +168,8 @@ def capture_point_step(gains: SteppingGains, time: float, stance: float, nominal
 
 INFO_KEYS = ("step_adjusted", "step_clipped", "step_rejected", "landing_shift", "touchdown_shift")
 """``info`` keys of a stepping env: this control step's plan changed, its request was clipped to the planner's
-limits, the planner refused it (out of the leg's reach: the plan stayed), and the running step's landing [m] and
-touchdown time [s] against the plan at the step's start."""
+limits, the planner refused a request as out of the legs' reach (a smaller one may then have been taken), and the
+running step's landing [m] and touchdown time [s] against the plan at the step's start."""
 
 
 class Stepper:
@@ -179,13 +177,14 @@ class Stepper:
     asks :func:`capture_point_step` and re-plans through the generator.
 
     Args:
-        gains: the stepper's gains.
+        gains: the stepper's gains; None: no law (only a residual moves the step, ``action_mode="task+step"``).
         model: the planner's model (its omega, as the stabilizer's, and its CoM shares B and alpha).
         control_dt: the control period [s].
         heel, toe: the sole's extent behind and ahead of the ankle [m].
     """
 
-    def __init__(self, gains: SteppingGains, model: CoMModel, control_dt: float, heel: float, toe: float) -> None:
+    def __init__(self, gains: SteppingGains | None, model: CoMModel, control_dt: float, heel: float,
+                 toe: float) -> None:  # fmt: skip
         self.gains, self.control_dt, self.heel, self.toe = gains, control_dt, heel, toe
         self.omega, self.body_share, self.feet_share = model.time_constant, model.b, model.alpha
         self.reset()
@@ -199,9 +198,10 @@ class Stepper:
         self.adjustments = 0
 
     def update(self, generator: WalkingPatternGenerator, tick: int, row: np.ndarray, com: float,
-               com_velocity: float) -> bool:  # fmt: skip
-        """One control tick at the nominal ``row``, with the measured whole-body CoM x [m] and velocity [m/s];
-        True if the plan changed from ``tick`` on."""
+               com_velocity: float, residual: tuple[float, float] = (0.0, 0.0)) -> bool:  # fmt: skip
+        """One control tick at the nominal ``row``, with the measured whole-body CoM x [m] and velocity [m/s], and a
+        residual (landing [m], touchdown [s]) on top of the law's request (or of the step's original plan, without a
+        law); True if the plan changed from ``tick`` on."""
         self.adjusted = self.clipped = self.rejected = False
         k = int(row[nom.STEP])
         if k < 0:
@@ -214,36 +214,68 @@ class Stepper:
         time = tick * self.control_dt
         if row[nom.DOUBLE_SUPPORT] != 0.0 or time > plan.touchdown_time - MIN_REMAINING_SWING or time < plan.origin:
             return False
-        omega = self.omega
-        xi = com + com_velocity / omega
-        xi_row = row[nom.COM_X] + row[nom.COM_XD] / omega  # the current plan's reference DCM
-        xi_ref = xi_row  # the step's original plan's
-        if plan.previous is not None:  # the row is the adjusted plan's: the original's reference differs by as much
-            xi_ref -= self._model_dcm(generator.sample(time)) - self._model_dcm(generator.unadjusted_sample(time))
-        stance = plan.footprints[1]
-        zmp = row[nom.ZMP] - stance
-        room = (max(self.heel + zmp, 0.0), max(self.toe - zmp, 0.0))
         landing_range, touchdown_range = generator.step_limits(time)
-        request = capture_point_step(self.gains, time, stance, self._nominal_landing, self._nominal_touchdown, xi,
-                                     xi - xi_ref, room, omega, landing_range, touchdown_range,
-                                     self.control_dt)  # fmt: skip
-        if request is None or (abs(request.landing - plan.footprints[2]) < LANDING_RESOLUTION
-                               and abs(request.touchdown_time - plan.touchdown_time) < 0.5 * self.control_dt):
-            return False  # fmt: skip
-        velocity_change = self.gains.replan_fraction * omega * (xi - xi_row) / self.body_share
-        try:
-            result = generator.adjust_step(time, request.landing, request.touchdown_time, clip=True,
-                                           velocity_change=max(-3.0, min(3.0, velocity_change)))  # fmt: skip
-        except UnreachableError:
-            self.rejected = True
+        request = self._law(generator, plan, time, row, com, com_velocity, landing_range, touchdown_range)
+        if request is None and residual == (0.0, 0.0):
             return False
-        self.clipped = result.clipped or request.clipped
+        landing, touchdown, clipped = request or (self._nominal_landing, self._nominal_touchdown, False)
+        landing, touchdown = landing + residual[0], touchdown + residual[1]
+        touchdown = time + max(round((touchdown - time) / self.control_dt), 1) * self.control_dt
+        if (abs(landing - plan.footprints[2]) < LANDING_RESOLUTION
+                and abs(touchdown - plan.touchdown_time) < 0.5 * self.control_dt):
+            return False  # fmt: skip
+        velocity_change = 0.0
+        if self.gains is not None and self.gains.replan_fraction:
+            xi_row = row[nom.COM_X] + row[nom.COM_XD] / self.omega
+            velocity_change = self.gains.replan_fraction * self.omega * (com + com_velocity / self.omega - xi_row)
+            velocity_change = max(-3.0, min(3.0, velocity_change / self.body_share))
+        for _ in range(MAX_TRIES):
+            try:
+                result = generator.adjust_step(time, landing, touchdown, clip=True, velocity_change=velocity_change)
+                break
+            except UnreachableError:  # the legs cannot follow: try half the change
+                self.rejected = True
+                landing = 0.5 * (landing + plan.footprints[2])
+                touchdown = time + max(round((0.5 * (touchdown + plan.touchdown_time) - time) / self.control_dt),
+                                       1) * self.control_dt  # fmt: skip
+        else:
+            return False
+        self.clipped = result.clipped or clipped
         self.adjusted = result.changed
         self.adjustments += result.changed
         plan = generator.plan(k)
         self.landing_shift = plan.footprints[2] - self._nominal_landing
         self.touchdown_shift = plan.touchdown_time - self._nominal_touchdown
         return result.changed
+
+    def _law(self, generator: WalkingPatternGenerator, plan: StepPlan, time: float, row: np.ndarray, com: float,
+             com_velocity: float, landing_range: tuple[float, float],
+             touchdown_range: tuple[float, float]) -> StepRequest | None:  # fmt: skip
+        """The capture-point law's request (None: the ankle copes, or there is no law)."""
+        if self.gains is None:
+            return None
+        omega = self.omega
+        xi = com + com_velocity / omega
+        xi_ref = row[nom.COM_X] + row[nom.COM_XD] / omega
+        if plan.previous is not None:  # the row is the adjusted plan's: the original's reference differs by as much
+            xi_ref -= self._model_dcm(generator.sample(time)) - self._model_dcm(generator.unadjusted_sample(time))
+        stance = plan.footprints[1]
+        zmp = row[nom.ZMP] - stance
+        room = (max(self.heel + zmp, 0.0), max(self.toe - zmp, 0.0))
+        return capture_point_step(self.gains, time, stance, self._nominal_landing, self._nominal_touchdown, xi,
+                                  xi - xi_ref, room, omega, landing_range, touchdown_range, self.control_dt)
+
+    def observation(self, generator: WalkingPatternGenerator, tick: int, row: np.ndarray) -> tuple[float, ...]:
+        """The running step's landing shift [m] and touchdown shift [s] against its plan at the step's start, and
+        the time left to its touchdown [s] (0 in double support or before the first step)."""
+        k = int(row[nom.STEP])
+        if k < 0:
+            return 0.0, 0.0, 0.0
+        plan = original = generator.plan(k)
+        while original.previous is not None:
+            original = original.previous
+        left = max(plan.touchdown_time - tick * self.control_dt, 0.0)
+        return plan.footprints[2] - original.footprints[2], plan.touchdown_time - original.touchdown_time, left
 
     def _model_dcm(self, sample: GaitSample) -> float:
         """The planner model's CoM DCM ``B x + alpha (x_R + x_L)`` (and rates) of a one-time sample [m]."""

@@ -124,7 +124,8 @@ class ResidualGaitVectorEnv(VectorEnv):
         self._upcoming = np.zeros((n, 3))
         self._statuses = np.zeros(n, dtype=np.int64)
         self._stabilized = first.stabilizer != "none"
-        self._stepping = first.stepping != "none"
+        self._stepping = first._stepper is not None
+        self._steps_by_action = first._steps_by_action
         self._senses = first.realism.sensing  # what the controllers read is a sensed copy, gathered here
         m = first.model
         self._sensed_arrays = (np.zeros((n, m.nq)), np.zeros((n, m.nv)), np.zeros((n, m.nsensordata)))
@@ -164,7 +165,7 @@ class ResidualGaitVectorEnv(VectorEnv):
             check_action_status(step_kernels.NON_FINITE_ACTION)
         bound, rows = self._bound, self._rows
         for i, env in enumerate(self.envs):
-            env._step_plan()
+            env._step_plan(actions[i])
             rows[i] = env._row
         self._command(actions)
         statuses = self._statuses.copy()
@@ -195,6 +196,9 @@ class ResidualGaitVectorEnv(VectorEnv):
                                  self._statuses)  # fmt: skip
         for i in np.flatnonzero(self._statuses):
             self.envs[i]._check_measurement(int(self._statuses[i]))
+        if self._steps_by_action:
+            for env in self.envs:
+                env._step_observation()
         rewards = self._out[:, step_kernels.REWARD].copy()
         codes = self._out[:, step_kernels.FALL]
         reasons = [termination_reason(codes[i], failures.get(i, ("none", ""))[0]) for i in range(n)]

@@ -56,10 +56,11 @@ MIN_REMAINING_SWING = 0.1
 re-planned height profile comes down from mid-swing in 0.1 s at about 3.5 g peak, and the servos lag 20-30 ms)."""
 MAX_SINGLE_SUPPORT = 1.0
 """The longest single support [s] a step adjustment may make."""
-REACH_MARGIN = 1e-3
+REACH_MARGIN = 5e-3
 """How far inside the leg's full length [m] an adjusted plan keeps every ankle (:meth:`WalkingPatternGenerator.
-adjust_step` checks the horizon's hip-ankle distances at the correction's nodes)."""
-REACH_CHECK_DT = 0.02
+adjust_step` checks the hip-ankle distances at the horizon's correction nodes, and every :data:`REACH_CHECK_DT`
+through the next step: the margin covers what happens between the samples)."""
+REACH_CHECK_DT = 0.01
 """Sampling period [s] of the reach check of an adjusted plan through the next step."""
 _SWING_SPAN = 1.0
 """An adjusted step's swing enters the horizon as a lift-off footprint this far [m] behind the touchdown, plus its
@@ -514,15 +515,16 @@ class WalkingPatternGenerator:
         return StepAdjustment(k, float(time), landing, touchdown, clipped, changed=True)
 
     def _check_followable(self, k: int, time: float) -> None:
-        """Raise ``UnreachableError`` if the plan from ``time`` to the end of step ``k + 1`` (replanned from the
-        adjusted step's end) puts an ankle out of the leg's reach, checked every :data:`REACH_CHECK_DT`."""
-        end = self.plan(k + 1).end_time  # a correction raises here for its own nodes
-        s = self.sample(np.arange(time, end, REACH_CHECK_DT))
+        """Raise ``UnreachableError`` if the adjusted step from ``time`` on, or step ``k + 1`` replanned from its
+        end, puts an ankle out of the leg's reach (less :data:`REACH_MARGIN`), checked every
+        :data:`REACH_CHECK_DT`."""
+        nxt = self.plan(k + 1)  # a correction raises here for its own nodes
+        s = self.sample(np.arange(time, nxt.end_time, REACH_CHECK_DT))
         far = np.hypot(s.ankle_x - s.body_x[:, None], s.ankle_z - s.body_z[:, None]).max()
         reach = self.robot.thigh_length + self.robot.shank_length - REACH_MARGIN
         if far > reach:
-            raise UnreachableError(f"the adjusted plan puts an ankle {far:.3f} m from the hip by the end of step "
-                                   f"{k + 1}; the leg reaches {reach:.3f} m")  # fmt: skip
+            raise UnreachableError(f"the adjusted plan puts an ankle {far:.3f} m from the hip in step {k + 1}; the "
+                                   f"leg reaches {reach:.3f} m")  # fmt: skip
 
     def _revision(self, k: int, plan: StepPlan, time: float, landing: float, touchdown: float,
                   velocity_change: float) -> _Revision:  # fmt: skip
@@ -530,8 +532,8 @@ class WalkingPatternGenerator:
         now = self._sample_plan(k, plan, np.array([time]))
         swing_foot = 1 - plan.stance
         # max(): the limits' sums can round a hair below a command's ranges.
-        command = StepCommand(min(max(landing - plan.footprints[1], 0.0), MAX_STEP_LENGTH), max(touchdown - plan.start_time, 0.2),
-                              plan.command.double_support)  # fmt: skip
+        length = min(max(landing - plan.footprints[1], 0.0), MAX_STEP_LENGTH)
+        command = StepCommand(length, max(touchdown - plan.start_time, 0.2), plan.command.double_support)
         remaining = touchdown - time
         nxt, after = self.command(k + 1), self.command(k + 2)
         stance = plan.footprints[1]
@@ -569,7 +571,7 @@ class WalkingPatternGenerator:
         end = gains.step_end @ s + gains.step_end_forcing @ forcing
         return replace(
             plan, command=command, footprints=(plan.footprints[0], stance, landing), com=com_all[:3], zmp=zmp,
-            durations=gains.durations[:3], end_state=tuple(end.tolist()), correction_rms=history, origin=time,
+            durations=gains.durations[:3], end_state=tuple(end.tolist()), correction_rms=history, origin=time,  # type: ignore[arg-type]
             swing=swing, previous=plan,
         )  # fmt: skip
 

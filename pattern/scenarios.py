@@ -81,12 +81,50 @@ FAST_SCENARIOS: dict[str, Scenario] = {s.name: s for s in (_fast(50, 0.4), _fast
 """Beyond the paper: the same walk shape at 1.0 and 1.22 m/s, within the legs' reach for the plain and the
 multibody-corrected plans."""
 
-SCENARIOS: dict[str, Scenario] = {**PAPER_SCENARIOS, **FAST_SCENARIOS}
+HELD_OUT_BANDS: dict[str, tuple[float, float]] = {
+    "length": (0.33, 0.37),
+    "single_support": (0.52, 0.58),
+    "double_support": (0.17, 0.21),
+}
+"""Step lengths [m], T_ss and T_ds [s] that no training walk of ``random-v2`` uses (``residual_gait.envs.random_walk``
+redraws them): the held-out scenarios below use them."""
+
+
+def _held_out(new_length_cm: int, single_support: float, double_support: float) -> Scenario:
+    before = StepCommand(INITIAL_STEP_LENGTH, single_support, double_support)
+    after = StepCommand(new_length_cm / 100, single_support, double_support)
+    speed = after.speed
+    return Scenario(
+        name=f"held-out-{new_length_cm}-{single_support}-{double_support}",
+        steps=(before, after, after, after, after, after),
+        initial_step_length=INITIAL_STEP_LENGTH,
+        window_start=single_support,
+        description=f"step 20 -> {new_length_cm} cm, T_ss {single_support} s, T_ds {double_support} s "
+                    f"({speed:.2f} m/s)",
+    )  # fmt: skip
+
+
+HELD_OUT_SCENARIOS: dict[str, Scenario] = {
+    s.name: s
+    for s in (
+        _held_out(40, 0.6, 0.19),  # T_ds held out
+        _held_out(45, 0.55, 0.1),  # T_ss held out
+        _held_out(35, 0.7, 0.1),  # length held out
+        _held_out(35, 0.55, 0.19),  # all three
+        _held_out(50, 0.8, 0.19),  # a long step with a long double support
+        _held_out(35, 0.4, 0.05),  # fast (0.78 m/s), a short double support
+    )
+}
+"""The held-out evaluation walks, fixed before any v2 training (issue 21): each command has a length, T_ss or T_ds
+inside :data:`HELD_OUT_BANDS`, so no ``random-v2`` training walk has it. The paper scenarios' shape (20 cm steps, then
+the new length), with five steps after the change."""
+
+SCENARIOS: dict[str, Scenario] = {**PAPER_SCENARIOS, **FAST_SCENARIOS, **HELD_OUT_SCENARIOS}
 """Every named scenario."""
 
 
 def get_scenario(name: str) -> Scenario:
-    """Look a named scenario (paper or fast) up by name.
+    """Look a named scenario (paper, fast or held-out) up by name.
 
     Raises:
         InvalidParameterError: unknown name.

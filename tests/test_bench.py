@@ -32,7 +32,7 @@ def test_env_bench_smoke():
     assert replan["replan_per_mj_step"] == pytest.approx(replan["replan_us"] / result["mj_step_us"], rel=0.5)
     assert replan["replan_corrected_us"] > replan["replan_us"]
     assert result["env_efficiency_stabilized"] > 0 and result["env_efficiency_corrected_stabilized"] > 0
-    assert result["env_efficiency_realism"] > 0
+    assert result["env_efficiency_realism"] > 0 and result["env_efficiency_stepping"] > 0
     traj = bench_traj_eval(raw_mj_step)
     assert traj["traj_eval_isolated_us"] > 0
     adjust = bench_step_adjust(raw_mj_step)

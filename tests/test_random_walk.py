@@ -56,3 +56,37 @@ def test_out_of_reach_walks_are_redrawn(monkeypatch):
         env._check_reachable(list(env._generator.commands))
     with pytest.raises(RuntimeError, match="out of reach"):
         ResidualGaitEnv(scenario="unreachable").reset(seed=0)
+
+
+def test_v2_walks_vary_double_support_and_never_use_the_held_out_bands():
+    from residual_gait.pattern.scenarios import HELD_OUT_BANDS
+
+    rng = np.random.default_rng(0)
+    doubles = []
+    for _ in range(400):
+        for step in sample_walk(rng, WALKS["random-v2"]):
+            doubles.append(step.double_support)
+            for name, value in (("length", step.length), ("single_support", step.single_support),
+                                ("double_support", step.double_support)):  # fmt: skip
+                low, high = HELD_OUT_BANDS[name]
+                assert not low <= value <= high, (name, value)
+    assert min(doubles) < 0.07 and max(doubles) > 0.28
+
+
+def test_random_walks_draw_as_before():
+    """The older distributions keep their draws (T_ds fixed, no bands): the first command of seed 0."""
+    step = sample_walk(np.random.default_rng(0), WALKS["random"])[0]
+    rng = np.random.default_rng(0)
+    assert (step.length, step.single_support) == (rng.uniform(0.1, 0.5), rng.uniform(0.6, 0.9))
+    assert step.double_support == 0.1
+
+
+def test_every_held_out_command_uses_a_held_out_value():
+    from residual_gait.pattern.scenarios import HELD_OUT_BANDS, HELD_OUT_SCENARIOS
+
+    assert len(HELD_OUT_SCENARIOS) >= 6
+    for scenario in HELD_OUT_SCENARIOS.values():
+        for step in scenario.steps[1:]:
+            values = {"length": step.length, "single_support": step.single_support,
+                      "double_support": step.double_support}  # fmt: skip
+            assert any(low <= values[k] <= high for k, (low, high) in HELD_OUT_BANDS.items()), scenario.name

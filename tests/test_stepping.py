@@ -136,11 +136,61 @@ def test_vector_env_with_the_stepper_is_bitwise_the_single_env():
         for i, single in enumerate(singles):
             expected, expected_reward, term, trunc, expected_info = single.step(actions[i])
             assert (reward[i], terminated[i], truncated[i]) == (expected_reward, term, trunc), (k, i)
+            ended = info["final_info"] if term or trunc else info  # an autoreset moves the episode's last info
             for key in INFO_KEYS:
-                assert info[key][i] == expected_info[key], (k, i, key)
+                assert ended[key][i] == expected_info[key], (k, i, key)
             adjusted += bool(expected_info["step_adjusted"])
             if term or trunc:
                 expected, _ = single.reset()
             assert np.array_equal(obs[i], expected), (k, i)
     assert adjusted > 0  # the pushes made the stepper act
     venv.close()
+
+
+def _task_env(mode: str, **kwargs) -> ResidualGaitEnv:
+    return ResidualGaitEnv(plan_correction="multibody", stabilizer="kajita", action_mode=mode,
+                           scenario=[PUSH_WALK] * PUSH_WALK_STEPS, **kwargs)  # fmt: skip
+
+
+def test_task_step_mode_spaces_and_zero_residual_is_task_mode():
+    """8 actions and 58 observations; the step residual at 0 gives task mode's rollout bitwise."""
+    task, step = _task_env("task"), _task_env("task+step")
+    assert step.action_space.shape == (8,) and step.observation_space.shape == (58,)
+    a, _ = task.reset(seed=2)
+    b, info = step.reset(seed=2)
+    assert np.array_equal(a, b[:55]) and set(INFO_KEYS) <= set(info)
+    rng = np.random.default_rng(1)
+    for _ in range(200):
+        action = rng.uniform(-1, 1, 6).astype(np.float32)
+        a, ra, *_ = task.step(action)
+        b, rb, _, _, info = step.step(np.concatenate([action, [0.0, 0.0]]).astype(np.float32))
+        assert np.array_equal(a, b[:55]) and ra == rb
+        assert not info["step_adjusted"] and b[55] == b[56] == 0.0
+
+
+def test_task_step_residual_moves_the_running_step():
+    env = _task_env("task+step")
+    env.reset(seed=0)
+    action = np.zeros(8, dtype=np.float32)
+    while env._row[2] != 0.0 or env._row[0] < 1:  # into the single support of step 1
+        env.step(action)
+    action[6], action[7] = 0.4, -0.25  # 10 cm longer, 50 ms sooner
+    obs, _, _, _, info = env.step(action)
+    assert info["step_adjusted"] and not info["step_clipped"]
+    assert info["landing_shift"] == pytest.approx(0.1, abs=1e-7)  # 0.25 m times the float32 0.4
+    assert info["touchdown_shift"] == pytest.approx(-0.05, abs=0.5 * env.control_dt + 1e-9)
+    assert obs[55] == pytest.approx(0.1, abs=1e-6) and obs[56] == pytest.approx(info["touchdown_shift"], abs=1e-6)
+    obs, _, _, _, info = env.step(action)  # the same request again: nothing changes
+    assert not info["step_adjusted"]
+
+
+def test_task_step_rejects_bad_actions_before_touching_the_plan():
+    env = _task_env("task+step")
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match=r"shape \(6,\).*\(8,\)"):
+        env.step(np.zeros(6))
+    action = np.zeros(8)
+    action[6] = np.nan
+    with pytest.raises(ValueError):
+        env.step(action)
+    assert env._stepper.adjustments == 0

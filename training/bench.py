@@ -209,6 +209,10 @@ def bench_env(steps: int = 2000) -> dict[str, float]:
     realism = ResidualGaitEnv(scenario="paper-40-0.8", stabilizer="kajita", plan_correction="multibody",
                               realism="default")  # fmt: skip
     _, realism_us, realism_efficiency = paired_step_costs(realism, steps, blocks=3)
+    # The stepping comparator on an unpushed walk: the stepper's check every tick of single support.
+    stepping = ResidualGaitEnv(scenario="paper-40-0.8", stabilizer="kajita", plan_correction="multibody",
+                               stepping="capture_point")  # fmt: skip
+    _, stepping_us, stepping_efficiency = paired_step_costs(stepping, steps, blocks=3)
     return {
         "mj_step_us": mj_step_us,
         "env_step_us": env_step_us,
@@ -225,6 +229,8 @@ def bench_env(steps: int = 2000) -> dict[str, float]:
         "env_efficiency_corrected_stabilized": both_efficiency,
         "env_step_realism_us": realism_us,
         "env_efficiency_realism": realism_efficiency,
+        "env_step_stepping_us": stepping_us,
+        "env_efficiency_stepping": stepping_efficiency,
     }
 
 

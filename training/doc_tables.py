@@ -2,8 +2,9 @@
 
 ``python -m residual_gait.training.doc_tables`` replaces the text between ``<!-- name -->`` and ``<!-- /name -->``
 in each file of :func:`tables`: the README's headline table, and the models, shipped-policy, comparators,
-stabilizer-sweep, v1, seeds, envelope and bench tables of ``docs/``. The prose around them is written by hand from the
-same files. A repository tool: it reads ``training/results/``, which the installed package does not ship.
+stabilizer-sweep, stepping-sweep, v1, seeds, envelope, capturability-bound and bench tables of ``docs/``. The prose
+around them is written by hand from the same files. A repository tool: it reads ``training/results/``, which the
+installed package does not ship.
 """
 
 from __future__ import annotations
@@ -33,6 +34,7 @@ V1_DR_JSON = ROOT / "training/pretrained/ppo_residual_v1/eval_random_dr.json"
 SEEDS_JSON = ROOT / "training/results/v1_seeds/seeds.json"
 ENVELOPE_JSON = ROOT / "training/results/envelope/envelope.json"
 ENVELOPE_SEEDS_JSON = ROOT / "training/results/envelope_seeds/seeds.json"
+STEPPING_TUNE_JSON = ROOT / "training/results/stepping/tune.json"
 REALISM_JSON = ROOT / "training/results/realism/realism.json"
 COMPARISON_JSON = ROOT / "training/results/algorithms/comparison.json"
 MODELS = ("one_mass", "three_mass", "proposed")
@@ -181,9 +183,11 @@ def envelope_table(result: dict[str, Any]) -> str:
     open-loop gait's and to the best comparator's."""
     controllers = result["controllers"]
     best = BEST_NOMINAL if BEST_NOMINAL in controllers else BASELINE
+    bound = result["capture_bound_ns"]["bound"]
     lines = ["| controller | no falls below [m/s] | fastest cell without falls [m/s] | falls at 1.0 m/s (0.5 m / 0.4 "
              "s, 0.6 m / 0.5 s) | push survived fwd / bwd [N s], 90 % (50 %) | vs open loop, 90 % (50 %) | vs " + best +
-             ", 90 % (50 %) |", "|---|---|---|---|---|---|---|"]  # fmt: skip
+             f", 90 % (50 %) | fraction of the capturability bound ({bound['forward']:.0f} / "
+             f"{bound['backward']:.0f} N s), fwd / bwd |", "|---|---|---|---|---|---|---|---|"]  # fmt: skip
     for name, c in controllers.items():
         cells = {(g["step_length"], g["single_support"]): g for g in c["speed_grid"]}
         at_one = " / ".join(
@@ -193,10 +197,46 @@ def envelope_table(result: dict[str, Any]) -> str:
         speeds = [f"{v:.2f}" if v is not None else "-" for v in (c["speed_no_falls_below"], c["max_speed_no_falls"])]
         pushes, half = c["push_survived_ns"], c["push_half_survived_ns"]
         ratios = [_ratios(result, name, ref) if ref != name else "-" for ref in ("baseline", best)]
+        fraction = " / ".join(f"{pushes[d] / bound[d]:.2f}" for d in ("forward", "backward"))
         lines.append(f"| {name} | {speeds[0]} | {speeds[1]} | {at_one} | {pushes['forward']:g} / "
                      f"{pushes['backward']:g} ({half['forward']:g} / {half['backward']:g}) | {ratios[0]} | "
-                     f"{ratios[1]} |")  # fmt: skip
+                     f"{ratios[1]} | {fraction} |")  # fmt: skip
     return "\n".join(lines)
+
+
+def capture_bound_table(result: dict[str, Any]) -> str:
+    """The capturability bound per direction and push phase: one step, any number of steps, and its inputs."""
+    bounds = result["capture_bound_ns"]
+    lines = ["| direction | phase | one step [N s] | any steps [N s] | DCM offset at the push [m] | CoP range [m] | "
+             "first touchdown after [s] |", "|---|---|---|---|---|---|---|"]  # fmt: skip
+    for direction, phases in bounds["per_phase"].items():
+        for phase, b in phases.items():
+            lines.append(f"| {direction} | {phase} | {b['one_step']:.0f} | {b['any_steps']:.0f} | "
+                         f"{b['dcm_offset']:+.3f} | {b['cop_range']:.2f} | {b['first_step_time']:.2f} |")  # fmt: skip
+    return "\n".join(lines)
+
+
+def stepping_sweep_table(tune: dict[str, Any]) -> str:
+    """The last round of the stepper's coordinate descent: falls pushed / unpushed and the unpushed RMSE [cm] per
+    gain value, per nominal."""
+    lines = []
+    for correction, entry in tune["nominals"].items():
+        chosen, result = entry["gains"], entry["result"]
+        lines += [
+            f"Nominal `plan_correction={correction}`: falls {result['fall_rate_pushed']:.0%} pushed and "
+            f"{result['fall_rate_unpushed']:.0%} unpushed, {result['zmp_rmse_cm_unpushed']:.2f} cm unpushed, on the "
+            "tuning walks with the chosen gains (**bold**).",
+            "",
+            "| gain | values tried: falls pushed / unpushed, RMSE unpushed [cm] |",
+            "|---|---|",
+        ]
+        for name, rows in entry["sweeps"].items():
+            cells = [f"{r['value']:g}: {r['fall_rate_pushed']:.0%} / {r['fall_rate_unpushed']:.0%}, "
+                     f"{r['zmp_rmse_cm_unpushed']:.2f}" for r in rows]  # fmt: skip
+            cells = [f"**{c}**" if r["value"] == chosen[name] else c for c, r in zip(cells, rows)]
+            lines.append(f"| {name} | {', '.join(cells)} |")
+        lines.append("")
+    return "\n".join(lines).rstrip()
 
 
 def seeds_comparison_table(reference: dict[str, Any], candidate: dict[str, Any]) -> str:
@@ -293,9 +333,11 @@ def tables() -> dict[Path, dict[str, str]]:
         },
         DOCS / "envelope.md": {
             "envelope-table": envelope_table(_load(ENVELOPE_JSON)),
+            "capture-bound-table": capture_bound_table(_load(ENVELOPE_JSON)),
             "envelope-seeds-table": seeds_comparison_table(seeds, _load(ENVELOPE_SEEDS_JSON)),
         },
         DOCS / "performance.md": {"bench-table": bench_table(_load(BENCH_JSON))},
+        DOCS / "stepping.md": {"stepping-sweep": stepping_sweep_table(_load(STEPPING_TUNE_JSON))},
         DOCS / "realism.md": {"realism-keywords": realism_keywords_table(),
                               "realism-table": realism_table(_load(REALISM_JSON))},
         DOCS / "training.md": {"algorithms-table": comparison_table(_load(COMPARISON_JSON))},

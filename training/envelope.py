@@ -273,8 +273,8 @@ def capture_bounds(robot: RobotParams | None = None, model: str = "proposed") ->
             offset = sign * (xi - stance)
             one, many = (push_bound(robot.total_mass, omega, cop, reach, first, later, offset, steps)
                          for steps in (1, None))  # fmt: skip
-            bounds[direction][phase] = {"one_step": one.impulse, "any_steps": many.impulse,
-                                        **{k: float(v) for k, v in asdict(many).items() if k not in ("impulse", "steps")}}
+            inputs = {k: float(v) for k, v in asdict(many).items() if k not in ("impulse", "steps")}
+            bounds[direction][phase] = {"one_step": one.impulse, "any_steps": many.impulse, **inputs}
     pooled = {d: float(min(b[p]["any_steps"] for p in PUSH_PHASES)) for d, b in bounds.items()}
     return {"omega": omega, "mass": robot.total_mass, "swing": swing, "per_phase": bounds, "bound": pooled}
 

@@ -19,13 +19,11 @@ from functools import partial
 from typing import Any
 
 import numpy as np
-import yaml
 
 from residual_gait.envs.stabilizer import GAINS_FILE, StabilizerGains, committed_gains, gains_document
-from residual_gait.pattern.plan_correction import CORRECTIONS
 from residual_gait.training.comparators import stabilized_comparator
 from residual_gait.training.output import write_json
-from residual_gait.training.tuning import coordinate_descent
+from residual_gait.training.tuning import coordinate_descent, tune_nominals, write_gains
 
 TUNING_SEEDS = range(1000, 1020)
 """Episode seeds of the tuning walks (the evaluation uses 0-19)."""
@@ -137,24 +135,14 @@ def format_sweeps(results: dict[str, Any]) -> str:
 
 def main(corrections: list[str] | None, rounds: int, workers: int, json_path: str | None, write: bool) -> int:
     """The CLI: sweep, print, and optionally write the JSON and the gains file."""
-    corrections = corrections or list(CORRECTIONS)
-    for correction in corrections:
-        if correction not in CORRECTIONS:
-            raise ValueError(f"plan_corrections: {correction!r} is unknown; valid values are {', '.join(CORRECTIONS)}")
-    if rounds < 1:
-        raise ValueError(f"rounds={rounds}; valid range is integers >= 1")
-    results: dict[str, Any] = {"seeds": [TUNING_SEEDS.start, TUNING_SEEDS.stop - 1], "grid": GRID, "nominals": {}}
-    for correction in corrections:
-        results["nominals"][correction] = tune(correction, committed_gains(correction), rounds, workers)
+    settings = {"seeds": [TUNING_SEEDS.start, TUNING_SEEDS.stop - 1], "grid": GRID}
+    results = tune_nominals(corrections, rounds, lambda c, r: tune(c, committed_gains(c), r, workers), settings)
     print(format_sweeps(results))
     if json_path:
         write_json(results, json_path)
     if write:
-        document = yaml.safe_load(GAINS_FILE.read_text())
-        for correction, entry in results["nominals"].items():
-            document[correction] = gains_document(StabilizerGains(**entry["gains"]))["gains"]
-        GAINS_FILE.write_text(_HEADER + yaml.safe_dump(document, sort_keys=False))
-        print(f"wrote {GAINS_FILE}")
+        entries = {c: gains_document(StabilizerGains(**e["gains"]))["gains"] for c, e in results["nominals"].items()}
+        write_gains(GAINS_FILE, _HEADER, entries)
     return 0
 
 

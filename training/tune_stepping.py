@@ -16,12 +16,9 @@ from dataclasses import asdict
 from functools import partial
 from typing import Any
 
-import yaml
-
 from residual_gait.envs.stepping import GAINS_FILE, SteppingGains, committed_gains, gains_document
-from residual_gait.pattern.plan_correction import CORRECTIONS
 from residual_gait.training.output import write_json
-from residual_gait.training.tuning import coordinate_descent
+from residual_gait.training.tuning import coordinate_descent, tune_nominals, write_gains
 
 TUNING_SEEDS = range(1000, 1060)
 """Episode seeds of the tuning walks: the stabilizer's tuning walks and more (the evaluation uses 0-19, the realism
@@ -88,25 +85,14 @@ def format_sweeps(results: dict[str, Any]) -> str:
 
 def main(corrections: list[str] | None, rounds: int, workers: int, json_path: str | None, write: bool) -> int:
     """The CLI: sweep, print, and optionally write the JSON and the gains file."""
-    corrections = corrections or list(CORRECTIONS)
-    for correction in corrections:
-        if correction not in CORRECTIONS:
-            raise ValueError(f"plan_corrections: {correction!r} is unknown; valid values are {', '.join(CORRECTIONS)}")
-    if rounds < 1:
-        raise ValueError(f"rounds={rounds}; valid range is integers >= 1")
-    results: dict[str, Any] = {"seeds": [TUNING_SEEDS.start, TUNING_SEEDS.stop - 1], "pushes": PUSHES, "grid": GRID,
-                               "nominals": {}}  # fmt: skip
-    for correction in corrections:
-        results["nominals"][correction] = tune(correction, committed_gains(correction), rounds, workers)
+    settings = {"seeds": [TUNING_SEEDS.start, TUNING_SEEDS.stop - 1], "pushes": PUSHES, "grid": GRID}
+    results = tune_nominals(corrections, rounds, lambda c, r: tune(c, committed_gains(c), r, workers), settings)
     print(format_sweeps(results))
     if json_path:
         write_json(results, json_path)
     if write:
-        document = yaml.safe_load(GAINS_FILE.read_text())
-        for correction, entry in results["nominals"].items():
-            document[correction] = gains_document(SteppingGains(**entry["gains"]))
-        GAINS_FILE.write_text(_HEADER + yaml.safe_dump(document, sort_keys=False))
-        print(f"wrote {GAINS_FILE}")
+        entries = {c: gains_document(SteppingGains(**e["gains"])) for c, e in results["nominals"].items()}
+        write_gains(GAINS_FILE, _HEADER, entries)
     return 0
 
 

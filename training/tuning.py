@@ -8,8 +8,10 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
 from typing import Any
 
+import yaml
 from tqdm import tqdm
 
 
@@ -48,3 +50,32 @@ def coordinate_descent(score: Callable[[dict[str, float]], dict[str, float]], st
         if pool is not None:
             pool.shutdown()
     return {"gains": best, "sweeps": sweeps, "tried": tried}
+
+
+def tune_nominals(corrections: list[str] | None, rounds: int, tune: Callable[[str, int], dict[str, Any]],
+                  settings: dict[str, Any]) -> dict[str, Any]:  # fmt: skip
+    """Validate the CLI's nominals and rounds, then ``tune(correction, rounds)`` for each one.
+
+    Returns:
+        ``{**settings, "nominals": {correction: tune's result}}``.
+
+    Raises:
+        ValueError: an unknown plan correction, or ``rounds`` < 1.
+    """
+    from residual_gait.pattern.plan_correction import CORRECTIONS
+
+    corrections = corrections or list(CORRECTIONS)
+    for correction in corrections:
+        if correction not in CORRECTIONS:
+            raise ValueError(f"plan_corrections: {correction!r} is unknown; valid values are {', '.join(CORRECTIONS)}")
+    if rounds < 1:
+        raise ValueError(f"rounds={rounds}; valid range is integers >= 1")
+    return {**settings, "nominals": {correction: tune(correction, rounds) for correction in corrections}}
+
+
+def write_gains(path: Path, header: str, entries: dict[str, dict[str, Any]]) -> None:
+    """Replace the entries of these nominals in the YAML gains file ``path`` (keeping the others), under ``header``."""
+    document = yaml.safe_load(path.read_text())
+    document.update(entries)
+    path.write_text(header + yaml.safe_dump(document, sort_keys=False))
+    print(f"wrote {path}")

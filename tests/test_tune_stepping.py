@@ -1,0 +1,40 @@
+"""training.tune_stepping: the sweep behind the committed stepper gains, scored on pushed and unpushed walks."""
+
+import json
+import shutil
+
+import pytest
+
+from residual_gait.envs import stepping
+from residual_gait.training import tune_stepping
+from residual_gait.training.tune_stepping import main
+
+
+def test_sweep_keeps_the_best_value_and_writes_only_when_asked(monkeypatch, tmp_path):
+    """One round over a two-value grid on two seeds: both points recorded, the best kept (fewest falls pooled, then
+    the unpushed RMSE); ``--write`` rewrites that nominal's entry of the gains file and keeps the other."""
+    monkeypatch.setattr(tune_stepping, "GRID", {"ankle_share": (0.25, 0.5)})
+    monkeypatch.setattr(tune_stepping, "TUNING_SEEDS", range(1000, 1002))
+    gains_file = tmp_path / "stepping.yaml"
+    shutil.copy(stepping.GAINS_FILE, gains_file)
+    monkeypatch.setattr(tune_stepping, "GAINS_FILE", gains_file)
+    path = tmp_path / "tune.json"
+    main(["multibody"], rounds=1, workers=1, json_path=str(path), write=True)
+    result = json.loads(path.read_text())
+    entry = result["nominals"]["multibody"]
+    rows = entry["sweeps"]["ankle_share"]
+    assert [r["value"] for r in rows] == [0.25, 0.5] and result["seeds"] == [1000, 1001]
+    best = min(rows, key=lambda r: (r["fall_rate_pushed"] + r["fall_rate_unpushed"], r["zmp_rmse_cm_unpushed"]))
+    assert entry["gains"]["ankle_share"] == best["value"]
+    monkeypatch.setattr(stepping, "GAINS_FILE", gains_file)
+    assert stepping.committed_gains("multibody").ankle_share == best["value"]
+    assert stepping.committed_gains("none") == stepping.SteppingGains.from_mapping(
+        None, stepping.committed_gains("none")
+    )
+
+
+def test_bad_arguments():
+    with pytest.raises(ValueError, match="plan_corrections"):
+        main(["kajita2003"], rounds=1, workers=1, json_path=None, write=False)
+    with pytest.raises(ValueError, match="rounds"):
+        main(None, rounds=0, workers=1, json_path=None, write=False)
