@@ -26,6 +26,7 @@ def test_sweep_keeps_the_best_value_and_writes_only_when_asked(monkeypatch, tmp_
     assert [r["value"] for r in rows] == [0.25, 0.5] and result["seeds"] == [1000, 1001]
     best = min(rows, key=lambda r: (r["fall_rate_pushed"] + r["fall_rate_unpushed"], r["zmp_rmse_cm_unpushed"]))
     assert entry["gains"]["ankle_share"] == best["value"]
+    assert set(entry["reference"]) == set(entry["result"])  # the same walks without the stepper
     monkeypatch.setattr(stepping, "GAINS_FILE", gains_file)
     assert stepping.committed_gains("multibody").ankle_share == best["value"]
     assert stepping.committed_gains("none") == stepping.SteppingGains.from_mapping(

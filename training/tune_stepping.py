@@ -1,11 +1,13 @@
 """``resgait tune-stepping``: the gain sweep behind ``envs/assets/stepping.yaml``.
 
 The capture-point stepper (``residual_gait.envs.stepping``) is tuned as the stabilizer was, and as the policies are
-trained: on random walks, never on the envelope's push walk or the evaluation's walks, on seeds of their own
+trained: on random walks (``random-envelope``, up to 1.22 m/s), never on the envelope's push walk or the evaluation's
+walks, on seeds of their own
 (:data:`TUNING_SEEDS`, disjoint from the evaluation's 0-19 and the realism study's 2000+), with domain
 randomisation. Each point is scored on those walks twice: with random pushes (:data:`PUSHES`: uniform 40-100 N s,
 forward or backward, about one per walk) and without. Best: fewest falls (pushed and unpushed pooled),
-then the lowest ZMP RMSE of the unpushed walks. Coordinate descent (``residual_gait.training.tuning``) from the
+then the lowest ZMP RMSE of the unpushed walks. The result records the chosen gains' score and, as the reference,
+the same walks without the stepper. Coordinate descent (``residual_gait.training.tuning``) from the
 committed gains over :data:`GRID`, two rounds by default, for each nominal; the stepper runs on top of the nominal
 with its committed stabilizer.
 """
@@ -23,12 +25,15 @@ from residual_gait.training.tuning import coordinate_descent, tune_nominals, wri
 TUNING_SEEDS = range(1000, 1060)
 """Episode seeds of the tuning walks: the stabilizer's tuning walks and more (the evaluation uses 0-19, the realism
 study 2000+)."""
+WALKS = "random-envelope"
+"""The tuning walks: random walks up to 1.22 m/s (``residual_gait.envs.random_walk``), as fast as the envelope's speed
+grid, so that the gains hold on fast walks too."""
 PUSHES = {"push_impulse": (40.0, 100.0), "push_probability": 0.00125}
 """The random pushes of the pushed tuning walks (``residual_gait.envs.push``: a push starts with this probability
 at each control step with no push acting, about one per 8 s walk; uniform 40-100 N s, forward or backward): the
 range where the ankle alone stops coping."""
 GRID: dict[str, tuple[float, ...]] = {
-    "dcm_deadband": (0.0, 0.01, 0.02, 0.04, 0.08),
+    "dcm_deadband": (0.0, 0.02, 0.04, 0.08, 0.15),
     "offset_weight": (0.0, 0.25, 0.5, 1.0, 2.0),
     "timing_weight": (0.0, 1.0, 5.0, 20.0, 100.0),
     "ankle_share": (0.0, 0.25, 0.5, 0.75, 1.0),
@@ -37,18 +42,22 @@ GRID: dict[str, tuple[float, ...]] = {
 """Values tried per gain (units as in :class:`residual_gait.envs.stepping.SteppingGains`)."""
 
 
-def score(plan_correction: str, gains: dict[str, float], seeds: range = TUNING_SEEDS) -> dict[str, float]:
-    """Zero-residual random walks of the stepping nominal, pushed and unpushed: fall rates and ZMP RMSE [cm]."""
+def score(plan_correction: str, gains: dict[str, float] | None, seeds: range | None = None) -> dict[str, float]:
+    """Zero-residual random walks of the stepping nominal (``gains=None``: the stabilized nominal without the stepper,
+    the reference), pushed and unpushed: fall rates and ZMP RMSE [cm]. ``seeds`` defaults to :data:`TUNING_SEEDS`."""
     from residual_gait.training.metrics import summarize
     from residual_gait.training.policy import Policy
     from residual_gait.training.rollout import make_eval_env, run_episode
 
-    kwargs = {"model": "proposed", "plan_correction": plan_correction, "stabilizer": "kajita",
-              "stepping": "capture_point", "stepping_gains": gains, "domain_randomization": True}  # fmt: skip
+    seeds = TUNING_SEEDS if seeds is None else seeds
+    kwargs: dict[str, Any] = {"model": "proposed", "plan_correction": plan_correction, "stabilizer": "kajita",
+                              "domain_randomization": True}  # fmt: skip
+    if gains is not None:
+        kwargs.update(stepping="capture_point", stepping_gains=gains)
     policy = Policy("stepping", kwargs)
     results: dict[str, float] = {}
     for label, overrides in (("pushed", PUSHES), ("unpushed", {})):
-        env = make_eval_env(policy, "random", overrides=overrides)
+        env = make_eval_env(policy, WALKS, overrides=overrides)
         try:
             summary = summarize([run_episode(env, policy, seed) for seed in seeds])
         finally:
@@ -67,7 +76,8 @@ def tune(plan_correction: str, start: SteppingGains, rounds: int, workers: int) 
     search = coordinate_descent(partial(score, plan_correction), asdict(start), GRID, rounds, workers, _key,
                                 plan_correction)  # fmt: skip
     chosen = SteppingGains(**search["gains"])
-    return {**search, "gains": asdict(chosen), "result": score(plan_correction, asdict(chosen))}
+    return {**search, "gains": asdict(chosen), "result": score(plan_correction, asdict(chosen)),
+            "reference": score(plan_correction, None)}  # fmt: skip
 
 
 def format_sweeps(results: dict[str, Any]) -> str:
@@ -76,6 +86,8 @@ def format_sweeps(results: dict[str, Any]) -> str:
     for correction, entry in results["nominals"].items():
         lines.append(f"plan_correction={correction}: chosen {entry['gains']}")
         lines.append(f"  result on the tuning walks: {entry['result']}")
+        if "reference" in entry:
+            lines.append(f"  without the stepper: {entry['reference']}")
         for name, rows in entry["sweeps"].items():
             cells = ", ".join(f"{r['value']:g}: {r['fall_rate_pushed']:.0%} / {r['fall_rate_unpushed']:.0%} / "
                               f"{r['zmp_rmse_cm_unpushed']:.2f} cm" for r in rows)  # fmt: skip
