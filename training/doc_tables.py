@@ -35,6 +35,7 @@ SEEDS_JSON = ROOT / "training/results/v1_seeds/seeds.json"
 ENVELOPE_JSON = ROOT / "training/results/envelope/envelope.json"
 ENVELOPE_SEEDS_JSON = ROOT / "training/results/envelope_seeds/seeds.json"
 STEPPING_TUNE_JSON = ROOT / "training/results/stepping/tune.json"
+HELD_OUT_JSON = ROOT / "training/results/held_out/held_out.json"
 REALISM_JSON = ROOT / "training/results/realism/realism.json"
 COMPARISON_JSON = ROOT / "training/results/algorithms/comparison.json"
 MODELS = ("one_mass", "three_mass", "proposed")
@@ -204,6 +205,54 @@ def envelope_table(result: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
+STEPPING_IMPULSES = (60.0, 80.0, 100.0, 120.0)
+"""The push sizes the stepping tables show [N s]."""
+
+
+def _survival(cells: list[dict], impulse: float, direction: str, phase: str | None = None) -> float:
+    """The survival rate of one impulse and direction, phases pooled (or one phase)."""
+    chosen = [c for c in cells if c["impulse"] == impulse and c["direction"] == direction
+              and (phase is None or c["phase"] == phase)]  # fmt: skip
+    return sum(c["survival_rate"] * c["trials"] for c in chosen) / sum(c["trials"] for c in chosen)
+
+
+def stepping_headline(result: dict[str, Any]) -> str:
+    """The stabilized nominal, the stepping comparator and the policies: pushes survived at 90 %, their fraction of
+    the capturability bound, the survival rate of larger pushes (phases pooled, and mid single support alone), and
+    the fastest speed below which nothing falls."""
+    controllers = result["controllers"]
+    bound = result["capture_bound_ns"]["bound"]
+    names = [n for n in controllers if n not in (BASELINE, *COMPARATORS) or n in (BEST_NOMINAL, "stepping")]
+    pushes = " / ".join(f"{i:g}" for i in STEPPING_IMPULSES) + " N s"
+    lines = [f"| controller | push fwd / bwd at 90 % [N s] | fraction of the bound ({bound['forward']:.0f} / "
+             f"{bound['backward']:.0f} N s) | forward survival at {pushes}, all phases | the same, mid single support "
+             "| backward survival, all phases | no falls below [m/s] |", "|---|---|---|---|---|---|---|"]  # fmt: skip
+    for name in names:
+        c = controllers[name]
+        grid, survived = c["push_grid"], c["push_survived_ns"]
+        fraction = " / ".join(f"{survived[d] / bound[d]:.2f}" for d in ("forward", "backward"))
+        rates = [" / ".join(f"{_survival(grid, i, d, phase):.0%}" for i in STEPPING_IMPULSES)
+                 for d, phase in (("forward", None), ("forward", "mid-ss"), ("backward", None))]  # fmt: skip
+        safe = c["speed_no_falls_below"]
+        lines.append(f"| {name} | {survived['forward']:g} / {survived['backward']:g} | {fraction} | {rates[0]} | "
+                     f"{rates[1]} | {rates[2]} | {safe:.2f} |" if safe is not None else
+                     f"| {name} | {survived['forward']:g} / {survived['backward']:g} | {fraction} | {rates[0]} | "
+                     f"{rates[1]} | {rates[2]} | - |")  # fmt: skip
+    return "\n".join(lines)
+
+
+def held_out_table(result: dict[str, Any]) -> str:
+    """Per held-out scenario: every row's ZMP RMSE [cm] (falls, when any)."""
+    scenarios = result["scenarios"]
+    rows = [r for r in next(iter(scenarios.values())) if isinstance(next(iter(scenarios.values()))[r], dict)]
+    lines = [f"| scenario | {' | '.join(rows)} |", "|---" * (len(rows) + 1) + "|"]
+    for scenario, by_row in scenarios.items():
+        cells = [f"{by_row[r]['zmp_rmse_cm']:.2f}" + (f" ({by_row[r]['fall_rate']:.0%} falls)"
+                                                       if by_row[r]["fall_rate"] else "") for r in rows]  # fmt: skip
+        lines.append(f"| {scenario} | {' | '.join(cells)} |")
+    return "\n".join(lines)
+
+
 def capture_bound_table(result: dict[str, Any]) -> str:
     """The capturability bound per direction and push phase: one step, any number of steps, and its inputs."""
     bounds = result["capture_bound_ns"]
@@ -225,7 +274,11 @@ def stepping_sweep_table(tune: dict[str, Any]) -> str:
         lines += [
             f"Nominal `plan_correction={correction}`: falls {result['fall_rate_pushed']:.0%} pushed and "
             f"{result['fall_rate_unpushed']:.0%} unpushed, {result['zmp_rmse_cm_unpushed']:.2f} cm unpushed, on the "
-            "tuning walks with the chosen gains (**bold**).",
+            "tuning walks with the chosen gains (**bold**)" + (
+                f"; without the stepper {entry['reference']['fall_rate_pushed']:.0%} and "
+                f"{entry['reference']['fall_rate_unpushed']:.0%}, {entry['reference']['zmp_rmse_cm_unpushed']:.2f} cm."
+                if "reference" in entry else "."
+            ),
             "",
             "| gain | values tried: falls pushed / unpushed, RMSE unpushed [cm] |",
             "|---|---|",
@@ -320,7 +373,8 @@ def tables() -> dict[Path, dict[str, str]]:
         README: {"headline-table": headline_table(seeds, v1_rows),
                  "algorithms-table": comparison_table(_load(COMPARISON_JSON)),
                  "bench-batch-table": bench_table(_load(BENCH_JSON), BATCH_KEYS),
-                 "realism-headline": realism_headline(_load(REALISM_JSON))},  # fmt: skip
+                 "realism-headline": realism_headline(_load(REALISM_JSON)),
+                 "stepping-headline": stepping_headline(_load(ENVELOPE_JSON))},  # fmt: skip
         DOCS / "physics.md": {"models-table": models_table(_load(MODELS_JSON))},
         DOCS / "policies.md": {
             "v1-table": comparators_table(v1, v1_dr),
@@ -337,7 +391,9 @@ def tables() -> dict[Path, dict[str, str]]:
             "envelope-seeds-table": seeds_comparison_table(seeds, _load(ENVELOPE_SEEDS_JSON)),
         },
         DOCS / "performance.md": {"bench-table": bench_table(_load(BENCH_JSON))},
-        DOCS / "stepping.md": {"stepping-sweep": stepping_sweep_table(_load(STEPPING_TUNE_JSON))},
+        DOCS / "stepping.md": {"stepping-sweep": stepping_sweep_table(_load(STEPPING_TUNE_JSON)),
+                               "stepping-results": stepping_headline(_load(ENVELOPE_JSON)),
+                               "held-out-table": held_out_table(_load(HELD_OUT_JSON))},
         DOCS / "realism.md": {"realism-keywords": realism_keywords_table(),
                               "realism-table": realism_table(_load(REALISM_JSON))},
         DOCS / "training.md": {"algorithms-table": comparison_table(_load(COMPARISON_JSON))},

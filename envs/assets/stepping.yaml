@@ -1,5 +1,6 @@
 # Gains of the capture-point stepper (envs/stepping.py, stepping="capture_point") per nominal plan.
-# Tuned on random walks with random pushes by `resgait tune-stepping --write` (docs/stepping.md).
+# Tuned on random walks with random pushes by `resgait tune-stepping --write` (docs/stepping.md). The multibody
+# entry (the stepping comparator's) on random-envelope walks; the none entry from a first tuning on random walks.
 none:
   ankle_share:
     value: 0.0
@@ -18,10 +19,10 @@ none:
     unit: '-'
 multibody:
   ankle_share:
-    value: 0.5
+    value: 1.0
     unit: '-'
   dcm_deadband:
-    value: 0.0
+    value: 0.02
     unit: m
   offset_weight:
     value: 2.0
