@@ -71,12 +71,13 @@ def test_tiny_envelope_end_to_end(tmp_path):
     )
     assert code == 0
     result = json.loads(path.read_text())
-    assert set(result) == {"settings", "controllers"}
+    assert set(result) == {"settings", "controllers", "capture_bound_ns"}
     assert result["settings"]["step_lengths"] == [0.4, 0.6] and result["settings"]["impulses"] == [0.0, 60.0]
     assert list(result["controllers"]) == ["baseline", *COMPARATORS]
     for controller in result["controllers"].values():
         assert set(controller) == {"max_speed_no_falls", "speed_no_falls_below", "push_survived_ns",
-                                   "push_half_survived_ns", "speed_grid", "push_grid"}  # fmt: skip
+                                   "push_half_survived_ns", "push_fraction_of_bound", "speed_grid",
+                                   "push_grid"}  # fmt: skip
         assert set(controller["push_survived_ns"]) == {"forward", "backward"}
         assert len(controller["speed_grid"]) == 2 and len(controller["push_grid"]) == 2 * 3 * 2
         for cell in controller["speed_grid"]:
@@ -93,6 +94,24 @@ def test_tiny_envelope_end_to_end(tmp_path):
     pushes = {(c["impulse"], c["direction"]): c["survival_rate"] for c in grid}
     assert pushes[(0.0, "forward")] == 1.0 and pushes[(60.0, "forward")] == 0.0
     assert (out / "envelope_speed.png").stat().st_size > 0 and (out / "envelope_push.png").stat().st_size > 0
+
+
+def test_capture_bounds_per_phase():
+    """The bound of the push walk: per direction and phase, any number of steps absorbs more than one; the pooled
+    figure is the weakest phase's; a forward push in mid single support meets the walk's DCM already ahead of the
+    stance ankle, so its bound is below early single support's."""
+    from residual_gait.training.envelope import PUSH_PHASES, capture_bounds
+
+    bounds = capture_bounds()
+    for direction in ("forward", "backward"):
+        phases = bounds["per_phase"][direction]
+        assert set(phases) == set(PUSH_PHASES)
+        for b in phases.values():
+            assert 0.0 < b["one_step"] < b["any_steps"]
+        assert bounds["bound"][direction] == min(b["any_steps"] for b in phases.values())
+    forward = bounds["per_phase"]["forward"]
+    assert forward["mid-ss"]["dcm_offset"] > forward["early-ss"]["dcm_offset"]
+    assert forward["mid-ss"]["one_step"] < forward["early-ss"]["one_step"]
 
 
 def test_bad_policy_fails_before_the_sweep(tmp_path, capsys):
