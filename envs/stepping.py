@@ -130,6 +130,16 @@ class StepRequest(NamedTuple):
     clipped: bool
 
 
+def on_ticks(duration: float, tick: float) -> float:
+    """``duration`` [s] rounded to whole control ticks, at least one (touchdowns stay on the ticks from now)."""
+    return max(round(duration / tick), 1) * tick
+
+
+def ankle_held(gains: SteppingGains, deviation: float, cop_room: tuple[float, float]) -> float:
+    """The part of a DCM ``deviation`` [m] the ankle holds: ``ankle_share`` of the sole's (behind, ahead) room."""
+    return min(max(deviation, -gains.ankle_share * cop_room[0]), gains.ankle_share * cop_room[1])
+
+
 def capture_point_step(gains: SteppingGains, time: float, stance: float, nominal_landing: float,
                        nominal_touchdown: float, xi: float, deviation: float, cop_room: tuple[float, float],
                        omega: float, landing_range: tuple[float, float], touchdown_range: tuple[float, float],
@@ -148,7 +158,7 @@ def capture_point_step(gains: SteppingGains, time: float, stance: float, nominal
         landing_range, touchdown_range: the planner's limits at ``time`` (``step_limits``).
         tick: the control period [s]; the touchdown is rounded to ticks from ``time``.
     """
-    held = min(max(deviation, -gains.ankle_share * cop_room[0]), gains.ankle_share * cop_room[1])
+    held = ankle_held(gains, deviation, cop_room)
     if abs(deviation - held) <= gains.dcm_deadband:
         return None
     tau_nominal = math.exp(omega * (nominal_touchdown - time))
@@ -158,8 +168,7 @@ def capture_point_step(gains: SteppingGains, time: float, stance: float, nominal
     tau = tau_nominal - lever * gains.timing_weight * lam
     low, high = (math.exp(omega * (t - time)) for t in touchdown_range)
     clipped = not low <= tau <= high
-    remaining = math.log(min(max(tau, low), high)) / omega
-    remaining = max(round(remaining / tick), 1) * tick
+    remaining = on_ticks(math.log(min(max(tau, low), high)) / omega, tick)
     tau = math.exp(omega * remaining)
     wanted = nominal_landing + (error + lever * (tau - tau_nominal)) / (1.0 + gains.offset_weight)
     landing = min(max(wanted, landing_range[0]), landing_range[1])
@@ -191,8 +200,6 @@ class Stepper:
 
     def reset(self) -> None:
         """A new episode."""
-        self._step = -1
-        self._nominal_landing = self._nominal_touchdown = 0.0
         self.adjusted = self.clipped = self.rejected = False
         self.landing_shift = self.touchdown_shift = 0.0
         self.adjustments = 0
@@ -205,22 +212,20 @@ class Stepper:
         self.adjusted = self.clipped = self.rejected = False
         k = int(row[nom.STEP])
         if k < 0:
+            self.landing_shift = self.touchdown_shift = 0.0
             return False
         plan = generator.plan(k)
-        if k != self._step:  # a new step: its plan before any change
-            self._step, self._nominal_landing, self._nominal_touchdown = k, plan.footprints[2], plan.touchdown_time
-        self.landing_shift = plan.footprints[2] - self._nominal_landing
-        self.touchdown_shift = plan.touchdown_time - self._nominal_touchdown
+        self._shifts(plan)
         time = tick * self.control_dt
         if row[nom.DOUBLE_SUPPORT] != 0.0 or time > plan.touchdown_time - MIN_REMAINING_SWING or time < plan.origin:
             return False
-        landing_range, touchdown_range = generator.step_limits(time)
-        request = self._law(generator, plan, time, row, com, com_velocity, landing_range, touchdown_range)
+        request = self._law(generator, plan, time, row, com, com_velocity)
         if request is None and residual == (0.0, 0.0):
             return False
-        landing, touchdown, clipped = request or (self._nominal_landing, self._nominal_touchdown, False)
+        original = plan.original
+        landing, touchdown, clipped = request or (original.footprints[2], original.touchdown_time, False)
         landing, touchdown = landing + residual[0], touchdown + residual[1]
-        touchdown = time + max(round((touchdown - time) / self.control_dt), 1) * self.control_dt
+        touchdown = time + on_ticks(touchdown - time, self.control_dt)
         if (abs(landing - plan.footprints[2]) < LANDING_RESOLUTION
                 and abs(touchdown - plan.touchdown_time) < 0.5 * self.control_dt):
             return False  # fmt: skip
@@ -236,22 +241,25 @@ class Stepper:
             except UnreachableError:  # the legs cannot follow: try half the change
                 self.rejected = True
                 landing = 0.5 * (landing + plan.footprints[2])
-                touchdown = time + max(round((0.5 * (touchdown + plan.touchdown_time) - time) / self.control_dt),
-                                       1) * self.control_dt  # fmt: skip
+                touchdown = time + on_ticks(0.5 * (touchdown + plan.touchdown_time) - time, self.control_dt)
         else:
             return False
         self.clipped = result.clipped or clipped
         self.adjusted = result.changed
         self.adjustments += result.changed
-        plan = generator.plan(k)
-        self.landing_shift = plan.footprints[2] - self._nominal_landing
-        self.touchdown_shift = plan.touchdown_time - self._nominal_touchdown
+        self._shifts(generator.plan(k))
         return result.changed
 
+    def _shifts(self, plan: StepPlan) -> None:
+        """The running step's landing and touchdown shifts against its plan at the step's start."""
+        original = plan.original
+        self.landing_shift = plan.footprints[2] - original.footprints[2]
+        self.touchdown_shift = plan.touchdown_time - original.touchdown_time
+
     def _law(self, generator: WalkingPatternGenerator, plan: StepPlan, time: float, row: np.ndarray, com: float,
-             com_velocity: float, landing_range: tuple[float, float],
-             touchdown_range: tuple[float, float]) -> StepRequest | None:  # fmt: skip
-        """The capture-point law's request (None: the ankle copes, or there is no law)."""
+             com_velocity: float) -> StepRequest | None:  # fmt: skip
+        """The capture-point law's request (None: the ankle copes, or there is no law). The planner's limits are
+        asked for only when the ankle does not cope."""
         if self.gains is None:
             return None
         omega = self.omega
@@ -262,8 +270,12 @@ class Stepper:
         stance = plan.footprints[1]
         zmp = row[nom.ZMP] - stance
         room = (max(self.heel + zmp, 0.0), max(self.toe - zmp, 0.0))
-        return capture_point_step(self.gains, time, stance, self._nominal_landing, self._nominal_touchdown, xi,
-                                  xi - xi_ref, room, omega, landing_range, touchdown_range, self.control_dt)
+        deviation = xi - xi_ref
+        if abs(deviation - ankle_held(self.gains, deviation, room)) <= self.gains.dcm_deadband:
+            return None
+        original = plan.original
+        return capture_point_step(self.gains, time, stance, original.footprints[2], original.touchdown_time, xi,
+                                  deviation, room, omega, *generator.step_limits(time), self.control_dt)
 
     def observation(self, generator: WalkingPatternGenerator, tick: int, row: np.ndarray) -> tuple[float, ...]:
         """The running step's landing shift [m] and touchdown shift [s] against its plan at the step's start, and
@@ -271,9 +283,8 @@ class Stepper:
         k = int(row[nom.STEP])
         if k < 0:
             return 0.0, 0.0, 0.0
-        plan = original = generator.plan(k)
-        while original.previous is not None:
-            original = original.previous
+        plan = generator.plan(k)
+        original = plan.original
         left = max(plan.touchdown_time - tick * self.control_dt, 0.0)
         return plan.footprints[2] - original.footprints[2], plan.touchdown_time - original.touchdown_time, left
 

@@ -123,6 +123,14 @@ class StepPlan:
         """The end of the single support [s]."""
         return self.start_time + self.command.single_support
 
+    @property
+    def original(self) -> StepPlan:
+        """The step's plan before any adjustment (this plan, if it was never adjusted)."""
+        plan = self
+        while plan.previous is not None:
+            plan = plan.previous
+        return plan
+
 
 @dataclass(frozen=True)
 class StepAdjustment:
@@ -415,7 +423,10 @@ class WalkingPatternGenerator:
             ValueError: no step can be adjusted at ``time`` (before the first step, in a double support, or less
                 than :data:`MIN_REMAINING_SWING` before touchdown).
         """
-        plan = self.plan(self._adjustable_step(time))
+        return self._limits(self.plan(self._adjustable_step(time)), time)
+
+    def _limits(self, plan: StepPlan, time: float) -> tuple[tuple[float, float], tuple[float, float]]:
+        """:meth:`step_limits` of the running step's ``plan`` at ``time``."""
         stance = plan.footprints[1]
         earliest = max(time + MIN_REMAINING_SWING, plan.start_time + 0.2)
         latest = min(plan.start_time + max(MAX_SINGLE_SUPPORT, plan.command.single_support),
@@ -484,7 +495,7 @@ class WalkingPatternGenerator:
         require_range("velocity_change", velocity_change, -3.0, 3.0)
         k = self._adjustable_step(time)
         plan = self.plan(k)
-        (land_low, land_high), (early, late) = self.step_limits(time)
+        (land_low, land_high), (early, late) = self._limits(plan, time)
         landing = plan.footprints[2] if landing is None else float(landing)
         touchdown = plan.touchdown_time if touchdown_time is None else float(touchdown_time)
         clipped = False
@@ -637,10 +648,7 @@ class WalkingPatternGenerator:
         k = self.step_at(float(t[0]))
         if k < 0:
             return self.sample_step(k, t)
-        plan = self.plan(k)
-        while plan.previous is not None:
-            plan = plan.previous
-        return self._sample_plan(k, plan, t)
+        return self._sample_plan(k, self.plan(k).original, t)
 
     def _sample_plan(self, k: int, plan: StepPlan, t: np.ndarray) -> GaitSample:
         """:meth:`sample_step` on one plan of step ``k``: an adjusted plan holds from its origin, the plan it

@@ -38,11 +38,6 @@ def _adjusted(change, plan_correction="none", model="proposed"):
     return gen, time, result
 
 
-def _scale_tolerance(value: float, scale: float) -> float:
-    """An absolute tolerance of 1e-9 of the quantity's scale: far above rounding, far below any jump."""
-    return 1e-9 * max(abs(value), scale)
-
-
 @pytest.mark.parametrize("plan_correction", ["none", "multibody"])
 @pytest.mark.parametrize("change", CHANGES)
 def test_plan_continuous_at_the_change(change, plan_correction):

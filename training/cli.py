@@ -31,6 +31,16 @@ def _floats(text: str) -> list[float]:
     return [float(v) for v in text.split(",") if v.strip()]
 
 
+def _tuning_arguments(parser: argparse.ArgumentParser, gains_file: str) -> None:
+    """The arguments of a gain sweep (``tune-stabilizer``, ``tune-stepping``) writing ``envs/assets/<gains_file>``."""
+    parser.add_argument("--plan-corrections", nargs="+", metavar="NAME",
+                        help="nominals to tune (default: none multibody)")
+    parser.add_argument("--rounds", type=int, default=2, help="coordinate-descent rounds (default: 2)")
+    parser.add_argument("--workers", type=int, default=2, help="parallel processes (default: 2)")
+    parser.add_argument("--json", dest="json_path", help="write every evaluated point as JSON to this file")
+    parser.add_argument("--write", action="store_true", help=f"write the chosen gains to envs/assets/{gains_file}")
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser with every subcommand."""
     parser = argparse.ArgumentParser(prog="resgait", description=__doc__.splitlines()[0])
@@ -74,19 +84,10 @@ def build_parser() -> argparse.ArgumentParser:
     se.add_argument("--json", dest="json_path", help="write the report as JSON to this file")
     se.add_argument("--out", help="folder for the learning-curve plot")
 
-    ts = sub.add_parser("tune-stabilizer", help="sweep the ZMP stabilizer's gains on random walks (zero residual)")
-    ts.add_argument("--plan-corrections", nargs="+", metavar="NAME", help="nominals to tune (default: none multibody)")
-    ts.add_argument("--rounds", type=int, default=2, help="coordinate-descent rounds (default: 2)")
-    ts.add_argument("--workers", type=int, default=2, help="parallel processes (default: 2)")
-    ts.add_argument("--json", dest="json_path", help="write every evaluated point as JSON to this file")
-    ts.add_argument("--write", action="store_true", help="write the chosen gains to envs/assets/stabilizer_kajita.yaml")
-
-    tp = sub.add_parser("tune-stepping", help="sweep the capture-point stepper's gains on pushed random walks")
-    tp.add_argument("--plan-corrections", nargs="+", metavar="NAME", help="nominals to tune (default: none multibody)")
-    tp.add_argument("--rounds", type=int, default=2, help="coordinate-descent rounds (default: 2)")
-    tp.add_argument("--workers", type=int, default=2, help="parallel processes (default: 2)")
-    tp.add_argument("--json", dest="json_path", help="write every evaluated point as JSON to this file")
-    tp.add_argument("--write", action="store_true", help="write the chosen gains to envs/assets/stepping.yaml")
+    _tuning_arguments(sub.add_parser("tune-stabilizer", help="sweep the ZMP stabilizer's gains on random walks "
+                                                              "(zero residual)"), "stabilizer_kajita.yaml")  # fmt: skip
+    _tuning_arguments(sub.add_parser("tune-stepping", help="sweep the capture-point stepper's gains on pushed random "
+                                                           "walks"), "stepping.yaml")  # fmt: skip
 
     en = sub.add_parser("envelope", help="speed grid and push recovery of the baseline, comparators and policies")
     en.add_argument("--policy", nargs="+", default=["none"], metavar="[NAME=]RUN",

@@ -233,11 +233,9 @@ def stepping_headline(result: dict[str, Any]) -> str:
         fraction = " / ".join(f"{survived[d] / bound[d]:.2f}" for d in ("forward", "backward"))
         rates = [" / ".join(f"{_survival(grid, i, d, phase):.0%}" for i in STEPPING_IMPULSES)
                  for d, phase in (("forward", None), ("forward", "mid-ss"), ("backward", None))]  # fmt: skip
-        safe = c["speed_no_falls_below"]
+        safe = "-" if c["speed_no_falls_below"] is None else f"{c['speed_no_falls_below']:.2f}"
         lines.append(f"| {name} | {survived['forward']:g} / {survived['backward']:g} | {fraction} | {rates[0]} | "
-                     f"{rates[1]} | {rates[2]} | {safe:.2f} |" if safe is not None else
-                     f"| {name} | {survived['forward']:g} / {survived['backward']:g} | {fraction} | {rates[0]} | "
-                     f"{rates[1]} | {rates[2]} | - |")  # fmt: skip
+                     f"{rates[1]} | {rates[2]} | {safe} |")  # fmt: skip
     return "\n".join(lines)
 
 
