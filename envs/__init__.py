@@ -1,4 +1,4 @@
-"""Gymnasium environments. Importing this package registers ``ResidualGait-v0`` and ``ResidualGait-v1``.
+"""Gymnasium environments. Importing this package registers ``ResidualGait-v0``, ``-v1`` and ``-v2``.
 
 ``gym.make("ResidualGait-v1")`` after ``import residual_gait.envs``, or
 ``gym.make("residual_gait.envs:ResidualGait-v1")`` without it (a fresh interpreter, a subprocess worker).
@@ -7,13 +7,19 @@ Both ids are the same class, :class:`residual_gait.envs.residual_gait.ResidualGa
 * ``ResidualGait-v0``: the class's own defaults (the open-loop proposed-model gait, joint residuals).
 * ``ResidualGait-v1``: :data:`V1_DEFAULTS`, the shipped v1 residual's settings
   (``training/configs/ppo_residual_v1.yaml``): the multibody-corrected plan with the ZMP stabilizer, task-space
-  residuals with a low-pass, and its reward kernel. Any keyword still overrides them.
+  residuals with a low-pass, and its reward kernel.
+* ``ResidualGait-v2``: :data:`V2_DEFAULTS`, the shipped v2 stepping policy's settings
+  (``training/configs/ppo_residual_v2.yaml``): v1's, plus a residual on the running step's landing point and
+  touchdown time (``action_mode="task+step"``, read every 10 control steps) on top of the capture-point stepper.
+
+Any keyword still overrides an id's defaults.
 """
 
 from gymnasium.envs.registration import register, registry
 
 ENV_ID = "ResidualGait-v0"
 ENV_ID_V1 = "ResidualGait-v1"
+ENV_ID_V2 = "ResidualGait-v2"
 MAX_EPISODE_STEPS = 1500
 """TimeLimit: 15 s at the default 100 Hz control."""
 
@@ -32,6 +38,14 @@ V1_DEFAULTS = {
 }
 """ResidualGait-v1's defaults, where they differ from the class's (see ``ResidualGaitEnv``'s Version History)."""
 
+V2_DEFAULTS = {
+    **V1_DEFAULTS,
+    "action_mode": "task+step",
+    "stepping": "capture_point",
+    "step_decision_period": 10,
+}
+"""ResidualGait-v2's defaults, where they differ from the class's: v1's, with the step residual and the stepper."""
+
 _ENTRY_POINT = "residual_gait.envs.residual_gait:ResidualGaitEnv"
 _VECTOR_ENTRY_POINT = "residual_gait.envs.vector:ResidualGaitVectorEnv"
 """``gym.make_vec(id, num_envs=N, vectorization_mode="vector_entry_point")``: N robots in one ``mujoco.batch``."""
@@ -41,5 +55,8 @@ if ENV_ID not in registry:
 if ENV_ID_V1 not in registry:
     register(id=ENV_ID_V1, entry_point=_ENTRY_POINT, vector_entry_point=_VECTOR_ENTRY_POINT,
              max_episode_steps=MAX_EPISODE_STEPS, kwargs=dict(V1_DEFAULTS))  # fmt: skip
+if ENV_ID_V2 not in registry:
+    register(id=ENV_ID_V2, entry_point=_ENTRY_POINT, vector_entry_point=_VECTOR_ENTRY_POINT,
+             max_episode_steps=MAX_EPISODE_STEPS, kwargs=dict(V2_DEFAULTS))  # fmt: skip
 
-__all__ = ["ENV_ID", "ENV_ID_V1", "MAX_EPISODE_STEPS", "V1_DEFAULTS"]
+__all__ = ["ENV_ID", "ENV_ID_V1", "ENV_ID_V2", "MAX_EPISODE_STEPS", "V1_DEFAULTS", "V2_DEFAULTS"]

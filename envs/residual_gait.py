@@ -121,7 +121,9 @@ class ResidualGaitEnv(gym.Env):
       on top of the capture-point stepper's request (``stepping="capture_point"``) or of the step's plan at its
       start. In single support, while the step can still change, a request 1 cm or half a control tick away from the
       current plan re-plans the step (``WalkingPatternGenerator.adjust_step``, clipped to its limits; the stepper's
-      ``info`` keys report it); a zero residual without the stepper is exactly ``"task"`` mode. The observation then
+      ``info`` keys report it); a zero residual without the stepper is exactly ``"task"`` mode. The step residual is
+      read on every ``step_decision_period``-th control step of a single support, from its first, and held between
+      (each re-plan costs about as much as 100 physics steps); a new step starts from zero. The observation then
       has :data:`STEP_OBSERVATIONS` more entries (55-57: landing shift [m], touchdown shift [s], time to touchdown [s]).
 
     With ``action_filter = f > 0`` the residual follows a first-order
@@ -232,6 +234,7 @@ class ResidualGaitEnv(gym.Env):
     | task_residual_scale | 0.03 | task-space offset per unit action [m], in (0, 0.1] |
     | step_residual_scale | 0.25 | ``task+step``: landing residual per unit action [m], in (0, 0.5] |
     | timing_residual_scale | 0.2 | ``task+step``: touchdown residual per unit action [s], in (0, 0.3] |
+    | step_decision_period | 1 | ``task+step``: control steps between readings of the step residual, integers [1, 100] |
     | action_filter | 0.0 | low-pass factor in [0, 0.95]: applied = f * applied_prev + (1 - f) * action |
     | frame_skip | 10 | physics steps (1 ms) per control step: 100 Hz control |
     | zmp_weight, zmp_sigma | 1.0, 0.05 | ZMP term weight and kernel width [m] |
@@ -323,6 +326,7 @@ class ResidualGaitEnv(gym.Env):
         task_residual_scale: float = 0.03,
         step_residual_scale: float = 0.25,
         timing_residual_scale: float = 0.2,
+        step_decision_period: int = 1,
         action_filter: float = 0.0,
         frame_skip: int = 10,
         reset_noise_scale: float = 5e-3,
@@ -373,6 +377,10 @@ class ResidualGaitEnv(gym.Env):
         require_range("task_residual_scale", task_residual_scale, 0.0, 0.1, low_open=True)
         require_range("step_residual_scale", step_residual_scale, 0.0, 0.5, low_open=True)
         require_range("timing_residual_scale", timing_residual_scale, 0.0, 0.3, low_open=True)
+        if not isinstance(step_decision_period, (int, np.integer)) or not 1 <= step_decision_period <= 100:
+            raise InvalidParameterError(
+                f"step_decision_period={step_decision_period!r} is out of range; valid range is integers [1, 100]"
+            )
         require_range("action_filter", action_filter, 0.0, 0.95)
         require_range("rest_duration", rest_duration, 0.0, 10.0)
         require_range("reset_noise_scale", reset_noise_scale, 0.0, 0.1)
@@ -410,6 +418,7 @@ class ResidualGaitEnv(gym.Env):
         self.task_residual_scale = float(task_residual_scale)
         self.step_residual_scale = float(step_residual_scale)
         self.timing_residual_scale = float(timing_residual_scale)
+        self.step_decision_period = int(step_decision_period)
         self._steps_by_action = action_mode == "task+step"
         self.action_filter = float(action_filter)
         self.frame_skip = int(frame_skip)
@@ -449,7 +458,8 @@ class ResidualGaitEnv(gym.Env):
             self.robot.ankle_to_toe,
         )  # fmt: skip
         self._stepper = None if stepping_used is None and not self._steps_by_action else Stepper(
-            stepping_used, planner_model, self.control_dt, self.robot.ankle_to_heel, self.robot.ankle_to_toe)
+            stepping_used, planner_model, self.control_dt, self.robot.ankle_to_heel, self.robot.ankle_to_toe,
+            self.step_decision_period)
         self._bind_data_views()
         # What the controllers read (residual_gait.envs.sensing) and the delay lines (residual_gait.envs.latency), per
         # episode; with every perturbation off the controllers read the true arrays.

@@ -190,12 +190,16 @@ class Stepper:
         model: the planner's model (its omega, as the stabilizer's, and its CoM shares B and alpha).
         control_dt: the control period [s].
         heel, toe: the sole's extent behind and ahead of the ankle [m].
+        decision_period: the residual is read on every ``decision_period``-th control tick of a single support,
+            counted from the step's first tick (the step's first tick included); the ticks between keep the last
+            one read. A new step starts from a zero residual.
     """
 
     def __init__(self, gains: SteppingGains | None, model: CoMModel, control_dt: float, heel: float,
-                 toe: float) -> None:  # fmt: skip
+                 toe: float, decision_period: int = 1) -> None:  # fmt: skip
         self.gains, self.control_dt, self.heel, self.toe = gains, control_dt, heel, toe
         self.omega, self.body_share, self.feet_share = model.time_constant, model.b, model.alpha
+        self.decision_period = decision_period
         self.reset()
 
     def reset(self) -> None:
@@ -203,6 +207,16 @@ class Stepper:
         self.adjusted = self.clipped = self.rejected = False
         self.landing_shift = self.touchdown_shift = 0.0
         self.adjustments = 0
+        self._held_step, self._held = -1, (0.0, 0.0)
+
+    def _residual(self, k: int, plan: StepPlan, tick: int, residual: tuple[float, float]) -> tuple[float, float]:
+        """The residual in force on ``tick`` of step ``k``: ``residual`` on a decision tick, else the last one read
+        in this step (zero before the first)."""
+        if k != self._held_step:
+            self._held_step, self._held = k, (0.0, 0.0)
+        if round(tick - plan.start_time / self.control_dt) % self.decision_period == 0:
+            self._held = residual
+        return self._held
 
     def update(self, generator: WalkingPatternGenerator, tick: int, row: np.ndarray, com: float,
                com_velocity: float, residual: tuple[float, float] = (0.0, 0.0)) -> bool:  # fmt: skip
@@ -219,6 +233,7 @@ class Stepper:
         time = tick * self.control_dt
         if row[nom.DOUBLE_SUPPORT] != 0.0 or time > plan.touchdown_time - MIN_REMAINING_SWING or time < plan.origin:
             return False
+        residual = self._residual(k, plan, tick, residual)
         request = self._law(generator, plan, time, row, com, com_velocity)
         if request is None and residual == (0.0, 0.0):
             return False
