@@ -575,10 +575,10 @@ class ResidualGaitEnv(gym.Env):
         walk = WALKS[self.scenario_name]
         for _ in range(MAX_REDRAWS if walk.check_reach else 1):
             steps = sample_walk(self.np_random, walk)
-            generator = self._make_generator(steps)
             if not walk.check_reach:
-                return generator
-            try:
+                return self._make_generator(steps)
+            try:  # the legs cannot follow the plan (a correction can find that already for the first step)
+                generator = self._make_generator(steps)
                 self._follow(generator)
             except ValueError:
                 continue

@@ -21,6 +21,19 @@ def test_speed_figures():
     assert en.speed_no_falls_below([_cell(0.3, 0.5)]) is None and en.max_speed_no_falls([_cell(0.3, 0.5)]) is None
 
 
+def test_speed_tracked_below_needs_rmse_speed_and_no_falls_in_every_slower_cell():
+    """Tracked: no falls, RMSE <= 6 cm, achieved speed within 5 %; the first slower cell that fails any stops it."""
+
+    def cell(speed, rmse=3.0, achieved=None, fall=0.0):
+        return {**_cell(speed, fall), "zmp_rmse_cm": rmse, "achieved_speed": speed if achieved is None else achieved}
+
+    grid = [cell(0.3), cell(0.5, achieved=0.52), cell(0.7, rmse=6.5), cell(0.9), _cell(1.2, None, reachable=False)]
+    assert en.speed_tracked_below(grid) == 0.5
+    assert en.speed_tracked_below([cell(0.3), cell(0.5, achieved=0.53)]) == 0.3  # 6 % fast
+    assert en.speed_tracked_below([cell(0.3), cell(0.5, fall=0.1)]) == 0.3
+    assert en.speed_tracked_below([cell(0.3, rmse=7.0), cell(0.5)]) is None
+
+
 def test_push_survived_needs_every_smaller_impulse():
     """A push size counts if it and every smaller one are survived in >= 90 % of the trials, phases pooled."""
 
@@ -75,7 +88,7 @@ def test_tiny_envelope_end_to_end(tmp_path):
     assert result["settings"]["step_lengths"] == [0.4, 0.6] and result["settings"]["impulses"] == [0.0, 60.0]
     assert list(result["controllers"]) == ["baseline", *COMPARATORS]
     for controller in result["controllers"].values():
-        assert set(controller) == {"max_speed_no_falls", "speed_no_falls_below", "push_survived_ns",
+        assert set(controller) == {"max_speed_no_falls", "speed_no_falls_below", "speed_tracked_below", "push_survived_ns",
                                    "push_half_survived_ns", "push_fraction_of_bound", "speed_grid",
                                    "push_grid"}  # fmt: skip
         assert set(controller["push_survived_ns"]) == {"forward", "backward"}

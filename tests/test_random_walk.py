@@ -58,6 +58,26 @@ def test_out_of_reach_walks_are_redrawn(monkeypatch):
         ResidualGaitEnv(scenario="unreachable").reset(seed=0)
 
 
+def test_a_walk_whose_corrected_first_step_is_out_of_reach_is_redrawn(monkeypatch):
+    """The multibody correction can find a walk out of reach already in the generator's first step (a long step with a
+    long double support, drawn by ``random-v2``): the env draws again instead of failing."""
+    from residual_gait.envs import residual_gait as rg
+    from residual_gait.pattern.params import StepCommand
+    from residual_gait.pattern.errors import UnreachableError
+    from residual_gait.pattern.generator import WalkingPatternGenerator
+    from residual_gait.pattern.params import RobotParams
+
+    far = [StepCommand(0.5487, 0.8895, 0.2214)] * N_STEPS
+    with pytest.raises(UnreachableError):
+        WalkingPatternGenerator(RobotParams(), "proposed", far, plan_correction="multibody")
+    near = [StepCommand(0.3, 0.6, 0.1)] * N_STEPS
+    draws = iter([far, near])
+    monkeypatch.setattr(rg, "sample_walk", lambda rng, walk: next(draws))
+    env = ResidualGaitEnv(scenario="random-v2", plan_correction="multibody")
+    env.reset(seed=0)
+    assert list(env._generator.commands) == near
+
+
 def test_v2_walks_vary_double_support_and_never_use_the_held_out_bands():
     from residual_gait.pattern.scenarios import HELD_OUT_BANDS
 

@@ -17,6 +17,10 @@ Summary figures per controller:
 * ``speed_no_falls_below`` [m/s]: the fastest commanded speed such that no reachable cell at or below it falls
   (``max_speed_no_falls`` alone can hide falls at slower cells: a controller may fall at long slow steps and not at
   short fast ones);
+* ``speed_tracked_below`` [m/s]: the fastest commanded speed such that every reachable cell at or below it is
+  walked without falls, with a ZMP RMSE of at most :data:`TRACKING_RMSE_CM` and an achieved speed within
+  :data:`SPEED_TOLERANCE` of the commanded one (surviving is not tracking: a controller may walk fast cells with a
+  large ZMP error, or faster than asked);
 * ``push_survived_ns`` [N s], forward and backward: the largest impulse such that it and every smaller impulse of the
   sweep were survived in at least :data:`SURVIVAL_THRESHOLD` of the trials (all three phases pooled); 0 if the
   smallest fails;
@@ -66,6 +70,10 @@ PUSH_PHASES = {"early-ss": 0.1, "mid-ss": 0.5, "ds": 1.0}
 DIRECTIONS = {"forward": 1.0, "backward": -1.0}
 SURVIVAL_THRESHOLD = 0.9
 HALF_SURVIVAL = 0.5
+TRACKING_RMSE_CM = 6.0
+"""``speed_tracked_below``: the largest ZMP RMSE of a tracked cell [cm]."""
+SPEED_TOLERANCE = 0.05
+"""``speed_tracked_below``: the largest relative error of a tracked cell's achieved speed against its command."""
 
 
 @dataclass(frozen=True)
@@ -203,9 +211,27 @@ def max_speed_no_falls(speed_grid: list[dict]) -> float | None:
 
 def speed_no_falls_below(speed_grid: list[dict]) -> float | None:
     """The fastest commanded speed [m/s] at or below which no reachable cell falls; None if the slowest falls."""
+    return _speed_below(speed_grid, lambda cell: cell["fall_rate"] == 0.0)
+
+
+def tracks(cell: dict, rmse_limit_cm: float = TRACKING_RMSE_CM, speed_tolerance: float = SPEED_TOLERANCE) -> bool:
+    """A reachable cell is walked without falls, with a ZMP RMSE of at most ``rmse_limit_cm`` [cm] and an achieved
+    speed within ``speed_tolerance`` (a fraction) of the commanded one."""
+    return (cell["fall_rate"] == 0.0 and cell["zmp_rmse_cm"] <= rmse_limit_cm
+            and abs(cell["achieved_speed"] / cell["commanded_speed"] - 1.0) <= speed_tolerance)  # fmt: skip
+
+
+def speed_tracked_below(speed_grid: list[dict]) -> float | None:
+    """The fastest commanded speed [m/s] at or below which every reachable cell :func:`tracks`; None if the slowest
+    does not."""
+    return _speed_below(speed_grid, tracks)
+
+
+def _speed_below(speed_grid: list[dict], good: Callable[[dict], bool]) -> float | None:
+    """The fastest commanded speed [m/s] at or below which every reachable cell is ``good``."""
     safe = None
     for cell in sorted((c for c in speed_grid if c["reachable"]), key=lambda c: c["commanded_speed"]):
-        if cell["fall_rate"] > 0.0:
+        if not good(cell):
             break
         safe = cell["commanded_speed"]
     return safe
@@ -310,6 +336,8 @@ def envelope(
             "push_phases": PUSH_PHASES,
             "push_duration": controllers[0].env_kwargs.get("push_duration", DEFAULT_DURATION),
             "survival_threshold": SURVIVAL_THRESHOLD,
+            "tracking_rmse_cm": TRACKING_RMSE_CM,
+            "speed_tolerance": SPEED_TOLERANCE,
             "domain_randomization": domain_randomization,
             "realism": realism,
         },  # fmt: skip
@@ -317,6 +345,7 @@ def envelope(
             name: {
                 "max_speed_no_falls": max_speed_no_falls(g["speed"]),
                 "speed_no_falls_below": speed_no_falls_below(g["speed"]),
+                "speed_tracked_below": speed_tracked_below(g["speed"]),
                 "push_survived_ns": {d: push_survived_ns(g["push"], d) for d in DIRECTIONS},
                 "push_half_survived_ns": {d: push_survived_ns(g["push"], d, HALF_SURVIVAL) for d in DIRECTIONS},
                 "push_fraction_of_bound": {d: push_survived_ns(g["push"], d) / bounds["bound"][d] for d in DIRECTIONS},
@@ -331,15 +360,15 @@ def envelope(
 def format_summary(result: dict[str, Any]) -> str:
     """One line per controller: the fastest walk without falls and the pushes survived."""
     bound = result["capture_bound_ns"]["bound"]
-    lines = [f"{'controller':<22} {'fastest, no falls':>18} {'no falls below':>15} {'push fwd [N s]':>15} "
-             f"{'push bwd [N s]':>15}"]  # fmt: skip
+    lines = [f"{'controller':<22} {'fastest, no falls':>18} {'no falls below':>15} {'tracked below':>14} "
+             f"{'push fwd [N s]':>15} {'push bwd [N s]':>15}"]  # fmt: skip
     for name, c in result["controllers"].items():
-        top, safe = (f"{v:.2f} m/s" if v is not None else "none" for v in (c["max_speed_no_falls"],
-                                                                            c["speed_no_falls_below"]))  # fmt: skip
+        top, safe, tracked = (f"{v:.2f} m/s" if v is not None else "none" for v in (
+            c["max_speed_no_falls"], c["speed_no_falls_below"], c.get("speed_tracked_below")))  # fmt: skip
         pushes = c["push_survived_ns"]
         fwd, bwd = (f"{pushes[d]:g} ({pushes[d] / bound[d]:.2f})" for d in ("forward", "backward"))
-        lines.append(f"{name:<22} {top:>18} {safe:>15} {fwd:>15} {bwd:>15}")
-    lines.append(f"{'limit (capturability)':<22} {'':>18} {'':>15} {bound['forward']:>15.0f} "
+        lines.append(f"{name:<22} {top:>18} {safe:>15} {tracked:>14} {fwd:>15} {bwd:>15}")
+    lines.append(f"{'limit (capturability)':<22} {'':>18} {'':>15} {'':>14} {bound['forward']:>15.0f} "
                  f"{bound['backward']:>15.0f}")  # fmt: skip
     lines.append("(push figures: survived at 90 %, phases pooled; in brackets the fraction of the limit: the LIPM's "
                  "bound with any number of steps, weakest phase)")
