@@ -42,6 +42,8 @@ __all__ = [
 ]  # fmt: skip
 
 ACTION_MODES = ("joint", "task", "task+step")
+ENV_STARTS = (*STARTS, "random")
+"""``start``: the planner's starts, or either drawn per episode."""
 STEP_OBSERVATIONS = 3
 """Entries appended to the observation in ``action_mode="task+step"``: the running step's landing shift [m] and
 touchdown shift [s] against its plan at the step's start, and the time left to its touchdown [s] (0 in double
@@ -185,7 +187,8 @@ class ResidualGaitEnv(gym.Env):
     the start of a single support, in the planner's pose and velocity for the
     walk already under way. ``start="rest"``: standing in the ``home`` pose
     (feet together) for ``rest_duration`` seconds, then walking from rest.
-    Uniform noise of half-width ``reset_noise_scale`` is added to joint angles
+    ``start="random"``: either, with equal odds, drawn per episode (first of
+    the episode's draws). Uniform noise of half-width ``reset_noise_scale`` is added to joint angles
     [rad] and joint velocities [rad/s].
 
     ## Episode End
@@ -227,7 +230,7 @@ class ResidualGaitEnv(gym.Env):
     | stabilizer_gains | None | overrides of the committed gains by name (``envs/stabilizer.py``, ``StabilizerGains``) |
     | stepping | "none" | "none", or "capture_point": the stepper of ``residual_gait.envs.stepping`` (see below) |
     | stepping_gains | None | overrides of the stepper's committed gains by name (``SteppingGains``) |
-    | start | "walking" | "walking" or "rest" |
+    | start | "walking" | "walking", "rest" or "random" (either, per episode) |
     | rest_duration | 0.5 | standing time before a rest start [s] |
     | action_mode | "joint" | "joint", "task" or "task+step" (see Action Space) |
     | residual_scale | 0.1 | joint residual per unit action [rad], in (0, 0.5] |
@@ -343,8 +346,8 @@ class ResidualGaitEnv(gym.Env):
     ) -> None:
         if model not in MODEL_NAMES:
             raise InvalidParameterError(f"model={model!r} is unknown; valid models are {', '.join(MODEL_NAMES)}")
-        if start not in STARTS:
-            raise InvalidParameterError(f"start={start!r} is unknown; valid starts are {', '.join(STARTS)}")
+        if start not in ENV_STARTS:
+            raise InvalidParameterError(f"start={start!r} is unknown; valid starts are {', '.join(ENV_STARTS)}")
         if plan_correction not in CORRECTIONS:
             raise InvalidParameterError(
                 f"plan_correction={plan_correction!r} is unknown; valid values are {', '.join(CORRECTIONS)}"
@@ -412,7 +415,9 @@ class ResidualGaitEnv(gym.Env):
         uses_reference = stabilizer != "none" or stepping != "none"
         self._com_reference = "none" if not uses_reference else "multibody" if self._corrector else "model"
         self.start = start
-        self.rest_duration = float(rest_duration) if start == "rest" else 0.0
+        self.episode_start = "rest" if start == "rest" else "walking"
+        """This episode's start: ``start``, or (``start="random"``) the one drawn."""
+        self._rest_duration = float(rest_duration)
         self.action_mode = action_mode
         self.residual_scale = float(residual_scale)
         self.task_residual_scale = float(task_residual_scale)
@@ -563,8 +568,8 @@ class ResidualGaitEnv(gym.Env):
     def _make_generator(self, steps: list[StepCommand]) -> WalkingPatternGenerator:
         initial = SCENARIOS[self.scenario_name].initial_step_length if self.scenario_name in SCENARIOS else None
         return WalkingPatternGenerator(
-            self.robot, self.planner_model, steps, gait=self.gait, start=self.start,
-            initial_step_length=initial, rest_duration=self.rest_duration,
+            self.robot, self.planner_model, steps, gait=self.gait, start=self.episode_start,
+            initial_step_length=initial, rest_duration=self._rest_duration if self.episode_start == "rest" else 0.0,
             plan_correction=self._corrector or "none",
         )  # fmt: skip
 
@@ -652,6 +657,8 @@ class ResidualGaitEnv(gym.Env):
         self._pushes.reset(options.get("pushes", ()))
         self._push = None  # mj_resetData clears xfrc_applied
         super().reset(seed=seed)
+        if self.start == "random":
+            self.episode_start = STARTS[int(self.np_random.integers(2))]
         self._generator = self._walk_generator()
         self._nominal = NominalTrajectory(
             self._generator, self.robot, self.control_dt, self._feedforward, com_reference=self._com_reference
@@ -662,7 +669,7 @@ class ResidualGaitEnv(gym.Env):
         row = self._row = self._nominal.row(0)
         self._nominal.joints(row, self._joints)
         nominal = NominalTick.from_row(row, self._joints)
-        if self.start == "rest":
+        if self.episode_start == "rest":
             mujoco.mj_resetDataKeyframe(self.model, self.data, self._home)
         else:
             self.data.qpos[self._root_x] = nominal.body_x

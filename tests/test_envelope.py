@@ -58,6 +58,12 @@ def test_bad_grid_is_named(kwargs, name):
         en.Grid(**kwargs)
 
 
+@pytest.mark.parametrize("impulse", [600.0, float("nan")])
+def test_bad_video_impulse_is_named_before_the_sweep(impulse):
+    with pytest.raises(ValueError, match="video_impulse"):
+        en.main([], False, None, None, None, quick=True, video=True, video_impulse=impulse)
+
+
 def test_tiny_envelope_end_to_end(tmp_path):
     """--quick with a one-cell grid: the summary, the JSON schema and both heat maps."""
     out, path = tmp_path / "plots", tmp_path / "envelope.json"
@@ -134,12 +140,14 @@ def test_bad_policy_fails_before_the_sweep(tmp_path, capsys):
 
 
 def test_push_video(tmp_path):
-    """--video: a GIF per controller of the push walk with the 40 N s push."""
+    """--video: a GIF per controller of the push walk with the 40 N s push, or the push asked for."""
     controller = en.controllers_for([], comparators=False)[0]
     try:
         (path,) = en.write_push_videos([controller], tmp_path)
+        (pulled,) = en.write_push_videos([controller], tmp_path, impulse=-30.0)
     except Exception as err:  # no GL on this machine
         if "GL" not in str(err) and "EGL" not in str(err):
             raise
         pytest.skip(f"no OpenGL context: {err}")
     assert path.name == "video_baseline_push_40Ns_mid-ss.gif" and path.stat().st_size > 0
+    assert pulled.name == "video_baseline_push_-30Ns_mid-ss.gif" and pulled.stat().st_size > 0

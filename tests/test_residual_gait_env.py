@@ -268,6 +268,25 @@ def test_rest_start_and_domain_randomization():
     assert info["step_index"] == -1  # still standing during rest_duration
 
 
+def test_random_start_draws_rest_and_walking_starts():
+    """start="random": each episode starts at rest or walking, drawn by the seed; a rest episode stands first and its
+    walk is the rest start's."""
+    env = ResidualGaitEnv(start="random", scenario="random-v2", plan_correction="multibody")
+    starts = {}
+    for seed in range(8):
+        _, info = env.reset(seed=seed)
+        starts[seed] = env.episode_start
+        assert (info["step_index"] == -1) == (env.episode_start == "rest")
+        if env.episode_start == "rest":
+            assert env._generator.start_time == 0.5  # the default rest_duration
+    assert set(starts.values()) == {"rest", "walking"}
+    env.reset(seed=3)
+    assert env.episode_start == starts[3]
+    walking = ResidualGaitEnv(start="walking")
+    walking.reset(seed=0)
+    assert walking.episode_start == "walking"
+
+
 def test_rgb_array_render():
     """rgb_array gives an (height, width, 3) uint8 image (headless EGL)."""
     env = ResidualGaitEnv(render_mode="rgb_array", width=160, height=120)

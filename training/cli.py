@@ -103,7 +103,10 @@ def build_parser() -> argparse.ArgumentParser:
     en.add_argument("--realism", metavar="PRESET", help="sensor noise, latency and unknown ground (preset: default)")
     en.add_argument("--json", dest="json_path", help="write the envelope as JSON to this file")
     en.add_argument("--out", help="folder for the heat maps")
-    en.add_argument("--video", action="store_true", help="a GIF of each controller under a 40 N s push (needs --out)")
+    en.add_argument("--video", action="store_true",
+                    help="a GIF of each controller under a push at mid single support (needs --out)")  # fmt: skip
+    en.add_argument("--video-impulse", type=float, default=40.0, metavar="J",
+                    help="the video's push [N s], signed (forward > 0), |J| <= 500 (default: 40)")  # fmt: skip
 
     sw = sub.add_parser("sweep", help="many trainings as one Ray Tune sweep (seeds, grid or Optuna): one table back")
     sw.add_argument("--config", help="YAML config of every trial (default: training/configs/ppo_residual_v1.yaml)")
@@ -201,7 +204,8 @@ def _run(args: argparse.Namespace) -> int:
 
         return envelope(args.policy, args.comparators, args.episodes, args.json_path, args.out, args.quick,
                         args.step_lengths, args.single_supports, args.impulses, args.workers,
-                        not args.no_domain_randomization, args.video, args.realism)  # fmt: skip
+                        not args.no_domain_randomization, args.video, args.realism,
+                        args.video_impulse)  # fmt: skip
     if args.command == "sweep":
         from residual_gait.training.sweep import main as sweep
 

@@ -74,6 +74,8 @@ TRACKING_RMSE_CM = 6.0
 """``speed_tracked_below``: the largest ZMP RMSE of a tracked cell [cm]."""
 SPEED_TOLERANCE = 0.05
 """``speed_tracked_below``: the largest relative error of a tracked cell's achieved speed against its command."""
+VIDEO_PUSH = ("mid-ss", 40.0)
+"""The push of ``--video`` by default: 40 N s forward at mid single support."""
 
 
 @dataclass(frozen=True)
@@ -379,9 +381,12 @@ def main(
     policy_args: list[str], comparators: bool, episodes: int | None, json_path: str | None, out: str | None,
     quick: bool = False, step_lengths: list[float] | None = None, single_supports: list[float] | None = None,
     impulses: list[float] | None = None, workers: int | None = None, domain_randomization: bool = True,
-    video: bool = False, realism: str | None = None,
+    video: bool = False, realism: str | None = None, video_impulse: float = VIDEO_PUSH[1],
 ) -> int:  # fmt: skip
-    """The CLI: validate everything, run the sweeps, print the summary, write JSON and heat maps."""
+    """The CLI: validate everything, run the sweeps, print the summary, write JSON and heat maps (and, with
+    ``video``, a GIF of each controller under ``video_impulse`` [N s] at mid single support)."""
+    if not (math.isfinite(video_impulse) and abs(video_impulse) <= 500.0):
+        raise ValueError(f"video_impulse={video_impulse!r} is out of range; valid range is [-500, 500] N s")
     base = QUICK_GRID if quick else Grid()
     grid = Grid(
         step_lengths=tuple(step_lengths or base.step_lengths),
@@ -403,22 +408,19 @@ def main(
         plot_speed_grid(result, out_dir / "envelope_speed.png")
         plot_push_survival(result, out_dir / "envelope_push.png")
         if video:
-            write_push_videos(controllers, out_dir)
+            write_push_videos(controllers, out_dir, video_impulse)
         print(f"heat maps written to {out_dir}/")
     elif video:
         print("--video needs --out DIR; no video written")
     return 0
 
 
-VIDEO_PUSH = ("mid-ss", 40.0)
-"""The push of ``--video``: 40 N s forward at mid single support."""
-
-
-def write_push_videos(controllers: list[Controller], out_dir: Path) -> list[Path]:
-    """A GIF of each controller on the push walk, pushed as :data:`VIDEO_PUSH` says (seed 0, nominal physics)."""
+def write_push_videos(controllers: list[Controller], out_dir: Path, impulse: float = VIDEO_PUSH[1]) -> list[Path]:
+    """A GIF of each controller on the push walk, pushed by ``impulse`` [N s] at :data:`VIDEO_PUSH`'s phase (seed 0,
+    nominal physics)."""
     from residual_gait.training.evaluate import write_videos
 
-    phase, impulse = VIDEO_PUSH
+    phase = VIDEO_PUSH[0]
     policies = [controller_policy(c) for c in controllers]
     options = {"pushes": [(push_onset(phase), impulse)]}
     return write_videos(policies, [PUSH_WALK] * PUSH_WALK_STEPS, out_dir, options, f"push_{impulse:g}Ns_{phase}")

@@ -8,6 +8,7 @@ env_id: ResidualGait-v2
 env_kwargs:
   stepping: none
   scenario: random-v2
+  start: random                 # half the episodes start from rest, half already walking
   push_impulse: [20.0, 120.0]   # N s, forward or backward with equal odds
   push_probability: 0.001       # per control step while none acts: a push every 10 s on average
   realism: default              # sensor noise, force-sensor errors, latency and unknown ground (envs/realism.py)
