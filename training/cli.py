@@ -72,6 +72,11 @@ def build_parser() -> argparse.ArgumentParser:
                          "(default: the paper's four)")  # fmt: skip
     ev.add_argument("--domain-randomization", action="store_true", help="randomise masses, friction, gains per episode")
     ev.add_argument("--realism", metavar="PRESET", help="sensor noise, latency and unknown ground (preset: default)")
+    ev.add_argument("--push-impulse", type=_floats, metavar="LOW,HIGH",
+                    help="random pushes, uniform in [LOW, HIGH] N s, forward or backward (default: none)")  # fmt: skip
+    ev.add_argument("--push-probability", type=float, metavar="P",
+                    help="with --push-impulse: chance per control step that a push starts (default: 0.00125, "
+                         "about one per 8 s)")  # fmt: skip
     ev.add_argument("--episodes", type=int, default=10, help="episodes per scenario and policy (default: 10)")
     ev.add_argument("--json", dest="json_path", help="write the results as JSON to this file")
     ev.add_argument("--out", help="folder for the PNG plots (and videos)")
@@ -186,7 +191,8 @@ def _run(args: argparse.Namespace) -> int:
         from residual_gait.training.evaluate import main as evaluate
 
         return evaluate(args.policy, args.models, args.scenarios, args.episodes, args.json_path, args.out, args.video,
-                        args.domain_randomization, args.comparators, args.realism)  # fmt: skip
+                        args.domain_randomization, args.comparators, args.realism, args.push_impulse,
+                        args.push_probability)  # fmt: skip
     if args.command == "seeds":
         from residual_gait.training.seeds import main as seeds
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -15,6 +16,9 @@ from residual_gait.training.metrics import Episode, summarize
 from residual_gait.training.output import write_json
 from residual_gait.training.policy import Policy, baseline, load_policy
 from residual_gait.training.rollout import make_eval_env, run_episode
+
+DEFAULT_PUSH_PROBABILITY = 0.00125
+"""``--push-impulse``'s chance per control step that a push starts (while none acts): about one per 8 s."""
 
 TABLE_KEYS = (
     ("zmp_rmse_cm", "RMSE", "{:6.2f}"),
@@ -160,15 +164,27 @@ def main(
     domain_randomization: bool = False,
     comparators: bool = False,
     realism: str | None = None,
+    push_impulse: Sequence[float] | None = None,
+    push_probability: float | None = None,
 ) -> int:
     """The CLI: evaluate, print the table, write JSON, plots and videos (``realism``: a preset of
-    ``residual_gait.envs.realism`` on every env)."""
+    ``residual_gait.envs.realism`` on every env; ``push_impulse``: random pushes in that range [N s], starting with
+    ``push_probability`` per control step)."""
     scenarios = scenarios or list(PAPER_SCENARIOS)
-    policies = build_policies(policy_args, models, comparators)
     overrides = realism_overrides(domain_randomization, realism)
+    push_probability = DEFAULT_PUSH_PROBABILITY if push_probability is None else push_probability
+    if push_impulse is not None:
+        if len(push_impulse) != 2 or not 0.0 <= push_impulse[0] <= push_impulse[1] <= 500.0:
+            raise ValueError(f"push_impulse={list(push_impulse)!r}; valid is LOW,HIGH with 0 <= LOW <= HIGH <= 500 N s")
+        if not 0.0 < push_probability <= 1.0:
+            raise ValueError(f"push_probability={push_probability!r} is out of range; valid range is (0, 1]")
+        overrides.update(push_impulse=tuple(push_impulse), push_probability=push_probability)
+    policies = build_policies(policy_args, models, comparators)
     results, recorded = evaluate(policies, scenarios, episodes, overrides or None)
     results["domain_randomization"] = domain_randomization
     results["realism"] = realism
+    results["random_pushes"] = None if push_impulse is None else {"impulse": list(push_impulse),
+                                                                  "probability": push_probability}  # fmt: skip
     print(format_table(results))
     if json_path:
         write_json(results, json_path)

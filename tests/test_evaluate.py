@@ -1,0 +1,28 @@
+"""resgait evaluate (training.evaluate): random pushes in an evaluation."""
+
+import json
+
+import pytest
+
+from residual_gait.training.evaluate import main as evaluate_main
+
+
+def test_random_pushes_are_recorded_and_topple_the_open_loop_gait(tmp_path):
+    """80-100 N s pushes, one every second on average, topple the open-loop baseline; the same walk unpushed does
+    not fall. The JSON records the pushes."""
+    clean, pushed = tmp_path / "clean.json", tmp_path / "pushed.json"
+    evaluate_main(["none"], None, ["paper-40-0.6"], 1, str(clean), None, False)
+    evaluate_main(["none"], None, ["paper-40-0.6"], 1, str(pushed), None, False, push_impulse=(80.0, 100.0),
+                  push_probability=0.01)  # fmt: skip
+    a, b = json.loads(clean.read_text()), json.loads(pushed.read_text())
+    assert a["random_pushes"] is None and b["random_pushes"] == {"impulse": [80.0, 100.0], "probability": 0.01}
+    falls = [r["scenarios"]["paper-40-0.6"]["baseline"]["fall_rate"] for r in (a, b)]
+    assert falls == [0.0, 1.0]
+
+
+@pytest.mark.parametrize("kwargs, name", [({"push_impulse": (50.0, 10.0)}, "push_impulse"),
+                                          ({"push_impulse": (10.0, 600.0)}, "push_impulse"),
+                                          ({"push_impulse": (10.0, 50.0), "push_probability": 0.0}, "push_probability")])  # fmt: skip
+def test_bad_pushes_are_named_before_simulating(kwargs, name):
+    with pytest.raises(ValueError, match=name):
+        evaluate_main(["none"], None, ["paper-40-0.6"], 1, None, None, False, **kwargs)
