@@ -13,7 +13,7 @@ env_kwargs:
   realism: default              # sensor noise, force-sensor errors, latency and unknown ground (envs/realism.py)
   realism_randomization: true   # each magnitude drawn per episode in [0, preset]: the policy meets clean walks too
 seed: 0
-total_timesteps: 2000000
+total_timesteps: 1000000   # about 17 min per seed on 2 cores (one training at a time)
 n_envs: 16                 # one forward pass serves 16 envs (README, "Training speed")
 vec_env: batch            # one mujoco.batch on all cores; the same run, bitwise, as dummy (docs/training.md)
 batch_threads: null       # the batch's threads (null: all cores)
