@@ -19,11 +19,11 @@ MODEL_FILE = "model.zip"
 VECNORMALIZE_FILE = "vecnormalize.pkl"
 CONFIG_FILE = "config.yaml"
 METADATA_FILE = "metadata.json"
-TRAINING_ONLY_KWARGS = ("scenario", "push_impulse", "push_probability", "realism", "realism_randomization",
-                        *REALISM_PARAMETERS)  # fmt: skip
-"""Env keywords of a training config that evaluation leaves out: evaluations walk the scenario they name, with no
-random pushes (``resgait envelope`` pushes on purpose) and clean sensors and ground (``--realism PRESET`` asks for
-them)."""
+TRAINING_ONLY_KWARGS = ("scenario", "start", "push_impulse", "push_probability", "realism",
+                        "realism_randomization", *REALISM_PARAMETERS)  # fmt: skip
+"""Env keywords of a training config that evaluation leaves out: evaluations walk the scenario they name, started
+already walking, with no random pushes (``resgait envelope`` pushes on purpose) and clean sensors and ground
+(``--realism PRESET`` asks for them)."""
 
 
 def evaluation_kwargs(env_kwargs: dict[str, Any]) -> dict[str, Any]:
