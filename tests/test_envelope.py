@@ -94,8 +94,8 @@ def test_tiny_envelope_end_to_end(tmp_path):
     assert result["settings"]["step_lengths"] == [0.4, 0.6] and result["settings"]["impulses"] == [0.0, 60.0]
     assert list(result["controllers"]) == ["baseline", *COMPARATORS]
     for controller in result["controllers"].values():
-        assert set(controller) == {"max_speed_no_falls", "speed_no_falls_below", "speed_tracked_below", "push_survived_ns",
-                                   "push_half_survived_ns", "push_fraction_of_bound", "speed_grid",
+        assert set(controller) == {"max_speed_no_falls", "speed_no_falls_below", "speed_tracked_below",
+                                   "push_survived_ns", "push_half_survived_ns", "push_fraction_of_bound", "speed_grid",
                                    "push_grid"}  # fmt: skip
         assert set(controller["push_survived_ns"]) == {"forward", "backward"}
         assert len(controller["speed_grid"]) == 2 and len(controller["push_grid"]) == 2 * 3 * 2

@@ -20,9 +20,11 @@ def test_random_pushes_are_recorded_and_topple_the_open_loop_gait(tmp_path):
     assert falls == [0.0, 1.0]
 
 
-@pytest.mark.parametrize("kwargs, name", [({"push_impulse": (50.0, 10.0)}, "push_impulse"),
-                                          ({"push_impulse": (10.0, 600.0)}, "push_impulse"),
-                                          ({"push_impulse": (10.0, 50.0), "push_probability": 0.0}, "push_probability")])  # fmt: skip
+BAD_PUSHES = [({"push_impulse": (50.0, 10.0)}, "push_impulse"), ({"push_impulse": (10.0, 600.0)}, "push_impulse"),
+              ({"push_impulse": (10.0, 50.0), "push_probability": 0.0}, "push_probability")]  # fmt: skip
+
+
+@pytest.mark.parametrize("kwargs, name", BAD_PUSHES)
 def test_bad_pushes_are_named_before_simulating(kwargs, name):
     with pytest.raises(ValueError, match=name):
         evaluate_main(["none"], None, ["paper-40-0.6"], 1, None, None, False, **kwargs)

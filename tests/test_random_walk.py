@@ -62,10 +62,9 @@ def test_a_walk_whose_corrected_first_step_is_out_of_reach_is_redrawn(monkeypatc
     """The multibody correction can find a walk out of reach already in the generator's first step (a long step with a
     long double support, drawn by ``random-v2``): the env draws again instead of failing."""
     from residual_gait.envs import residual_gait as rg
-    from residual_gait.pattern.params import StepCommand
     from residual_gait.pattern.errors import UnreachableError
     from residual_gait.pattern.generator import WalkingPatternGenerator
-    from residual_gait.pattern.params import RobotParams
+    from residual_gait.pattern.params import RobotParams, StepCommand
 
     far = [StepCommand(0.5487, 0.8895, 0.2214)] * N_STEPS
     with pytest.raises(UnreachableError):

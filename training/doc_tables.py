@@ -290,14 +290,73 @@ def stepping_sweep_table(tune: dict[str, Any]) -> str:
     return "\n".join(lines).rstrip()
 
 
-def seeds_comparison_table(reference: dict[str, Any], candidate: dict[str, Any]) -> str:
+def seeds_comparison_table(reference: dict[str, Any], candidate: dict[str, Any],
+                           label: str = "envelope residual") -> str:  # fmt: skip
     """Per scenario: the mean and min-max RMSE over seeds of two ``resgait seeds`` reports, and their ratio."""
-    lines = ["| scenario | v1 residual, 3 seeds [cm] | envelope residual, 3 seeds [cm] | ratio of means |",
-             "|---|---|---|---|"]  # fmt: skip
+    lines = [f"| scenario | v1 residual, {len(reference['runs'])} seeds [cm] | {label}, {len(candidate['runs'])} seeds "
+             "[cm] | ratio of means |", "|---|---|---|---|"]  # fmt: skip
     for scenario, ours in candidate["aggregate"].items():
         a, b = reference["aggregate"][scenario]["zmp_rmse_cm"], ours["zmp_rmse_cm"]
         lines.append(f"| {scenario} | {a['mean']:.2f} ({a['min']:.2f}-{a['max']:.2f}) | {b['mean']:.2f} "
                      f"({b['min']:.2f}-{b['max']:.2f}) | {b['mean'] / a['mean']:.3f} |")  # fmt: skip
+    return "\n".join(lines)
+
+
+V2_NAMES = {"v2": "v2_residual", "v1": "v1_residual", "stepping": "stepping"}
+"""The envelope's names of the v2 targets table's columns."""
+V2_EVAL_NAMES = {"v2": "residual_ppo_residual_v2", "v1": "residual_ppo_residual_v1", "stepping": "stepping"}
+"""``resgait evaluate``'s names of the same columns (two shipped policies)."""
+
+
+def _held_out_cut(held_out: dict[str, Any], name: str, nominal: str) -> str:
+    """The smallest RMSE cut of ``name`` against its zero-residual ``nominal`` over the held-out walks, and falls."""
+    scenarios = held_out["scenarios"].values()
+    cut = min(1.0 - rows[name]["zmp_rmse_cm"] / rows[nominal]["zmp_rmse_cm"] for rows in scenarios)
+    falls = max(rows[name]["fall_rate"] for rows in scenarios)
+    return f"{cut:.0%}" + (f", falls up to {falls:.0%}" if falls else ", no falls")
+
+
+def _realism_cell(clean: dict[str, Any], preset: dict[str, Any], name: str, scenario: str) -> str:
+    """Falls under the preset, and the preset's RMSE over the clean one."""
+    a, b = clean["scenarios"][scenario][name], preset["scenarios"][scenario][name]
+    return f"{b['fall_rate']:.0%} falls, {b['zmp_rmse_cm'] / a['zmp_rmse_cm']:.2f}x clean"
+
+
+def v2_targets_table(envelope: dict[str, Any], held_out: dict[str, Any], v1_seeds: dict[str, Any],
+                     v2_seeds: dict[str, Any], realism_clean: dict[str, Any],
+                     realism_preset: dict[str, Any]) -> str:  # fmt: skip
+    """Issue 21's targets for the shipped v2 policy, with the v1 residual and the stepping comparator beside it."""
+    controllers, bound = envelope["controllers"], envelope["capture_bound_ns"]["bound"]
+    scenario = next(iter(realism_preset["scenarios"]))
+    walks = realism_preset["scenarios"][scenario]["stepping"]["episodes"]
+    columns = {}
+    for key, name in V2_NAMES.items():
+        c = controllers[name]
+        survived = c["push_survived_ns"]
+        evaluated = V2_EVAL_NAMES[key]
+        tracked = c["speed_tracked_below"]
+        columns[key] = [
+            f"{survived['forward']:g} / {survived['backward']:g}",
+            " / ".join(f"{survived[d] / bound[d]:.2f}" for d in ("forward", "backward")),
+            _held_out_cut(held_out, evaluated, "stepping" if key != "v1" else BEST_NOMINAL) if key != "stepping"
+            else "-",
+            "-" if tracked is None else f"{tracked:.2f}",
+            _realism_cell(realism_clean, realism_preset, evaluated, scenario),
+        ]  # fmt: skip
+    paper = [v2_seeds["aggregate"][s]["zmp_rmse_cm"]["mean"] / v1_seeds["aggregate"][s]["zmp_rmse_cm"]["mean"]
+             for s in v2_seeds["aggregate"] if s != RANDOM_DR]  # fmt: skip
+    falls = max(v2_seeds["aggregate"][s]["fall_rate"]["max"] for s in v2_seeds["aggregate"])
+    targets = ["push survived at 90 %, phases pooled, fwd / bwd [N s]", "the same as a fraction of the bound "
+               f"({bound['forward']:.0f} / {bound['backward']:.0f} N s)", "held-out walks: the smallest cut against "
+               "the zero-residual nominal", "speed_tracked_below [m/s]",
+               f"realism preset, {walks} `{scenario}` walks"]  # fmt: skip
+    goals = [">= 80 / 70", "0.7", ">= 25 % on every walk, no falls", ">= 0.8", "no falls, <= 1.3x clean"]
+    lines = ["| target | goal | v2 residual | v1 residual | stepping |", "|---|---|---|---|---|"]
+    for i, (target, goal) in enumerate(zip(targets, goals)):
+        lines.append(f"| {target} | {goal} | {columns['v2'][i]} | {columns['v1'][i]} | {columns['stepping'][i]} |")
+    lines.append(f"| paper scenarios: RMSE over v1's, per scenario (3 seeds' means) | <= 1.10, no falls | "
+                 f"{min(paper):.2f}-{max(paper):.2f}, " + ("no falls" if not falls else f"falls up to {falls:.0%}") +
+                 " | 1 | - |")  # fmt: skip
     return "\n".join(lines)
 
 
