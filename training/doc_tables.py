@@ -35,6 +35,7 @@ SEEDS_JSON = ROOT / "training/results/v1_seeds/seeds.json"
 ENVELOPE_JSON = ROOT / "training/results/envelope/envelope.json"
 ENVELOPE_SEEDS_JSON = ROOT / "training/results/envelope_seeds/seeds.json"
 STEPPING_TUNE_JSON = ROOT / "training/results/stepping/tune.json"
+PILOT_DIR = ROOT / "training/results/stepping/pilot"
 HELD_OUT_JSON = ROOT / "training/results/held_out/held_out.json"
 REALISM_JSON = ROOT / "training/results/realism/realism.json"
 COMPARISON_JSON = ROOT / "training/results/algorithms/comparison.json"
@@ -360,6 +361,18 @@ def v2_targets_table(envelope: dict[str, Any], held_out: dict[str, Any], v1_seed
     return "\n".join(lines)
 
 
+def pilot_table(pushed: dict[str, Any], unpushed: dict[str, Any]) -> str:
+    """The v2 pilot: ZMP RMSE [cm] and falls of each row on pushed and unpushed ``random-v2`` walks."""
+    (scenario, rows), = pushed["scenarios"].items()
+    clean = unpushed["scenarios"][scenario]
+    lines = ["| row | pushed: RMSE [cm] | pushed: falls | unpushed: RMSE [cm] | unpushed: falls |", "|---|---|---|---|---|"]
+    for name, r in rows.items():
+        c = clean.get(name)
+        after = f"{c['zmp_rmse_cm']:.2f} | {c['fall_rate']:.0%}" if c else "- | -"
+        lines.append(f"| {name} | {r['zmp_rmse_cm']:.2f} | {r['fall_rate']:.0%} | {after} |")
+    return "\n".join(lines)
+
+
 def _ratios(result: dict[str, Any], name: str, reference: str) -> str:
     """``name``'s pushes survived over ``reference``'s: at 90 %, then (at 50 %)."""
     at_90, at_50 = (push_ratio(result, name, reference, key) for key in ("push_survived_ns", "push_half_survived_ns"))
@@ -450,7 +463,9 @@ def tables() -> dict[Path, dict[str, str]]:
         DOCS / "performance.md": {"bench-table": bench_table(_load(BENCH_JSON))},
         DOCS / "stepping.md": {"stepping-sweep": stepping_sweep_table(_load(STEPPING_TUNE_JSON)),
                                "stepping-results": stepping_headline(_load(ENVELOPE_JSON)),
-                               "held-out-table": held_out_table(_load(HELD_OUT_JSON))},
+                               "held-out-table": held_out_table(_load(HELD_OUT_JSON)),
+                               "v2-pilot-table": pilot_table(_load(PILOT_DIR / "pilot_pushed60.json"),
+                                                             _load(PILOT_DIR / "pilot_unpushed.json"))},
         DOCS / "realism.md": {"realism-keywords": realism_keywords_table(),
                               "realism-table": realism_table(_load(REALISM_JSON))},
         DOCS / "training.md": {"algorithms-table": comparison_table(_load(COMPARISON_JSON))},
