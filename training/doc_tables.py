@@ -365,7 +365,8 @@ def pilot_table(pushed: dict[str, Any], unpushed: dict[str, Any]) -> str:
     """The v2 pilot: ZMP RMSE [cm] and falls of each row on pushed and unpushed ``random-v2`` walks."""
     (scenario, rows), = pushed["scenarios"].items()
     clean = unpushed["scenarios"][scenario]
-    lines = ["| row | pushed: RMSE [cm] | pushed: falls | unpushed: RMSE [cm] | unpushed: falls |", "|---|---|---|---|---|"]
+    lines = ["| row | pushed: RMSE [cm] | pushed: falls | unpushed: RMSE [cm] | unpushed: falls |",
+             "|---|---|---|---|---|"]  # fmt: skip
     for name, r in rows.items():
         c = clean.get(name)
         after = f"{c['zmp_rmse_cm']:.2f} | {c['fall_rate']:.0%}" if c else "- | -"
