@@ -125,7 +125,8 @@ class ResidualGaitEnv(gym.Env):
       current plan re-plans the step (``WalkingPatternGenerator.adjust_step``, clipped to its limits; the stepper's
       ``info`` keys report it); a zero residual without the stepper is exactly ``"task"`` mode. The step residual is
       read on every ``step_decision_period``-th control step of a single support, from its first, and held between
-      (each re-plan costs about as much as 100 physics steps); a new step starts from zero. The observation then
+      (each re-plan costs about as much as 100 physics steps); a new step starts from zero. A held request that the
+      legs could not reach (only part of it was taken, ``info["step_rejected"]``) is tried again on the next ticks. The observation then
       has :data:`STEP_OBSERVATIONS` more entries (55-57: landing shift [m], touchdown shift [s], time to touchdown [s]).
 
     With ``action_filter = f > 0`` the residual follows a first-order

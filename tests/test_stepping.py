@@ -184,6 +184,37 @@ def test_task_step_residual_moves_the_running_step():
     assert not info["step_adjusted"]
 
 
+def test_step_residual_is_read_on_decision_ticks_and_held_between():
+    """step_decision_period=5: a residual that changes every tick moves the step only on every 5th tick of the single
+    support, counted from its first, and the landing holds the last one read; the next step starts from zero."""
+    env = _task_env("task+step", step_decision_period=5)
+    env.reset(seed=0)
+    action = np.zeros(8, dtype=np.float32)
+    while env._row[2] != 0.0 or env._row[0] < 1:  # into the single support of step 1
+        env.step(action)
+    first = env._tick
+    plan = env._generator.plan(1)
+    assert first == round(plan.start_time / env.control_dt)  # the step's first tick of single support
+    shifts = []
+    for i in range(12):
+        action[6] = 0.06 * (i + 1)  # 1.5 cm more landing each tick
+        _, _, _, _, info = env.step(action)
+        assert info["step_adjusted"] == (i % 5 == 0) and not info["step_rejected"], i
+        shifts.append(info["landing_shift"])
+    assert shifts[0] == shifts[4] == pytest.approx(0.015, abs=1e-7)
+    assert shifts[5] == shifts[9] == pytest.approx(0.09, abs=1e-7) and shifts[10] == pytest.approx(0.165, abs=1e-7)
+    action[6] = 0.0
+    while env._row[0] < 2 or env._row[2] != 0.0:  # into the next step's single support
+        env.step(action)
+    _, _, _, _, info = env.step(action)  # a zero residual: the step keeps its plan
+    assert info["landing_shift"] == 0.0 and not info["step_adjusted"]
+
+
+def test_bad_decision_period_is_named():
+    with pytest.raises(ValueError, match="step_decision_period"):
+        _task_env("task+step", step_decision_period=0)
+
+
 def test_task_step_rejects_bad_actions_before_touching_the_plan():
     env = _task_env("task+step")
     env.reset(seed=0)
