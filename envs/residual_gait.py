@@ -126,8 +126,9 @@ class ResidualGaitEnv(gym.Env):
       ``info`` keys report it); a zero residual without the stepper is exactly ``"task"`` mode. The step residual is
       read on every ``step_decision_period``-th control step of a single support, from its first, and held between
       (each re-plan costs about as much as 100 physics steps); a new step starts from zero. A held request that the
-      legs could not reach (only part of it was taken, ``info["step_rejected"]``) is tried again on the next ticks. The observation then
-      has :data:`STEP_OBSERVATIONS` more entries (55-57: landing shift [m], touchdown shift [s], time to touchdown [s]).
+      legs could not reach (only part of it was taken, ``info["step_rejected"]``) is tried again on the next ticks.
+      The observation then has :data:`STEP_OBSERVATIONS` more entries (55-57: landing shift [m], touchdown shift
+      [s], time to touchdown [s]).
 
     With ``action_filter = f > 0`` the residual follows a first-order
     low-pass of the actions, ``applied = f * applied_prev + (1 - f) * action``,
@@ -163,7 +164,7 @@ class ResidualGaitEnv(gym.Env):
     | 49-54 | previous_action | - | the previous applied action (the previous action when action_filter = 0) |
 
     ## Rewards
-    ``reward = zmp + tracking + pitch + action + smoothness + alive`` with
+    ``reward = zmp + tracking + pitch + action + smoothness + alive + step`` with
 
     * ``zmp = zmp_weight * exp(-(e_zmp / zmp_sigma)^2)``, e_zmp the measured
       minus desired ZMP [m] (0 when no foot touches the floor);
@@ -173,10 +174,13 @@ class ResidualGaitEnv(gym.Env):
     * ``action = -action_weight * mean(a^2)``, in [-action_weight, 0];
     * ``smoothness = -smoothness_weight * mean((a - a_prev)^2) / 4``, in
       [-smoothness_weight, 0];
-    * ``alive = alive_weight``.
+    * ``alive = alive_weight``;
+    * ``step = -step_weight * (s_landing^2 + s_timing^2) / 2``, in [-step_weight, 0]: the step residual in force
+      (``task+step`` mode, in action units: held from its last reading while the running step can still change,
+      else 0). ``step_weight`` is 0 by default, and in v0, v1 and v2.
 
     Every term is bounded and ``alive_weight > action_weight +
-    smoothness_weight`` is enforced, so a surviving step always earns more than
+    smoothness_weight + step_weight`` is enforced, so a surviving step always earns more than
     ending the episode: falling never pays. Each term is in ``info`` as
     ``reward_<name>``; they add up to the reward exactly. The terms and their
     keywords are defined in ``residual_gait.envs.rewards`` (``REWARD_TERMS``,
@@ -245,6 +249,7 @@ class ResidualGaitEnv(gym.Env):
     | tracking_weight, tracking_joint_sigma, tracking_body_sigma | 0.5, 0.15, 0.05 | tracking term [rad], [m] |
     | pitch_weight, pitch_sigma | 0.3, 0.1 | torso pitch term [rad] |
     | action_weight, smoothness_weight | 0.05, 0.05 | action penalties |
+    | step_weight | 0.0 | ``task+step``: weight of the step residual's cost (see Rewards) |
     | alive_weight | 0.5 | per-step survival reward |
     | reset_noise_scale | 0.005 | initial joint noise [rad], [rad/s] |
     | domain_randomization | False | per reset: masses x U(0.9, 1.1), friction x U(0.7, 1.3), gains x U(0.8, 1.2) |
@@ -788,8 +793,13 @@ class ResidualGaitEnv(gym.Env):
         if self._steps_by_action:
             landing, timing = (min(1.0, max(-1.0, float(v))) for v in action[6:8])
             residual = (self.step_residual_scale * landing, self.timing_residual_scale * timing)
-        if self._stepper.update(self._generator, self._tick, self._row, sd[a[layout.COM_X]], sd[a[layout.COM_XD]],
-                                residual):  # fmt: skip
+        changed = self._stepper.update(self._generator, self._tick, self._row, sd[a[layout.COM_X]],
+                                       sd[a[layout.COM_XD]], residual)  # fmt: skip
+        if self._steps_by_action:  # the step term of the reward prices the residual in force
+            landing, timing = self._stepper.residual_in_force
+            self._state[layout.STEP_RESIDUAL] = landing / self.step_residual_scale
+            self._state[layout.STEP_RESIDUAL + 1] = timing / self.timing_residual_scale
+        if changed:
             self._nominal.invalidate(self._tick)
             self._row = self._nominal.row(self._tick)
             self._nominal.joints(self._row, self._joints)

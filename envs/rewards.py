@@ -18,13 +18,13 @@ import numba
 import numpy as np
 
 from residual_gait.envs import nominal as nom
-from residual_gait.envs.layout import ACTION, JOINT0, PREVIOUS, ROOT_PITCH, ROOT_X, scalars
+from residual_gait.envs.layout import ACTION, JOINT0, PREVIOUS, ROOT_PITCH, ROOT_X, STEP_RESIDUAL, scalars
 from residual_gait.pattern.errors import InvalidParameterError, require_range
 
-REWARD_TERMS: tuple[str, ...] = ("zmp", "tracking", "pitch", "action", "smoothness", "alive")
+REWARD_TERMS: tuple[str, ...] = ("zmp", "tracking", "pitch", "action", "smoothness", "alive", "step")
 """The reward's terms, in the order they are summed."""
 TERMS = scalars(REWARD_TERMS)
-ZMP, TRACKING, PITCH, ACTION_COST, SMOOTHNESS, ALIVE = (TERMS[n] for n in REWARD_TERMS)
+ZMP, TRACKING, PITCH, ACTION_COST, SMOOTHNESS, ALIVE, STEP_COST = (TERMS[n] for n in REWARD_TERMS)
 
 REWARD_PARAMETERS: dict[str, tuple[float, float, float]] = {
     "zmp_weight": (1.0, 0.0, 100.0),
@@ -37,12 +37,14 @@ REWARD_PARAMETERS: dict[str, tuple[float, float, float]] = {
     "action_weight": (0.05, 0.0, 100.0),
     "smoothness_weight": (0.05, 0.0, 100.0),
     "alive_weight": (0.5, 0.0, 100.0),
+    "step_weight": (0.0, 0.0, 100.0),
 }
 """The env's reward keywords: name -> (default, low, high). Weights lie in [low, high], kernel widths ("sigma", in the
-unit of their error: m or rad) in (low, high]; ``alive_weight`` must exceed ``action_weight + smoothness_weight``."""
+unit of their error: m or rad) in (low, high]; ``alive_weight`` must exceed ``action_weight + smoothness_weight +
+step_weight``."""
 PARAMS = scalars(REWARD_PARAMETERS)
 (ZMP_WEIGHT, ZMP_SIGMA, TRACKING_WEIGHT, TRACKING_JOINT_SIGMA, TRACKING_BODY_SIGMA, PITCH_WEIGHT, PITCH_SIGMA,
- ACTION_WEIGHT, SMOOTHNESS_WEIGHT, ALIVE_WEIGHT) = (PARAMS[n] for n in REWARD_PARAMETERS)  # fmt: skip
+ ACTION_WEIGHT, SMOOTHNESS_WEIGHT, ALIVE_WEIGHT, STEP_WEIGHT) = (PARAMS[n] for n in REWARD_PARAMETERS)  # fmt: skip
 
 
 def reward_parameters(values: Mapping[str, float]) -> dict[str, float]:
@@ -55,7 +57,7 @@ def reward_parameters(values: Mapping[str, float]) -> dict[str, float]:
     for name, (_, low, high) in REWARD_PARAMETERS.items():
         if name != "alive_weight":
             require_range(name, resolved[name], low, high, low_open=name.endswith("_sigma"))
-    penalties = resolved["action_weight"] + resolved["smoothness_weight"]
+    penalties = resolved["action_weight"] + resolved["smoothness_weight"] + resolved["step_weight"]
     require_range("alive_weight", resolved["alive_weight"], penalties, REWARD_PARAMETERS["alive_weight"][2],
                   low_open=True)  # fmt: skip
     return resolved
@@ -100,6 +102,8 @@ def reward_terms(qpos: np.ndarray, row: np.ndarray, joints: np.ndarray, addresse
     terms[ACTION_COST] = -params[ACTION_WEIGHT] * action_sq / 6.0
     terms[SMOOTHNESS] = -params[SMOOTHNESS_WEIGHT] * change_sq / 24.0
     terms[ALIVE] = params[ALIVE_WEIGHT]
+    landing, timing = state[STEP_RESIDUAL], state[STEP_RESIDUAL + 1]
+    terms[STEP_COST] = -params[STEP_WEIGHT] * (landing * landing + timing * timing) / 2.0
     total = terms[0]
     for k in range(1, terms.shape[0]):
         total += terms[k]

@@ -208,6 +208,8 @@ class Stepper:
         self.landing_shift = self.touchdown_shift = 0.0
         self.adjustments = 0
         self._held_step, self._held = -1, (0.0, 0.0)
+        self.residual_in_force = (0.0, 0.0)
+        """The residual (landing [m], touchdown [s]) that this tick's request carries; 0 where none can act."""
 
     def _residual(self, k: int, plan: StepPlan, tick: int, residual: tuple[float, float]) -> tuple[float, float]:
         """The residual in force on ``tick`` of step ``k``: ``residual`` on a decision tick, else the last one read
@@ -224,6 +226,7 @@ class Stepper:
         residual (landing [m], touchdown [s]) on top of the law's request (or of the step's original plan, without a
         law); True if the plan changed from ``tick`` on."""
         self.adjusted = self.clipped = self.rejected = False
+        self.residual_in_force = (0.0, 0.0)
         k = int(row[nom.STEP])
         if k < 0:
             self.landing_shift = self.touchdown_shift = 0.0
@@ -233,7 +236,7 @@ class Stepper:
         time = tick * self.control_dt
         if row[nom.DOUBLE_SUPPORT] != 0.0 or time > plan.touchdown_time - MIN_REMAINING_SWING or time < plan.origin:
             return False
-        residual = self._residual(k, plan, tick, residual)
+        residual = self.residual_in_force = self._residual(k, plan, tick, residual)
         request = self._law(generator, plan, time, row, com, com_velocity)
         if request is None and residual == (0.0, 0.0):
             return False

@@ -222,6 +222,8 @@ def test_observation_contents():
         ({"action_weight": -1.0}, "action_weight"),
         ({"smoothness_weight": -1.0}, "smoothness_weight"),
         ({"alive_weight": 0.01}, "alive_weight"),
+        ({"step_weight": 1.0}, "alive_weight"),  # alive 0.5 must exceed action + smoothness + step
+        ({"step_weight": -1.0}, "step_weight"),
         ({"reset_noise_scale": -0.1}, "reset_noise_scale"),
         ({"rest_duration": -1.0}, "rest_duration"),
         ({"render_mode": "ascii"}, "render_mode"),

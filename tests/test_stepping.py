@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from residual_gait import envs
-from residual_gait.envs.residual_gait import ResidualGaitEnv
+from residual_gait.envs.residual_gait import REWARD_TERMS, ResidualGaitEnv
 from residual_gait.envs.stepping import (
     GAINS_FILE,
     INFO_KEYS,
@@ -208,6 +208,27 @@ def test_step_residual_is_read_on_decision_ticks_and_held_between():
         env.step(action)
     _, _, _, _, info = env.step(action)  # a zero residual: the step keeps its plan
     assert info["landing_shift"] == 0.0 and not info["step_adjusted"]
+
+
+def test_step_term_prices_the_residual_in_force():
+    """step_weight: -w (s_landing^2 + s_timing^2) / 2 of the held step residual in action units while the step can
+    change, 0 in double support; the reward stays the sum of its terms. Without the weight the term is 0."""
+    env = _task_env("task+step", step_weight=0.4, alive_weight=1.0)
+    plain = _task_env("task+step")
+    env.reset(seed=0)
+    plain.reset(seed=0)
+    action = np.zeros(8, dtype=np.float32)
+    action[6], action[7] = 0.4, -0.25
+    in_force = []
+    for _ in range(150):
+        _, reward, _, _, info = env.step(action)
+        _, _, _, _, plain_info = plain.step(action)
+        assert reward == sum(info[f"reward_{name}"] for name in REWARD_TERMS) and plain_info["reward_step"] == 0.0
+        if info["support_phase"] == "double":
+            assert info["reward_step"] == 0.0
+        elif info["reward_step"]:
+            in_force.append(info["reward_step"])
+    assert in_force and in_force == pytest.approx([-0.4 * (0.4**2 + 0.25**2) / 2] * len(in_force), rel=1e-6)
 
 
 def test_bad_decision_period_is_named():
