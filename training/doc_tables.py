@@ -16,7 +16,7 @@ from typing import Any
 
 from residual_gait.training.bench import TARGETS
 from residual_gait.training.comparators import BASELINE, BEST_NOMINAL, COMPARATORS
-from residual_gait.training.envelope import push_ratio
+from residual_gait.training.envelope import push_ratio, speed_tracked_below
 from residual_gait.training.seeds import RANDOM_DR
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -186,21 +186,23 @@ def envelope_table(result: dict[str, Any]) -> str:
     controllers = result["controllers"]
     best = BEST_NOMINAL if BEST_NOMINAL in controllers else BASELINE
     bound = result["capture_bound_ns"]["bound"]
-    lines = ["| controller | no falls below [m/s] | fastest cell without falls [m/s] | falls at 1.0 m/s (0.5 m / 0.4 "
-             "s, 0.6 m / 0.5 s) | push survived fwd / bwd [N s], 90 % (50 %) | vs open loop, 90 % (50 %) | vs " + best +
-             f", 90 % (50 %) | fraction of the capturability bound ({bound['forward']:.0f} / "
-             f"{bound['backward']:.0f} N s), fwd / bwd |", "|---|---|---|---|---|---|---|---|"]  # fmt: skip
+    lines = ["| controller | no falls below [m/s] | tracked below [m/s] | fastest cell without falls [m/s] | falls at "
+             "1.0 m/s (0.5 m / 0.4 s, 0.6 m / 0.5 s) | push survived fwd / bwd [N s], 90 % (50 %) | vs open loop, 90 % "
+             "(50 %) | vs " + best + f", 90 % (50 %) | fraction of the capturability bound ({bound['forward']:.0f} / "
+             f"{bound['backward']:.0f} N s), fwd / bwd |", "|---|---|---|---|---|---|---|---|---|"]  # fmt: skip
     for name, c in controllers.items():
         cells = {(g["step_length"], g["single_support"]): g for g in c["speed_grid"]}
         at_one = " / ".join(
             "n/r" if not cells[key]["reachable"] else f"{cells[key]['fall_rate']:.0%}"
             for key in ((0.5, 0.4), (0.6, 0.5)) if key in cells
         )  # fmt: skip
-        speeds = [f"{v:.2f}" if v is not None else "-" for v in (c["speed_no_falls_below"], c["max_speed_no_falls"])]
+        tracked = speed_tracked_below(c["speed_grid"])
+        speeds = [f"{v:.2f}" if v is not None else "-"
+                  for v in (c["speed_no_falls_below"], tracked, c["max_speed_no_falls"])]  # fmt: skip
         pushes, half = c["push_survived_ns"], c["push_half_survived_ns"]
         ratios = [_ratios(result, name, ref) if ref != name else "-" for ref in ("baseline", best)]
         fraction = " / ".join(f"{pushes[d] / bound[d]:.2f}" for d in ("forward", "backward"))
-        lines.append(f"| {name} | {speeds[0]} | {speeds[1]} | {at_one} | {pushes['forward']:g} / "
+        lines.append(f"| {name} | {speeds[0]} | {speeds[1]} | {speeds[2]} | {at_one} | {pushes['forward']:g} / "
                      f"{pushes['backward']:g} ({half['forward']:g} / {half['backward']:g}) | {ratios[0]} | "
                      f"{ratios[1]} | {fraction} |")  # fmt: skip
     return "\n".join(lines)
@@ -335,7 +337,7 @@ def v2_targets_table(envelope: dict[str, Any], held_out: dict[str, Any], v1_seed
         c = controllers[name]
         survived = c["push_survived_ns"]
         evaluated = V2_EVAL_NAMES[key]
-        tracked = c["speed_tracked_below"]
+        tracked = speed_tracked_below(c["speed_grid"])
         columns[key] = [
             f"{survived['forward']:g} / {survived['backward']:g}",
             " / ".join(f"{survived[d] / bound[d]:.2f}" for d in ("forward", "backward")),
