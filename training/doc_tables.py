@@ -32,6 +32,7 @@ TUNE_JSON = ROOT / "training/results/stabilizer/tune.json"
 V1_JSON = ROOT / "training/pretrained/ppo_residual_v1/eval.json"
 V1_DR_JSON = ROOT / "training/pretrained/ppo_residual_v1/eval_random_dr.json"
 SEEDS_JSON = ROOT / "training/results/v1_seeds/seeds.json"
+V2_SEEDS_JSON = ROOT / "training/results/v2_seeds/seeds.json"
 ENVELOPE_JSON = ROOT / "training/results/envelope/envelope.json"
 ENVELOPE_SEEDS_JSON = ROOT / "training/results/envelope_seeds/seeds.json"
 STEPPING_TUNE_JSON = ROOT / "training/results/stepping/tune.json"
@@ -453,6 +454,7 @@ def tables() -> dict[Path, dict[str, str]]:
             "v1-table": comparators_table(v1, v1_dr),
             "seeds-table": seeds_table(seeds, v1_rows),
             "shipped-table": shipped_table(_load(SHIPPED_JSON), _load(SHIPPED_DR_JSON)),
+            "v2-seeds-table": seeds_comparison_table(seeds, _load(V2_SEEDS_JSON), "v2 residual"),
         },
         DOCS / "comparators.md": {
             "comparators-table": comparators_table(_load(COMPARATORS_JSON), _load(COMPARATORS_DR_JSON)),
