@@ -62,6 +62,8 @@ def test_bad_grid_is_named(kwargs, name):
 def test_bad_video_impulse_is_named_before_the_sweep(impulse):
     with pytest.raises(ValueError, match="video_impulse"):
         en.main([], False, None, None, None, quick=True, video=True, video_impulse=impulse)
+    with pytest.raises(ValueError, match="video_phase"):
+        en.main([], False, None, None, None, quick=True, video=True, video_phase="late")
 
 
 def test_tiny_envelope_end_to_end(tmp_path):
@@ -144,10 +146,10 @@ def test_push_video(tmp_path):
     controller = en.controllers_for([], comparators=False)[0]
     try:
         (path,) = en.write_push_videos([controller], tmp_path)
-        (pulled,) = en.write_push_videos([controller], tmp_path, impulse=-30.0)
+        (pulled,) = en.write_push_videos([controller], tmp_path, impulse=-30.0, phase="ds")
     except Exception as err:  # no GL on this machine
         if "GL" not in str(err) and "EGL" not in str(err):
             raise
         pytest.skip(f"no OpenGL context: {err}")
     assert path.name == "video_baseline_push_40Ns_mid-ss.gif" and path.stat().st_size > 0
-    assert pulled.name == "video_baseline_push_-30Ns_mid-ss.gif" and pulled.stat().st_size > 0
+    assert pulled.name == "video_baseline_push_-30Ns_ds.gif" and pulled.stat().st_size > 0

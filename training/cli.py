@@ -112,6 +112,8 @@ def build_parser() -> argparse.ArgumentParser:
                     help="a GIF of each controller under a push at mid single support (needs --out)")  # fmt: skip
     en.add_argument("--video-impulse", type=float, default=40.0, metavar="J",
                     help="the video's push [N s], signed (forward > 0), |J| <= 500 (default: 40)")  # fmt: skip
+    en.add_argument("--video-phase", default="mid-ss", choices=("early-ss", "mid-ss", "ds"),
+                    help="when the video's push starts in the pushed step (default: mid-ss)")  # fmt: skip
 
     sw = sub.add_parser("sweep", help="many trainings as one Ray Tune sweep (seeds, grid or Optuna): one table back")
     sw.add_argument("--config", help="YAML config of every trial (default: training/configs/ppo_residual_v1.yaml)")
@@ -211,7 +213,7 @@ def _run(args: argparse.Namespace) -> int:
         return envelope(args.policy, args.comparators, args.episodes, args.json_path, args.out, args.quick,
                         args.step_lengths, args.single_supports, args.impulses, args.workers,
                         not args.no_domain_randomization, args.video, args.realism,
-                        args.video_impulse)  # fmt: skip
+                        args.video_impulse, args.video_phase)  # fmt: skip
     if args.command == "sweep":
         from residual_gait.training.sweep import main as sweep
 

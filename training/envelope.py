@@ -382,11 +382,14 @@ def main(
     quick: bool = False, step_lengths: list[float] | None = None, single_supports: list[float] | None = None,
     impulses: list[float] | None = None, workers: int | None = None, domain_randomization: bool = True,
     video: bool = False, realism: str | None = None, video_impulse: float = VIDEO_PUSH[1],
+    video_phase: str = VIDEO_PUSH[0],
 ) -> int:  # fmt: skip
     """The CLI: validate everything, run the sweeps, print the summary, write JSON and heat maps (and, with
-    ``video``, a GIF of each controller under ``video_impulse`` [N s] at mid single support)."""
+    ``video``, a GIF of each controller under a push of ``video_impulse`` [N s] at ``video_phase``)."""
     if not (math.isfinite(video_impulse) and abs(video_impulse) <= 500.0):
         raise ValueError(f"video_impulse={video_impulse!r} is out of range; valid range is [-500, 500] N s")
+    if video_phase not in PUSH_PHASES:
+        raise ValueError(f"video_phase={video_phase!r} is unknown; valid phases are {', '.join(PUSH_PHASES)}")
     base = QUICK_GRID if quick else Grid()
     grid = Grid(
         step_lengths=tuple(step_lengths or base.step_lengths),
@@ -408,19 +411,19 @@ def main(
         plot_speed_grid(result, out_dir / "envelope_speed.png")
         plot_push_survival(result, out_dir / "envelope_push.png")
         if video:
-            write_push_videos(controllers, out_dir, video_impulse)
+            write_push_videos(controllers, out_dir, video_impulse, video_phase)
         print(f"heat maps written to {out_dir}/")
     elif video:
         print("--video needs --out DIR; no video written")
     return 0
 
 
-def write_push_videos(controllers: list[Controller], out_dir: Path, impulse: float = VIDEO_PUSH[1]) -> list[Path]:
-    """A GIF of each controller on the push walk, pushed by ``impulse`` [N s] at :data:`VIDEO_PUSH`'s phase (seed 0,
-    nominal physics)."""
+def write_push_videos(controllers: list[Controller], out_dir: Path, impulse: float = VIDEO_PUSH[1],
+                      phase: str = VIDEO_PUSH[0]) -> list[Path]:  # fmt: skip
+    """A GIF of each controller on the push walk, pushed by ``impulse`` [N s] at ``phase`` (:data:`PUSH_PHASES`;
+    seed 0, nominal physics)."""
     from residual_gait.training.evaluate import write_videos
 
-    phase = VIDEO_PUSH[0]
     policies = [controller_policy(c) for c in controllers]
     options = {"pushes": [(push_onset(phase), impulse)]}
     return write_videos(policies, [PUSH_WALK] * PUSH_WALK_STEPS, out_dir, options, f"push_{impulse:g}Ns_{phase}")
