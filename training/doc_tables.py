@@ -39,6 +39,7 @@ STEPPING_TUNE_JSON = ROOT / "training/results/stepping/tune.json"
 PILOT_DIR = ROOT / "training/results/stepping/pilot"
 HELD_OUT_JSON = ROOT / "training/results/held_out/held_out.json"
 REALISM_JSON = ROOT / "training/results/realism/realism.json"
+V2_REALISM_DIR = ROOT / "training/results/v2_realism"
 COMPARISON_JSON = ROOT / "training/results/algorithms/comparison.json"
 MODELS = ("one_mass", "three_mass", "proposed")
 
@@ -443,12 +444,15 @@ def tables() -> dict[Path, dict[str, str]]:
     """Each file's tables: {file: {section name: rendered table}}."""
     v1, v1_dr = _load(V1_JSON), _load(V1_DR_JSON)
     v1_rows, seeds = _with_random_dr(v1, v1_dr), _load(SEEDS_JSON)
+    v2_targets = v2_targets_table(_load(ENVELOPE_JSON), _load(HELD_OUT_JSON), seeds, _load(V2_SEEDS_JSON),
+                                  _load(V2_REALISM_DIR / "clean.json"), _load(V2_REALISM_DIR / "preset.json"))
     return {
         README: {"headline-table": headline_table(seeds, v1_rows),
                  "algorithms-table": comparison_table(_load(COMPARISON_JSON)),
                  "bench-batch-table": bench_table(_load(BENCH_JSON), BATCH_KEYS),
                  "realism-headline": realism_headline(_load(REALISM_JSON)),
-                 "stepping-headline": stepping_headline(_load(ENVELOPE_JSON))},  # fmt: skip
+                 "stepping-headline": stepping_headline(_load(ENVELOPE_JSON)),
+                 "v2-targets-table": v2_targets},  # fmt: skip
         DOCS / "physics.md": {"models-table": models_table(_load(MODELS_JSON))},
         DOCS / "policies.md": {
             "v1-table": comparators_table(v1, v1_dr),
@@ -469,6 +473,7 @@ def tables() -> dict[Path, dict[str, str]]:
         DOCS / "stepping.md": {"stepping-sweep": stepping_sweep_table(_load(STEPPING_TUNE_JSON)),
                                "stepping-results": stepping_headline(_load(ENVELOPE_JSON)),
                                "held-out-table": held_out_table(_load(HELD_OUT_JSON)),
+                               "v2-targets-table": v2_targets,
                                "v2-pilot-table": pilot_table(_load(PILOT_DIR / "pilot_pushed60.json"),
                                                              _load(PILOT_DIR / "pilot_unpushed.json"))},
         DOCS / "realism.md": {"realism-keywords": realism_keywords_table(),
