@@ -110,10 +110,10 @@ def build_parser() -> argparse.ArgumentParser:
     en.add_argument("--out", help="folder for the heat maps")
     en.add_argument("--video", action="store_true",
                     help="a GIF of each controller under a push at mid single support (needs --out)")  # fmt: skip
-    en.add_argument("--video-impulse", type=float, default=40.0, metavar="J",
+    en.add_argument("--video-impulse", type=float, metavar="J",
                     help="the video's push [N s], signed (forward > 0), |J| <= 500 (default: 40)")  # fmt: skip
-    en.add_argument("--video-phase", default="mid-ss", choices=("early-ss", "mid-ss", "ds"),
-                    help="when the video's push starts in the pushed step (default: mid-ss)")  # fmt: skip
+    en.add_argument("--video-phase", metavar="PHASE",
+                    help="when the video's push starts in the pushed step: early-ss, mid-ss or ds (default: mid-ss)")
 
     sw = sub.add_parser("sweep", help="many trainings as one Ray Tune sweep (seeds, grid or Optuna): one table back")
     sw.add_argument("--config", help="YAML config of every trial (default: training/configs/ppo_residual_v1.yaml)")

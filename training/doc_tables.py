@@ -16,7 +16,7 @@ from typing import Any
 
 from residual_gait.training.bench import TARGETS
 from residual_gait.training.comparators import BASELINE, BEST_NOMINAL, COMPARATORS
-from residual_gait.training.envelope import push_ratio, speed_tracked_below
+from residual_gait.training.envelope import push_ratio
 from residual_gait.training.seeds import RANDOM_DR
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -198,7 +198,7 @@ def envelope_table(result: dict[str, Any]) -> str:
             "n/r" if not cells[key]["reachable"] else f"{cells[key]['fall_rate']:.0%}"
             for key in ((0.5, 0.4), (0.6, 0.5)) if key in cells
         )  # fmt: skip
-        tracked = speed_tracked_below(c["speed_grid"])
+        tracked = c["speed_tracked_below"]
         speeds = [f"{v:.2f}" if v is not None else "-"
                   for v in (c["speed_no_falls_below"], tracked, c["max_speed_no_falls"])]  # fmt: skip
         pushes, half = c["push_survived_ns"], c["push_half_survived_ns"]
@@ -339,7 +339,7 @@ def v2_targets_table(envelope: dict[str, Any], held_out: dict[str, Any], v1_seed
         c = controllers[name]
         survived = c["push_survived_ns"]
         evaluated = V2_EVAL_NAMES[key]
-        tracked = speed_tracked_below(c["speed_grid"])
+        tracked = c["speed_tracked_below"]
         columns[key] = [
             f"{survived['forward']:g} / {survived['backward']:g}",
             " / ".join(f"{survived[d] / bound[d]:.2f}" for d in ("forward", "backward")),

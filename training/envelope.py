@@ -381,13 +381,15 @@ def main(
     policy_args: list[str], comparators: bool, episodes: int | None, json_path: str | None, out: str | None,
     quick: bool = False, step_lengths: list[float] | None = None, single_supports: list[float] | None = None,
     impulses: list[float] | None = None, workers: int | None = None, domain_randomization: bool = True,
-    video: bool = False, realism: str | None = None, video_impulse: float = VIDEO_PUSH[1],
-    video_phase: str = VIDEO_PUSH[0],
+    video: bool = False, realism: str | None = None, video_impulse: float | None = None,
+    video_phase: str | None = None,
 ) -> int:  # fmt: skip
     """The CLI: validate everything, run the sweeps, print the summary, write JSON and heat maps (and, with
-    ``video``, a GIF of each controller under a push of ``video_impulse`` [N s] at ``video_phase``)."""
-    if not (math.isfinite(video_impulse) and abs(video_impulse) <= 500.0):
-        raise ValueError(f"video_impulse={video_impulse!r} is out of range; valid range is [-500, 500] N s")
+    ``video``, a GIF of each controller under a push of ``video_impulse`` [N s] at ``video_phase``; None:
+    :data:`VIDEO_PUSH`'s)."""
+    video_phase = VIDEO_PUSH[0] if video_phase is None else video_phase
+    video_impulse = VIDEO_PUSH[1] if video_impulse is None else video_impulse
+    require_range("video_impulse", video_impulse, -MAX_IMPULSE, MAX_IMPULSE)
     if video_phase not in PUSH_PHASES:
         raise ValueError(f"video_phase={video_phase!r} is unknown; valid phases are {', '.join(PUSH_PHASES)}")
     base = QUICK_GRID if quick else Grid()

@@ -118,6 +118,23 @@ def realism_overrides(domain_randomization: bool, realism: str | None) -> dict[s
     return overrides
 
 
+def push_overrides(push_impulse: Sequence[float] | None, push_probability: float) -> dict[str, Any]:
+    """The env keywords of ``--push-impulse LOW,HIGH`` and ``--push-probability P`` (none without an impulse range).
+
+    Raises:
+        ValueError: a range or probability the env's push schedule refuses, or a probability of 0 (before any
+            simulation).
+    """
+    if push_impulse is None:
+        return {}
+    from residual_gait.envs.push import DEFAULT_DURATION, PushSchedule
+    from residual_gait.pattern.errors import require_range
+
+    require_range("push_probability", push_probability, 0.0, 1.0, low_open=True)
+    PushSchedule(0.01, DEFAULT_DURATION, push_impulse, push_probability)  # the env's own checks, named
+    return {"push_impulse": tuple(push_impulse), "push_probability": push_probability}
+
+
 def format_table(results: dict[str, Any]) -> str:
     """One row per scenario and policy; lengths in cm, speeds in m/s."""
     header = f"{'scenario':<14} {'policy':<22} " + " ".join(f"{label:>6}" for _, label, _ in TABLE_KEYS)
@@ -171,14 +188,8 @@ def main(
     ``residual_gait.envs.realism`` on every env; ``push_impulse``: random pushes in that range [N s], starting with
     ``push_probability`` per control step)."""
     scenarios = scenarios or list(PAPER_SCENARIOS)
-    overrides = realism_overrides(domain_randomization, realism)
     push_probability = DEFAULT_PUSH_PROBABILITY if push_probability is None else push_probability
-    if push_impulse is not None:
-        if len(push_impulse) != 2 or not 0.0 <= push_impulse[0] <= push_impulse[1] <= 500.0:
-            raise ValueError(f"push_impulse={list(push_impulse)!r}; valid is LOW,HIGH with 0 <= LOW <= HIGH <= 500 N s")
-        if not 0.0 < push_probability <= 1.0:
-            raise ValueError(f"push_probability={push_probability!r} is out of range; valid range is (0, 1]")
-        overrides.update(push_impulse=tuple(push_impulse), push_probability=push_probability)
+    overrides = {**realism_overrides(domain_randomization, realism), **push_overrides(push_impulse, push_probability)}
     policies = build_policies(policy_args, models, comparators)
     results, recorded = evaluate(policies, scenarios, episodes, overrides or None)
     results["domain_randomization"] = domain_randomization
