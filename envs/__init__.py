@@ -10,7 +10,8 @@ Both ids are the same class, :class:`residual_gait.envs.residual_gait.ResidualGa
   residuals with a low-pass, and its reward kernel.
 * ``ResidualGait-v2``: :data:`V2_DEFAULTS`, the shipped v2 stepping policy's settings
   (``training/configs/ppo_residual_v2.yaml``): v1's, plus a residual on the running step's landing point and
-  touchdown time (``action_mode="task+step"``, read every 10 control steps) on top of the capture-point stepper.
+  touchdown time (``action_mode="task+step"``, read every 10 control steps) on top of the capture-point stepper,
+  and a reward term for walking on the commanded schedule (``schedule_weight=0.5``).
 
 Any keyword still overrides an id's defaults.
 """
@@ -43,8 +44,10 @@ V2_DEFAULTS = {
     "action_mode": "task+step",
     "stepping": "capture_point",
     "step_decision_period": 10,
+    "schedule_weight": 0.5,
 }
-"""ResidualGait-v2's defaults, where they differ from the class's: v1's, with the step residual and the stepper."""
+"""ResidualGait-v2's defaults, where they differ from the class's: v1's, with the step residual, the stepper and the
+schedule term."""
 
 _ENTRY_POINT = "residual_gait.envs.residual_gait:ResidualGaitEnv"
 _VECTOR_ENTRY_POINT = "residual_gait.envs.vector:ResidualGaitVectorEnv"

@@ -58,8 +58,10 @@ SOLES, ROBOT_FLOOR = ADDRESSES["soles"], ADDRESSES["robot_floor"]
 RIGHT_ANKLE_X, LEFT_ANKLE_X = ADDRESSES["right_ankle_x"], ADDRESSES["left_ankle_x"]
 COM_X, COM_XD = ADDRESSES["com_x"], ADDRESSES["com_xd"]
 
-STATE = Layout((("applied", 6), ("previous", 6), ("action", 6), ("zmp_error_recent", 1), ("step_residual", 2)))
+STATE = Layout((("applied", 6), ("previous", 6), ("action", 6), ("zmp_error_recent", 1), ("step_residual", 2),
+                ("schedule_drift", 1)))
 """The float64 ``state`` carried from step to step: the applied (filtered) action, the previous step's clipped action
 (for the smoothness term), this step's clipped action, the exponential average of the ZMP error [m], and the step
-residual in force (``task+step`` mode, landing and touchdown in action units; 0 when none acts)."""
-APPLIED, PREVIOUS, ACTION, ZMP_ERROR_RECENT, STEP_RESIDUAL = (STATE[n] for n in STATE.names)
+residual in force (``task+step`` mode, landing and touchdown in action units; 0 when none acts), and the walk's drift
+from its commanded schedule [m] (a stepping env's, ``residual_gait.envs.stepping.CommandedSchedule``; else 0)."""
+APPLIED, PREVIOUS, ACTION, ZMP_ERROR_RECENT, STEP_RESIDUAL, SCHEDULE_DRIFT = (STATE[n] for n in STATE.names)

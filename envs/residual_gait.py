@@ -44,10 +44,10 @@ __all__ = [
 ACTION_MODES = ("joint", "task", "task+step")
 ENV_STARTS = (*STARTS, "random")
 """``start``: the planner's starts, or either drawn per episode."""
-STEP_OBSERVATIONS = 3
+STEP_OBSERVATIONS = 4
 """Entries appended to the observation in ``action_mode="task+step"``: the running step's landing shift [m] and
-touchdown shift [s] against its plan at the step's start, and the time left to its touchdown [s] (0 in double
-support)."""
+touchdown shift [s] against its plan at the step's start, the time left to its touchdown [s] (0 in double
+support), and the walk's drift from its commanded schedule [m] (``residual_gait.envs.stepping.CommandedSchedule``)."""
 TERMINATION_REASONS = (*FALL_REASONS, "non_finite_state", "mujoco_warning")
 STABILIZER_SCALARS = (("stabilizer_zmp_command", stab.ZMP_COMMAND), ("height_correction", stab.HEIGHT))
 STABILIZER_PAIRS = (("foot_cop", stab.COP), ("foot_cop_desired", stab.COP_DESIRED), ("foot_force", stab.FORCE),
@@ -127,8 +127,8 @@ class ResidualGaitEnv(gym.Env):
       read on every ``step_decision_period``-th control step of a single support, from its first, and held between
       (each re-plan costs about as much as 100 physics steps); a new step starts from zero. A held request that the
       legs could not reach (only part of it was taken, ``info["step_rejected"]``) is tried again on the next ticks.
-      The observation then has :data:`STEP_OBSERVATIONS` more entries (55-57: landing shift [m], touchdown shift
-      [s], time to touchdown [s]).
+      The observation then has :data:`STEP_OBSERVATIONS` more entries (55-58: landing shift [m], touchdown shift
+      [s], time to touchdown [s], the walk's drift from its command [m], see the ``schedule`` reward).
 
     With ``action_filter = f > 0`` the residual follows a first-order
     low-pass of the actions, ``applied = f * applied_prev + (1 - f) * action``,
@@ -164,7 +164,7 @@ class ResidualGaitEnv(gym.Env):
     | 49-54 | previous_action | - | the previous applied action (the previous action when action_filter = 0) |
 
     ## Rewards
-    ``reward = zmp + tracking + pitch + action + smoothness + alive + step`` with
+    ``reward = zmp + tracking + pitch + action + smoothness + alive + step + schedule`` with
 
     * ``zmp = zmp_weight * exp(-(e_zmp / zmp_sigma)^2)``, e_zmp the measured
       minus desired ZMP [m] (0 when no foot touches the floor);
@@ -178,6 +178,12 @@ class ResidualGaitEnv(gym.Env):
     * ``step = -step_weight * (s_landing^2 + s_timing^2) / 2``, in [-step_weight, 0]: the step residual in force
       (``task+step`` mode, in action units: held from its last reading while the running step can still change,
       else 0). ``step_weight`` is 0 by default, and in v0, v1 and v2.
+    * ``schedule = schedule_weight * exp(-(d / schedule_sigma)^2)``, d the walk's drift from its commanded
+      schedule [m] (a stepping env's: the running step's landing shift from the command, less its touchdown's delay
+      at the commanded speed, accumulated over the walk's changed steps; ``info["schedule_drift"]``; 0 without
+      stepping). A changed step moves every later step with it, so this term is what asks a stepping policy to
+      walk at the commanded speed: the ``zmp`` and ``tracking`` terms score against the changed plan.
+      ``schedule_weight`` is 0 by default and in v0 and v1.
 
     Every term is bounded and ``alive_weight > action_weight +
     smoothness_weight + step_weight`` is enforced, so a surviving step always earns more than
@@ -250,6 +256,7 @@ class ResidualGaitEnv(gym.Env):
     | pitch_weight, pitch_sigma | 0.3, 0.1 | torso pitch term [rad] |
     | action_weight, smoothness_weight | 0.05, 0.05 | action penalties |
     | step_weight | 0.0 | ``task+step``: weight of the step residual's cost (see Rewards) |
+    | schedule_weight, schedule_sigma | 0.0, 0.1 | stepping: the walk's drift from its command [m] (see Rewards) |
     | alive_weight | 0.5 | per-step survival reward |
     | reset_noise_scale | 0.005 | initial joint noise [rad], [rad/s] |
     | domain_randomization | False | per reset: masses x U(0.9, 1.1), friction x U(0.7, 1.3), gains x U(0.8, 1.2) |
@@ -690,7 +697,7 @@ class ResidualGaitEnv(gym.Env):
         self._state[:] = 0.0
         self._stabilizer_state[:] = 0.0
         if self._stepper is not None:
-            self._stepper.reset()
+            self._stepper.reset(self._generator)
         step_kernels.command_servos(
             np.zeros(6), row, self._joints, self._params, self._state, self._stabilizer_state, self._act, self._ctrl
         )
@@ -799,6 +806,7 @@ class ResidualGaitEnv(gym.Env):
             landing, timing = self._stepper.residual_in_force
             self._state[layout.STEP_RESIDUAL] = landing / self.step_residual_scale
             self._state[layout.STEP_RESIDUAL + 1] = timing / self.timing_residual_scale
+        self._state[layout.SCHEDULE_DRIFT] = self._stepper.schedule_drift  # the schedule term's
         if changed:
             self._nominal.invalidate(self._tick)
             self._row = self._nominal.row(self._tick)

@@ -18,13 +18,14 @@ import numba
 import numpy as np
 
 from residual_gait.envs import nominal as nom
-from residual_gait.envs.layout import ACTION, JOINT0, PREVIOUS, ROOT_PITCH, ROOT_X, STEP_RESIDUAL, scalars
+from residual_gait.envs.layout import (ACTION, JOINT0, PREVIOUS, ROOT_PITCH, ROOT_X, SCHEDULE_DRIFT, STEP_RESIDUAL,
+                                      scalars)
 from residual_gait.pattern.errors import InvalidParameterError, require_range
 
-REWARD_TERMS: tuple[str, ...] = ("zmp", "tracking", "pitch", "action", "smoothness", "alive", "step")
+REWARD_TERMS: tuple[str, ...] = ("zmp", "tracking", "pitch", "action", "smoothness", "alive", "step", "schedule")
 """The reward's terms, in the order they are summed."""
 TERMS = scalars(REWARD_TERMS)
-ZMP, TRACKING, PITCH, ACTION_COST, SMOOTHNESS, ALIVE, STEP_COST = (TERMS[n] for n in REWARD_TERMS)
+ZMP, TRACKING, PITCH, ACTION_COST, SMOOTHNESS, ALIVE, STEP_COST, SCHEDULE = (TERMS[n] for n in REWARD_TERMS)
 
 REWARD_PARAMETERS: dict[str, tuple[float, float, float]] = {
     "zmp_weight": (1.0, 0.0, 100.0),
@@ -38,13 +39,16 @@ REWARD_PARAMETERS: dict[str, tuple[float, float, float]] = {
     "smoothness_weight": (0.05, 0.0, 100.0),
     "alive_weight": (0.5, 0.0, 100.0),
     "step_weight": (0.0, 0.0, 100.0),
+    "schedule_weight": (0.0, 0.0, 100.0),
+    "schedule_sigma": (0.1, 0.0, 10.0),
 }
 """The env's reward keywords: name -> (default, low, high). Weights lie in [low, high], kernel widths ("sigma", in the
 unit of their error: m or rad) in (low, high]; ``alive_weight`` must exceed ``action_weight + smoothness_weight +
 step_weight``."""
 PARAMS = scalars(REWARD_PARAMETERS)
 (ZMP_WEIGHT, ZMP_SIGMA, TRACKING_WEIGHT, TRACKING_JOINT_SIGMA, TRACKING_BODY_SIGMA, PITCH_WEIGHT, PITCH_SIGMA,
- ACTION_WEIGHT, SMOOTHNESS_WEIGHT, ALIVE_WEIGHT, STEP_WEIGHT) = (PARAMS[n] for n in REWARD_PARAMETERS)  # fmt: skip
+ ACTION_WEIGHT, SMOOTHNESS_WEIGHT, ALIVE_WEIGHT, STEP_WEIGHT, SCHEDULE_WEIGHT,
+ SCHEDULE_SIGMA) = (PARAMS[n] for n in REWARD_PARAMETERS)  # fmt: skip
 
 
 def reward_parameters(values: Mapping[str, float]) -> dict[str, float]:
@@ -104,6 +108,7 @@ def reward_terms(qpos: np.ndarray, row: np.ndarray, joints: np.ndarray, addresse
     terms[ALIVE] = params[ALIVE_WEIGHT]
     landing, timing = state[STEP_RESIDUAL], state[STEP_RESIDUAL + 1]
     terms[STEP_COST] = -params[STEP_WEIGHT] * (landing * landing + timing * timing) / 2.0
+    terms[SCHEDULE] = params[SCHEDULE_WEIGHT] * math.exp(-((state[SCHEDULE_DRIFT] / params[SCHEDULE_SIGMA]) ** 2))
     total = terms[0]
     for k in range(1, terms.shape[0]):
         total += terms[k]

@@ -175,10 +175,40 @@ def capture_point_step(gains: SteppingGains, time: float, stance: float, nominal
     return StepRequest(landing, time + remaining, clipped or landing != wanted)
 
 
-INFO_KEYS = ("step_adjusted", "step_clipped", "step_rejected", "landing_shift", "touchdown_shift")
+class CommandedSchedule:
+    """The walk as commanded, before any step change: each step's landing x [m], touchdown time [s] and speed [m/s].
+
+    A step change moves the later footholds with its landing point and the later steps with its touchdown
+    (``adjust_step``), so the walk drifts from its command for good unless a later step takes the drift back. The
+    drift of a plan of step k is ``(u_k - u*_k) - v*_k (T_k - T*_k)`` [m]: its landing's shift, less its
+    touchdown's delay at the step's commanded speed ``v*_k = L*_k / (T_ss* + T_ds*)``, with ``*`` the command's.
+    Positive: ahead of the commanded walk.
+
+    Args:
+        generator: a walk's generator before any step change.
+    """
+
+    def __init__(self, generator: WalkingPatternGenerator) -> None:
+        commands = generator.commands
+        lengths = np.array([c.length for c in commands])
+        periods = np.array([c.period for c in commands])
+        starts = generator.start_time + np.concatenate(([0.0], np.cumsum(periods)[:-1]))
+        self.landing = np.cumsum(lengths)  # the first stance foot, f_0, is at x = 0
+        self.touchdown = starts + np.array([c.single_support for c in commands])
+        self.speed = lengths / periods
+
+    def drift(self, plan: StepPlan) -> float:
+        """The drift [m] of ``plan`` (step k's current plan) from the commanded walk."""
+        k = min(plan.index, len(self.speed) - 1)
+        delay = plan.touchdown_time - self.touchdown[k]
+        return float(plan.footprints[2] - self.landing[k] - self.speed[k] * delay)
+
+
+INFO_KEYS = ("step_adjusted", "step_clipped", "step_rejected", "landing_shift", "touchdown_shift", "schedule_drift")
 """``info`` keys of a stepping env: this control step's plan changed, its request was clipped to the planner's
-limits, the planner refused a request as out of the legs' reach (a smaller one may then have been taken), and the
-running step's landing [m] and touchdown time [s] against the plan at the step's start."""
+limits, the planner refused a request as out of the legs' reach (a smaller one may then have been taken), the
+running step's landing [m] and touchdown time [s] against the plan at the step's start, and the walk's drift from
+its command [m] (:class:`CommandedSchedule`)."""
 
 
 class Stepper:
@@ -202,10 +232,11 @@ class Stepper:
         self.decision_period = decision_period
         self.reset()
 
-    def reset(self) -> None:
-        """A new episode."""
+    def reset(self, generator: WalkingPatternGenerator | None = None) -> None:
+        """A new episode, walking ``generator``'s walk (None: no walk yet, the drift stays 0)."""
         self.adjusted = self.clipped = self.rejected = False
-        self.landing_shift = self.touchdown_shift = 0.0
+        self.landing_shift = self.touchdown_shift = self.schedule_drift = 0.0
+        self._schedule = None if generator is None else CommandedSchedule(generator)
         self.adjustments = 0
         self._held_step, self._held = -1, (0.0, 0.0)
         self.residual_in_force = (0.0, 0.0)
@@ -229,7 +260,7 @@ class Stepper:
         self.residual_in_force = (0.0, 0.0)
         k = int(row[nom.STEP])
         if k < 0:
-            self.landing_shift = self.touchdown_shift = 0.0
+            self.landing_shift = self.touchdown_shift = self.schedule_drift = 0.0
             return False
         plan = generator.plan(k)
         self._shifts(plan)
@@ -269,10 +300,12 @@ class Stepper:
         return result.changed
 
     def _shifts(self, plan: StepPlan) -> None:
-        """The running step's landing and touchdown shifts against its plan at the step's start."""
+        """The running step's landing and touchdown shifts against its plan at the step's start, and the walk's
+        drift from its command."""
         original = plan.original
         self.landing_shift = plan.footprints[2] - original.footprints[2]
         self.touchdown_shift = plan.touchdown_time - original.touchdown_time
+        self.schedule_drift = 0.0 if self._schedule is None else self._schedule.drift(plan)
 
     def _law(self, generator: WalkingPatternGenerator, plan: StepPlan, time: float, row: np.ndarray, com: float,
              com_velocity: float) -> StepRequest | None:  # fmt: skip
@@ -296,15 +329,18 @@ class Stepper:
                                   deviation, room, omega, *generator.step_limits(time), self.control_dt)
 
     def observation(self, generator: WalkingPatternGenerator, tick: int, row: np.ndarray) -> tuple[float, ...]:
-        """The running step's landing shift [m] and touchdown shift [s] against its plan at the step's start, and
-        the time left to its touchdown [s] (0 in double support or before the first step)."""
+        """The running step's landing shift [m] and touchdown shift [s] against its plan at the step's start, the
+        time left to its touchdown [s] (0 in double support or before the first step), and the walk's drift from its
+        command [m] (:class:`CommandedSchedule`)."""
         k = int(row[nom.STEP])
         if k < 0:
-            return 0.0, 0.0, 0.0
+            return 0.0, 0.0, 0.0, 0.0
         plan = generator.plan(k)
         original = plan.original
         left = max(plan.touchdown_time - tick * self.control_dt, 0.0)
-        return plan.footprints[2] - original.footprints[2], plan.touchdown_time - original.touchdown_time, left
+        drift = 0.0 if self._schedule is None else self._schedule.drift(plan)
+        return (plan.footprints[2] - original.footprints[2], plan.touchdown_time - original.touchdown_time, left,
+                drift)  # fmt: skip
 
     def _model_dcm(self, sample: GaitSample) -> float:
         """The planner model's CoM DCM ``B x + alpha (x_R + x_L)`` (and rates) of a one-time sample [m]."""
@@ -316,4 +352,4 @@ class Stepper:
     def info(self) -> dict[str, float | bool]:
         """This control step's :data:`INFO_KEYS`."""
         return dict(zip(INFO_KEYS, (self.adjusted, self.clipped, self.rejected, self.landing_shift,
-                                    self.touchdown_shift)))  # fmt: skip
+                                    self.touchdown_shift, self.schedule_drift), strict=True))  # fmt: skip

@@ -11,10 +11,13 @@ from residual_gait.envs.residual_gait import REWARD_TERMS, ResidualGaitEnv
 from residual_gait.envs.stepping import (
     GAINS_FILE,
     INFO_KEYS,
+    CommandedSchedule,
     SteppingGains,
     capture_point_step,
     committed_gains,
 )
+from residual_gait.pattern.generator import WalkingPatternGenerator
+from residual_gait.pattern.params import RobotParams, StepCommand
 from residual_gait.pattern.plan_correction import CORRECTIONS
 from residual_gait.training.envelope import PUSH_WALK, PUSH_WALK_STEPS, push_onset
 
@@ -155,7 +158,7 @@ def _task_env(mode: str, **kwargs) -> ResidualGaitEnv:
 def test_task_step_mode_spaces_and_zero_residual_is_task_mode():
     """8 actions and 58 observations; the step residual at 0 gives task mode's rollout bitwise."""
     task, step = _task_env("task"), _task_env("task+step")
-    assert step.action_space.shape == (8,) and step.observation_space.shape == (58,)
+    assert step.action_space.shape == (8,) and step.observation_space.shape == (59,)
     a, _ = task.reset(seed=2)
     b, info = step.reset(seed=2)
     assert np.array_equal(a, b[:55]) and set(INFO_KEYS) <= set(info)
@@ -229,6 +232,50 @@ def test_step_term_prices_the_residual_in_force():
         elif info["reward_step"]:
             in_force.append(info["reward_step"])
     assert in_force and in_force == pytest.approx([-0.4 * (0.4**2 + 0.25**2) / 2] * len(in_force), rel=1e-6)
+
+
+@pytest.mark.parametrize("start", ["walking", "rest"])
+def test_schedule_drift_is_the_landing_shift_less_the_delay_at_the_commanded_speed(start):
+    """CommandedSchedule: 0 on the walk as commanded; a step 6 cm longer and 50 ms later drifts by 0.06 - v 0.05,
+    and every later step keeps the shift and the delay (they move with the changed one), the delay at its own
+    commanded speed v (0.3 or 0.35 m per 0.7 s)."""
+    steps = [StepCommand(0.3, 0.6, 0.1), StepCommand(0.35, 0.5, 0.2)] * 3
+    generator = WalkingPatternGenerator(RobotParams(), "proposed", steps, start=start, rest_duration=0.4)
+    schedule = CommandedSchedule(generator)
+    assert [schedule.drift(generator.plan(k)) for k in range(6)] == pytest.approx([0.0] * 6, abs=1e-12)
+    time = generator.step_start(2) + 0.2
+    plan = generator.plan(2)
+    generator.adjust_step(time, plan.footprints[2] + 0.06, plan.touchdown_time + 0.05)
+    expected = [0.06 - steps[k].length / steps[k].period * 0.05 for k in range(2, 6)]
+    assert [schedule.drift(generator.plan(k)) for k in range(2, 6)] == pytest.approx(expected, abs=1e-9)
+    assert schedule.drift(generator.plan(1)) == pytest.approx(0.0, abs=1e-12)
+
+
+def test_schedule_term_scores_the_drift_and_the_observation_shows_it():
+    """schedule = w exp(-(d / sigma)^2) of info["schedule_drift"], the last observation entry; the reward stays the
+    sum of its terms. A longer landing residual drifts the walk ahead; without the weight the term is 0."""
+    env = _task_env("task+step", schedule_weight=0.5, schedule_sigma=0.1)
+    plain = _task_env("task+step")
+    env.reset(seed=0)
+    plain.reset(seed=0)
+    action = np.zeros(8, dtype=np.float32)
+    action[6] = 0.2  # every step 5 cm longer than its plan
+    drifts = []
+    for _ in range(250):
+        obs, reward, terminated, _, info = env.step(action)
+        _, _, _, _, plain_info = plain.step(action)
+        assert not terminated
+        assert reward == sum(info[f"reward_{name}"] for name in REWARD_TERMS) and plain_info["reward_schedule"] == 0.0
+        drift = info["schedule_drift"]
+        assert obs[58] == pytest.approx(drift, abs=1e-6)
+        assert info["reward_schedule"] == pytest.approx(0.5 * math.exp(-((drift / 0.1) ** 2)), rel=1e-12)
+        drifts.append(drift)
+    assert drifts[0] == pytest.approx(0.05, abs=1e-6) and max(drifts) > 0.09  # from the first tick; two steps
+
+
+def test_bad_schedule_sigma_is_named():
+    with pytest.raises(ValueError, match="schedule_sigma"):
+        _task_env("task+step", schedule_sigma=0.0)
 
 
 def test_bad_decision_period_is_named():

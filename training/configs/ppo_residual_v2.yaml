@@ -1,7 +1,8 @@
 # PPO stepping residual on ResidualGait-v2: the config of the shipped v2 policy (training/pretrained/ppo_residual_v2).
 # ResidualGait-v2's defaults (envs.V2_DEFAULTS) are v1's nominal, action filter and reward, plus a residual on the
 # running step's landing point (+-0.25 m) and touchdown time (+-0.2 s), read every 10 control steps, on top of the
-# capture-point stepper (envs/stepping.py). The training walks cover the space (random-v2: step lengths 0.1-0.55 m,
+# capture-point stepper (envs/stepping.py), and the reward term `schedule` (weight 0.5) for walking on the commanded
+# schedule, which the changed steps otherwise lose. The training walks cover the space (random-v2: step lengths 0.1-0.55 m,
 # T_ss 0.35-0.9 s, T_ds 0.05-0.3 s, never the held-out bands of pattern/scenarios.py), with random pushes and the
 # realism preset drawn per episode. Plain YAML; `resgait train --config FILE` reads it and flags override it.
 env_id: ResidualGait-v2
@@ -13,7 +14,7 @@ env_kwargs:
   realism: default              # sensor noise, force-sensor errors, latency and unknown ground (envs/realism.py)
   realism_randomization: true   # each magnitude drawn per episode in [0, preset]: the policy meets clean walks too
 seed: 0
-total_timesteps: 1000000   # about 17 min per seed on 2 cores (one training at a time)
+total_timesteps: 2000000   # about 30 min per seed on 2 cores (one training at a time)
 n_envs: 16                 # one forward pass serves 16 envs (README, "Training speed")
 vec_env: batch            # one mujoco.batch on all cores; the same run, bitwise, as dummy (docs/training.md)
 batch_threads: null       # the batch's threads (null: all cores)
