@@ -12,7 +12,10 @@ distributions (:data:`WALKS`):
   A length, T_ss or T_ds inside ``residual_gait.pattern.scenarios.HELD_OUT_BANDS`` is drawn again, so the held-out
   scenarios' values never appear in these walks.
 
-The change happens at a step drawn uniformly from 2 to N_STEPS - 3.
+The change happens at a step drawn uniformly from 2 to N_STEPS - 3. A ``random-v2`` walk ends in a stop with odds
+``stop_probability`` (a half: :func:`stopping_steps`): its last steps halve their length, down to at most 0.15 m,
+and a closing step of length 0 brings the feet together; the planner, whose horizon repeats the last command,
+brings the body to rest over them. (Starts from rest are the env's ``start``.)
 """
 
 from __future__ import annotations
@@ -26,6 +29,10 @@ from residual_gait.pattern.scenarios import HELD_OUT_BANDS
 
 N_STEPS = 10
 DOUBLE_SUPPORT = 0.1
+STOP_STEP = 0.15
+"""A stop halves the step length until it is at most this [m] (:func:`stopping_steps`)."""
+CLOSING_SINGLE_SUPPORT = 0.6
+"""A stop's closing step, which brings the feet together, has a single support at least this long [s]."""
 
 
 @dataclass(frozen=True)
@@ -38,6 +45,8 @@ class WalkDistribution:
         double_support: T_ds [s], or its (low, high) range.
         check_reach: the env checks each drawn walk against the legs' reach and redraws it if needed.
         held_out: draw again a value inside ``HELD_OUT_BANDS``.
+        stop_probability: the odds that the walk ends in a stop (:func:`stopping_steps`), in [0, 1]; drawn after
+            the commands and the change step, and only when above 0.
     """
 
     step_length: tuple[float, float]
@@ -45,6 +54,7 @@ class WalkDistribution:
     double_support: float | tuple[float, float] = DOUBLE_SUPPORT
     check_reach: bool = False
     held_out: bool = False
+    stop_probability: float = 0.0
 
     @property
     def max_speed(self) -> float:
@@ -56,7 +66,8 @@ class WalkDistribution:
 WALKS: dict[str, WalkDistribution] = {
     "random": WalkDistribution((0.1, 0.5), (0.6, 0.9)),
     "random-envelope": WalkDistribution((0.1, 0.55), (0.35, 0.9), check_reach=True),
-    "random-v2": WalkDistribution((0.1, 0.55), (0.35, 0.9), (0.05, 0.3), check_reach=True, held_out=True),
+    "random-v2": WalkDistribution((0.1, 0.55), (0.35, 0.9), (0.05, 0.3), check_reach=True, held_out=True,
+                                  stop_probability=0.5),
 }
 """Random-walk scenarios by name."""
 
@@ -83,8 +94,30 @@ def _draw(rng: np.random.Generator, bounds: tuple[float, float], band: tuple[flo
             return value
 
 
+def stopping_steps(steps: list[StepCommand]) -> list[StepCommand]:
+    """``steps`` ending in a stop: the last ones become steps of half the length before, while longer than
+    :data:`STOP_STEP`, and a closing step of length 0 (feet together) with a single support of at least
+    :data:`CLOSING_SINGLE_SUPPORT`; the timing otherwise is the last step's. The planner's horizon, which repeats the
+    last command, then brings the body to rest over the feet: its plan's velocity at the walk's end is 0.4 cm/s for
+    0.3 m steps at T_ss 0.7 s and 2 cm/s from 1.2 m/s (0.55 m, T_ss 0.35 s, T_ds 0.05 s), measured with the
+    multibody-corrected plan (``tests/test_random_walk.py``)."""
+    last = steps[-1]
+    tail, length = [], last.length
+    while length > STOP_STEP:
+        length /= 2
+        tail.append(StepCommand(length, last.single_support, last.double_support))
+    tail.append(StepCommand(0.0, max(last.single_support, CLOSING_SINGLE_SUPPORT), last.double_support))
+    if len(tail) >= len(steps):
+        raise ValueError(f"steps has {len(steps)} commands; this stop needs more than {len(tail)}")
+    return [*steps[: len(steps) - len(tail)], *tail]
+
+
 def sample_walk(rng: np.random.Generator, walk: WalkDistribution = WALKS["random"]) -> list[StepCommand]:
-    """Draw one random walk with a mid-walk change of step length and timing."""
+    """Draw one random walk with a mid-walk change of step length and timing (and a stop at the end, with odds
+    ``walk.stop_probability``)."""
     before, after = (_command(rng, walk) for _ in range(2))
     change = int(rng.integers(2, N_STEPS - 2))
-    return [before] * change + [after] * (N_STEPS - change)
+    steps = [before] * change + [after] * (N_STEPS - change)
+    if walk.stop_probability > 0.0 and rng.random() < walk.stop_probability:
+        return stopping_steps(steps)
+    return steps

@@ -18,8 +18,16 @@ import numba
 import numpy as np
 
 from residual_gait.envs import nominal as nom
-from residual_gait.envs.layout import (ACTION, JOINT0, PREVIOUS, ROOT_PITCH, ROOT_X, SCHEDULE_DRIFT, STEP_RESIDUAL,
-                                      scalars)
+from residual_gait.envs.layout import (
+    ACTION,
+    JOINT0,
+    PREVIOUS,
+    ROOT_PITCH,
+    ROOT_X,
+    SCHEDULE_DRIFT,
+    STEP_RESIDUAL,
+    scalars,
+)
 from residual_gait.pattern.errors import InvalidParameterError, require_range
 
 REWARD_TERMS: tuple[str, ...] = ("zmp", "tracking", "pitch", "action", "smoothness", "alive", "step", "schedule")

@@ -1,16 +1,27 @@
 """Random walks (envs.random_walk): ranges, the mid-walk change, and the envelope walks' reach."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 
-from residual_gait.envs.random_walk import N_STEPS, WALKS, sample_walk
+from residual_gait.envs.random_walk import (
+    CLOSING_SINGLE_SUPPORT,
+    N_STEPS,
+    STOP_STEP,
+    WALKS,
+    sample_walk,
+    stopping_steps,
+)
 from residual_gait.envs.residual_gait import ResidualGaitEnv
+from residual_gait.pattern.generator import WalkingPatternGenerator
+from residual_gait.pattern.params import RobotParams, StepCommand
 from residual_gait.pattern.scenarios import FAST_SCENARIOS
 
 
 @pytest.mark.parametrize("name", list(WALKS))
 def test_walks_stay_in_their_ranges_and_change_once(name):
-    walk = WALKS[name]
+    walk = dataclasses.replace(WALKS[name], stop_probability=0.0)  # stops: tested below
     rng = np.random.default_rng(0)
     for _ in range(200):
         steps = sample_walk(rng, walk)
@@ -63,8 +74,6 @@ def test_a_walk_whose_corrected_first_step_is_out_of_reach_is_redrawn(monkeypatc
     long double support, drawn by ``random-v2``): the env draws again instead of failing."""
     from residual_gait.envs import residual_gait as rg
     from residual_gait.pattern.errors import UnreachableError
-    from residual_gait.pattern.generator import WalkingPatternGenerator
-    from residual_gait.pattern.params import RobotParams, StepCommand
 
     far = [StepCommand(0.5487, 0.8895, 0.2214)] * N_STEPS
     with pytest.raises(UnreachableError):
@@ -109,3 +118,39 @@ def test_every_held_out_command_uses_a_held_out_value():
             values = {"length": step.length, "single_support": step.single_support,
                       "double_support": step.double_support}  # fmt: skip
             assert any(low <= values[k] <= high for k, (low, high) in HELD_OUT_BANDS.items()), scenario.name
+
+
+@pytest.mark.parametrize("command", [StepCommand(0.3, 0.7, 0.1), StepCommand(0.5, 0.4, 0.1),
+                                     StepCommand(0.55, 0.35, 0.05), StepCommand(0.4, 0.5, 0.25)])  # fmt: skip
+def test_a_stop_halves_the_steps_closes_the_feet_and_brings_the_plan_to_rest(command):
+    """stopping_steps: lengths halve down to at most STOP_STEP, then a closing step of 0 with T_ss >= 0.6 s; the
+    corrected plan's body velocity at the walk's end is below 2.5 cm/s (from up to 1.2 m/s, 0.6 m/s of sway)."""
+    steps = stopping_steps([command] * N_STEPS)
+    assert len(steps) == N_STEPS and steps[-1].length == 0.0 and steps[-1].single_support >= CLOSING_SINGLE_SUPPORT
+    lengths = [step.length for step in steps if step.length != command.length]
+    assert lengths[:-1] == pytest.approx([command.length / 2 ** (i + 1) for i in range(len(lengths) - 1)])
+    assert 0.0 < lengths[-2] <= STOP_STEP
+    generator = WalkingPatternGenerator(RobotParams(), "proposed", steps, plan_correction="multibody")
+    end = generator.sample(np.array([generator.end_time - 1e-6]))
+    assert abs(end.body_xd[0]) < 0.025
+    assert end.ankle_x[0, 0] == pytest.approx(end.ankle_x[0, 1], abs=1e-9)  # feet together
+
+
+def test_half_the_v2_walks_stop_and_the_older_ones_never():
+    rng = np.random.default_rng(1)
+    stops = sum(sample_walk(rng, WALKS["random-v2"])[-1].length == 0.0 for _ in range(400))
+    assert 160 <= stops <= 240
+    assert all(sample_walk(rng, WALKS[name])[-1].length > 0.0 for name in ("random", "random-envelope")
+               for _ in range(100))  # fmt: skip
+
+
+def test_a_stopping_walk_ends_standing_in_the_env():
+    """The v1 nominal (corrected+stabilized) walks a stop to its end, the walk complete and the hip at rest."""
+    env = ResidualGaitEnv(plan_correction="multibody", stabilizer="kajita", action_mode="task",
+                          scenario=stopping_steps([StepCommand(0.3, 0.7, 0.1)] * N_STEPS))  # fmt: skip
+    env.reset(seed=0)
+    terminated = truncated = False
+    while not (terminated or truncated):
+        _, _, terminated, truncated, info = env.step(np.zeros(6, dtype=np.float32))
+    assert info["walk_complete"] and not terminated
+    assert abs(info["base_velocity"]) < 0.02
