@@ -79,7 +79,8 @@ class NominalTick(NamedTuple):
         zmp: planned ZMP x [m].
         rear, front: planned rear and front ankle x [m].
         support_progress: fraction of the current single or double support elapsed, [0, 1].
-        commanded_speed: the step's length / period [m/s] (0 while standing).
+        commanded_speed: the step's commanded length / period [m/s], as the walk was given (a step change,
+            ``adjust_step``, does not move it; 0 while standing).
         q, qd: 6 joint targets [rad] and velocities [rad/s].
         servo: 6 servo position targets q + feedforward * qd [rad].
 
@@ -137,6 +138,7 @@ class NominalTrajectory:
         self._thigh, self._shank = robot.thigh_length, robot.shank_length
         self._first = 0
         self._table = np.zeros((0, WIDTH))  # rows of ticks [_first, _first + len(_table))
+        self._commands = generator.commands  # the walk as commanded: the speed a step change does not move
 
     def row(self, tick: int) -> np.ndarray:
         """The read-only (WIDTH,) table row of tick ``tick``, evaluating its walking step first if needed."""
@@ -203,7 +205,7 @@ class NominalTrajectory:
                 (elapsed - command.single_support) / command.double_support,
                 elapsed / command.single_support,
             ).clip(0.0, 1.0)
-            table[:, COMMANDED_SPEED] = command.speed
+            table[:, COMMANDED_SPEED] = self._commands[min(step, len(self._commands) - 1)].speed
         table[:, BODY_Z] = s.body_z
         table[:, ANKLES : ANKLES + 4 : 2], table[:, ANKLES + 1 : ANKLES + 4 : 2] = s.ankle_x, s.ankle_z
         table[:, ANKLE_RATES : ANKLE_RATES + 4 : 2], table[:, ANKLE_RATES + 1 : ANKLE_RATES + 4 : 2] = (

@@ -221,7 +221,8 @@ class ResidualGaitEnv(gym.Env):
       (fraction of the current support phase elapsed), ``support_min`` /
       ``support_max`` (x extent of the loaded contact points: the support
       polygon [m]), ``phase``, ``step_index``, ``time`` [s].
-    * ``base_velocity`` and ``commanded_speed`` [m/s].
+    * ``base_velocity`` and ``commanded_speed`` [m/s] (the step's speed as commanded: a step change does not move
+      it).
     * ``reward_<name>`` for every reward term.
     * ``termination_reason``; ``mujoco_warning`` (the warning's name) when the
       physics diverged; ``walk_complete``; ``ik_clamped`` (task mode: a leg's

@@ -273,6 +273,18 @@ def test_schedule_term_scores_the_drift_and_the_observation_shows_it():
     assert drifts[0] == pytest.approx(0.05, abs=1e-6) and max(drifts) > 0.09  # from the first tick; two steps
 
 
+def test_commanded_speed_is_the_walks_command_whatever_the_steps_become():
+    """info["commanded_speed"] is the step's speed as commanded: 10 cm longer, 50 ms sooner steps do not move it."""
+    env = _task_env("task+step")
+    env.reset(seed=0)
+    action = np.zeros(8, dtype=np.float32)
+    action[6], action[7] = 0.4, -0.25
+    for _ in range(200):
+        _, _, _, _, info = env.step(action)
+        assert info["commanded_speed"] == PUSH_WALK.speed
+    assert env._generator.command(1).speed != PUSH_WALK.speed  # the steps did change
+
+
 def test_bad_schedule_sigma_is_named():
     with pytest.raises(ValueError, match="schedule_sigma"):
         _task_env("task+step", schedule_sigma=0.0)
