@@ -138,7 +138,6 @@ class NominalTrajectory:
         self._thigh, self._shank = robot.thigh_length, robot.shank_length
         self._first = 0
         self._table = np.zeros((0, WIDTH))  # rows of ticks [_first, _first + len(_table))
-        self._commands = generator.commands  # the walk as commanded: the speed a step change does not move
 
     def row(self, tick: int) -> np.ndarray:
         """The read-only (WIDTH,) table row of tick ``tick``, evaluating its walking step first if needed."""
@@ -205,7 +204,7 @@ class NominalTrajectory:
                 (elapsed - command.single_support) / command.double_support,
                 elapsed / command.single_support,
             ).clip(0.0, 1.0)
-            table[:, COMMANDED_SPEED] = self._commands[min(step, len(self._commands) - 1)].speed
+            table[:, COMMANDED_SPEED] = gen.commanded_step(step).speed  # as given: a step change does not move it
         table[:, BODY_Z] = s.body_z
         table[:, ANKLES : ANKLES + 4 : 2], table[:, ANKLES + 1 : ANKLES + 4 : 2] = s.ankle_x, s.ankle_z
         table[:, ANKLE_RATES : ANKLE_RATES + 4 : 2], table[:, ANKLE_RATES + 1 : ANKLE_RATES + 4 : 2] = (

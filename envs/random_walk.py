@@ -15,7 +15,8 @@ distributions (:data:`WALKS`):
 The change happens at a step drawn uniformly from 2 to N_STEPS - 3. A ``random-v2`` walk ends in a stop with odds
 ``stop_probability`` (a half: :func:`stopping_steps`): its last steps halve their length, down to at most 0.15 m,
 and a closing step of length 0 brings the feet together; the planner, whose horizon repeats the last command,
-brings the body to rest over them. (Starts from rest are the env's ``start``.)
+brings the body to rest over them. (Starts from rest are the env's ``start``.) A stop replaces up to three final
+steps, so with a late change (about 5 % of the walks) the stop begins at the change.
 """
 
 from __future__ import annotations
@@ -24,6 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from residual_gait.pattern.errors import require_range
 from residual_gait.pattern.params import StepCommand
 from residual_gait.pattern.scenarios import HELD_OUT_BANDS
 
@@ -55,6 +57,9 @@ class WalkDistribution:
     check_reach: bool = False
     held_out: bool = False
     stop_probability: float = 0.0
+
+    def __post_init__(self) -> None:
+        require_range("stop_probability", self.stop_probability, 0.0, 1.0)
 
     @property
     def max_speed(self) -> float:

@@ -47,7 +47,9 @@ ENV_STARTS = (*STARTS, "random")
 STEP_OBSERVATIONS = 4
 """Entries appended to the observation in ``action_mode="task+step"``: the running step's landing shift [m] and
 touchdown shift [s] against its plan at the step's start, the time left to its touchdown [s] (0 in double
-support), and the walk's drift from its commanded schedule [m] (``residual_gait.envs.stepping.CommandedSchedule``)."""
+support), and the walk's drift from its commanded schedule [m] (``residual_gait.envs.stepping.CommandedSchedule``).
+They are read at the next control step's row, like the rest of the observation (on a new step's first tick, its
+drift; the reward's is the tick's own)."""
 TERMINATION_REASONS = (*FALL_REASONS, "non_finite_state", "mujoco_warning")
 STABILIZER_SCALARS = (("stabilizer_zmp_command", stab.ZMP_COMMAND), ("height_correction", stab.HEIGHT))
 STABILIZER_PAIRS = (("foot_cop", stab.COP), ("foot_cop_desired", stab.COP_DESIRED), ("foot_force", stab.FORCE),
@@ -180,10 +182,11 @@ class ResidualGaitEnv(gym.Env):
       else 0). ``step_weight`` is 0 by default, and in v0, v1 and v2.
     * ``schedule = schedule_weight * exp(-(d / schedule_sigma)^2)``, d the walk's drift from its commanded
       schedule [m] (a stepping env's: the running step's landing shift from the command, less its touchdown's delay
-      at the commanded speed, accumulated over the walk's changed steps; ``info["schedule_drift"]``; 0 without
-      stepping). A changed step moves every later step with it, so this term is what asks a stepping policy to
-      walk at the commanded speed: the ``zmp`` and ``tracking`` terms score against the changed plan.
-      ``schedule_weight`` is 0 by default and in v0 and v1.
+      at the commanded speed, accumulated over the walk's changed steps; ``info["schedule_drift"]``; without
+      stepping the drift is 0 and the term a constant ``schedule_weight``). A changed step moves every later step
+      with it, so this term is what asks a stepping policy to walk at the commanded speed: the ``zmp`` and
+      ``tracking`` terms score against the changed plan. ``schedule_weight`` is 0 by default and in v0 and v1, 0.5
+      in v2.
 
     Every term is bounded and ``alive_weight > action_weight +
     smoothness_weight + step_weight`` is enforced, so a surviving step always earns more than
@@ -318,11 +321,15 @@ class ResidualGaitEnv(gym.Env):
       ``stabilizer`` and ``stabilizer_gains`` keywords, the model's whole-body CoM sensors (no change to the
       dynamics), the ``push_*`` keywords, steps up to 1 m where the legs reach them, the legs' colours, the
       realism keywords (``info["zmp_sensed"]``), contact sensors of 32 contacts per sole, the ``stepping``
-      keywords and ``action_mode="task+step"``.
+      keywords, ``action_mode="task+step"`` and its ``step_*`` keywords, and the ``schedule`` reward term (weight 0
+      by default). ``info["commanded_speed"]`` is the step's commanded speed (it used to follow a changed step's).
     * v1: the same class registered with the defaults of the shipped v1 residual (``residual_gait.envs.V1_DEFAULTS``):
       the multibody-corrected plan (``plan_correction="multibody"``) with the ZMP stabilizer (``stabilizer="kajita"``),
       task-space residuals of 3 cm with a 0.7 low-pass, and a 6 cm ZMP kernel with weight 2 (alive 1, smoothness
       0.2, tracking 0.3 with a 0.1 m body kernel). The table above lists the class's (v0) defaults.
+    * v2: v1's defaults plus the step residual on the capture-point stepper (``action_mode="task+step"``,
+      ``stepping="capture_point"``, ``step_decision_period=10``) and the ``schedule`` term with weight 0.5
+      (``residual_gait.envs.V2_DEFAULTS``).
     """
 
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 100}

@@ -185,20 +185,30 @@ class CommandedSchedule:
     Positive: ahead of the commanded walk.
 
     Args:
-        generator: a walk's generator before any step change.
+        generator: the walk's generator; its commands as given (``commanded``) are the schedule.
     """
 
     def __init__(self, generator: WalkingPatternGenerator) -> None:
-        commands = generator.commands
+        self.generator = generator
+        self._revision = -1
+        self.landing = self.touchdown = self.speed = np.zeros(0)
+
+    def _update(self) -> None:
+        """The arrays of the generator's commands as given (again after a ``set_step`` or ``append_step``)."""
+        generator = self.generator
+        commands = generator.commanded
         lengths = np.array([c.length for c in commands])
         periods = np.array([c.period for c in commands])
         starts = generator.start_time + np.concatenate(([0.0], np.cumsum(periods)[:-1]))
         self.landing = np.cumsum(lengths)  # the first stance foot, f_0, is at x = 0
         self.touchdown = starts + np.array([c.single_support for c in commands])
         self.speed = lengths / periods
+        self._revision = generator.commanded_revision
 
     def drift(self, plan: StepPlan) -> float:
         """The drift [m] of ``plan`` (step k's current plan) from the commanded walk."""
+        if self._revision != self.generator.commanded_revision:
+            self._update()
         k = min(plan.index, len(self.speed) - 1)
         delay = plan.touchdown_time - self.touchdown[k]
         return float(plan.footprints[2] - self.landing[k] - self.speed[k] * delay)

@@ -245,6 +245,9 @@ class WalkingPatternGenerator:
         require_range("rest_duration", rest_duration, 0.0, 60.0)
         self.start = start
         self._commands: list[StepCommand] = []
+        self._commanded: list[StepCommand] = []  # as given: adjust_step changes _commands only
+        self.commanded_revision = 0
+        """Counts the changes of :attr:`commanded` (``append_step``, ``set_step``), for caches of it."""
         self._plans: list[StepPlan] = []
         self._plan_starts: list[float] = []  # start time of each planned step, for bisection
         self._end_time: float | None = None
@@ -279,10 +282,22 @@ class WalkingPatternGenerator:
         """The step commands given so far."""
         return tuple(self._commands)
 
+    @property
+    def commanded(self) -> tuple[StepCommand, ...]:
+        """The step commands as given (``steps``, :meth:`append_step`, :meth:`set_step`), before any
+        :meth:`adjust_step`, which changes :attr:`commands` only."""
+        return tuple(self._commanded)
+
+    def commanded_step(self, index: int) -> StepCommand:
+        """Step ``index``'s command as given (:attr:`commanded`); past the end, the last one repeats."""
+        return self._commanded[min(index, len(self._commanded) - 1)]
+
     def append_step(self, command: StepCommand) -> None:
         """Add a step after the last command."""
         self._check_reach("length", command.length)
         self._commands.append(command)
+        self._commanded.append(command)
+        self.commanded_revision += 1
         self._end_time = None
 
     def set_step(self, index: int, command: StepCommand) -> None:
@@ -295,8 +310,10 @@ class WalkingPatternGenerator:
         self._check_reach("length", command.length)
         if index == len(self._commands):
             self._commands.append(command)
+            self._commanded.append(command)
         else:
-            self._commands[index] = command
+            self._commands[index] = self._commanded[index] = command
+        self.commanded_revision += 1
         self._end_time = None
 
     def _check_reach(self, name: str, length: float) -> None:

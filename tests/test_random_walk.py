@@ -154,3 +154,8 @@ def test_a_stopping_walk_ends_standing_in_the_env():
         _, _, terminated, truncated, info = env.step(np.zeros(6, dtype=np.float32))
     assert info["walk_complete"] and not terminated
     assert abs(info["base_velocity"]) < 0.02
+
+
+def test_bad_stop_probability_is_named():
+    with pytest.raises(ValueError, match="stop_probability"):
+        dataclasses.replace(WALKS["random-v2"], stop_probability=1.5)

@@ -124,7 +124,7 @@ def test_stepper_survives_a_push_that_topples_the_stabilized_nominal():
 
 def test_vector_env_with_the_stepper_is_bitwise_the_single_env():
     kwargs = {"stepping": "capture_point", "domain_randomization": True, "push_impulse": (40.0, 110.0),
-              "push_probability": 0.02}  # fmt: skip
+              "push_probability": 0.02, "schedule_weight": 0.5}  # fmt: skip
     n, steps = 2, 250
     venv = gym.make_vec(envs.ENV_ID_V1, num_envs=n, vectorization_mode="vector_entry_point", **kwargs)
     singles = [gym.make(envs.ENV_ID_V1, **kwargs) for _ in range(n)]
@@ -156,7 +156,7 @@ def _task_env(mode: str, **kwargs) -> ResidualGaitEnv:
 
 
 def test_task_step_mode_spaces_and_zero_residual_is_task_mode():
-    """8 actions and 58 observations; the step residual at 0 gives task mode's rollout bitwise."""
+    """8 actions and 59 observations; the step residual at 0 gives task mode's rollout bitwise."""
     task, step = _task_env("task"), _task_env("task+step")
     assert step.action_space.shape == (8,) and step.observation_space.shape == (59,)
     a, _ = task.reset(seed=2)
@@ -168,7 +168,7 @@ def test_task_step_mode_spaces_and_zero_residual_is_task_mode():
         a, ra, *_ = task.step(action)
         b, rb, _, _, info = step.step(np.concatenate([action, [0.0, 0.0]]).astype(np.float32))
         assert np.array_equal(a, b[:55]) and ra == rb
-        assert not info["step_adjusted"] and b[55] == b[56] == 0.0
+        assert not info["step_adjusted"] and b[55] == b[56] == b[58] == 0.0
 
 
 def test_task_step_residual_moves_the_running_step():
@@ -236,19 +236,31 @@ def test_step_term_prices_the_residual_in_force():
 
 @pytest.mark.parametrize("start", ["walking", "rest"])
 def test_schedule_drift_is_the_landing_shift_less_the_delay_at_the_commanded_speed(start):
-    """CommandedSchedule: 0 on the walk as commanded; a step 6 cm longer and 50 ms later drifts by 0.06 - v 0.05,
-    and every later step keeps the shift and the delay (they move with the changed one), the delay at its own
-    commanded speed v (0.3 or 0.35 m per 0.7 s)."""
-    steps = [StepCommand(0.3, 0.6, 0.1), StepCommand(0.35, 0.5, 0.2)] * 3
+    """CommandedSchedule: 0 on the walk as commanded (past its last command too); a step 6 cm longer and 50 ms later
+    drifts by 0.06 - v 0.05, and every later step keeps the shift and the delay (they move with the changed one),
+    the delay at its own commanded speed v (0.3 m per 0.7 s, or 0.35 m per 0.7 s)."""
+    steps = [StepCommand(0.3, 0.6, 0.1), StepCommand(0.35, 0.4, 0.3)] * 3
     generator = WalkingPatternGenerator(RobotParams(), "proposed", steps, start=start, rest_duration=0.4)
     schedule = CommandedSchedule(generator)
-    assert [schedule.drift(generator.plan(k)) for k in range(6)] == pytest.approx([0.0] * 6, abs=1e-12)
+    assert [schedule.drift(generator.plan(k)) for k in range(8)] == pytest.approx([0.0] * 8, abs=1e-12)
     time = generator.step_start(2) + 0.2
     plan = generator.plan(2)
     generator.adjust_step(time, plan.footprints[2] + 0.06, plan.touchdown_time + 0.05)
-    expected = [0.06 - steps[k].length / steps[k].period * 0.05 for k in range(2, 6)]
-    assert [schedule.drift(generator.plan(k)) for k in range(2, 6)] == pytest.approx(expected, abs=1e-9)
+    expected = [0.06 - steps[min(k, 5)].length / steps[min(k, 5)].period * 0.05 for k in range(2, 8)]
+    assert [schedule.drift(generator.plan(k)) for k in range(2, 8)] == pytest.approx(expected, abs=1e-9)
     assert schedule.drift(generator.plan(1)) == pytest.approx(0.0, abs=1e-12)
+
+
+def test_schedule_follows_commands_given_later():
+    """A command set (set_step) or appended after the schedule was made is part of the schedule; a step change
+    (adjust_step) is not."""
+    generator = WalkingPatternGenerator(RobotParams(), "proposed", [StepCommand(0.3, 0.6, 0.1)] * 4)
+    schedule = CommandedSchedule(generator)
+    assert schedule.drift(generator.plan(0)) == 0.0
+    generator.set_step(3, StepCommand(0.4, 0.5, 0.2))
+    generator.append_step(StepCommand(0.2, 0.7, 0.1))
+    assert [schedule.drift(generator.plan(k)) for k in range(5)] == pytest.approx([0.0] * 5, abs=1e-12)
+    assert generator.commanded_step(3) == StepCommand(0.4, 0.5, 0.2) == generator.commanded[3]
 
 
 def test_schedule_term_scores_the_drift_and_the_observation_shows_it():
@@ -273,16 +285,22 @@ def test_schedule_term_scores_the_drift_and_the_observation_shows_it():
     assert drifts[0] == pytest.approx(0.05, abs=1e-6) and max(drifts) > 0.09  # from the first tick; two steps
 
 
-def test_commanded_speed_is_the_walks_command_whatever_the_steps_become():
-    """info["commanded_speed"] is the step's speed as commanded: 10 cm longer, 50 ms sooner steps do not move it."""
-    env = _task_env("task+step")
+@pytest.mark.parametrize("start", ["walking", "rest"])
+def test_commanded_speed_is_the_walks_command_whatever_the_steps_become(start):
+    """info["commanded_speed"] is the running step's speed as commanded (0 before a rest start's first step): steps
+    made 10 cm longer and 50 ms sooner do not move it."""
+    walk = [StepCommand(0.3, 0.6, 0.1), StepCommand(0.2, 0.7, 0.2)] * 4
+    env = ResidualGaitEnv(plan_correction="multibody", stabilizer="kajita", action_mode="task+step", scenario=walk,
+                          start=start)  # fmt: skip
     env.reset(seed=0)
     action = np.zeros(8, dtype=np.float32)
     action[6], action[7] = 0.4, -0.25
-    for _ in range(200):
-        _, _, _, _, info = env.step(action)
-        assert info["commanded_speed"] == PUSH_WALK.speed
-    assert env._generator.command(1).speed != PUSH_WALK.speed  # the steps did change
+    for _ in range(250):
+        _, _, terminated, _, info = env.step(action)
+        assert not terminated
+        k = info["step_index"]
+        assert info["commanded_speed"] == (walk[k].speed if k >= 0 else 0.0), k
+    assert env._generator.command(1).speed != walk[1].speed  # the steps did change
 
 
 def test_bad_schedule_sigma_is_named():

@@ -2,9 +2,9 @@
 # ResidualGait-v2's defaults (envs.V2_DEFAULTS) are v1's nominal, action filter and reward, plus a residual on the
 # running step's landing point (+-0.25 m) and touchdown time (+-0.2 s), read every 10 control steps, on top of the
 # capture-point stepper (envs/stepping.py), and the reward term `schedule` (weight 0.5) for walking on the commanded
-# schedule, which the changed steps otherwise lose. The training walks cover the space (random-v2: step lengths 0.1-0.55 m,
-# T_ss 0.35-0.9 s, T_ds 0.05-0.3 s, never the held-out bands of pattern/scenarios.py), with random pushes and the
-# realism preset drawn per episode. Plain YAML; `resgait train --config FILE` reads it and flags override it.
+# schedule, which the changed steps otherwise lose. The training walks cover the space (random-v2: step lengths
+# 0.1-0.55 m, T_ss 0.35-0.9 s, T_ds 0.05-0.3 s, never the held-out bands of pattern/scenarios.py; half of them end
+# in a stop), with random pushes and the realism preset drawn per episode. Plain YAML; `resgait train --config FILE` reads it and flags override it.
 env_id: ResidualGait-v2
 env_kwargs:
   scenario: random-v2

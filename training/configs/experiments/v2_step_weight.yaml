@@ -5,6 +5,8 @@
 # capture-point stepper (envs/stepping.py). The training walks cover the space (random-v2: step lengths 0.1-0.55 m,
 # T_ss 0.35-0.9 s, T_ds 0.05-0.3 s, never the held-out bands of pattern/scenarios.py), with random pushes and the
 # realism preset drawn per episode. Plain YAML; `resgait train --config FILE` reads it and flags override it.
+# Its documented results were made with the first v2 (commit 57b1b1f: no `schedule` term, no stops in random-v2);
+# today's ResidualGait-v2 defaults and random-v2 walks differ, so run that commit to reproduce them.
 env_id: ResidualGait-v2
 env_kwargs:
   scenario: random-v2
