@@ -72,7 +72,8 @@ def load_policy(run_dir: str | Path, name: str = "residual") -> Policy:
     """Load ``model.zip`` and ``vecnormalize.pkl`` from a run directory.
 
     Raises:
-        ValueError: a file is missing.
+        ValueError: a file is missing, or the run's policy does not fit the env its config makes now (a run trained
+            with an older version of the env: another observation or action size).
     """
     from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
 
@@ -88,10 +89,16 @@ def load_policy(run_dir: str | Path, name: str = "residual") -> Policy:
     config = yaml.safe_load((run / CONFIG_FILE).read_text())
     env_kwargs = evaluation_kwargs(config["env_kwargs"])
     venv = DummyVecEnv([lambda: gym.make(config["env_id"], **env_kwargs)])
+    model = algorithm_class(config.get("algo", "ppo")).load(str(run / MODEL_FILE), device="cpu")
+    for space in ("observation_space", "action_space"):
+        trained, now = getattr(model, space).shape, getattr(venv, space).shape
+        if trained != now:
+            raise ValueError(f"policy={str(run_dir)!r} was trained with a {space} of shape {trained}, but "
+                             f"{config['env_id']} with its config's keywords now has {now}: a run of an older "
+                             "version of the env; train it again")  # fmt: skip
     normalizer = VecNormalize.load(str(run / VECNORMALIZE_FILE), venv)
     normalizer.training = False
     normalizer.norm_reward = False
-    model = algorithm_class(config.get("algo", "ppo")).load(str(run / MODEL_FILE), device="cpu")
     return Policy(name=name, env_kwargs=env_kwargs, env_id=config["env_id"], model=model, normalizer=normalizer)
 
 
