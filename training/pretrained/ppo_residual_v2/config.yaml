@@ -9,7 +9,7 @@ env_kwargs:
   realism: default
   realism_randomization: true
 seed: 1
-total_timesteps: 1000000
+total_timesteps: 2000000
 n_envs: 16
 vec_env: batch
 batch_threads: null
