@@ -310,12 +310,15 @@ class Stepper:
         return result.changed
 
     def _shifts(self, plan: StepPlan) -> None:
-        """The running step's landing and touchdown shifts against its plan at the step's start, and the walk's
-        drift from its command."""
+        """The running step's :meth:`step_shifts`, kept for ``info``."""
+        self.landing_shift, self.touchdown_shift, self.schedule_drift = self.step_shifts(plan)
+
+    def step_shifts(self, plan: StepPlan) -> tuple[float, float, float]:
+        """``plan``'s landing shift [m] and touchdown shift [s] against the step's plan at its start, and the walk's
+        drift from its command [m] (0 without a :class:`CommandedSchedule`)."""
         original = plan.original
-        self.landing_shift = plan.footprints[2] - original.footprints[2]
-        self.touchdown_shift = plan.touchdown_time - original.touchdown_time
-        self.schedule_drift = 0.0 if self._schedule is None else self._schedule.drift(plan)
+        drift = 0.0 if self._schedule is None else self._schedule.drift(plan)
+        return plan.footprints[2] - original.footprints[2], plan.touchdown_time - original.touchdown_time, drift
 
     def _law(self, generator: WalkingPatternGenerator, plan: StepPlan, time: float, row: np.ndarray, com: float,
              com_velocity: float) -> StepRequest | None:  # fmt: skip
@@ -346,11 +349,8 @@ class Stepper:
         if k < 0:
             return 0.0, 0.0, 0.0, 0.0
         plan = generator.plan(k)
-        original = plan.original
-        left = max(plan.touchdown_time - tick * self.control_dt, 0.0)
-        drift = 0.0 if self._schedule is None else self._schedule.drift(plan)
-        return (plan.footprints[2] - original.footprints[2], plan.touchdown_time - original.touchdown_time, left,
-                drift)  # fmt: skip
+        landing, touchdown, drift = self.step_shifts(plan)
+        return landing, touchdown, max(plan.touchdown_time - tick * self.control_dt, 0.0), drift
 
     def _model_dcm(self, sample: GaitSample) -> float:
         """The planner model's CoM DCM ``B x + alpha (x_R + x_L)`` (and rates) of a one-time sample [m]."""
