@@ -21,7 +21,7 @@ from residual_gait.envs.plan_kernels import compiled_corrector
 from residual_gait.envs.push import DEFAULT_DURATION as DEFAULT_PUSH_DURATION
 from residual_gait.envs.push import NO_PUSH_TIME, Push, PushSchedule
 from residual_gait.envs.random_walk import MAX_REDRAWS, WALKS, sample_walk
-from residual_gait.envs.realism import REALISM_PARAMETERS, delay_steps, resolve_realism
+from residual_gait.envs.realism import REALISM_PARAMETERS, Realism, delay_steps, resolve_realism
 from residual_gait.envs.rewards import REWARD_PARAMETERS, REWARD_TERMS, parameter_array, reward_parameters
 from residual_gait.envs.stabilizer import N_STATE as N_STABILIZER_STATE
 from residual_gait.envs.stabilizer import STABILIZERS, StabilizerGains, committed_gains, stabilizer_params
@@ -269,6 +269,7 @@ class ResidualGaitEnv(gym.Env):
     | push_duration | 0.1 | push duration [s], in (0, 1], rounded to whole control steps |
     | realism | None | a preset of sensor noise, latency and unknown ground: "none" or "default" (see Realism) |
     | realism_randomization | False | draw every realism magnitude per episode in [0, its setting] |
+    | realism_probability | 1.0 | under ``realism_randomization``: the chance, in [0, 1], that an episode is perturbed |
     | joint_position_noise, ... | 0 | the realism keywords of ``residual_gait.envs.realism`` (see Realism) |
     | render_mode | None | "human" or "rgb_array" |
     | width, height | 640, 480 | rgb_array image size [px] |
@@ -292,6 +293,9 @@ class ResidualGaitEnv(gym.Env):
     ``ground_slope`` [deg] and ``ground_bumps`` [m], the ground the planner does not know. The observation and the
     stabilizer read the sensed state; the reward, the fall checks and ``info["zmp_measured"]`` the true one.
     ``realism="default"`` sets a documented middle setting of all of them (keywords given with it override it).
+    ``realism_randomization=True`` draws every magnitude per episode, uniformly in [0, its setting]; with
+    ``realism_probability`` p < 1, an episode is perturbed so with odds p and clean (every magnitude 0, flat ground)
+    otherwise, so that a policy trained under realism meets clean walks as they are.
     With everything 0 the env is bitwise the clean one. ``episode_realism`` and ``ground`` are this episode's.
 
     ## Model-based comparators
@@ -360,6 +364,7 @@ class ResidualGaitEnv(gym.Env):
         push_duration: float = DEFAULT_PUSH_DURATION,
         realism: str | None = None,
         realism_randomization: bool = False,
+        realism_probability: float = 1.0,
         render_mode: str | None = None,
         width: int = 640,
         height: int = 480,
@@ -418,6 +423,9 @@ class ResidualGaitEnv(gym.Env):
         self.realism = resolve_realism(realism, {k: v for k, v in kwargs.items() if k in REALISM_PARAMETERS})
         """The perturbations' setting (``residual_gait.envs.realism``); :attr:`episode_realism` is this episode's."""
         self.realism_randomization = bool(realism_randomization)
+        require_range("realism_probability", realism_probability, 0.0, 1.0)
+        self.realism_probability = float(realism_probability)
+        """Under :attr:`realism_randomization`, the chance that an episode is perturbed at all; else it is clean."""
         self.episode_realism = self.realism
         require_range("width", width, 16, 4096)
         require_range("height", height, 16, 4096)
@@ -742,7 +750,9 @@ class ResidualGaitEnv(gym.Env):
         ground placed, the force sensors' biases drawn, the delay lines made. Draws nothing when all are off."""
         realism = self.realism
         if realism.active and self.realism_randomization:
-            realism = realism.drawn(self.np_random, self.model.opt.timestep)
+            # The odds are drawn only below 1: a probability of 1 draws exactly as before it existed.
+            clean = self.realism_probability < 1.0 and self.np_random.random() >= self.realism_probability
+            realism = Realism() if clean else realism.drawn(self.np_random, self.model.opt.timestep)
             self._sensing_params = sensing.sensing_params(realism, self.control_dt)
         self.episode_realism = realism
         if self.realism.ground:

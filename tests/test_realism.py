@@ -12,6 +12,7 @@ from residual_gait.envs.layout import COM_X, COM_XD, JOINT0, LEFT_ANKLE_X, RIGHT
 from residual_gait.envs.observation import OBS_SLICES
 from residual_gait.envs.realism import PRESETS, REALISM_PARAMETERS, Realism, delay_steps, resolve_realism
 from residual_gait.envs.residual_gait import ResidualGaitEnv
+from residual_gait.envs.terrain import Ground
 
 pytestmark = pytest.mark.float_paths
 
@@ -82,6 +83,29 @@ def test_randomisation_draws_within_the_setting():
     np.testing.assert_allclose(delays, np.round(delays), atol=1e-9)
     assert set(np.round(delays).astype(int)) == set(range(14))
     assert delay_steps(0.0104, 0.001) == 10
+
+
+def _episodes(n, **kwargs):
+    """(episode realism, ground) of ``n`` episodes of ResidualGait-v1 under the randomised default preset."""
+    env = gym.make("ResidualGait-v1", realism="default", realism_randomization=True, **kwargs)
+    env.reset(seed=3)
+    out = []
+    for _ in range(n):
+        env.reset()
+        out.append((env.unwrapped.episode_realism, env.unwrapped.ground))
+    return out
+
+
+def test_realism_probability_leaves_some_episodes_clean():
+    """Under randomisation, ``realism_probability`` p perturbs an episode with odds p and leaves it clean (every
+    magnitude 0, flat ground) otherwise; p = 1 draws exactly as without the keyword; a bad p is named."""
+    assert all(not r.active and g == Ground() for r, g in _episodes(8, realism_probability=0.0))
+    clean = sum(not r.active for r, _ in _episodes(60, realism_probability=0.5))
+    assert 15 <= clean <= 45  # binomial(60, 0.5): outside this range with odds below 1e-4
+    assert _episodes(6, realism_probability=1.0) == _episodes(6)
+    assert all(r.active for r, _ in _episodes(6))
+    with pytest.raises(ValueError, match="realism_probability"):
+        ResidualGaitEnv(realism="default", realism_randomization=True, realism_probability=1.5)
 
 
 # ------------------------------------------------------------------ sensing

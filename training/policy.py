@@ -20,7 +20,7 @@ VECNORMALIZE_FILE = "vecnormalize.pkl"
 CONFIG_FILE = "config.yaml"
 METADATA_FILE = "metadata.json"
 TRAINING_ONLY_KWARGS = ("scenario", "start", "push_impulse", "push_probability", "realism",
-                        "realism_randomization", *REALISM_PARAMETERS)  # fmt: skip
+                        "realism_randomization", "realism_probability", *REALISM_PARAMETERS)  # fmt: skip
 """Env keywords of a training config that evaluation leaves out: evaluations walk the scenario they name, started
 already walking, with no random pushes (``resgait envelope`` pushes on purpose) and clean sensors and ground
 (``--realism PRESET`` asks for them)."""
