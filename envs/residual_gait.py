@@ -628,7 +628,6 @@ class ResidualGaitEnv(gym.Env):
         self._qpos_joints = self._qvel_joints = slice(joints[0], joints[0] + 6)
         root = [int(m.jnt_qposadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, j)]) for j in names.ROOT_JOINTS]
         self._root_x, self._root_z, self._root_pitch = root
-        self._home = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_KEY, names.HOME_KEYFRAME)
         self._torso = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, names.TORSO)
         # Actual ankle x from the framepos sensors (sensordata is filled by every mj_step and mj_forward).
         sensor = [int(m.sensor_adr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SENSOR, n)]) for n in
@@ -698,14 +697,13 @@ class ResidualGaitEnv(gym.Env):
         row = self._row = self._nominal.row(0)
         self._nominal.joints(row, self._joints)
         nominal = NominalTick.from_row(row, self._joints)
-        if self.episode_start == "rest":
-            mujoco.mj_resetDataKeyframe(self.model, self.data, self._home)
-        else:
-            self.data.qpos[self._root_x] = nominal.body_x
-            self.data.qpos[self._root_z] = self.robot.hip_height
-            self.data.qvel[self._root_x] = nominal.body_xd
-            self.data.qpos[self._qpos_joints] = nominal.q
-            self.data.qvel[self._qvel_joints] = nominal.qd
+        # The nominal's first tick: for a rest start, standing where the plan stands (a corrected plan's hip is
+        # behind the ankles, residual_gait.pattern.multibody_zmp.standing_hip_offset).
+        self.data.qpos[self._root_x] = nominal.body_x
+        self.data.qpos[self._root_z] = self.robot.hip_height
+        self.data.qvel[self._root_x] = nominal.body_xd
+        self.data.qpos[self._qpos_joints] = nominal.q
+        self.data.qvel[self._qvel_joints] = nominal.qd
         noise = self.reset_noise_scale
         self.data.qpos[self._qpos_joints] += self.np_random.uniform(-noise, noise, 6)
         self.data.qvel[self._qvel_joints] += self.np_random.uniform(-noise, noise, 6)

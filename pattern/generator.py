@@ -19,7 +19,11 @@ Starts.
   in the periodic state of that gait (found by iterating the planner), and
   the last footprint behind the stance foot is ``initial_step_length`` back.
 * ``"rest"``: both ankles at x = 0 and the CoM at rest above them; the robot
-  stands for ``rest_duration`` and then takes the commanded steps.
+  stands for ``rest_duration`` and then takes the commanded steps. The reduced
+  model's CoM is the hip, which then stands above the ankles; a corrected plan
+  stands the whole-body CoM above them instead, with the hip
+  :func:`~residual_gait.pattern.multibody_zmp.standing_hip_offset` behind (the
+  bent legs' mass is ahead of the hip), so its ZMP is where the plan puts it.
 
 Plan correction. With ``plan_correction="multibody"`` every replan is
 corrected by its own multibody ZMP (:mod:`residual_gait.pattern.plan_correction`): the
@@ -40,6 +44,7 @@ import numpy as np
 from .errors import InvalidParameterError, UnreachableError, require_range
 from .horizon import N_INPUTS, HorizonGains, com_state, horizon_gains
 from .models import CoMModel, make_model
+from .multibody_zmp import standing_hip_offset
 from .params import MAX_STEP_LENGTH, GaitParams, RobotParams, StepCommand
 from .plan_correction import CORRECTIONS, PlanCorrector, nodes
 from .polynomial import N_COEF, boundary_quintic, derivative_matrix, evaluation_rows, shift_matrix
@@ -263,7 +268,8 @@ class WalkingPatternGenerator:
             self._time0 = 0.0
         else:
             self._footprints = [0.0, 0.0]
-            x0, v0 = 0.0, 0.0
+            x0 = 0.0 if self.corrector is None else standing_hip_offset(robot)
+            v0 = 0.0
             self._time0 = rest_duration
         self._initial_state = (x0, v0, 0.0)
 
@@ -655,7 +661,9 @@ class WalkingPatternGenerator:
         """
         t = np.array(times, dtype=float, ndmin=1)
         if k < 0:
-            return _standing_sample(t, self._footprint(0), self.robot.hip_height, self.robot.ankle_height)
+            foot = self._footprint(0)
+            return _standing_sample(t, foot, foot + self._initial_state[0], self.robot.hip_height,
+                                    self.robot.ankle_height)  # fmt: skip
         return self._sample_plan(k, self.plan(k), t)
 
     def unadjusted_sample(self, times: np.ndarray | float) -> GaitSample:
@@ -724,12 +732,13 @@ class WalkingPatternGenerator:
         )
 
 
-def _standing_sample(t: np.ndarray, foot_x: float, hip_height: float, ankle_height: float) -> GaitSample:
-    """Standing before a rest start: both ankles and the body above footprint 0, nothing moving."""
+def _standing_sample(t: np.ndarray, foot_x: float, body_x: float, hip_height: float, ankle_height: float) -> GaitSample:
+    """Standing before a rest start: both ankles at footprint 0, the body at ``body_x``, the ZMP at the ankles,
+    nothing moving."""
     n = t.shape[0]
     return GaitSample(
         time=t, step=np.full(n, -1), phase=np.zeros(n), double_support=np.ones(n, dtype=bool),
-        stance=np.zeros(n, dtype=int), body_x=np.full(n, foot_x), body_xd=np.zeros(n), body_xdd=np.zeros(n),
+        stance=np.zeros(n, dtype=int), body_x=np.full(n, body_x), body_xd=np.zeros(n), body_xdd=np.zeros(n),
         body_z=np.full(n, hip_height), ankle_x=np.full((n, 2), foot_x), ankle_xd=np.zeros((n, 2)),
         ankle_xdd=np.zeros((n, 2)), ankle_z=np.full((n, 2), ankle_height), ankle_zd=np.zeros((n, 2)),
         ankle_zdd=np.zeros((n, 2)), zmp=np.full(n, foot_x), rear=np.full(n, foot_x), front=np.full(n, foot_x),

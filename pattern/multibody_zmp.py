@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .kinematics import leg_fk
+from .kinematics import leg_fk, leg_ik
 from .params import GRAVITY, RobotParams
 
 
@@ -85,3 +85,31 @@ def static_com_x(hip: np.ndarray, joints: np.ndarray, robot: RobotParams) -> np.
     links = link_states(hip, joints, robot)
     total = sum(m for m, _, _, _ in links)
     return np.asarray(sum(m * c[..., 0] for m, _, c, _ in links) / total)
+
+
+STANDING_TOLERANCE = 1e-12
+"""How near [m] :func:`standing_hip_offset` puts the standing CoM to the ankles."""
+
+
+def standing_hip_offset(robot: RobotParams) -> float:
+    """Hip x minus ankle x [m] of the standing pose whose whole-body CoM, and so its static ZMP, is above the ankles.
+
+    Standing is both ankles at x = 0 with the feet flat and the hip at ``robot.hip_height``. With the knees bent
+    forward the legs' mass sits ahead of the hip-ankle line, so the hip stands behind the ankles. Solved by the
+    secant method (the CoM is nearly linear in the hip's x).
+    """
+    ankle = np.array([0.0, robot.ankle_height])
+
+    def com_x(hip_x: float) -> float:
+        hip = np.array([hip_x, robot.hip_height])
+        leg = leg_ik(hip, ankle, robot)
+        return float(static_com_x(hip, np.concatenate([leg, leg]), robot))
+
+    x0, x1 = 0.0, -0.01
+    f0, f1 = com_x(x0), com_x(x1)
+    for _ in range(50):
+        if abs(f1) <= STANDING_TOLERANCE or f1 == f0:
+            break
+        x0, f0, x1 = x1, f1, x1 - f1 * (x1 - x0) / (f1 - f0)
+        f1 = com_x(x1)
+    return x1

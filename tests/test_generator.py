@@ -5,6 +5,7 @@ import pytest
 
 from residual_gait.pattern.generator import LEFT, RIGHT, WalkingPatternGenerator
 from residual_gait.pattern.models import MODEL_NAMES, make_model
+from residual_gait.pattern.multibody_zmp import standing_hip_offset
 from residual_gait.pattern.params import RobotParams, StepCommand
 from residual_gait.pattern.scenarios import get_scenario
 
@@ -84,6 +85,23 @@ def test_rest_start_stands_then_walks():
     np.testing.assert_allclose(s.body_xd, 0.0, atol=1e-12)
     assert gen.step_at(0.2) == -1
     assert gen.step_at(0.6) == 0
+
+
+def test_corrected_rest_start_stands_its_whole_body_com_above_the_ankles():
+    """A corrected plan from rest stands with the hip standing_hip_offset behind the ankles (the reduced model's
+    stands above them), its ZMP at the ankles, and walks off continuously from that pose."""
+    steps = [StepCommand(0.3, 0.7, 0.1)] * 4
+    plain = WalkingPatternGenerator(ROBOT, "proposed", steps, start="rest", rest_duration=0.5)
+    corrected = WalkingPatternGenerator(ROBOT, "proposed", steps, start="rest", rest_duration=0.5,
+                                        plan_correction="multibody")  # fmt: skip
+    standing = np.array([0.0, 0.25, 0.49])
+    np.testing.assert_allclose(plain.sample(standing).body_x, 0.0, atol=1e-12)
+    s = corrected.sample(standing)
+    np.testing.assert_allclose(s.body_x, standing_hip_offset(ROBOT), atol=1e-12)
+    np.testing.assert_allclose(s.zmp, 0.0, atol=1e-12)
+    edge = corrected.sample(np.array([0.5 - 1e-6, 0.5 + 1e-6]))  # across the walk's start
+    assert abs(edge.body_x[1] - edge.body_x[0]) < 1e-7 and abs(edge.body_xd[1] - edge.body_xd[0]) < 1e-4
+    assert abs(edge.zmp[1] - edge.zmp[0]) < 1e-4
 
 
 @pytest.mark.parametrize(

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from residual_gait.pattern.kinematics import leg_ik
-from residual_gait.pattern.multibody_zmp import multibody_zmp, static_com_x, zmp_from_links
+from residual_gait.pattern.multibody_zmp import multibody_zmp, standing_hip_offset, static_com_x, zmp_from_links
 from residual_gait.pattern.params import GRAVITY, RobotParams
 
 pytestmark = pytest.mark.float_paths  # also run with numpy's newest SIMD paths off (Makefile)
@@ -52,3 +52,18 @@ def test_uniform_hip_velocity_does_not_move_zmp():
     hips = hip + np.outer(0.4 * t, [1.0, 0.0])
     zmp = multibody_zmp(t, hips, np.tile(q, (t.size, 1)), ROBOT)
     np.testing.assert_allclose(zmp - 0.4 * t, static_com_x(hip, q, ROBOT), atol=1e-9)
+
+
+def test_standing_hip_offset_puts_the_whole_body_com_above_the_ankles():
+    """Standing on flat feet with the ankles at 0 and the hip behind them by the offset, the CoM is at 0; with the
+    knees bent forward the offset is behind the ankles, and the hip above the ankles has its CoM ahead."""
+    ankle = np.array([0.0, ROBOT.ankle_height])
+
+    def com_x(hip_x):
+        hip = np.array([hip_x, ROBOT.hip_height])
+        leg = leg_ik(hip, ankle, ROBOT)
+        return float(static_com_x(hip, np.concatenate([leg, leg]), ROBOT))
+
+    offset = standing_hip_offset(ROBOT)
+    assert abs(com_x(offset)) < 1e-9  # [m]: far below a sole's 25 cm, far above rounding
+    assert offset < -0.01 and com_x(0.0) > 0.01

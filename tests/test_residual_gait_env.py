@@ -256,7 +256,7 @@ def test_bad_action_shape():
 
 
 def test_rest_start_and_domain_randomization():
-    """A rest start stands in the home pose; domain randomisation changes the physics per reset."""
+    """A rest start stands in the plan's first pose; domain randomisation changes the physics per reset."""
     env = ResidualGaitEnv(start="rest", domain_randomization=True)
     env.reset(seed=0)
     assert env.data.qvel[0] == 0.0
@@ -268,6 +268,25 @@ def test_rest_start_and_domain_randomization():
         _, _, term, _, info = env.step(np.zeros(6))
         assert not term
     assert info["step_index"] == -1  # still standing during rest_duration
+
+
+def _standing_zmp_error_rms(env_id: str) -> float:
+    """RMS [m] of the measured minus planned ZMP over a rest start's standing, after 0.1 s of settling."""
+    env = gym.make(env_id, scenario="paper-40-0.8", start="rest")
+    env.reset(seed=0)
+    errors = []
+    for _ in range(50):  # the 0.5 s of standing
+        _, _, _, _, info = env.step(np.zeros(6))
+        errors.append(info["zmp_measured"] - info["zmp_desired"])
+    return float(np.sqrt(np.mean(np.square(errors[10:]))))
+
+
+def test_a_corrected_rest_start_stands_with_its_zmp_where_the_plan_puts_it():
+    """The corrected plan stands with the hip behind the ankles, so that the CoM is above them: the measured ZMP
+    stays within 2 cm RMS of the plan's (it was 6 cm when it stood above them). The plain plan's own model puts the
+    CoM at the hip, about 6 cm behind the real one, and so stands that far off."""
+    assert _standing_zmp_error_rms("ResidualGait-v1") < 0.02
+    assert _standing_zmp_error_rms("ResidualGait-v0") > 0.04
 
 
 def test_random_start_draws_rest_and_walking_starts():
