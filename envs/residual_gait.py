@@ -199,8 +199,10 @@ class ResidualGaitEnv(gym.Env):
     ## Starting State
     ``start="walking"`` (default, as in the paper): the robot is mid-walk at
     the start of a single support, in the planner's pose and velocity for the
-    walk already under way. ``start="rest"``: standing in the ``home`` pose
-    (feet together) for ``rest_duration`` seconds, then walking from rest.
+    walk already under way. ``start="rest"``: standing still, feet together, in
+    the planner's standing pose (the corrected plan's hip stands behind the
+    ankles, with the whole-body CoM above them) for ``rest_duration`` seconds,
+    then walking from rest.
     ``start="random"``: either, with equal odds, drawn per episode (first of
     the episode's draws). Uniform noise of half-width ``reset_noise_scale`` is added to joint angles
     [rad] and joint velocities [rad/s].
