@@ -553,8 +553,14 @@ class WalkingPatternGenerator:
         end, puts an ankle out of the leg's reach (less :data:`REACH_MARGIN`), checked every
         :data:`REACH_CHECK_DT`."""
         nxt = self.plan(k + 1)  # a correction raises here for its own nodes
-        s = self.sample(np.arange(time, nxt.end_time, REACH_CHECK_DT))
-        far = np.hypot(s.ankle_x - s.body_x[:, None], s.ankle_z - s.body_z[:, None]).max()
+        t = np.arange(time, nxt.end_time, REACH_CHECK_DT)
+        later = t >= nxt.start_time  # as sample() splits them, without merging the two steps' samples
+        far = 0.0
+        for step, plan, times in ((k, self.plan(k), t[~later]), (k + 1, nxt, t[later])):
+            if times.size == 0:
+                continue
+            s = self._sample_plan(step, plan, times)
+            far = max(far, float(np.hypot(s.ankle_x - s.body_x[:, None], s.ankle_z - s.body_z[:, None]).max()))
         reach = self.robot.thigh_length + self.robot.shank_length - REACH_MARGIN
         if far > reach:
             raise UnreachableError(f"the adjusted plan puts an ankle {far:.3f} m from the hip in step {k + 1}; the "
