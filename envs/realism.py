@@ -5,6 +5,7 @@ Every perturbation is a keyword of ``ResidualGaitEnv`` (and of the vector env), 
 ``realism="default"`` turns on :data:`PRESETS`'s middle setting of all of them (keywords given with it override it);
 ``realism_randomization=True`` draws each magnitude per episode, uniformly between 0 and its setting (the ground's
 signed ones between -setting and +setting; delays in whole physics steps; the force filter's cut-off stays).
+``realism_probability=p`` then perturbs an episode with odds p and leaves the others clean.
 
 What each perturbation does, and what it leaves alone:
 

@@ -296,8 +296,8 @@ class ResidualGaitEnv(gym.Env):
     stabilizer read the sensed state; the reward, the fall checks and ``info["zmp_measured"]`` the true one.
     ``realism="default"`` sets a documented middle setting of all of them (keywords given with it override it).
     ``realism_randomization=True`` draws every magnitude per episode, uniformly in [0, its setting]; with
-    ``realism_probability`` p < 1, an episode is perturbed so with odds p and clean (every magnitude 0, flat ground)
-    otherwise, so that a policy trained under realism meets clean walks as they are.
+    ``realism_probability`` p < 1, an episode is perturbed so with odds p and clean (every magnitude 0, flat ground,
+    no force filter: the clean env) otherwise, so that a policy trained under realism meets clean walks as they are.
     With everything 0 the env is bitwise the clean one. ``episode_realism`` and ``ground`` are this episode's.
 
     ## Model-based comparators
@@ -329,6 +329,9 @@ class ResidualGaitEnv(gym.Env):
       realism keywords (``info["zmp_sensed"]``), contact sensors of 32 contacts per sole, the ``stepping``
       keywords, ``action_mode="task+step"`` and its ``step_*`` keywords, and the ``schedule`` reward term (weight 0
       by default). ``info["commanded_speed"]`` is the step's commanded speed (it used to follow a changed step's).
+      A rest start begins in the plan's standing pose, not the ``home`` keyframe: the same pose on the plain plan up
+      to the keyframe's 6-decimal rounding, and on the corrected plan the hip behind the ankles. No id moved for
+      it: the ids' defaults start walking, and every shipped result starts walking.
     * v1: the same class registered with the defaults of the shipped v1 residual (``residual_gait.envs.V1_DEFAULTS``):
       the multibody-corrected plan (``plan_correction="multibody"``) with the ZMP stabilizer (``stabilizer="kajita"``),
       task-space residuals of 3 cm with a 0.7 low-pass, and a 6 cm ZMP kernel with weight 2 (alive 1, smoothness
@@ -426,6 +429,11 @@ class ResidualGaitEnv(gym.Env):
         """The perturbations' setting (``residual_gait.envs.realism``); :attr:`episode_realism` is this episode's."""
         self.realism_randomization = bool(realism_randomization)
         require_range("realism_probability", realism_probability, 0.0, 1.0)
+        if realism_probability != 1.0 and not (self.realism_randomization and self.realism.active):
+            raise InvalidParameterError(
+                f"realism_probability={realism_probability!r} needs realism_randomization=True and some realism to "
+                "draw (realism='default' or a realism keyword)"
+            )
         self.realism_probability = float(realism_probability)
         """Under :attr:`realism_randomization`, the chance that an episode is perturbed at all; else it is clean."""
         self.episode_realism = self.realism

@@ -271,6 +271,8 @@ class WalkingPatternGenerator:
             x0 = 0.0 if self.corrector is None else standing_hip_offset(robot)
             v0 = 0.0
             self._time0 = rest_duration
+        self._standing_offset = x0 if start == "rest" else 0.0
+        """Hip x minus ankle x [m] while standing before a rest start."""
         self._initial_state = (x0, v0, 0.0)
 
     def _make_corrector(self, plan_correction: str | PlanCorrector) -> PlanCorrector | None:
@@ -554,12 +556,11 @@ class WalkingPatternGenerator:
         :data:`REACH_CHECK_DT`."""
         nxt = self.plan(k + 1)  # a correction raises here for its own nodes
         t = np.arange(time, nxt.end_time, REACH_CHECK_DT)
-        later = t >= nxt.start_time  # as sample() splits them, without merging the two steps' samples
+        self.step_at(float(t[-1]))  # as sample() does: a last time rounded up to the end plans the step after
+        steps = np.searchsorted(self._plan_starts, t, side="right") - 1
         far = 0.0
-        for step, plan, times in ((k, self.plan(k), t[~later]), (k + 1, nxt, t[later])):
-            if times.size == 0:
-                continue
-            s = self._sample_plan(step, plan, times)
+        for step in range(k, int(steps[-1]) + 1):  # sample() without merging the steps' samples
+            s = self._sample_plan(step, self.plan(step), t[steps == step])
             far = max(far, float(np.hypot(s.ankle_x - s.body_x[:, None], s.ankle_z - s.body_z[:, None]).max()))
         reach = self.robot.thigh_length + self.robot.shank_length - REACH_MARGIN
         if far > reach:
@@ -668,7 +669,7 @@ class WalkingPatternGenerator:
         t = np.array(times, dtype=float, ndmin=1)
         if k < 0:
             foot = self._footprint(0)
-            return _standing_sample(t, foot, foot + self._initial_state[0], self.robot.hip_height,
+            return _standing_sample(t, foot, foot + self._standing_offset, self.robot.hip_height,
                                     self.robot.ankle_height)  # fmt: skip
         return self._sample_plan(k, self.plan(k), t)
 

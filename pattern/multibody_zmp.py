@@ -14,6 +14,8 @@ positions, so the time grid must be uniform and fine (1 ms is plenty).
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 
 from .kinematics import leg_fk, leg_ik
@@ -91,12 +93,18 @@ STANDING_TOLERANCE = 1e-12
 """How near [m] :func:`standing_hip_offset` puts the standing CoM to the ankles."""
 
 
+@lru_cache(maxsize=16)
 def standing_hip_offset(robot: RobotParams) -> float:
     """Hip x minus ankle x [m] of the standing pose whose whole-body CoM, and so its static ZMP, is above the ankles.
 
     Standing is both ankles at x = 0 with the feet flat and the hip at ``robot.hip_height``. With the knees bent
     forward the legs' mass sits ahead of the hip-ankle line, so the hip stands behind the ankles. Solved by the
     secant method (the CoM is nearly linear in the hip's x).
+
+    Raises:
+        UnreachableError: no standing pose puts the CoM above the ankles within the legs' reach (another robot's
+            parameters); ``leg_ik`` names the distance.
+        RuntimeError: the search did not converge (it takes about 4 iterations for this robot).
     """
     ankle = np.array([0.0, robot.ankle_height])
 
@@ -108,8 +116,10 @@ def standing_hip_offset(robot: RobotParams) -> float:
     x0, x1 = 0.0, -0.01
     f0, f1 = com_x(x0), com_x(x1)
     for _ in range(50):
-        if abs(f1) <= STANDING_TOLERANCE or f1 == f0:
+        if abs(f1) <= STANDING_TOLERANCE:
+            return x1
+        if f1 == f0:
             break
         x0, f0, x1 = x1, f1, x1 - f1 * (x1 - x0) / (f1 - f0)
         f1 = com_x(x1)
-    return x1
+    raise RuntimeError(f"standing_hip_offset did not converge: the CoM is {f1:.3g} m from the ankles at {x1:.4f} m")

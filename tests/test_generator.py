@@ -4,8 +4,9 @@ import numpy as np
 import pytest
 
 from residual_gait.pattern.generator import LEFT, RIGHT, WalkingPatternGenerator
+from residual_gait.pattern.joints import joint_targets
 from residual_gait.pattern.models import MODEL_NAMES, make_model
-from residual_gait.pattern.multibody_zmp import standing_hip_offset
+from residual_gait.pattern.multibody_zmp import standing_hip_offset, static_com_x
 from residual_gait.pattern.params import RobotParams, StepCommand
 from residual_gait.pattern.scenarios import get_scenario
 
@@ -98,7 +99,8 @@ def test_corrected_rest_start_stands_its_whole_body_com_above_the_ankles():
     np.testing.assert_allclose(plain.sample(standing).body_x, 0.0, atol=1e-12)
     s = corrected.sample(standing)
     np.testing.assert_allclose(s.body_x, standing_hip_offset(ROBOT), atol=1e-12)
-    np.testing.assert_allclose(s.zmp, 0.0, atol=1e-12)
+    hip = np.stack([s.body_x, s.body_z], axis=-1)
+    np.testing.assert_allclose(static_com_x(hip, joint_targets(s, ROBOT)[0], ROBOT), s.zmp, atol=1e-9)  # on the plan
     edge = corrected.sample(np.array([0.5 - 1e-6, 0.5 + 1e-6]))  # across the walk's start
     assert abs(edge.body_x[1] - edge.body_x[0]) < 1e-7 and abs(edge.body_xd[1] - edge.body_xd[0]) < 1e-4
     assert abs(edge.zmp[1] - edge.zmp[0]) < 1e-4

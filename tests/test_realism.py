@@ -106,6 +106,8 @@ def test_realism_probability_leaves_some_episodes_clean():
     assert all(r.active for r, _ in _episodes(6))
     with pytest.raises(ValueError, match="realism_probability"):
         ResidualGaitEnv(realism="default", realism_randomization=True, realism_probability=1.5)
+    with pytest.raises(ValueError, match="realism_probability.*realism_randomization"):
+        ResidualGaitEnv(realism="default", realism_probability=0.5)  # nothing drawn, so nothing to leave clean
 
 
 # ------------------------------------------------------------------ sensing

@@ -22,6 +22,7 @@ from residual_gait.envs.residual_gait import (
 from residual_gait.pattern.errors import UnreachableError
 from residual_gait.pattern.kinematics import leg_ik_point
 from residual_gait.pattern.models import MODEL_NAMES
+from residual_gait.pattern.multibody_zmp import standing_hip_offset
 
 
 def _rollout(env, seed, n=60, action_seed=0):
@@ -279,6 +280,17 @@ def _standing_zmp_error_rms(env_id: str) -> float:
         _, _, _, _, info = env.step(np.zeros(6))
         errors.append(info["zmp_measured"] - info["zmp_desired"])
     return float(np.sqrt(np.mean(np.square(errors[10:]))))
+
+
+def test_a_rest_start_begins_in_the_plans_standing_pose():
+    """Without reset noise, a rest start's hip and joints are the nominal's first tick: on the corrected plan the hip
+    stands standing_hip_offset behind the ankles, at rest."""
+    env = ResidualGaitEnv(start="rest", plan_correction="multibody", reset_noise_scale=0.0)
+    env.reset(seed=0)
+    nominal = env._nominal.at(0)
+    assert env.data.qpos[0] == standing_hip_offset(env.robot)
+    np.testing.assert_array_equal(env.data.qpos[env._qpos_joints], nominal.q)
+    assert not env.data.qvel.any()
 
 
 def test_a_corrected_rest_start_stands_with_its_zmp_where_the_plan_puts_it():

@@ -1,9 +1,10 @@
 # The v2 config with more clean walks (issue 21): half the episodes under the realism preset (realism_probability
 # 0.5) and half as many random pushes (push_probability 0.0005), 1.5M steps, with rest starts that stand on the plan
 # (the corrected plan's standing pose; they used to stand 6 cm off it). Why: the v2 of ppo_residual_v2.yaml, trained
-# with the preset and pushes in nearly every episode, never learned to cut the ZMP error on clean walks (its learning
-# curve stays at 5.8-6.2 cm for 2M steps), while the same config on clean walks without pushes
-# (training/results/stepping/clean_pilot/clean.yaml) read 5.1-5.4 cm over 100k-600k steps.
+# with the preset and pushes in nearly every episode, never learned to cut the ZMP error on clean walks (its three
+# seeds' learning curves start at 5.4-6.0 cm and read 5.3-6.9 over 2M steps, ending 0.4-1.3 cm above their start),
+# while the same config on clean walks without pushes (training/results/stepping/clean_pilot/clean.yaml) read
+# 5.1-5.7 cm over 100k-600k steps, from 5.6.
 env_id: ResidualGait-v2
 env_kwargs:
   scenario: random-v2
