@@ -4,17 +4,21 @@
 # capture-point stepper (envs/stepping.py), and the reward term `schedule` (weight 0.5) for walking on the commanded
 # schedule, which the changed steps otherwise lose. The training walks cover the space (random-v2: step lengths
 # 0.1-0.55 m, T_ss 0.35-0.9 s, T_ds 0.05-0.3 s, never the held-out bands of pattern/scenarios.py; half of them end
-# in a stop), with random pushes and the realism preset drawn per episode. Plain YAML; `resgait train --config FILE` reads it and flags override it.
+# in a stop, half start from rest), with random pushes and the realism preset drawn per episode, each in about half
+# the episodes: with them in every episode (experiments/v2_all_perturbed.yaml) the task residual never learned to
+# cut the ZMP error on clean walks (docs/policies.md). Plain YAML; `resgait train --config FILE` reads it and flags
+# override it.
 env_id: ResidualGait-v2
 env_kwargs:
   scenario: random-v2
   start: random                 # half the episodes start from rest, half already walking
   push_impulse: [20.0, 120.0]   # N s, forward or backward with equal odds
-  push_probability: 0.001       # per control step while none acts: a push every 10 s on average
+  push_probability: 0.0005      # per control step while none acts: a push every 20 s on average
   realism: default              # sensor noise, force-sensor errors, latency and unknown ground (envs/realism.py)
-  realism_randomization: true   # each magnitude drawn per episode in [0, preset]: the policy meets clean walks too
+  realism_randomization: true   # each magnitude drawn per episode in [0, preset]
+  realism_probability: 0.5      # half the episodes clean: the policy meets clean walks as they are
 seed: 0
-total_timesteps: 2000000   # about 30 min per seed on 2 cores (one training at a time)
+total_timesteps: 1500000   # about 25 min per seed on 2 cores (one training at a time)
 n_envs: 16                 # one forward pass serves 16 envs (README, "Training speed")
 vec_env: batch            # one mujoco.batch on all cores; the same run, bitwise, as dummy (docs/training.md)
 batch_threads: null       # the batch's threads (null: all cores)

@@ -5,11 +5,12 @@ env_kwargs:
   push_impulse:
   - 20.0
   - 120.0
-  push_probability: 0.001
+  push_probability: 0.0005
   realism: default
   realism_randomization: true
-seed: 1
-total_timesteps: 2000000
+  realism_probability: 0.5
+seed: 0
+total_timesteps: 1500000
 n_envs: 16
 vec_env: batch
 batch_threads: null

@@ -1,21 +1,17 @@
-# The v2 config with more clean walks (issue 21): half the episodes under the realism preset (realism_probability
-# 0.5) and half as many random pushes (push_probability 0.0005), 1.5M steps, with rest starts that stand on the plan
-# (the corrected plan's standing pose; they used to stand 6 cm off it). Why: the v2 of ppo_residual_v2.yaml, trained
-# with the preset and pushes in nearly every episode, never learned to cut the ZMP error on clean walks (its three
-# seeds' learning curves start at 5.4-6.0 cm and read 5.3-6.9 over 2M steps, ending 0.4-1.3 cm above their start),
-# while the same config on clean walks without pushes (training/results/stepping/clean_pilot/clean.yaml) read
-# 5.1-5.7 cm over 100k-600k steps, from 5.6.
+# The config of the v2 policy shipped at commit cd1899a (before the rest-start fix): the v2 config with the realism
+# preset drawn in every episode and a random push every 10 s on average, 2M steps. Its learning curves never fell
+# below their start (docs/policies.md); training/configs/ppo_residual_v2.yaml, with half the episodes clean and half
+# the pushes, replaced it. Run today, its rest starts stand on the plan, so it is not bitwise that run.
 env_id: ResidualGait-v2
 env_kwargs:
   scenario: random-v2
   start: random                 # half the episodes start from rest, half already walking
   push_impulse: [20.0, 120.0]   # N s, forward or backward with equal odds
-  push_probability: 0.0005      # per control step while none acts: a push every 20 s on average
+  push_probability: 0.001       # per control step while none acts: a push every 10 s on average
   realism: default              # sensor noise, force-sensor errors, latency and unknown ground (envs/realism.py)
-  realism_randomization: true   # each magnitude drawn per episode in [0, preset]
-  realism_probability: 0.5      # half the episodes clean: the policy meets clean walks as they are
+  realism_randomization: true   # each magnitude drawn per episode in [0, preset]: the policy meets clean walks too
 seed: 0
-total_timesteps: 1500000   # about 25 min per seed on 2 cores (one training at a time)
+total_timesteps: 2000000   # about 30 min per seed on 2 cores (one training at a time)
 n_envs: 16                 # one forward pass serves 16 envs (README, "Training speed")
 vec_env: batch            # one mujoco.batch on all cores; the same run, bitwise, as dummy (docs/training.md)
 batch_threads: null       # the batch's threads (null: all cores)
