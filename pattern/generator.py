@@ -555,13 +555,8 @@ class WalkingPatternGenerator:
         end, puts an ankle out of the leg's reach (less :data:`REACH_MARGIN`), checked every
         :data:`REACH_CHECK_DT`."""
         nxt = self.plan(k + 1)  # a correction raises here for its own nodes
-        t = np.arange(time, nxt.end_time, REACH_CHECK_DT)
-        self.step_at(float(t[-1]))  # as sample() does: a last time rounded up to the end plans the step after
-        steps = np.searchsorted(self._plan_starts, t, side="right") - 1
-        far = 0.0
-        for step in range(k, int(steps[-1]) + 1):  # sample() without merging the steps' samples
-            s = self._sample_plan(step, self.plan(step), t[steps == step])
-            far = max(far, float(np.hypot(s.ankle_x - s.body_x[:, None], s.ankle_z - s.body_z[:, None]).max()))
+        parts = self._step_samples(np.arange(time, nxt.end_time, REACH_CHECK_DT))  # unmerged: the max is per step
+        far = max(float(np.hypot(s.ankle_x - s.body_x[:, None], s.ankle_z - s.body_z[:, None]).max()) for _, s in parts)
         reach = self.robot.thigh_length + self.robot.shank_length - REACH_MARGIN
         if far > reach:
             raise UnreachableError(f"the adjusted plan puts an ankle {far:.3f} m from the hip in step {k + 1}; the "
@@ -654,12 +649,18 @@ class WalkingPatternGenerator:
         t = np.array(times, dtype=float, ndmin=1)
         if t.size == 0:
             return self.sample_step(-1, t)  # empty arrays of the right shapes
+        parts = self._step_samples(t)
+        return parts[0][1] if len(parts) == 1 else _merge(t, parts)
+
+    def _step_samples(self, t: np.ndarray) -> list[tuple[np.ndarray, GaitSample]]:
+        """(mask of the times, that step's sample) for each step that the non-empty times ``t`` [s] fall in, planning
+        every step they reach: :meth:`sample` before the merge."""
         self.step_at(float(t.max()))  # plans every step the times reach
         steps = np.searchsorted(self._plan_starts, t, side="right") - 1  # -1 before the first step
         if steps[0] == steps[-1] and (steps == steps[0]).all():
-            return self.sample_step(int(steps[0]), t)
+            return [(np.ones(t.shape, dtype=bool), self.sample_step(int(steps[0]), t))]
         masks = [(int(k), steps == k) for k in np.unique(steps)]
-        return _merge(t, [(mask, self.sample_step(k, t[mask])) for k, mask in masks])
+        return [(mask, self.sample_step(k, t[mask])) for k, mask in masks]
 
     def sample_step(self, k: int, times: np.ndarray) -> GaitSample:
         """The gait of step ``k`` (-1: standing before a rest start) at ``times`` [s], 1-D, that fall in that step.
