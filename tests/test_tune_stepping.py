@@ -15,6 +15,7 @@ def test_sweep_keeps_the_best_value_and_writes_only_when_asked(monkeypatch, tmp_
     the unpushed RMSE); ``--write`` rewrites that nominal's entry of the gains file and keeps the other."""
     monkeypatch.setattr(tune_stepping, "GRID", {"ankle_share": (0.25, 0.5)})
     monkeypatch.setattr(tune_stepping, "TUNING_SEEDS", range(1000, 1002))
+    monkeypatch.setattr(tune_stepping, "PUSHED_SEEDS", range(1000, 1003))
     gains_file = tmp_path / "stepping.yaml"
     shutil.copy(stepping.GAINS_FILE, gains_file)
     monkeypatch.setattr(tune_stepping, "GAINS_FILE", gains_file)
@@ -24,6 +25,7 @@ def test_sweep_keeps_the_best_value_and_writes_only_when_asked(monkeypatch, tmp_
     entry = result["nominals"]["multibody"]
     rows = entry["sweeps"]["ankle_share"]
     assert [r["value"] for r in rows] == [0.25, 0.5] and result["seeds"] == [1000, 1001]
+    assert result["pushed_seeds"] == [1000, 1002]
     best = min(rows, key=lambda r: (r["fall_rate_pushed"] + r["fall_rate_unpushed"], r["zmp_rmse_cm_unpushed"]))
     assert entry["gains"]["ankle_share"] == best["value"]
     assert set(entry["reference"]) == set(entry["result"])  # the same walks without the stepper

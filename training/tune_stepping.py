@@ -2,10 +2,9 @@
 
 The capture-point stepper (``residual_gait.envs.stepping``) is tuned as the stabilizer was, and as the policies are
 trained: on random walks (``random-envelope``, up to 1.22 m/s), never on the envelope's push walk or the evaluation's
-walks, on seeds of their own
-(:data:`TUNING_SEEDS`, disjoint from the evaluation's 0-19 and the realism study's 2000+), with domain
-randomisation. Each point is scored on those walks twice: with random pushes (:data:`PUSHES`: uniform 40-100 N s,
-forward or backward, about one per walk) and without. Best: fewest falls (pushed and unpushed pooled),
+walks, on seeds of their own (:data:`PUSHED_SEEDS` and :data:`TUNING_SEEDS`, disjoint from the evaluation's 0-19
+and the realism study's 2000+), with domain randomisation. Each point is scored on those walks twice: 180 walks with
+random pushes (:data:`PUSHES`: uniform 40-100 N s, forward or backward, about one per walk) and 60 without. Best: fewest falls (pushed and unpushed pooled),
 then the lowest ZMP RMSE of the unpushed walks. The result records the chosen gains' score and, as the reference,
 the same walks without the stepper. Coordinate descent (``residual_gait.training.tuning``) from the
 committed gains over :data:`GRID`, two rounds by default, for each nominal; the stepper runs on top of the nominal
@@ -23,8 +22,11 @@ from residual_gait.training.output import write_json
 from residual_gait.training.tuning import coordinate_descent, tune_nominals, write_gains
 
 TUNING_SEEDS = range(1000, 1060)
-"""Episode seeds of the tuning walks: the stabilizer's tuning walks and more (the evaluation uses 0-19, the realism
-study 2000+)."""
+"""Episode seeds of the unpushed tuning walks: the stabilizer's tuning walks and more (the evaluation uses 0-19, the
+realism study 2000+)."""
+PUSHED_SEEDS = range(1000, 1180)
+"""Episode seeds of the pushed tuning walks. With 60 of them (before 2026-12-17) one fall more or less decided
+between gains: two gain sets 50 points apart in the envelope's mid-swing survival scored 40 % and 42 % falls."""
 WALKS = "random-envelope"
 """The tuning walks: random walks up to 1.22 m/s (``residual_gait.envs.random_walk``), as fast as the envelope's speed
 grid, so that the gains hold on fast walks too."""
@@ -44,22 +46,22 @@ GRID: dict[str, tuple[float, ...]] = {
 
 def score(plan_correction: str, gains: dict[str, float] | None, seeds: range | None = None) -> dict[str, float]:
     """Zero-residual random walks of the stepping nominal (``gains=None``: the stabilized nominal without the stepper,
-    the reference), pushed and unpushed: fall rates and ZMP RMSE [cm]. ``seeds`` defaults to :data:`TUNING_SEEDS`."""
+    the reference), pushed and unpushed: fall rates and ZMP RMSE [cm]. ``seeds`` (both kinds) defaults to
+    :data:`PUSHED_SEEDS` pushed and :data:`TUNING_SEEDS` unpushed."""
     from residual_gait.training.metrics import summarize
     from residual_gait.training.policy import Policy
     from residual_gait.training.rollout import make_eval_env, run_episode
 
-    seeds = TUNING_SEEDS if seeds is None else seeds
     kwargs: dict[str, Any] = {"model": "proposed", "plan_correction": plan_correction, "stabilizer": "kajita",
                               "domain_randomization": True}  # fmt: skip
     if gains is not None:
         kwargs.update(stepping="capture_point", stepping_gains=gains)
     policy = Policy("stepping", kwargs)
     results: dict[str, float] = {}
-    for label, overrides in (("pushed", PUSHES), ("unpushed", {})):
+    for label, overrides, walk_seeds in (("pushed", PUSHES, PUSHED_SEEDS), ("unpushed", {}, TUNING_SEEDS)):
         env = make_eval_env(policy, WALKS, overrides=overrides)
         try:
-            summary = summarize([run_episode(env, policy, seed) for seed in seeds])
+            summary = summarize([run_episode(env, policy, seed) for seed in (walk_seeds if seeds is None else seeds)])
         finally:
             env.close()
         results[f"fall_rate_{label}"] = float(summary["fall_rate"])
@@ -97,7 +99,8 @@ def format_sweeps(results: dict[str, Any]) -> str:
 
 def main(corrections: list[str] | None, rounds: int, workers: int, json_path: str | None, write: bool) -> int:
     """The CLI: sweep, print, and optionally write the JSON and the gains file."""
-    settings = {"seeds": [TUNING_SEEDS.start, TUNING_SEEDS.stop - 1], "pushes": PUSHES, "grid": GRID}
+    settings = {"seeds": [TUNING_SEEDS.start, TUNING_SEEDS.stop - 1],
+                "pushed_seeds": [PUSHED_SEEDS.start, PUSHED_SEEDS.stop - 1], "pushes": PUSHES, "grid": GRID}
     results = tune_nominals(corrections, rounds, lambda c, r: tune(c, committed_gains(c), r, workers), settings)
     print(format_sweeps(results))
     if json_path:
