@@ -39,15 +39,21 @@ V1_DEFAULTS = {
 }
 """ResidualGait-v1's defaults, where they differ from the class's (see ``ResidualGaitEnv``'s Version History)."""
 
+V2_STEPPING_GAINS = {"ankle_share": 1.0, "dcm_deadband": 0.02, "offset_weight": 2.0, "timing_weight": 5.0,
+                     "replan_fraction": 0.0, "max_backward_step": 0.0}  # fmt: skip
+"""The stepper's gains that the shipped v2 policy was trained on (``envs/assets/stepping.yaml`` of commit 2b83883, until
+2026-12-17): pinned, so that a re-tuning of the comparator leaves v2 as it is."""
+
 V2_DEFAULTS = {
     **V1_DEFAULTS,
     "action_mode": "task+step",
     "stepping": "capture_point",
+    "stepping_gains": V2_STEPPING_GAINS,
     "step_decision_period": 10,
     "schedule_weight": 0.5,
 }
-"""ResidualGait-v2's defaults, where they differ from the class's: v1's, with the step residual, the stepper and the
-schedule term."""
+"""ResidualGait-v2's defaults, where they differ from the class's: v1's, with the step residual, the stepper (with
+its gains pinned: :data:`V2_STEPPING_GAINS`) and the schedule term."""
 
 _ENTRY_POINT = "residual_gait.envs.residual_gait:ResidualGaitEnv"
 _VECTOR_ENTRY_POINT = "residual_gait.envs.vector:ResidualGaitVectorEnv"
@@ -62,4 +68,5 @@ if ENV_ID_V2 not in registry:
     register(id=ENV_ID_V2, entry_point=_ENTRY_POINT, vector_entry_point=_VECTOR_ENTRY_POINT,
              max_episode_steps=MAX_EPISODE_STEPS, kwargs=dict(V2_DEFAULTS))  # fmt: skip
 
-__all__ = ["ENV_ID", "ENV_ID_V1", "ENV_ID_V2", "MAX_EPISODE_STEPS", "V1_DEFAULTS", "V2_DEFAULTS"]
+__all__ = ["ENV_ID", "ENV_ID_V1", "ENV_ID_V2", "MAX_EPISODE_STEPS", "V1_DEFAULTS", "V2_DEFAULTS",
+           "V2_STEPPING_GAINS"]  # fmt: skip

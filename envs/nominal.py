@@ -77,7 +77,8 @@ class NominalTick(NamedTuple):
         stance: foot index of the stance (rear) foot.
         body_x, body_xd: planned hip x [m] and velocity [m/s].
         zmp: planned ZMP x [m].
-        rear, front: planned rear and front ankle x [m].
+        rear, front: planned rear (stance) and front (landing) ankle x [m]; after a step back
+            (``max_backward_step``) the front one is behind.
         support_progress: fraction of the current single or double support elapsed, [0, 1].
         commanded_speed: the step's commanded length / period [m/s], as the walk was given (a step change,
             ``adjust_step``, does not move it; 0 while standing).

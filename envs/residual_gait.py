@@ -395,7 +395,8 @@ class ResidualGaitEnv(gym.Env):
             valid = ", ".join(STEPPERS)
             raise InvalidParameterError(f"stepping={stepping!r} is unknown; valid values are {valid}")
         if stepping == "none" and stepping_gains:
-            raise InvalidParameterError("stepping_gains is given but stepping='none'; set stepping='capture_point'")
+            raise InvalidParameterError("stepping_gains is given but stepping='none'; set stepping='capture_point', or "
+                                        "stepping_gains=None as well (ResidualGait-v2 pins its stepper's gains)")
         stepping_used = None
         if stepping == "capture_point":
             stepping_used = SteppingGains.from_mapping(stepping_gains, committed_stepping_gains(plan_correction))
@@ -610,6 +611,7 @@ class ResidualGaitEnv(gym.Env):
             self.robot, self.planner_model, steps, gait=self.gait, start=self.episode_start,
             initial_step_length=initial, rest_duration=self._rest_duration if self.episode_start == "rest" else 0.0,
             plan_correction=self._corrector or "none",
+            max_backward_step=0.0 if self.stepping_gains is None else self.stepping_gains.max_backward_step,
         )  # fmt: skip
 
     def _walk_generator(self) -> WalkingPatternGenerator:

@@ -20,8 +20,8 @@ residual acts on top of the stabilized targets):
    double support the force is split so that the feet's CoPs, at their
    ankles, put the ZMP at ``zmp_cmd``: ``alpha = (zmp_cmd - x_rear) /
    (x_front - x_rear)`` clipped to [0, 1], the front foot carrying
-   ``alpha``; a command behind the rear ankle (ahead of the front one) moves
-   that foot's CoP instead. Desired CoPs stay ``cop_margin`` inside each sole.
+   ``alpha`` (rear: the stance foot, front: the landing one, behind it after a
+   step back); a command beyond either ankle moves that foot's CoP instead. Desired CoPs stay ``cop_margin`` inside each sole.
 3. **Foot damping, per foot.** Each foot's ankle-pitch correction follows
    ``d(dtheta)/dt = F (cop_desired - cop) / D - dtheta / T_foot`` while the
    foot carries more than ``loaded_force`` (a positive ``dtheta`` presses the
@@ -225,8 +225,9 @@ def update(sensordata: np.ndarray, soles: int, ankle_x: tuple[float, float], com
     desired_cop[0], desired_cop[1] = ankle_x[0], ankle_x[1]
     if row[nom.DOUBLE_SUPPORT] != 0.0 and row[nom.STEP] >= 0.0:
         rear, front = stance, 1 - stance
-        span = ankle_x[front] - ankle_x[rear]
-        alpha = (zmp_cmd - ankle_x[rear]) / span if span > 1e-6 else 0.5
+        ahead = 1.0 if row[nom.FRONT] >= row[nom.REAR] else -1.0  # -1: the landing foot is behind (a step back)
+        span = ahead * (ankle_x[front] - ankle_x[rear])
+        alpha = ahead * (zmp_cmd - ankle_x[rear]) / span if span > 1e-6 else 0.5
         alpha = min(1.0, max(0.0, alpha))
         desired_force[front], desired_force[rear] = alpha * total, (1.0 - alpha) * total
         if alpha == 0.0:

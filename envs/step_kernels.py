@@ -289,7 +289,7 @@ def desired_zmp(sensordata: np.ndarray, addresses: np.ndarray, row: np.ndarray) 
     rear, front, zmp_plan = row[nom.REAR], row[nom.FRONT], row[nom.ZMP]
     if row[nom.STEP] < 0:
         return 0.5 * (right_x + left_x) + zmp_plan - rear, stance_x
-    if row[nom.DOUBLE_SUPPORT] != 0.0 and front - rear > 1e-6:
+    if row[nom.DOUBLE_SUPPORT] != 0.0 and abs(front - rear) > 1e-6:  # front < rear: a step back
         return stance_x + (zmp_plan - rear) / (front - rear) * (swing_x - stance_x), stance_x
     return stance_x + zmp_plan - rear, stance_x
 

@@ -21,8 +21,9 @@ the least ``du^2 + db^2 / w_b + dtau^2 / w_tau``: ``lambda = e / (1 + w_b + (xi 
 ``dtau = -(xi - u0) w_tau lambda``. ``w_b`` (``offset_weight``) and ``w_tau`` (``timing_weight``) say how freely the
 offset and the timing move against the landing point. The touchdown is clipped to the planner's limits
 (``step_limits``) and rounded to the control ticks; the landing point then takes its share of what is left, ``du =
-(e + (xi - u0) dtau) / (1 + w_b)``, and is clipped to the legs' reach (the planner steps no shorter than beside the
-stance ankle); a clip is reported. A forward push steps longer and sooner, a backward one shorter and later.
+(e + (xi - u0) dtau) / (1 + w_b)``, and is clipped to the legs' reach and to ``max_backward_step`` behind the stance
+ankle (the planner's limit, which the env sets from this gain); a clip is reported. A forward push steps longer and
+sooner, a backward one shorter and later, or behind the stance ankle.
 
 Every tick recomputes the request from the measured DCM against the step's original plan (the generator keeps it:
 ``unadjusted_sample``), so the law does not accumulate over ticks. A request within 1 cm and half a tick of the
@@ -55,7 +56,13 @@ import yaml
 from residual_gait.envs import nominal as nom
 from residual_gait.envs.gains import override_gains
 from residual_gait.pattern.errors import UnreachableError, require_range
-from residual_gait.pattern.generator import MIN_REMAINING_SWING, GaitSample, StepPlan, WalkingPatternGenerator
+from residual_gait.pattern.generator import (
+    MAX_BACKWARD_STEP,
+    MIN_REMAINING_SWING,
+    GaitSample,
+    StepPlan,
+    WalkingPatternGenerator,
+)
 from residual_gait.pattern.models import CoMModel
 
 STEPPERS = ("none", "capture_point")
@@ -77,6 +84,9 @@ class SteppingGains:
             0: landing point only.
         replan_fraction: the share of the DCM's deviation from the current plan that a re-plan takes into the
             body's velocity [-], in [0, 1] (1: the re-planned DCM is the measured one).
+        max_backward_step: how far behind the stance ankle a step may land [m], in [0, 0.5] (the planner's
+            ``max_backward_step``; 0: no farther back than beside it). A DCM pushed behind the heel can only be
+            caught by a foot behind it.
     """
 
     ankle_share: float = 0.5
@@ -84,6 +94,7 @@ class SteppingGains:
     offset_weight: float = 0.5
     timing_weight: float = 5.0
     replan_fraction: float = 0.0
+    max_backward_step: float = 0.0
 
     def __post_init__(self) -> None:
         require_range("ankle_share", self.ankle_share, 0.0, 1.0)
@@ -91,6 +102,7 @@ class SteppingGains:
         require_range("offset_weight", self.offset_weight, 0.0, 100.0)
         require_range("timing_weight", self.timing_weight, 0.0, 1000.0)
         require_range("replan_fraction", self.replan_fraction, 0.0, 1.0)
+        require_range("max_backward_step", self.max_backward_step, 0.0, MAX_BACKWARD_STEP)
 
     @classmethod
     def from_mapping(cls, values: dict[str, float] | None, base: SteppingGains) -> SteppingGains:
@@ -103,7 +115,7 @@ class SteppingGains:
 
 
 UNITS = {"ankle_share": "-", "dcm_deadband": "m", "offset_weight": "-", "timing_weight": "1/m^2",
-         "replan_fraction": "-"}  # fmt: skip
+         "replan_fraction": "-", "max_backward_step": "m"}  # fmt: skip
 MAX_TRIES = 3
 """A request the legs cannot follow is tried again with half the change, at most this many tries in all."""
 LANDING_RESOLUTION = 0.01

@@ -61,6 +61,9 @@ MIN_REMAINING_SWING = 0.1
 re-planned height profile comes down from mid-swing in 0.1 s at about 3.5 g peak, and the servos lag 20-30 ms)."""
 MAX_SINGLE_SUPPORT = 1.0
 """The longest single support [s] a step adjustment may make."""
+MAX_BACKWARD_STEP = 0.5
+"""The farthest :attr:`WalkingPatternGenerator.max_backward_step` [m]: about the leg's reach behind the hip (the
+reach check still refuses a plan the legs cannot follow)."""
 REACH_MARGIN = 5e-3
 """How far inside the leg's full length [m] an adjusted plan keeps every ankle (:meth:`WalkingPatternGenerator.
 adjust_step` checks the hip-ankle distances at the horizon's correction nodes, and every :data:`REACH_CHECK_DT`
@@ -223,6 +226,8 @@ class WalkingPatternGenerator:
         plan_correction: ``"none"`` (the reduced model's plan), ``"multibody"`` (corrected by its multibody ZMP,
             :mod:`residual_gait.pattern.plan_correction`), or a
             :class:`~residual_gait.pattern.plan_correction.PlanCorrector`.
+        max_backward_step: how far behind the stance ankle :meth:`adjust_step` may land the swing foot [m], in
+            [0, :data:`MAX_BACKWARD_STEP`]; 0: no farther back than beside it (the step commands never step back).
 
     Raises:
         ValueError: an argument is out of range; the message names it.
@@ -238,7 +243,10 @@ class WalkingPatternGenerator:
         initial_step_length: float | None = None,
         rest_duration: float = 0.0,
         plan_correction: str | PlanCorrector = "none",
+        max_backward_step: float = 0.0,
     ) -> None:
+        require_range("max_backward_step", max_backward_step, 0.0, MAX_BACKWARD_STEP)
+        self.max_backward_step = float(max_backward_step)
         self.robot = robot
         self.gait = gait or GaitParams()
         self.model = model if isinstance(model, CoMModel) else make_model(model, robot)
@@ -437,7 +445,8 @@ class WalkingPatternGenerator:
     def step_limits(self, time: float) -> tuple[tuple[float, float], tuple[float, float]]:
         """The landing x [m] and touchdown time [s] range that :meth:`adjust_step` accepts at ``time`` [s].
 
-        Landing: from the stance ankle to the leg's reach ahead of it (and a step command's longest length).
+        Landing: from :attr:`max_backward_step` behind the stance ankle (0 by default: beside it) to the leg's reach
+        ahead of it (and a step command's longest length).
         Touchdown: no sooner than :data:`MIN_REMAINING_SWING` from ``time`` (and a single support no shorter
         than a command's 0.2 s), no later than a single support of :data:`MAX_SINGLE_SUPPORT` (or the step's
         own, if longer), and no later than the re-timed height profile allows without dipping to the floor
@@ -458,7 +467,7 @@ class WalkingPatternGenerator:
                      time + longest_warp(*self._lift_phase(plan, time)))  # fmt: skip
         latest = max(latest, earliest)
         reach = min(2 * self.robot.max_hip_ankle_offset, MAX_STEP_LENGTH)
-        return (float(stance), float(stance + reach)), (float(earliest), float(latest))
+        return (float(stance - self.max_backward_step), float(stance + reach)), (float(earliest), float(latest))
 
     @staticmethod
     def _lift_phase(plan: StepPlan, time: float) -> tuple[float, float]:
@@ -540,6 +549,8 @@ class WalkingPatternGenerator:
         kept = (list(self._commands), list(self._footprints), list(self._plans), list(self._plan_starts))
         self._commands[k] = revised.command
         del self._footprints[k + 2 :], self._plans[k + 1 :], self._plan_starts[k + 1 :]
+        if landing < plan.footprints[1]:  # a step back: its command's length is 0, its footprint the landing
+            self._footprints.append(landing)
         self._plans[k] = revised
         self._end_time = None
         try:

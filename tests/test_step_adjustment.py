@@ -19,13 +19,16 @@ pytestmark = pytest.mark.float_paths  # also run with numpy's newest SIMD paths 
 
 ROBOT = RobotParams()
 STEPS = [StepCommand(0.4, 0.7, 0.1)] * 8
-# (landing change [m], touchdown change [s]) requests, all within the limits at ADJUST_AT into the swing of step 2.
-CHANGES = [(0.12, -0.05), (0.0, 0.2), (-0.1, 0.1), (0.05, 0.0), (0.0, -0.2)]
+# (landing change [m], touchdown change [s]) requests, all within the limits at ADJUST_AT into the swing of step 2;
+# the last lands 0.15 m behind the stance ankle (within BACKWARD).
+CHANGES = [(0.12, -0.05), (0.0, 0.2), (-0.1, 0.1), (0.05, 0.0), (0.0, -0.2), (-0.55, 0.05)]
 ADJUST_AT = 0.3
+BACKWARD = 0.3
+"""max_backward_step [m] of the test walks."""
 
 
 def _walk(plan_correction="none", model="proposed"):
-    gen = WalkingPatternGenerator(ROBOT, model, STEPS, plan_correction=plan_correction)
+    gen = WalkingPatternGenerator(ROBOT, model, STEPS, plan_correction=plan_correction, max_backward_step=BACKWARD)
     time = gen.step_start(2) + ADJUST_AT
     gen.sample(np.array([time]))  # plans up to step 2
     return gen, time
@@ -77,7 +80,7 @@ def test_swing_lands_at_the_new_point_and_time_without_touching_the_floor(change
 
 
 @pytest.mark.parametrize("model", ["one_mass", "three_mass", "proposed"])
-@pytest.mark.parametrize("change", CHANGES[:3])
+@pytest.mark.parametrize("change", [*CHANGES[:3], CHANGES[-1]])
 def test_adjusted_plain_plan_satisfies_the_model(change, model):
     """With the re-planned swing in the model's feet terms, the reduced model's ZMP of the adjusted plan is the
     planned ZMP: the swing's difference from the horizon's min-jerk blend entered exactly as forcing."""
@@ -87,7 +90,7 @@ def test_adjusted_plain_plan_satisfies_the_model(change, model):
     np.testing.assert_allclose(zmp, s.zmp, atol=1e-9)
 
 
-@pytest.mark.parametrize("change", CHANGES[:3])
+@pytest.mark.parametrize("change", [*CHANGES[:3], CHANGES[-1]])
 def test_corrected_adjustment_removes_the_multibody_error(change):
     """The correction is solved again for the adjusted swing: the multibody ZMP stays on the plan."""
     errors = {}
@@ -115,6 +118,20 @@ def test_later_footholds_and_timeline_follow_the_adjusted_step():
     before, after = gen.sample(np.array([t - 1e-8])), gen.sample(np.array([t]))
     assert abs(after.body_x[0] - before.body_x[0]) < 1e-7
     assert abs(after.body_xd[0] - before.body_xd[0]) < 1e-6
+
+
+@pytest.mark.parametrize("plan_correction", ["none", "multibody"])
+def test_a_step_behind_the_stance_ankle(plan_correction):
+    """A step back: the next step starts from it, the later footholds follow it, and its command keeps a length of
+    0 (commands never step back)."""
+    gen, time, result = _adjusted(CHANGES[-1], plan_correction)
+    stance = gen.plan(2).footprints[1]
+    assert result.landing == pytest.approx(stance - 0.15, abs=1e-12) and not result.clipped
+    assert gen.commands[2].length == 0.0
+    assert gen.plan(3).footprints == pytest.approx((stance, result.landing, result.landing + STEPS[3].length))
+    assert gen.plan(4).footprints[1] == pytest.approx(result.landing + STEPS[3].length)
+    s = gen.sample(np.arange(time, gen.step_start(5), 0.01))
+    joint_targets(s, ROBOT)  # the legs follow it (raises otherwise)
 
 
 def _samples_equal(a: GaitSample, b: GaitSample) -> bool:
@@ -149,8 +166,14 @@ def test_repeated_adjustments_chain():
 def test_limits_raise_or_clip():
     gen, time = _walk()
     (low, high), (early, late) = gen.step_limits(time)
-    assert low == gen.plan(2).footprints[1]
-    assert high == pytest.approx(low + min(2 * ROBOT.max_hip_ankle_offset, 1.0))
+    stance = gen.plan(2).footprints[1]
+    assert low == stance - BACKWARD
+    assert high == pytest.approx(stance + min(2 * ROBOT.max_hip_ankle_offset, 1.0))
+    forward_only = WalkingPatternGenerator(ROBOT, "proposed", STEPS)
+    forward_only.sample(np.array([time]))
+    assert forward_only.step_limits(time)[0] == (stance, high)  # by default no step back
+    with pytest.raises(ValueError, match=r"max_backward_step=.* valid range"):
+        WalkingPatternGenerator(ROBOT, "proposed", STEPS, max_backward_step=-0.1)
     assert early == pytest.approx(time + MIN_REMAINING_SWING)
     assert late <= time + longest_warp(ADJUST_AT / 0.7, 1 / 0.7) + 1e-12
     with pytest.raises(ValueError, match=r"landing=.* valid range"):

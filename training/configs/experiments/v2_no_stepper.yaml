@@ -9,6 +9,7 @@
 env_id: ResidualGait-v2
 env_kwargs:
   stepping: none
+  stepping_gains: null          # ResidualGait-v2 pins the stepper's gains; without a stepper there are none
   scenario: random-v2
   start: random                 # half the episodes start from rest, half already walking
   push_impulse: [20.0, 120.0]   # N s, forward or backward with equal odds
