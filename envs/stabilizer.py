@@ -21,7 +21,8 @@ residual acts on top of the stabilized targets):
    ankles, put the ZMP at ``zmp_cmd``: ``alpha = (zmp_cmd - x_rear) /
    (x_front - x_rear)`` clipped to [0, 1], the front foot carrying
    ``alpha`` (rear: the stance foot, front: the landing one, behind it after a
-   step back); a command beyond either ankle moves that foot's CoP instead. Desired CoPs stay ``cop_margin`` inside each sole.
+   step back); a command beyond either ankle moves that foot's CoP instead.
+   Desired CoPs stay ``cop_margin`` inside each sole.
 3. **Foot damping, per foot.** Each foot's ankle-pitch correction follows
    ``d(dtheta)/dt = F (cop_desired - cop) / D - dtheta / T_foot`` while the
    foot carries more than ``loaded_force`` (a positive ``dtheta`` presses the

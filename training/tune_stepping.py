@@ -3,12 +3,12 @@
 The capture-point stepper (``residual_gait.envs.stepping``) is tuned as the stabilizer was, and as the policies are
 trained: on random walks (``random-envelope``, up to 1.22 m/s), never on the envelope's push walk or the evaluation's
 walks, on seeds of their own (:data:`PUSHED_SEEDS` and :data:`TUNING_SEEDS`, disjoint from the evaluation's 0-19
-and the realism study's 2000+), with domain randomisation. Each point is scored on those walks twice: 180 walks with
-random pushes (:data:`PUSHES`: uniform 40-100 N s, forward or backward, about one per walk) and 60 without. Best: fewest falls (pushed and unpushed pooled),
-then the lowest ZMP RMSE of the unpushed walks. The result records the chosen gains' score and, as the reference,
-the same walks without the stepper. Coordinate descent (``residual_gait.training.tuning``) from the
-committed gains over :data:`GRID`, two rounds by default, for each nominal; the stepper runs on top of the nominal
-with its committed stabilizer.
+and the realism study's 2000+), with domain randomisation. Each point is scored on 180 walks with random pushes
+(:data:`PUSHES`: uniform 40-100 N s, forward or backward, about one per walk) and on 60 without. Best: fewest falls
+(pushed and unpushed pooled), then the lowest ZMP RMSE of the unpushed walks. The result records the chosen gains'
+score and, as the reference, the same walks without the stepper. Coordinate descent
+(``residual_gait.training.tuning``) from the committed gains over :data:`GRID`, two rounds by default, for each
+nominal; the stepper runs on top of the nominal with its committed stabilizer.
 """
 
 from __future__ import annotations
