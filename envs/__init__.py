@@ -42,7 +42,8 @@ V1_DEFAULTS = {
 V2_STEPPING_GAINS = {"ankle_share": 1.0, "dcm_deadband": 0.02, "offset_weight": 2.0, "timing_weight": 5.0,
                      "replan_fraction": 0.0, "max_backward_step": 0.0}  # fmt: skip
 """The stepper's gains that the shipped v2 policy was trained on (``envs/assets/stepping.yaml`` of commit 2b83883, until
-2026-12-17): pinned, so that a re-tuning of the comparator leaves v2 as it is."""
+2026-12-17): pinned, so that a re-tuning of the comparator leaves v2 as it is. An explicit ``stepping_gains`` replaces
+the pin (the gains it omits are then the committed ones)."""
 
 V2_DEFAULTS = {
     **V1_DEFAULTS,

@@ -78,6 +78,19 @@ def test_v1_is_registered_with_the_shipped_defaults_and_v0_is_unchanged():
         np.testing.assert_array_equal(x, y)
 
 
+def test_v2_pins_the_stepper_gains_it_was_trained_on():
+    """ResidualGait-v2's stepper keeps the gains of its training whatever the committed (comparator's) gains become;
+    without a stepper the pinned gains must be dropped too, and the error says so."""
+    from residual_gait.envs.stepping import SteppingGains
+
+    v2 = gym.make(envs.ENV_ID_V2).unwrapped
+    assert v2.stepping_gains == SteppingGains(**envs.V2_STEPPING_GAINS)
+    assert gym.make(envs.ENV_ID_V2, stepping_gains={"ankle_share": 0.5}).unwrapped.stepping_gains.ankle_share == 0.5
+    with pytest.raises(ValueError, match="stepping_gains=None"):
+        gym.make(envs.ENV_ID_V2, stepping="none")
+    assert gym.make(envs.ENV_ID_V2, stepping="none", stepping_gains=None).unwrapped.stepping_gains is None
+
+
 @pytest.mark.float_paths
 def test_same_seed_same_rollout_different_seed_differs():
     """Two envs with one seed roll out identically; another seed gives another random walk."""

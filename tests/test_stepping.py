@@ -122,6 +122,27 @@ def test_stepper_survives_a_push_that_topples_the_stabilized_nominal():
     assert min(i["touchdown_shift"] for i in infos) < 0.0
 
 
+def test_a_step_behind_the_stance_ankle_catches_a_backward_push():
+    """50 N s backward early in single support puts the DCM behind the heel: a stepper that may land no farther back
+    than beside the stance ankle falls; the same law allowed 0.3 m behind it lands there and walks on."""
+    gains = {"ankle_share": 0.25, "offset_weight": 0.25, "timing_weight": 5.0}
+    reason, infos = _push_walk("capture_point", -50.0, "early-ss", stepping_gains={**gains, "max_backward_step": 0.0})
+    assert reason != "none" and min(i["landing_shift"] for i in infos) >= -PUSH_WALK.length - 1e-9
+    reason, infos = _push_walk("capture_point", -50.0, "early-ss", stepping_gains={**gains, "max_backward_step": 0.3})
+    assert reason == "none"
+    assert min(i["landing_shift"] for i in infos) < -PUSH_WALK.length - 0.1  # landed > 10 cm behind the stance ankle
+
+
+def test_the_stepper_gain_sets_the_planners_backward_limit():
+    env = ResidualGaitEnv(plan_correction="multibody", stabilizer="kajita", stepping="capture_point",
+                          stepping_gains={"max_backward_step": 0.2})  # fmt: skip
+    env.reset(seed=0)
+    assert env._generator.max_backward_step == 0.2
+    env = ResidualGaitEnv(action_mode="task+step")  # a step residual without a law: no step back
+    env.reset(seed=0)
+    assert env._generator.max_backward_step == 0.0
+
+
 def test_vector_env_with_the_stepper_is_bitwise_the_single_env():
     kwargs = {"stepping": "capture_point", "domain_randomization": True, "push_impulse": (40.0, 110.0),
               "push_probability": 0.02, "schedule_weight": 0.5}  # fmt: skip
