@@ -338,7 +338,10 @@ class ResidualGaitEnv(gym.Env):
       0.2, tracking 0.3 with a 0.1 m body kernel). The table above lists the class's (v0) defaults.
     * v2: v1's defaults plus the step residual on the capture-point stepper (``action_mode="task+step"``,
       ``stepping="capture_point"``, ``step_decision_period=10``) and the ``schedule`` term with weight 0.5
-      (``residual_gait.envs.V2_DEFAULTS``).
+      (``residual_gait.envs.V2_DEFAULTS``). The stepper's gains are pinned to those the shipped v2 was trained on
+      (``stepping_gains=residual_gait.envs.V2_STEPPING_GAINS``; before 2026-12-17 they were the committed gains,
+      the same values), so re-tuning the ``stepping`` comparator leaves v2 as it is. Steps behind the stance ankle
+      (the stepper's ``max_backward_step``) are off in v2, as in its training.
     """
 
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 100}
