@@ -1,6 +1,7 @@
 # Gains of the capture-point stepper (envs/stepping.py, stepping="capture_point") per nominal plan.
 # Tuned on random walks with random pushes by `resgait tune-stepping --write` (docs/stepping.md). The multibody
 # entry (the stepping comparator's) on random-envelope walks; the none entry from a first tuning on random walks.
+# ResidualGait-v2 pins the multibody gains it was trained on (residual_gait.envs.V2_STEPPING_GAINS).
 none:
   ankle_share:
     value: 0.0
@@ -19,13 +20,13 @@ none:
     unit: '-'
 multibody:
   ankle_share:
-    value: 1.0
+    value: 0.5
     unit: '-'
   dcm_deadband:
     value: 0.02
     unit: m
   offset_weight:
-    value: 2.0
+    value: 0.25
     unit: '-'
   timing_weight:
     value: 5.0
@@ -33,3 +34,6 @@ multibody:
   replan_fraction:
     value: 0.0
     unit: '-'
+  max_backward_step:
+    value: 0.3
+    unit: m
