@@ -62,7 +62,7 @@ re-planned height profile comes down from mid-swing in 0.1 s at about 3.5 g peak
 MAX_SINGLE_SUPPORT = 1.0
 """The longest single support [s] a step adjustment may make."""
 MAX_BACKWARD_STEP = 0.5
-"""The farthest :attr:`WalkingPatternGenerator.max_backward_step` [m]: about the leg's reach behind the hip (the
+"""The farthest ``WalkingPatternGenerator(max_backward_step=...)`` [m]: about the leg's reach behind the hip (the
 reach check still refuses a plan the legs cannot follow)."""
 REACH_MARGIN = 5e-3
 """How far inside the leg's full length [m] an adjusted plan keeps every ankle (:meth:`WalkingPatternGenerator.
@@ -445,7 +445,7 @@ class WalkingPatternGenerator:
     def step_limits(self, time: float) -> tuple[tuple[float, float], tuple[float, float]]:
         """The landing x [m] and touchdown time [s] range that :meth:`adjust_step` accepts at ``time`` [s].
 
-        Landing: from :attr:`max_backward_step` behind the stance ankle (0 by default: beside it) to the leg's reach
+        Landing: from ``max_backward_step`` behind the stance ankle (0 by default: beside it) to the leg's reach
         ahead of it (and a step command's longest length).
         Touchdown: no sooner than :data:`MIN_REMAINING_SWING` from ``time`` (and a single support no shorter
         than a command's 0.2 s), no later than a single support of :data:`MAX_SINGLE_SUPPORT` (or the step's
