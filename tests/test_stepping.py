@@ -131,6 +131,13 @@ def test_a_step_behind_the_stance_ankle_catches_a_backward_push():
     reason, infos = _push_walk("capture_point", -50.0, "early-ss", stepping_gains={**gains, "max_backward_step": 0.3})
     assert reason == "none"
     assert min(i["landing_shift"] for i in infos) < -PUSH_WALK.length - 0.1  # landed > 10 cm behind the stance ankle
+    # The double support after it: the stabilizer moves the load onto the landed foot, behind the stance one (it
+    # used to split the load evenly when the landed foot was not ahead).
+    k = next(i["step_index"] for i in infos if i["landing_shift"] < -PUSH_WALK.length)
+    after = [i for i in infos if i["step_index"] == k and i["support_phase"] == "double"]
+    shares = [np.array(i["foot_force_desired"]) / sum(i["foot_force_desired"]) for i in after]
+    landed = int(np.argmax(shares[-1]))
+    assert shares[0][landed] < 0.7 and shares[-1][landed] > 0.9
 
 
 def test_the_stepper_gain_sets_the_planners_backward_limit():
