@@ -1,10 +1,16 @@
 # Experiment: the shipped v2's config on the re-tuned stepper (envs/assets/stepping.yaml as of 2026-12-17: tuned on
-# 180 pushed walks, with steps up to 0.3 m behind the stance ankle) instead of the gains ResidualGait-v2 pins
-# (envs.V2_STEPPING_GAINS). Everything else is training/configs/ppo_residual_v2.yaml's. Plain YAML; `resgait train
-# --config FILE` reads it and flags override it.
+# 180 pushed walks, with steps up to 0.3 m behind the stance ankle, its gains written out below) instead of the gains
+# ResidualGait-v2 pins (envs.V2_STEPPING_GAINS). Everything else is training/configs/ppo_residual_v2.yaml's. Plain
+# YAML; `resgait train --config FILE` reads it and flags override it.
 env_id: ResidualGait-v2
 env_kwargs:
-  stepping_gains: null          # the committed (re-tuned) stepper gains, not the pin
+  stepping_gains:               # the re-tuned gains of envs/assets/stepping.yaml (2026-12-17), written out: a later
+    ankle_share: 0.5            # re-tuning must not change what this run trained on
+    dcm_deadband: 0.02
+    offset_weight: 0.25
+    timing_weight: 5.0
+    replan_fraction: 0.0
+    max_backward_step: 0.3
   scenario: random-v2
   start: random                 # half the episodes start from rest, half already walking
   push_impulse: [20.0, 120.0]   # N s, forward or backward with equal odds
