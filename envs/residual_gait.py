@@ -138,7 +138,7 @@ class ResidualGaitEnv(gym.Env):
 
     ## Observation Space
     ``Box(-inf, inf, (55,), float32)``. Positions are world x relative to the
-    stance ankle where noted; "stance" is the rear foot in double support.
+    stance ankle where noted; "stance" is the rear foot in double support (the front one after a step back).
 
     | index | name | unit | meaning |
     |---|---|---|---|

@@ -170,14 +170,15 @@ class GaitSample:
         step: step index k.
         phase: fraction of the step's period elapsed, in [0, 1).
         double_support: True in DS.
-        stance: foot index of the step's stance foot (the rear foot in DS).
+        stance: foot index of the step's stance foot (the rear foot in DS, the front one after a step back).
         body_x, body_xd, body_xdd: hip x [m], [m/s], [m/s^2].
         body_z: hip height [m] (constant).
         ankle_x, ankle_xd, ankle_xdd: (..., 2) [m], [m/s], [m/s^2].
         ankle_z, ankle_zd, ankle_zdd: (..., 2) [m], [m/s], [m/s^2].
         zmp: planned ZMP x [m].
-        rear, front: ankle x of the rear and front footprints [m] (equal in SS
-            to the stance ankle); the support polygon is [rear - heel, front + toe].
+        rear, front: ankle x of the stance and landing footprints [m] (equal in SS
+            to the stance ankle); the support polygon is [rear - heel, front + toe], or
+            [front - heel, rear + toe] after a step behind the stance ankle (``max_backward_step``).
     """
 
     time: np.ndarray

@@ -81,11 +81,17 @@ def test_v1_is_registered_with_the_shipped_defaults_and_v0_is_unchanged():
 def test_v2_pins_the_stepper_gains_it_was_trained_on():
     """ResidualGait-v2's stepper keeps the gains of its training whatever the committed (comparator's) gains become;
     without a stepper the pinned gains must be dropped too, and the error says so."""
-    from residual_gait.envs.stepping import SteppingGains
+    from dataclasses import replace
+
+    from residual_gait.envs.stepping import SteppingGains, committed_gains
 
     v2 = gym.make(envs.ENV_ID_V2).unwrapped
-    assert v2.stepping_gains == SteppingGains(**envs.V2_STEPPING_GAINS)
-    assert gym.make(envs.ENV_ID_V2, stepping_gains={"ankle_share": 0.5}).unwrapped.stepping_gains.ankle_share == 0.5
+    trained_on = SteppingGains(ankle_share=1.0, dcm_deadband=0.02, offset_weight=2.0, timing_weight=5.0,
+                               replan_fraction=0.0, max_backward_step=0.0)  # fmt: skip
+    assert v2.stepping_gains == trained_on and v2.stepping_gains != committed_gains("multibody")
+    # An explicit stepping_gains replaces the pin: the gains it omits are the committed ones.
+    partial = gym.make(envs.ENV_ID_V2, stepping_gains={"dcm_deadband": 0.03}).unwrapped.stepping_gains
+    assert partial == replace(committed_gains("multibody"), dcm_deadband=0.03)
     with pytest.raises(ValueError, match="stepping_gains=None"):
         gym.make(envs.ENV_ID_V2, stepping="none")
     assert gym.make(envs.ENV_ID_V2, stepping="none", stepping_gains=None).unwrapped.stepping_gains is None

@@ -80,9 +80,14 @@ def test_committed_gains_load_for_every_nominal():
         assert f"{correction}:" in text
 
 
-def _push_walk(stepping: str, impulse: float, phase: str, seed: int = 0, **kwargs) -> tuple[str, list[dict]]:
+def _push_walk(stepping: str, impulse: float, phase: str, seed: int = 0, env_out: list | None = None,
+               **kwargs) -> tuple[str, list[dict]]:  # fmt: skip
+    """The envelope's push walk pushed once with zero actions: the termination reason and every step's info (and
+    the env appended to ``env_out``, if given)."""
     env = ResidualGaitEnv(plan_correction="multibody", stabilizer="kajita", stepping=stepping,
                           scenario=[PUSH_WALK] * PUSH_WALK_STEPS, **kwargs)  # fmt: skip
+    if env_out is not None:
+        env_out.append(env)
     env.reset(seed=seed, options={"pushes": [(push_onset(phase), impulse)]})
     infos = []
     while True:
@@ -128,15 +133,19 @@ def test_a_step_behind_the_stance_ankle_catches_a_backward_push():
     gains = {"ankle_share": 0.25, "offset_weight": 0.25, "timing_weight": 5.0}
     reason, infos = _push_walk("capture_point", -50.0, "early-ss", stepping_gains={**gains, "max_backward_step": 0.0})
     assert reason != "none" and min(i["landing_shift"] for i in infos) >= -PUSH_WALK.length - 1e-9
-    reason, infos = _push_walk("capture_point", -50.0, "early-ss", stepping_gains={**gains, "max_backward_step": 0.3})
+    env: list[ResidualGaitEnv] = []
+    reason, infos = _push_walk("capture_point", -50.0, "early-ss", stepping_gains={**gains, "max_backward_step": 0.3},
+                               env_out=env)  # fmt: skip
     assert reason == "none"
     assert min(i["landing_shift"] for i in infos) < -PUSH_WALK.length - 0.1  # landed > 10 cm behind the stance ankle
     # The double support after it: the stabilizer moves the load onto the landed foot, behind the stance one (it
     # used to split the load evenly when the landed foot was not ahead).
     k = next(i["step_index"] for i in infos if i["landing_shift"] < -PUSH_WALK.length)
+    plan = env[0]._generator.plan(k)
+    assert plan.footprints[2] < plan.footprints[1]
+    landed = 1 - plan.stance
     after = [i for i in infos if i["step_index"] == k and i["support_phase"] == "double"]
     shares = [np.array(i["foot_force_desired"]) / sum(i["foot_force_desired"]) for i in after]
-    landed = int(np.argmax(shares[-1]))
     assert shares[0][landed] < 0.7 and shares[-1][landed] > 0.9
 
 

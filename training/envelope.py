@@ -274,9 +274,9 @@ def capture_bounds(robot: RobotParams | None = None, model: str = "proposed") ->
     model's CoM on the plain plan at the push onset; the centre of pressure up to the toe (forward) or the heel
     (backward) of the stance foot (in double support: of the front foot forward, of the rear foot backward); steps up
     to the legs' reach either way (twice ``max_hip_ankle_offset``, at most a step command's longest: the robot's
-    reach, although this planner never steps behind the stance ankle); steps every ``swing`` [s] (the fastest
-    single support of the speed grid, a swing the servos are seen to follow) plus T_ds, the first one when the
-    swing in the air lands (at most ``swing`` away, at least
+    reach, although the planner steps behind the stance ankle only in an adjustment, up to ``max_backward_step``);
+    steps every ``swing`` [s] (the fastest single support of the speed grid, a swing the servos are seen to follow)
+    plus T_ds, the first one when the swing in the air lands (at most ``swing`` away, at least
     :data:`~residual_gait.pattern.generator.MIN_REMAINING_SWING`) or, in double support, a swing after it.
     """
     robot = robot or RobotParams()

@@ -40,7 +40,7 @@ GRID: dict[str, tuple[float, ...]] = {
     "timing_weight": (0.0, 1.0, 5.0, 20.0, 100.0),
     "ankle_share": (0.0, 0.25, 0.5, 0.75, 1.0),
     "replan_fraction": (0.0, 0.25, 0.5, 1.0),
-    "max_backward_step": (0.0, 0.1, 0.2, 0.3),
+    "max_backward_step": (0.0, 0.1, 0.2, 0.3, 0.4, 0.5),  # the committed tune.json swept 0-0.3, 0.4-0.5 by hand
 }
 """Values tried per gain (units as in :class:`residual_gait.envs.stepping.SteppingGains`)."""
 
