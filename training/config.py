@@ -37,7 +37,7 @@ def load_config(path: str | Path | None = None, **overrides: Any) -> dict[str, A
 
 TOP_LEVEL_KEYS = {"env_id", "env_kwargs", "seed", "total_timesteps", "n_envs", "vec_env", "normalize", "algo", "ppo",
                   "sac", "tqc", "crossq", "policy", "eval", "checkpoint_freq", "torch_threads",
-                  "batch_threads", "max_wall_time_s"}  # fmt: skip
+                  "batch_threads", "max_wall_time_s", "init_from"}  # fmt: skip
 NORMALIZE_KEYS = {"norm_obs", "norm_reward", "clip_obs", "gamma"}
 POLICY_KEYS = {"net_arch", "activation", "log_std_init", "last_layer_gain"}
 EVAL_KEYS = {"freq", "episodes", "scenarios"}
@@ -91,6 +91,10 @@ def validate_config(config: dict[str, Any]) -> None:
         value = config[algo].get(key)
         if value is not None and (not isinstance(value, int) or value < 1):
             raise ValueError(f"{algo}.{key}={value!r} is out of range; valid range is integers >= 1")
+    if config.get("init_from") is not None:
+        from residual_gait.training.warm_start import check_source
+
+        check_source(config["init_from"])
     eval_cfg = config.get("eval") or {}
     if eval_cfg.get("freq") is not None and (not isinstance(eval_cfg["freq"], int) or eval_cfg["freq"] < 0):
         raise ValueError(f"eval.freq={eval_cfg['freq']!r}; valid range is integers >= 0")

@@ -24,6 +24,7 @@ from residual_gait.training.batch_vec_env import BatchVecEnv
 from residual_gait.training.callbacks import PaperScenarioEvalCallback, RewardTermsCallback, WallTimeBudgetCallback
 from residual_gait.training.config import dump_config, load_config, validate_config
 from residual_gait.training.policy import CONFIG_FILE, METADATA_FILE, MODEL_FILE, VECNORMALIZE_FILE, evaluation_kwargs
+from residual_gait.training.warm_start import warm_start
 
 ACTIVATIONS = {"tanh": torch.nn.Tanh, "relu": torch.nn.ReLU, "elu": torch.nn.ELU}
 
@@ -34,7 +35,7 @@ def _make_env(env_id: str, **kwargs: Any) -> gym.Env:
     return gym.make(env_id, **kwargs)
 
 
-def make_envs(config: dict[str, Any]) -> VecEnv:
+def make_envs(config: dict[str, Any]) -> VecNormalize:
     """The vectorised, observation-normalised training envs: ``vec_env: batch`` steps them in one ``mujoco.batch``
     (``residual_gait.training.batch_vec_env``), ``dummy`` one after another, ``subproc`` in processes."""
     venv: VecEnv
@@ -154,6 +155,8 @@ def train(
                                                                  tensorboard_log=str(run / "tb"))  # fmt: skip
     else:
         model = make_model(config, venv, run / "tb", verbose=0 if progress_bar else verbose)
+        if config.get("init_from") is not None:
+            warm_start(model, venv, config, config["init_from"])
     dump_config(config, run / CONFIG_FILE)
 
     eval_cfg = config.get("eval", {})

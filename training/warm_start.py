@@ -1,0 +1,143 @@
+"""Warm starts (config key ``init_from``): a new PPO run whose policy begins as a trained run's.
+
+The trained run may see a prefix of the new run's observation and act on a prefix of its action. That is how the
+v2 stack extends v1: ``action_mode="task+step"`` appends :data:`~residual_gait.envs.residual_gait.STEP_OBSERVATIONS`
+entries to v1's 55-entry observation and two step residuals to its six task-space ones. After :func:`warm_start`:
+
+* on the shared entries, the new policy's mean action and value are the trained run's, to float32 rounding;
+* the new observation entries enter both networks with zero weight; the new actions' mean starts at exactly zero
+  (their last-layer rows are zero) with the fresh model's initial log std (``policy.log_std_init``);
+* the VecNormalize statistics of the shared entries and of the return are the trained run's. The new entries' mean
+  and variance are measured on one rollout of the warm-started policy (``rollout_steps`` control steps of every
+  env, without updating the rest), and the trained run's sample count is kept, so no statistic jumps in the first
+  updates.
+"""
+
+from __future__ import annotations
+
+import pickle
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+import torch
+import yaml
+from stable_baselines3.common.base_class import BaseAlgorithm
+from stable_baselines3.common.running_mean_std import RunningMeanStd
+from stable_baselines3.common.vec_env import VecNormalize
+
+from residual_gait.training.policy import CONFIG_FILE, MODEL_FILE, VECNORMALIZE_FILE, resolve_run
+
+INPUT_LAYERS = ("mlp_extractor.policy_net.0.weight", "mlp_extractor.value_net.0.weight")
+"""Parameters whose columns are the observation's entries."""
+OUTPUT_PARAMETERS = ("action_net.weight", "action_net.bias", "log_std")
+"""Parameters whose rows are the action's entries."""
+MIN_VARIANCE = 1e-4
+"""Floor of a new entry's measured variance (1 cm or 10 ms squared): an entry that the rollout saw constant does not
+later reach the clip on its first change."""
+
+
+def check_source(source: str | Path) -> Path:
+    """The run directory ``source`` names (a folder or a shipped policy's name), checked before anything is built.
+
+    Raises:
+        ValueError: it lacks a file a warm start reads, or it is not a PPO run.
+    """
+    run = resolve_run(source)
+    for required in (MODEL_FILE, VECNORMALIZE_FILE, CONFIG_FILE):
+        if not (run / required).is_file():
+            raise ValueError(f"init_from={str(source)!r} has no {required}; give a run directory written by resgait "
+                             "train, or a shipped policy's name")  # fmt: skip
+    algo = yaml.safe_load((run / CONFIG_FILE).read_text()).get("algo", "ppo")
+    if algo != "ppo":
+        raise ValueError(f"init_from={str(source)!r} is a {algo} run; warm starts take PPO runs only")
+    return run
+
+
+def action_mode(config: dict[str, Any]) -> str:
+    """The ``action_mode`` a config's env runs with: its ``env_kwargs``, else its id's registered default."""
+    kwargs = {**(gym.spec(config["env_id"]).kwargs or {}), **config["env_kwargs"]}
+    return str(kwargs.get("action_mode", "task"))
+
+
+def warm_start(model: BaseAlgorithm, venv: VecNormalize, config: dict[str, Any], source: str | Path,
+               rollout_steps: int = 256) -> None:  # fmt: skip
+    """Load the trained run ``source`` into the fresh PPO ``model`` and its training ``venv`` (see the module).
+
+    Args:
+        config: the new run's config (its env's ``action_mode`` must extend the source's).
+        rollout_steps: control steps per env of the rollout that measures the new observation entries' statistics.
+
+    Raises:
+        ValueError: the source's networks, observation or action do not fit the new run's.
+    """
+    from stable_baselines3 import PPO
+
+    run = check_source(source)
+    if config.get("algo", "ppo") != "ppo":
+        raise ValueError(f"init_from is set, but algo={config['algo']!r}; warm starts train PPO only")
+    source_mode, target_mode = action_mode(yaml.safe_load((run / CONFIG_FILE).read_text())), action_mode(config)
+    if target_mode.split("+")[: len(source_mode.split("+"))] != source_mode.split("+"):
+        raise ValueError(f"init_from={str(source)!r} acts in action_mode={source_mode!r}, which "  # fmt: skip
+                         f"action_mode={target_mode!r} does not extend; valid: the same mode or task -> task+step")
+    trained = PPO.load(str(run / MODEL_FILE), device="cpu").policy.state_dict()
+    fresh = model.policy.state_dict()
+    n_obs, n_act = trained[INPUT_LAYERS[0]].shape[1], trained["log_std"].shape[0]
+    if n_obs > fresh[INPUT_LAYERS[0]].shape[1] or n_act > fresh["log_std"].shape[0]:
+        raise ValueError(f"init_from={str(source)!r} has {n_obs} observations and {n_act} actions; the new run has "
+                         f"{fresh[INPUT_LAYERS[0]].shape[1]} and {fresh['log_std'].shape[0]}: valid are at most as "
+                         "many")  # fmt: skip
+    loaded = {}
+    for name, value in fresh.items():
+        if name not in trained:
+            raise ValueError(f"init_from={str(source)!r} has no parameter {name}: another network")
+        old, new = trained[name], value.clone()
+        kept = {INPUT_LAYERS: old.shape[:1] == new.shape[:1], OUTPUT_PARAMETERS: old.shape[1:] == new.shape[1:]}
+        fits = next((ok for names, ok in kept.items() if name in names), old.shape == new.shape)
+        if not fits:
+            raise ValueError(f"init_from={str(source)!r}: {name} has shape {tuple(old.shape)}, the new run's "
+                             f"{tuple(new.shape)}; policy.net_arch must be the source's")  # fmt: skip
+        if name in INPUT_LAYERS:
+            new[:, :n_obs], new[:, n_obs:] = old, 0.0
+        elif name in OUTPUT_PARAMETERS:
+            new[:n_act] = old
+            if name != "log_std":
+                new[n_act:] = 0.0  # the new actions start at exactly zero: the source's policy on the new env
+        else:
+            new = old.clone()
+        loaded[name] = new
+    model.policy.load_state_dict(loaded)
+    _load_normalization(venv, model, run / VECNORMALIZE_FILE, n_obs, rollout_steps)
+
+
+def _load_normalization(venv: VecNormalize, model: BaseAlgorithm, path: Path, n_obs: int, rollout_steps: int) -> None:
+    """The source's observation and return statistics; the new entries' measured on one warm-started rollout."""
+    with path.open("rb") as f:
+        trained: VecNormalize = pickle.load(f)
+    if trained.clip_obs != venv.clip_obs or trained.gamma != venv.gamma:
+        raise ValueError(f"init_from's VecNormalize has clip_obs={trained.clip_obs}, gamma={trained.gamma}; the new "
+                         f"run's normalize section has {venv.clip_obs}, {venv.gamma}: valid is the same")  # fmt: skip
+    obs_rms = venv.obs_rms
+    assert isinstance(obs_rms, RunningMeanStd)  # a Box observation: one statistic, not a dict of them
+    obs_rms.mean[:n_obs], obs_rms.var[:n_obs] = trained.obs_rms.mean, trained.obs_rms.var
+    obs_rms.count = trained.obs_rms.count
+    venv.ret_rms = trained.ret_rms
+    if obs_rms.mean.shape[0] > n_obs and rollout_steps > 0:
+        samples = _rollout(venv, model, rollout_steps)[:, n_obs:]
+        obs_rms.mean[n_obs:] = samples.mean(axis=0)
+        obs_rms.var[n_obs:] = np.maximum(samples.var(axis=0), MIN_VARIANCE)
+
+
+def _rollout(venv: VecNormalize, model: BaseAlgorithm, steps: int) -> np.ndarray:
+    """Raw observations of ``steps`` deterministic control steps of every env, with the statistics frozen."""
+    training, venv.training = venv.training, False
+    obs = venv.reset()
+    raw = [np.asarray(venv.get_original_obs())]
+    with torch.no_grad():
+        for _ in range(steps - 1):
+            action, _ = model.predict(obs, deterministic=True)
+            obs = venv.step(action)[0]
+            raw.append(np.asarray(venv.get_original_obs()))
+    venv.training = training
+    return np.concatenate(raw).astype(np.float64)
