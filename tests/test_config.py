@@ -15,7 +15,7 @@ def test_default_config_loads_and_overrides():
 
 @pytest.mark.parametrize(
     ("override", "name"),
-    [({"total_timesteps": 0}, "total_timesteps"), ({"n_envs": 0}, "n_envs"), ({"vec_env": "ray"}, "vec_env"),
+    [({"total_timesteps": -1}, "total_timesteps"), ({"n_envs": 0}, "n_envs"), ({"vec_env": "ray"}, "vec_env"),
      ({"seed": "x"}, "seed")],
 )  # fmt: skip
 def test_invalid_values_named(override, name):

@@ -10,12 +10,15 @@ import torch
 import yaml
 from stable_baselines3 import PPO
 
+from residual_gait.envs.observation import NEXT_STEP
 from residual_gait.training.config import validate_config
-from residual_gait.training.policy import PRETRAINED, read_metadata
+from residual_gait.training.policy import PRETRAINED, load_policy, read_metadata
 from residual_gait.training.train import make_envs, make_model, train
-from residual_gait.training.warm_start import MIN_VARIANCE, warm_start
+from residual_gait.training.warm_start import CONSTANT_VARIANCE, MIN_VARIANCE, warm_start
 
 SOURCE = PRETRAINED / "ppo_residual_v1"
+CONSTANT = NEXT_STEP + 2
+"""The next step's T_ds: 0.1 s in every one of v1's training walks."""
 V2_CONFIG = {
     "env_id": "ResidualGait-v2",
     "env_kwargs": {"scenario": "random-v2"},
@@ -52,12 +55,25 @@ def _normalized(normalizer, raw):
                    -normalizer.clip_obs, normalizer.clip_obs).astype(np.float32)  # fmt: skip
 
 
+def _actions_and_values(model, normalizer, raw):
+    with torch.no_grad():
+        obs = torch.as_tensor(_normalized(normalizer, raw))
+        return model.policy.get_distribution(obs).distribution.mean.numpy(), model.policy.predict_values(obs).numpy()
+
+
+def _observations(venv, v1_norm, n=64):
+    """Raw observations around the warm start's statistics, with v1's constant entry at its one value."""
+    rng = np.random.default_rng(0)
+    raw = venv.obs_rms.mean + rng.normal(size=(n, venv.obs_rms.mean.size)) * np.sqrt(venv.obs_rms.var)
+    raw[:, CONSTANT] = v1_norm.obs_rms.mean[CONSTANT]
+    return raw
+
+
 def test_acts_and_values_as_the_source(warm, source):
     """On 64 observations around the source's statistics (the new entries anywhere in their range), the task action
     and the value are the source's to float32 rounding, and the step action is exactly zero."""
     (model, venv), (v1, v1_norm) = warm, source
-    rng = np.random.default_rng(0)
-    raw = venv.obs_rms.mean + rng.normal(size=(64, venv.obs_rms.mean.size)) * np.sqrt(venv.obs_rms.var)
+    raw = _observations(venv, v1_norm)
     with torch.no_grad():
         new_obs = torch.as_tensor(_normalized(venv, raw))
         old_obs = torch.as_tensor(_normalized(v1_norm, raw[:, :55]))
@@ -77,11 +93,26 @@ def test_log_std_and_statistics(warm, source):
     log_std = model.policy.log_std.detach().numpy()
     np.testing.assert_array_equal(log_std[:6], v1.policy.log_std.detach().numpy())
     np.testing.assert_allclose(log_std[6:], -2.3)
-    np.testing.assert_array_equal(venv.obs_rms.mean[:55], v1_norm.obs_rms.mean)
-    np.testing.assert_array_equal(venv.obs_rms.var[:55], v1_norm.obs_rms.var)
+    shared = np.arange(55) != CONSTANT
+    np.testing.assert_array_equal(venv.obs_rms.mean[:55][shared], v1_norm.obs_rms.mean[shared])
+    np.testing.assert_array_equal(venv.obs_rms.var[:55][shared], v1_norm.obs_rms.var[shared])
     assert venv.obs_rms.count == v1_norm.obs_rms.count and venv.ret_rms.var == v1_norm.ret_rms.var
     assert np.all(venv.obs_rms.var[55:] >= MIN_VARIANCE) and not np.allclose(venv.obs_rms.mean[55:], 0.0)
     assert venv.training  # the rollout froze the statistics only while it ran
+
+
+def test_entry_constant_in_the_source_is_a_new_entry(warm, source):
+    """v1 trained with T_ds = 0.1 s in every walk: its normalised next double-support time is 0 there, and hits the
+    clip (±10) at any other value. The warm start gives that entry zero weight and measured statistics, so T_ds =
+    0.2 s leaves the warm-started policy as it is at 0.1 s, while v1's own action moves."""
+    (model, venv), (v1, v1_norm) = warm, source
+    assert v1_norm.obs_rms.var[CONSTANT] < CONSTANT_VARIANCE and venv.obs_rms.var[CONSTANT] >= MIN_VARIANCE
+    raw = _observations(venv, v1_norm, 8)
+    other = raw.copy()
+    other[:, CONSTANT] = 0.2
+    np.testing.assert_array_equal(_actions_and_values(model, venv, other)[0], _actions_and_values(model, venv, raw)[0])
+    moved = _actions_and_values(v1, v1_norm, other[:, :55])[0] - _actions_and_values(v1, v1_norm, raw[:, :55])[0]
+    assert np.abs(moved).max() > 0.05
 
 
 def _config(**changes):
@@ -114,6 +145,18 @@ def test_source_that_does_not_fit_is_named(changes, named):
 def test_missing_source_named_before_any_env(tmp_path):
     with pytest.raises(ValueError, match="init_from"):
         validate_config(_config(init_from=str(tmp_path / "nothing")))
+
+
+def test_train_zero_steps_saves_the_warm_start(tmp_path):
+    """``resgait train --timesteps 0`` saves the warm-started policy: loaded as a run, it acts as v1 does."""
+    path = tmp_path / "config.yaml"
+    path.write_text(yaml.safe_dump(_config(total_timesteps=0)))
+    run = train(str(path), out=str(tmp_path / "run"), progress_bar=False, verbose=0)
+    warm, v1 = load_policy(run), load_policy(SOURCE)
+    obs = warm.normalizer.obs_rms.mean + 0.5 * np.sqrt(warm.normalizer.obs_rms.var)
+    obs[CONSTANT] = v1.normalizer.obs_rms.mean[CONSTANT]
+    np.testing.assert_allclose(warm.act(obs.astype(np.float32))[:6], v1.act(obs[:55].astype(np.float32)), atol=1e-5)
+    assert read_metadata(run)["timesteps"] == 0
 
 
 def test_train_warm_started(tmp_path):

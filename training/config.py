@@ -54,8 +54,9 @@ def validate_config(config: dict[str, Any]) -> None:
     if missing:
         raise ValueError(f"config is missing keys: {', '.join(missing)}")
     _known("config", config, TOP_LEVEL_KEYS)
-    if not isinstance(config["total_timesteps"], int) or config["total_timesteps"] < 1:
-        raise ValueError(f"total_timesteps={config['total_timesteps']!r}; valid range is integers >= 1")
+    if not isinstance(config["total_timesteps"], int) or config["total_timesteps"] < 0:
+        raise ValueError(f"total_timesteps={config['total_timesteps']!r}; valid range is integers >= 0 (0 saves the "
+                         "initial policy: with init_from, the warm start)")  # fmt: skip
     if not isinstance(config["n_envs"], int) or not 1 <= config["n_envs"] <= 64:
         raise ValueError(f"n_envs={config['n_envs']!r}; valid range is integers [1, 64]")
     if config["vec_env"] not in VEC_ENVS:

@@ -5,12 +5,14 @@ v2 stack extends v1: ``action_mode="task+step"`` appends :data:`~residual_gait.e
 entries to v1's 55-entry observation and two step residuals to its six task-space ones. After :func:`warm_start`:
 
 * on the shared entries, the new policy's mean action and value are the trained run's, to float32 rounding;
-* the new observation entries enter both networks with zero weight; the new actions' mean starts at exactly zero
-  (their last-layer rows are zero) with the fresh model's initial log std (``policy.log_std_init``);
+* the new observation entries enter both networks with zero weight, and so do the shared entries that were constant
+  in the source's training (:data:`CONSTANT_VARIANCE`): their weights never learned anything;
+* the new actions' mean starts at exactly zero (their last-layer rows are zero), with the fresh model's initial log
+  std (``policy.log_std_init``);
 * the VecNormalize statistics of the shared entries and of the return are the trained run's. The new entries' mean
   and variance are measured on one rollout of the warm-started policy (``rollout_steps`` control steps of every
   env, without updating the rest), and the trained run's sample count is kept, so no statistic jumps in the first
-  updates.
+  updates. The constant shared entries are measured in the same rollout.
 """
 
 from __future__ import annotations
@@ -33,6 +35,10 @@ INPUT_LAYERS = ("mlp_extractor.policy_net.0.weight", "mlp_extractor.value_net.0.
 """Parameters whose columns are the observation's entries."""
 OUTPUT_PARAMETERS = ("action_net.weight", "action_net.bias", "log_std")
 """Parameters whose rows are the action's entries."""
+CONSTANT_VARIANCE = 1e-8
+"""A shared entry whose variance in the source's statistics is below this (VecNormalize's epsilon) was constant in
+the source's training: its weights never learned anything, and a change of it would be amplified 10^4 times and hit
+the clip. The warm start treats it as a new entry. (v1's next double-support time: every v1 walk has T_ds = 0.1 s.)"""
 MIN_VARIANCE = 1e-4
 """Floor of a new entry's measured variance (1 cm or 10 ms squared): an entry that the rollout saw constant does not
 later reach the clip on its first change."""
@@ -88,6 +94,9 @@ def warm_start(model: BaseAlgorithm, venv: VecNormalize, config: dict[str, Any],
         raise ValueError(f"init_from={str(source)!r} has {n_obs} observations and {n_act} actions; the new run has "
                          f"{fresh[INPUT_LAYERS[0]].shape[1]} and {fresh['log_std'].shape[0]}: valid are at most as "
                          "many")  # fmt: skip
+    with (run / VECNORMALIZE_FILE).open("rb") as f:
+        trained_norm: VecNormalize = pickle.load(f)
+    constant = np.flatnonzero(trained_norm.obs_rms.var < CONSTANT_VARIANCE)
     loaded = {}
     for name, value in fresh.items():
         if name not in trained:
@@ -100,6 +109,7 @@ def warm_start(model: BaseAlgorithm, venv: VecNormalize, config: dict[str, Any],
                              f"{tuple(new.shape)}; policy.net_arch must be the source's")  # fmt: skip
         if name in INPUT_LAYERS:
             new[:, :n_obs], new[:, n_obs:] = old, 0.0
+            new[:, constant] = 0.0
         elif name in OUTPUT_PARAMETERS:
             new[:n_act] = old
             if name != "log_std":
@@ -108,13 +118,13 @@ def warm_start(model: BaseAlgorithm, venv: VecNormalize, config: dict[str, Any],
             new = old.clone()
         loaded[name] = new
     model.policy.load_state_dict(loaded)
-    _load_normalization(venv, model, run / VECNORMALIZE_FILE, n_obs, rollout_steps)
+    _load_normalization(venv, model, trained_norm, n_obs, constant, rollout_steps)
 
 
-def _load_normalization(venv: VecNormalize, model: BaseAlgorithm, path: Path, n_obs: int, rollout_steps: int) -> None:
-    """The source's observation and return statistics; the new entries' measured on one warm-started rollout."""
-    with path.open("rb") as f:
-        trained: VecNormalize = pickle.load(f)
+def _load_normalization(venv: VecNormalize, model: BaseAlgorithm, trained: VecNormalize, n_obs: int,
+                        constant: np.ndarray, rollout_steps: int) -> None:  # fmt: skip
+    """The source's observation and return statistics; the new and the constant entries' measured on one
+    warm-started rollout."""
     if trained.clip_obs != venv.clip_obs or trained.gamma != venv.gamma:
         raise ValueError(f"init_from's VecNormalize has clip_obs={trained.clip_obs}, gamma={trained.gamma}; the new "
                          f"run's normalize section has {venv.clip_obs}, {venv.gamma}: valid is the same")  # fmt: skip
@@ -123,10 +133,11 @@ def _load_normalization(venv: VecNormalize, model: BaseAlgorithm, path: Path, n_
     obs_rms.mean[:n_obs], obs_rms.var[:n_obs] = trained.obs_rms.mean, trained.obs_rms.var
     obs_rms.count = trained.obs_rms.count
     venv.ret_rms = trained.ret_rms
-    if obs_rms.mean.shape[0] > n_obs and rollout_steps > 0:
-        samples = _rollout(venv, model, rollout_steps)[:, n_obs:]
-        obs_rms.mean[n_obs:] = samples.mean(axis=0)
-        obs_rms.var[n_obs:] = np.maximum(samples.var(axis=0), MIN_VARIANCE)
+    measured = np.concatenate([constant, np.arange(n_obs, obs_rms.mean.shape[0])])
+    if measured.size and rollout_steps > 0:
+        samples = _rollout(venv, model, rollout_steps)[:, measured]
+        obs_rms.mean[measured] = samples.mean(axis=0)
+        obs_rms.var[measured] = np.maximum(samples.var(axis=0), MIN_VARIANCE)
 
 
 def _rollout(venv: VecNormalize, model: BaseAlgorithm, steps: int) -> np.ndarray:
