@@ -12,6 +12,9 @@ Both ids are the same class, :class:`residual_gait.envs.residual_gait.ResidualGa
   (``training/configs/ppo_residual_v2.yaml``): v1's, plus a residual on the running step's landing point and
   touchdown time (``action_mode="task+step"``, read every 10 control steps) on top of the capture-point stepper,
   and a reward term for walking on the commanded schedule (``schedule_weight=0.5``).
+* ``ResidualGait-v3``: :data:`V3_DEFAULTS`, the shipped v3 stepping policy's settings
+  (``training/configs/ppo_residual_v3.yaml``): v2's, on the re-tuned stepper (:data:`V3_STEPPING_GAINS`, with steps
+  behind the stance ankle). The v3 policy trains warm-started from the v1 residual (``init_from``).
 
 Any keyword still overrides an id's defaults.
 """
@@ -21,6 +24,7 @@ from gymnasium.envs.registration import register, registry
 ENV_ID = "ResidualGait-v0"
 ENV_ID_V1 = "ResidualGait-v1"
 ENV_ID_V2 = "ResidualGait-v2"
+ENV_ID_V3 = "ResidualGait-v3"
 MAX_EPISODE_STEPS = 1500
 """TimeLimit: 15 s at the default 100 Hz control."""
 
@@ -65,9 +69,21 @@ if ENV_ID not in registry:
 if ENV_ID_V1 not in registry:
     register(id=ENV_ID_V1, entry_point=_ENTRY_POINT, vector_entry_point=_VECTOR_ENTRY_POINT,
              max_episode_steps=MAX_EPISODE_STEPS, kwargs=dict(V1_DEFAULTS))  # fmt: skip
+V3_STEPPING_GAINS = {"ankle_share": 0.5, "dcm_deadband": 0.02, "offset_weight": 0.25, "timing_weight": 5.0,
+                     "replan_fraction": 0.0, "max_backward_step": 0.3}  # fmt: skip
+"""The stepper's gains that the shipped v3 policy was trained on: ``envs/assets/stepping.yaml``'s corrected-plan entry
+of 2026-12-17 (tuned on 180 pushed walks, with steps up to 0.3 m behind the stance ankle), pinned as v2's are."""
+
+V3_DEFAULTS = {**V2_DEFAULTS, "stepping_gains": V3_STEPPING_GAINS}
+"""ResidualGait-v3's defaults, where they differ from the class's: v2's, with the re-tuned stepper pinned."""
+
 if ENV_ID_V2 not in registry:
     register(id=ENV_ID_V2, entry_point=_ENTRY_POINT, vector_entry_point=_VECTOR_ENTRY_POINT,
              max_episode_steps=MAX_EPISODE_STEPS, kwargs=dict(V2_DEFAULTS))  # fmt: skip
 
-__all__ = ["ENV_ID", "ENV_ID_V1", "ENV_ID_V2", "MAX_EPISODE_STEPS", "V1_DEFAULTS", "V2_DEFAULTS",
-           "V2_STEPPING_GAINS"]  # fmt: skip
+if ENV_ID_V3 not in registry:
+    register(id=ENV_ID_V3, entry_point=_ENTRY_POINT, vector_entry_point=_VECTOR_ENTRY_POINT,
+             max_episode_steps=MAX_EPISODE_STEPS, kwargs=dict(V3_DEFAULTS))  # fmt: skip
+
+__all__ = ["ENV_ID", "ENV_ID_V1", "ENV_ID_V2", "ENV_ID_V3", "MAX_EPISODE_STEPS", "V1_DEFAULTS", "V2_DEFAULTS",
+           "V2_STEPPING_GAINS", "V3_DEFAULTS", "V3_STEPPING_GAINS"]  # fmt: skip

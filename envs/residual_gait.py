@@ -342,6 +342,9 @@ class ResidualGaitEnv(gym.Env):
       (``stepping_gains=residual_gait.envs.V2_STEPPING_GAINS``; before 2026-12-17 they were the committed gains,
       the same values), so re-tuning the ``stepping`` comparator leaves v2 as it is. Steps behind the stance ankle
       (the stepper's ``max_backward_step``) are off in v2, as in its training.
+    * v3: v2's defaults on the re-tuned stepper (``residual_gait.envs.V3_DEFAULTS``): its gains are pinned to
+      ``residual_gait.envs.V3_STEPPING_GAINS``, the committed gains of 2026-12-17, with steps up to 0.3 m behind the
+      stance ankle. Spaces, rewards and termination are v2's.
     """
 
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 100}
@@ -399,7 +402,7 @@ class ResidualGaitEnv(gym.Env):
             raise InvalidParameterError(f"stepping={stepping!r} is unknown; valid values are {valid}")
         if stepping == "none" and stepping_gains:
             raise InvalidParameterError("stepping_gains is given but stepping='none'; set stepping='capture_point', or "
-                                        "stepping_gains=None as well (ResidualGait-v2 pins its stepper's gains)")
+                                        "stepping_gains=None as well (ResidualGait-v2 and -v3 pin their gains)")
         stepping_used = None
         if stepping == "capture_point":
             stepping_used = SteppingGains.from_mapping(stepping_gains, committed_stepping_gains(plan_correction))

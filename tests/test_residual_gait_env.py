@@ -97,6 +97,20 @@ def test_v2_pins_the_stepper_gains_it_was_trained_on():
     assert gym.make(envs.ENV_ID_V2, stepping="none", stepping_gains=None).unwrapped.stepping_gains is None
 
 
+def test_v3_is_v2_on_the_retuned_stepper():
+    """ResidualGait-v3 is v2's settings with its own pinned gains (written out here by value), steps behind the
+    stance ankle on; spaces as v2's."""
+    from residual_gait.envs.stepping import SteppingGains
+
+    v2, v3 = gym.make(envs.ENV_ID_V2).unwrapped, gym.make(envs.ENV_ID_V3).unwrapped
+    trained_on = SteppingGains(ankle_share=0.5, dcm_deadband=0.02, offset_weight=0.25, timing_weight=5.0,
+                               replan_fraction=0.0, max_backward_step=0.3)  # fmt: skip
+    assert v3.stepping_gains == trained_on
+    assert {k: v for k, v in envs.V3_DEFAULTS.items() if k != "stepping_gains"} == {
+        k: v for k, v in envs.V2_DEFAULTS.items() if k != "stepping_gains"}
+    assert v3.observation_space == v2.observation_space and v3.action_space == v2.action_space
+
+
 @pytest.mark.float_paths
 def test_same_seed_same_rollout_different_seed_differs():
     """Two envs with one seed roll out identically; another seed gives another random walk."""
