@@ -25,3 +25,27 @@ def test_a_run_of_an_older_env_is_named_with_both_shapes(tmp_path):
     (tmp_path / "config.yaml").write_text(yaml.safe_dump({"env_id": envs.ENV_ID_V2, "env_kwargs": {}}))
     with pytest.raises(ValueError, match=r"observation_space of shape \(55,\).*\(59,\)"):
         load_policy(tmp_path)
+
+
+def test_an_input_constant_in_training_warns_once_when_it_moves():
+    """Every v1 training walk had T_ds = 0.1 s: the loaded v1 policy knows that entry was constant, acts silently
+    at 0.1 s, and warns once, naming the entry, on a walk with T_ds = 0.19 s."""
+    import warnings
+
+    import numpy as np
+
+    from residual_gait.envs.observation import NEXT_STEP
+    from residual_gait.training.policy import observation_name
+
+    v1 = load_policy("ppo_residual_v1")
+    assert list(v1.constant_inputs) == [NEXT_STEP + 2] and observation_name(NEXT_STEP + 2) == "next_step[2]"
+    obs = v1.normalizer.obs_rms.mean.astype(np.float32)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        v1.act(obs)
+    obs[NEXT_STEP + 2] = 0.19
+    with pytest.warns(RuntimeWarning, match=r"next_step\[2\] is 0.19"):
+        v1.act(obs)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        v1.act(obs)  # once per policy

@@ -12,9 +12,9 @@ from stable_baselines3 import PPO
 
 from residual_gait.envs.observation import NEXT_STEP
 from residual_gait.training.config import validate_config
-from residual_gait.training.policy import PRETRAINED, load_policy, read_metadata
+from residual_gait.training.policy import CONSTANT_VARIANCE, PRETRAINED, load_policy, read_metadata
 from residual_gait.training.train import make_envs, make_model, train
-from residual_gait.training.warm_start import CONSTANT_VARIANCE, MIN_VARIANCE, warm_start
+from residual_gait.training.warm_start import MIN_VARIANCE, warm_start
 
 SOURCE = PRETRAINED / "ppo_residual_v1"
 CONSTANT = NEXT_STEP + 2

@@ -33,6 +33,7 @@ V1_JSON = ROOT / "training/pretrained/ppo_residual_v1/eval.json"
 V1_DR_JSON = ROOT / "training/pretrained/ppo_residual_v1/eval_random_dr.json"
 SEEDS_JSON = ROOT / "training/results/v1_seeds/seeds.json"
 V2_SEEDS_JSON = ROOT / "training/results/v2_seeds/seeds.json"
+V3_SEEDS_JSON = ROOT / "training/results/v3_seeds/seeds.json"
 ENVELOPE_JSON = ROOT / "training/results/envelope/envelope.json"
 ENVELOPE_SEEDS_JSON = ROOT / "training/results/envelope_seeds/seeds.json"
 STEPPING_TUNE_JSON = ROOT / "training/results/stepping/tune.json"
@@ -307,10 +308,10 @@ def seeds_comparison_table(reference: dict[str, Any], candidate: dict[str, Any],
     return "\n".join(lines)
 
 
-V2_NAMES = {"v2": "v2_residual", "v1": "v1_residual", "stepping": "stepping"}
-"""The envelope's names of the v2 targets table's columns."""
-V2_EVAL_NAMES = {"v2": "residual_ppo_residual_v2", "v1": "residual_ppo_residual_v1", "stepping": "stepping"}
-"""``resgait evaluate``'s names of the same columns (two shipped policies)."""
+TARGET_COLUMNS = (("v3 residual", "v3_residual", "residual_ppo_residual_v3"),
+                  ("v2 residual", "v2_residual", "residual_ppo_residual_v2"),
+                  ("v1 residual", "v1_residual", "residual_ppo_residual_v1"), ("stepping", "stepping", "stepping"))
+"""The stepping targets table's columns: (header, the envelope's name, ``resgait evaluate``'s name)."""
 
 
 def _held_out_cut(held_out: dict[str, Any], name: str, nominal: str) -> str:
@@ -327,41 +328,46 @@ def _realism_cell(clean: dict[str, Any], preset: dict[str, Any], name: str, scen
     return f"{b['fall_rate']:.0%} falls, {b['zmp_rmse_cm'] / a['zmp_rmse_cm']:.2f}x clean"
 
 
-def v2_targets_table(envelope: dict[str, Any], held_out: dict[str, Any], v1_seeds: dict[str, Any],
-                     v2_seeds: dict[str, Any], realism_clean: dict[str, Any],
-                     realism_preset: dict[str, Any]) -> str:  # fmt: skip
-    """Issue 21's targets for the shipped v2 policy, with the v1 residual and the stepping comparator beside it."""
+def _paper_cell(seeds: dict[str, Any], v1_seeds: dict[str, Any]) -> str:
+    """Per paper scenario, the seeds' mean RMSE over v1's: the range, and the falls."""
+    paper = [seeds["aggregate"][s]["zmp_rmse_cm"]["mean"] / v1_seeds["aggregate"][s]["zmp_rmse_cm"]["mean"]
+             for s in seeds["aggregate"] if s != RANDOM_DR]  # fmt: skip
+    falls = max(seeds["aggregate"][s]["fall_rate"]["max"] for s in seeds["aggregate"])
+    return f"{min(paper):.2f}-{max(paper):.2f}, " + ("no falls" if not falls else f"falls up to {falls:.0%}")
+
+
+def stepping_targets_table(envelope: dict[str, Any], held_out: dict[str, Any], v1_seeds: dict[str, Any],
+                           seeds: dict[str, dict[str, Any]], realism_clean: dict[str, Any],
+                           realism_preset: dict[str, Any]) -> str:  # fmt: skip
+    """Issue 21's targets for the stepping policies (``seeds``: their ``resgait seeds`` reports by header), with
+    the v1 residual and the stepping comparator beside them."""
     controllers, bound = envelope["controllers"], envelope["capture_bound_ns"]["bound"]
     scenario = next(iter(realism_preset["scenarios"]))
     walks = realism_preset["scenarios"][scenario]["stepping"]["episodes"]
-    columns = {}
-    for key, name in V2_NAMES.items():
+    columns = []
+    for header, name, evaluated in TARGET_COLUMNS:
         c = controllers[name]
-        survived = c["push_survived_ns"]
-        evaluated = V2_EVAL_NAMES[key]
-        tracked = c["speed_tracked_below"]
-        columns[key] = [
+        survived, tracked = c["push_survived_ns"], c["speed_tracked_below"]
+        nominal = BEST_NOMINAL if header == "v1 residual" else "stepping"
+        columns.append([
             f"{survived['forward']:g} / {survived['backward']:g}",
             " / ".join(f"{survived[d] / bound[d]:.2f}" for d in ("forward", "backward")),
-            _held_out_cut(held_out, evaluated, "stepping" if key != "v1" else BEST_NOMINAL) if key != "stepping"
-            else "-",
+            _held_out_cut(held_out, evaluated, nominal) if header != "stepping" else "-",
             "-" if tracked is None else f"{tracked:.2f}",
             _realism_cell(realism_clean, realism_preset, evaluated, scenario),
-        ]  # fmt: skip
-    paper = [v2_seeds["aggregate"][s]["zmp_rmse_cm"]["mean"] / v1_seeds["aggregate"][s]["zmp_rmse_cm"]["mean"]
-             for s in v2_seeds["aggregate"] if s != RANDOM_DR]  # fmt: skip
-    falls = max(v2_seeds["aggregate"][s]["fall_rate"]["max"] for s in v2_seeds["aggregate"])
+            "1" if header == "v1 residual" else _paper_cell(seeds[header], v1_seeds) if header in seeds else "-",
+        ])  # fmt: skip
     targets = ["push survived at 90 %, phases pooled, fwd / bwd [N s]", "the same as a fraction of the bound "
                f"({bound['forward']:.0f} / {bound['backward']:.0f} N s)", "held-out walks: the smallest cut against "
                "the zero-residual nominal", "speed_tracked_below [m/s]",
-               f"realism preset, {walks} `{scenario}` walks"]  # fmt: skip
-    goals = [">= 80 / 70", "0.7", ">= 25 % on every walk, no falls", ">= 0.8", "no falls, <= 1.3x clean"]
-    lines = ["| target | goal | v2 residual | v1 residual | stepping |", "|---|---|---|---|---|"]
+               f"realism preset, {walks} `{scenario}` walks",
+               "paper scenarios: RMSE over v1's, per scenario (3 seeds' means)"]  # fmt: skip
+    goals = [">= 80 / 70", "0.7", ">= 25 % on every walk, no falls", ">= 0.8", "no falls, <= 1.3x clean",
+             "<= 1.10, no falls"]  # fmt: skip
+    lines = ["| target | goal | " + " | ".join(h for h, _, _ in TARGET_COLUMNS) + " |",
+             "|---|---|" + "---|" * len(TARGET_COLUMNS)]  # fmt: skip
     for i, (target, goal) in enumerate(zip(targets, goals)):
-        lines.append(f"| {target} | {goal} | {columns['v2'][i]} | {columns['v1'][i]} | {columns['stepping'][i]} |")
-    lines.append(f"| paper scenarios: RMSE over v1's, per scenario (3 seeds' means) | <= 1.10, no falls | "
-                 f"{min(paper):.2f}-{max(paper):.2f}, " + ("no falls" if not falls else f"falls up to {falls:.0%}") +
-                 " | 1 | - |")  # fmt: skip
+        lines.append(f"| {target} | {goal} | " + " | ".join(col[i] for col in columns) + " |")
     return "\n".join(lines)
 
 
@@ -444,21 +450,23 @@ def tables() -> dict[Path, dict[str, str]]:
     """Each file's tables: {file: {section name: rendered table}}."""
     v1, v1_dr = _load(V1_JSON), _load(V1_DR_JSON)
     v1_rows, seeds = _with_random_dr(v1, v1_dr), _load(SEEDS_JSON)
-    v2_targets = v2_targets_table(_load(ENVELOPE_JSON), _load(HELD_OUT_JSON), seeds, _load(V2_SEEDS_JSON),
-                                  _load(V2_REALISM_DIR / "clean.json"), _load(V2_REALISM_DIR / "preset.json"))
+    targets = stepping_targets_table(_load(ENVELOPE_JSON), _load(HELD_OUT_JSON), seeds,
+                                        {"v3 residual": _load(V3_SEEDS_JSON), "v2 residual": _load(V2_SEEDS_JSON)},
+                                        _load(V2_REALISM_DIR / "clean.json"), _load(V2_REALISM_DIR / "preset.json"))
     return {
         README: {"headline-table": headline_table(seeds, v1_rows),
                  "algorithms-table": comparison_table(_load(COMPARISON_JSON)),
                  "bench-batch-table": bench_table(_load(BENCH_JSON), BATCH_KEYS),
                  "realism-headline": realism_headline(_load(REALISM_JSON)),
                  "stepping-headline": stepping_headline(_load(ENVELOPE_JSON)),
-                 "v2-targets-table": v2_targets},  # fmt: skip
+                 "stepping-targets-table": targets},  # fmt: skip
         DOCS / "physics.md": {"models-table": models_table(_load(MODELS_JSON))},
         DOCS / "policies.md": {
             "v1-table": comparators_table(v1, v1_dr),
             "seeds-table": seeds_table(seeds, v1_rows),
             "shipped-table": shipped_table(_load(SHIPPED_JSON), _load(SHIPPED_DR_JSON)),
             "v2-seeds-table": seeds_comparison_table(seeds, _load(V2_SEEDS_JSON), "v2 residual"),
+            "v3-seeds-table": seeds_comparison_table(seeds, _load(V3_SEEDS_JSON), "v3 residual"),
         },
         DOCS / "comparators.md": {
             "comparators-table": comparators_table(_load(COMPARATORS_JSON), _load(COMPARATORS_DR_JSON)),
@@ -473,7 +481,7 @@ def tables() -> dict[Path, dict[str, str]]:
         DOCS / "stepping.md": {"stepping-sweep": stepping_sweep_table(_load(STEPPING_TUNE_JSON)),
                                "stepping-results": stepping_headline(_load(ENVELOPE_JSON)),
                                "held-out-table": held_out_table(_load(HELD_OUT_JSON)),
-                               "v2-targets-table": v2_targets,
+                               "stepping-targets-table": targets,
                                "v2-pilot-table": pilot_table(_load(PILOT_DIR / "pilot_pushed60.json"),
                                                              _load(PILOT_DIR / "pilot_unpushed.json"))},
         DOCS / "realism.md": {"realism-keywords": realism_keywords_table(),

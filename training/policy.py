@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -41,6 +42,8 @@ class Policy:
         env_id: the registered env it was trained on (``ResidualGait-v0`` or ``-v1``; their defaults differ).
         model: an SB3 model, or None for the zero residual (the nominal baseline).
         normalizer: the run's VecNormalize, in evaluation mode (no updates).
+        constant_inputs: observation entries that never varied in the run's training: {index: value}. The first
+            time one of them differs, :meth:`act` warns (the policy's weights for it never learned anything).
     """
 
     name: str
@@ -48,6 +51,8 @@ class Policy:
     env_id: str = "ResidualGait-v0"
     model: Any = None
     normalizer: Any = None
+    constant_inputs: dict[int, float] = field(default_factory=dict)
+    _warned: bool = field(default=False, repr=False)
 
     @property
     def is_baseline(self) -> bool:
@@ -58,9 +63,49 @@ class Policy:
         """Deterministic action for one observation."""
         if self.model is None:
             return np.zeros(6, dtype=np.float32)
+        if self.constant_inputs and not self._warned:
+            self._check_inputs(obs)
         norm = self.normalizer.normalize_obs(obs[None]) if self.normalizer is not None else obs[None]
         action, _ = self.model.predict(norm, deterministic=True)
         return np.asarray(action[0], dtype=np.float32)
+
+
+    def _check_inputs(self, obs: np.ndarray) -> None:
+        """Warn once if an entry that was constant in training differs by more than :data:`CONSTANT_TOLERANCE`."""
+        for index, value in self.constant_inputs.items():
+            if abs(float(obs[index]) - value) > CONSTANT_TOLERANCE:
+                self._warned = True
+                warnings.warn(f"policy {self.name!r}: observation entry {observation_name(index)} is {obs[index]:.4g}, "
+                              f"but it was {value:.4g} throughout the policy's training; its weights for that entry "
+                              "never learned anything, so its actions here are outside its training (for v1: "
+                              "every training walk had T_ds = 0.1 s)", RuntimeWarning, stacklevel=3)  # fmt: skip
+                return
+
+
+CONSTANT_VARIANCE = 1e-8
+"""An observation entry whose variance in a run's VecNormalize statistics is below this (VecNormalize's epsilon) was
+constant in its training: normalised, any other value is amplified 10^4 times and hits the clip."""
+CONSTANT_TOLERANCE = 1e-4
+"""How far a constant entry may move before :meth:`Policy.act` warns (float32 rounding is far below it)."""
+
+
+def observation_name(index: int) -> str:
+    """The name of observation entry ``index``: its block in ``OBS_LAYOUT`` and the index in it, e.g.
+    ``next_step[2]`` (the next step's T_ds); entries past the layout are ``step_observation[k]``."""
+    from residual_gait.envs.observation import OBS_LAYOUT
+
+    start = 0
+    for name, size in OBS_LAYOUT:
+        if index < start + size:
+            return f"{name}[{index - start}]"
+        start += size
+    return f"step_observation[{index - start}]"
+
+
+def constant_inputs(normalizer: Any) -> dict[int, float]:
+    """The entries a run's VecNormalize statistics saw constant: {index: value} (:data:`CONSTANT_VARIANCE`)."""
+    var, mean = normalizer.obs_rms.var, normalizer.obs_rms.mean
+    return {int(i): float(mean[i]) for i in np.flatnonzero(var < CONSTANT_VARIANCE)}
 
 
 def baseline(model: str = "proposed") -> Policy:
@@ -99,7 +144,8 @@ def load_policy(run_dir: str | Path, name: str = "residual") -> Policy:
     normalizer = VecNormalize.load(str(run / VECNORMALIZE_FILE), venv)
     normalizer.training = False
     normalizer.norm_reward = False
-    return Policy(name=name, env_kwargs=env_kwargs, env_id=config["env_id"], model=model, normalizer=normalizer)
+    return Policy(name=name, env_kwargs=env_kwargs, env_id=config["env_id"], model=model, normalizer=normalizer,
+                  constant_inputs=constant_inputs(normalizer))  # fmt: skip
 
 
 def resolve_run(run_dir: str | Path) -> Path:

@@ -6,7 +6,8 @@ entries to v1's 55-entry observation and two step residuals to its six task-spac
 
 * on the shared entries, the new policy's mean action and value are the trained run's, to float32 rounding;
 * the new observation entries enter both networks with zero weight, and so do the shared entries that were constant
-  in the source's training (:data:`CONSTANT_VARIANCE`): their weights never learned anything;
+  in the source's training (:func:`~residual_gait.training.policy.constant_inputs`): their weights never learned
+  anything;
 * the new actions' mean starts at exactly zero (their last-layer rows are zero), with the fresh model's initial log
   std (``policy.log_std_init``);
 * the VecNormalize statistics of the shared entries and of the return are the trained run's. The new entries' mean
@@ -29,16 +30,12 @@ from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.running_mean_std import RunningMeanStd
 from stable_baselines3.common.vec_env import VecNormalize
 
-from residual_gait.training.policy import CONFIG_FILE, MODEL_FILE, VECNORMALIZE_FILE, resolve_run
+from residual_gait.training.policy import CONFIG_FILE, MODEL_FILE, VECNORMALIZE_FILE, constant_inputs, resolve_run
 
 INPUT_LAYERS = ("mlp_extractor.policy_net.0.weight", "mlp_extractor.value_net.0.weight")
 """Parameters whose columns are the observation's entries."""
 OUTPUT_PARAMETERS = ("action_net.weight", "action_net.bias", "log_std")
 """Parameters whose rows are the action's entries."""
-CONSTANT_VARIANCE = 1e-8
-"""A shared entry whose variance in the source's statistics is below this (VecNormalize's epsilon) was constant in
-the source's training: its weights never learned anything, and a change of it would be amplified 10^4 times and hit
-the clip. The warm start treats it as a new entry. (v1's next double-support time: every v1 walk has T_ds = 0.1 s.)"""
 MIN_VARIANCE = 1e-4
 """Floor of a new entry's measured variance (1 cm or 10 ms squared): an entry that the rollout saw constant does not
 later reach the clip on its first change."""
@@ -96,7 +93,7 @@ def warm_start(model: BaseAlgorithm, venv: VecNormalize, config: dict[str, Any],
                          "many")  # fmt: skip
     with (run / VECNORMALIZE_FILE).open("rb") as f:
         trained_norm: VecNormalize = pickle.load(f)
-    constant = np.flatnonzero(trained_norm.obs_rms.var < CONSTANT_VARIANCE)
+    constant = np.array(sorted(constant_inputs(trained_norm)), dtype=int)  # v1's T_ds: 0.1 s in every walk
     loaded = {}
     for name, value in fresh.items():
         if name not in trained:
