@@ -142,9 +142,18 @@ def test_source_that_does_not_fit_is_named(changes, named):
         venv.close()
 
 
-def test_missing_source_named_before_any_env(tmp_path):
+def test_missing_source_named_before_any_env(tmp_path, monkeypatch):
+    """A missing source, or a warm start of another algorithm, is named before any env is built."""
+    import residual_gait.training.train as train_module
+
+    def no_envs(config):
+        raise AssertionError("an env was built")
+
+    monkeypatch.setattr(train_module, "make_envs", no_envs)
     with pytest.raises(ValueError, match="init_from"):
-        validate_config(_config(init_from=str(tmp_path / "nothing")))
+        train(config=_config(init_from=str(tmp_path / "nothing")), out=str(tmp_path / "run"), progress_bar=False)
+    with pytest.raises(ValueError, match="algo='sac'"):
+        validate_config({**_config(algo="sac"), "sac": {}})
 
 
 def test_train_zero_steps_saves_the_warm_start(tmp_path):

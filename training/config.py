@@ -92,10 +92,11 @@ def validate_config(config: dict[str, Any]) -> None:
         value = config[algo].get(key)
         if value is not None and (not isinstance(value, int) or value < 1):
             raise ValueError(f"{algo}.{key}={value!r} is out of range; valid range is integers >= 1")
-    if config.get("init_from") is not None:
-        from residual_gait.training.warm_start import check_source
-
-        check_source(config["init_from"])
+    if config.get("init_from") is not None:  # the run it names is checked when a run starts (not on resume)
+        if not isinstance(config["init_from"], str):
+            raise ValueError(f"init_from={config['init_from']!r}; valid values are null or a run directory")
+        if algo != "ppo":
+            raise ValueError(f"init_from is set, but algo={algo!r}; warm starts train PPO only (algo: ppo)")
     eval_cfg = config.get("eval") or {}
     if eval_cfg.get("freq") is not None and (not isinstance(eval_cfg["freq"], int) or eval_cfg["freq"] < 0):
         raise ValueError(f"eval.freq={eval_cfg['freq']!r}; valid range is integers >= 0")

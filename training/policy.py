@@ -75,10 +75,12 @@ class Policy:
         for index, value in self.constant_inputs.items():
             if abs(float(obs[index]) - value) > CONSTANT_TOLERANCE:
                 self._warned = True
-                warnings.warn(f"policy {self.name!r}: observation entry {observation_name(index)} is {obs[index]:.4g}, "
-                              f"but it was {value:.4g} throughout the policy's training; its weights for that entry "
-                              "never learned anything, so its actions here are outside its training (for v1: "
-                              "every training walk had T_ds = 0.1 s)", RuntimeWarning, stacklevel=3)  # fmt: skip
+                name = observation_name(index)
+                hint = " (the next step's T_ds: every v1 training walk had 0.1 s)" if name == "next_step[2]" else ""
+                warnings.warn(f"policy {self.name!r}: observation entry {name} is {obs[index]:.4g}, but it was "
+                              f"{value:.4g} throughout the policy's training{hint}; its weights for that entry never "
+                              "learned anything, so its actions here are outside its training", RuntimeWarning,
+                              stacklevel=3)  # fmt: skip
                 return
 
 

@@ -24,7 +24,7 @@ from residual_gait.training.batch_vec_env import BatchVecEnv
 from residual_gait.training.callbacks import PaperScenarioEvalCallback, RewardTermsCallback, WallTimeBudgetCallback
 from residual_gait.training.config import dump_config, load_config, validate_config
 from residual_gait.training.policy import CONFIG_FILE, METADATA_FILE, MODEL_FILE, VECNORMALIZE_FILE, evaluation_kwargs
-from residual_gait.training.warm_start import warm_start
+from residual_gait.training.warm_start import check_source, warm_start
 
 ACTIVATIONS = {"tanh": torch.nn.Tanh, "relu": torch.nn.ReLU, "elu": torch.nn.ELU}
 
@@ -143,6 +143,8 @@ def train(
         config = load_config(config_path, total_timesteps=timesteps, n_envs=n_envs, seed=seed)
         run = Path(out) if out else Path("runs") / time.strftime("ppo_residual_%Y%m%d_%H%M%S")
         previous = None
+    if not resume and config.get("init_from") is not None:
+        check_source(config["init_from"])  # before any env is built
     run.mkdir(parents=True, exist_ok=True)
     steps = timesteps if timesteps is not None else config["total_timesteps"]
     if config.get("torch_threads"):

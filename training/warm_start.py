@@ -37,8 +37,9 @@ INPUT_LAYERS = ("mlp_extractor.policy_net.0.weight", "mlp_extractor.value_net.0.
 OUTPUT_PARAMETERS = ("action_net.weight", "action_net.bias", "log_std")
 """Parameters whose rows are the action's entries."""
 MIN_VARIANCE = 1e-4
-"""Floor of a new entry's measured variance (1 cm or 10 ms squared): an entry that the rollout saw constant does not
-later reach the clip on its first change."""
+"""Floor of a new entry's measured variance (1 cm or 10 ms squared), so that an entry the rollout saw constant is not
+normalised by a zero variance. A shift of 0.1 m or more is still clipped (±10) until the statistics catch up, which
+the kept sample count makes slow."""
 
 
 def check_source(source: str | Path) -> Path:
