@@ -69,7 +69,6 @@ class Policy:
         action, _ = self.model.predict(norm, deterministic=True)
         return np.asarray(action[0], dtype=np.float32)
 
-
     def _check_inputs(self, obs: np.ndarray) -> None:
         """Warn once if an entry that was constant in training differs by more than :data:`CONSTANT_TOLERANCE`."""
         for index, value in self.constant_inputs.items():

@@ -78,9 +78,7 @@ def warm_start(model: BaseAlgorithm, venv: VecNormalize, config: dict[str, Any],
     """
     from stable_baselines3 import PPO
 
-    run = check_source(source)
-    if config.get("algo", "ppo") != "ppo":
-        raise ValueError(f"init_from is set, but algo={config['algo']!r}; warm starts train PPO only")
+    run = check_source(source)  # the new run's algo is PPO: validate_config checks it with init_from
     source_mode, target_mode = action_mode(yaml.safe_load((run / CONFIG_FILE).read_text())), action_mode(config)
     if target_mode.split("+")[: len(source_mode.split("+"))] != source_mode.split("+"):
         raise ValueError(f"init_from={str(source)!r} acts in action_mode={source_mode!r}, which "  # fmt: skip
@@ -100,8 +98,12 @@ def warm_start(model: BaseAlgorithm, venv: VecNormalize, config: dict[str, Any],
         if name not in trained:
             raise ValueError(f"init_from={str(source)!r} has no parameter {name}: another network")
         old, new = trained[name], value.clone()
-        kept = {INPUT_LAYERS: old.shape[:1] == new.shape[:1], OUTPUT_PARAMETERS: old.shape[1:] == new.shape[1:]}
-        fits = next((ok for names, ok in kept.items() if name in names), old.shape == new.shape)
+        if name in INPUT_LAYERS:  # the observation's columns may grow
+            fits = old.shape[0] == new.shape[0]
+        elif name in OUTPUT_PARAMETERS:  # the action's rows may grow
+            fits = old.shape[1:] == new.shape[1:]
+        else:
+            fits = old.shape == new.shape
         if not fits:
             raise ValueError(f"init_from={str(source)!r}: {name} has shape {tuple(old.shape)}, the new run's "
                              f"{tuple(new.shape)}; policy.net_arch must be the source's")  # fmt: skip
