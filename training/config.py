@@ -37,10 +37,11 @@ def load_config(path: str | Path | None = None, **overrides: Any) -> dict[str, A
 
 TOP_LEVEL_KEYS = {"env_id", "env_kwargs", "seed", "total_timesteps", "n_envs", "vec_env", "normalize", "algo", "ppo",
                   "sac", "tqc", "crossq", "policy", "eval", "checkpoint_freq", "torch_threads",
-                  "batch_threads", "max_wall_time_s", "init_from"}  # fmt: skip
+                  "batch_threads", "max_wall_time_s", "init_from", "anchor"}  # fmt: skip
 NORMALIZE_KEYS = {"norm_obs", "norm_reward", "clip_obs", "gamma"}
 POLICY_KEYS = {"net_arch", "activation", "log_std_init", "last_layer_gain"}
 EVAL_KEYS = {"freq", "episodes", "scenarios"}
+ANCHOR_KEYS = {"kl_coef"}
 
 
 def validate_config(config: dict[str, Any]) -> None:
@@ -97,6 +98,13 @@ def validate_config(config: dict[str, Any]) -> None:
             raise ValueError(f"init_from={config['init_from']!r}; valid values are null or a run directory")
         if algo != "ppo":
             raise ValueError(f"init_from is set, but algo={algo!r}; warm starts train PPO only (algo: ppo)")
+    if config.get("anchor") is not None:
+        _known("anchor", config["anchor"], ANCHOR_KEYS)
+        coef = config["anchor"].get("kl_coef")
+        if isinstance(coef, bool) or not isinstance(coef, (int, float)) or coef < 0:
+            raise ValueError(f"anchor.kl_coef={coef!r}; valid range is numbers >= 0")
+        if config.get("init_from") is None:
+            raise ValueError("anchor is set, but init_from is not: the anchor holds a warm start's actions")
     eval_cfg = config.get("eval") or {}
     if eval_cfg.get("freq") is not None and (not isinstance(eval_cfg["freq"], int) or eval_cfg["freq"] < 0):
         raise ValueError(f"eval.freq={eval_cfg['freq']!r}; valid range is integers >= 0")

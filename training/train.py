@@ -20,6 +20,7 @@ from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv,
 
 from residual_gait import envs  # noqa: F401  (registers the env in this process)
 from residual_gait.training.algorithms import algorithm_class, start_at_nominal
+from residual_gait.training.anchor import AnchoredPPO
 from residual_gait.training.batch_vec_env import BatchVecEnv
 from residual_gait.training.callbacks import PaperScenarioEvalCallback, RewardTermsCallback, WallTimeBudgetCallback
 from residual_gait.training.config import dump_config, load_config, validate_config
@@ -60,7 +61,7 @@ def make_model(config: dict[str, Any], venv: VecEnv, tensorboard_dir: Path | Non
     if pol["activation"] not in ACTIVATIONS:
         raise ValueError(f"policy.activation={pol['activation']!r}; valid values are {', '.join(ACTIVATIONS)}")
     algo = config.get("algo", "ppo")
-    model = algorithm_class(algo)(
+    model = training_class(config)(
         "MlpPolicy",
         venv,
         seed=config["seed"],
@@ -76,6 +77,11 @@ def make_model(config: dict[str, Any], venv: VecEnv, tensorboard_dir: Path | Non
     )
     start_at_nominal(model, float(pol.get("last_layer_gain", 0.01)), float(pol["log_std_init"]))
     return model
+
+
+def training_class(config: dict[str, Any]) -> type[BaseAlgorithm]:
+    """The class that trains ``config``: its ``algo``, or :class:`AnchoredPPO` with an ``anchor`` section."""
+    return AnchoredPPO if config.get("anchor") is not None else algorithm_class(config.get("algo", "ppo"))
 
 
 def metadata(config: dict[str, Any], model: BaseAlgorithm, wall_time: float, previous: dict | None) -> dict[str, Any]:
@@ -153,12 +159,17 @@ def train(
     venv = make_envs(config)
     if resume:
         venv = VecNormalize.load(str(run / VECNORMALIZE_FILE), venv.venv)
-        model = algorithm_class(config.get("algo", "ppo")).load(str(run / MODEL_FILE), env=venv, device="cpu",
-                                                                 tensorboard_log=str(run / "tb"))  # fmt: skip
+        model = training_class(config).load(str(run / MODEL_FILE), env=venv, device="cpu",
+                                            tensorboard_log=str(run / "tb"))  # fmt: skip
+        if isinstance(model, AnchoredPPO):
+            model.load_reference(run, float(config["anchor"]["kl_coef"]))
     else:
         model = make_model(config, venv, run / "tb", verbose=0 if progress_bar else verbose)
         if config.get("init_from") is not None:
-            warm_start(model, venv, config, config["init_from"])
+            rows = warm_start(model, venv, config, config["init_from"])
+            if isinstance(model, AnchoredPPO):
+                model.set_anchor(float(config["anchor"]["kl_coef"]), rows)  # the warm start, frozen
+                model.save_reference(run)
     dump_config(config, run / CONFIG_FILE)
 
     eval_cfg = config.get("eval", {})

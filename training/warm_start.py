@@ -66,8 +66,9 @@ def action_mode(config: dict[str, Any]) -> str:
 
 
 def warm_start(model: BaseAlgorithm, venv: VecNormalize, config: dict[str, Any], source: str | Path,
-               rollout_steps: int = 256) -> None:  # fmt: skip
-    """Load the trained run ``source`` into the fresh PPO ``model`` and its training ``venv`` (see the module).
+               rollout_steps: int = 256) -> int:  # fmt: skip
+    """Load the trained run ``source`` into the fresh PPO ``model`` and its training ``venv`` (see the module), and
+    return the source's number of actions (the rows an ``anchor`` holds).
 
     Args:
         config: the new run's config (its env's ``action_mode`` must extend the source's).
@@ -119,6 +120,7 @@ def warm_start(model: BaseAlgorithm, venv: VecNormalize, config: dict[str, Any],
         loaded[name] = new
     model.policy.load_state_dict(loaded)
     _load_normalization(venv, model, trained_norm, n_obs, constant, rollout_steps)
+    return int(n_act)
 
 
 def _load_normalization(venv: VecNormalize, model: BaseAlgorithm, trained: VecNormalize, n_obs: int,

@@ -1,0 +1,132 @@
+"""The KL anchor (training/anchor.py): PPO's loss plus the KL to the frozen warm start on the source's actions."""
+
+from __future__ import annotations
+
+import copy
+
+import numpy as np
+import pytest
+import torch
+import yaml
+from stable_baselines3 import PPO
+
+from residual_gait.training.anchor import REFERENCE_FILE, AnchoredPPO, policy_copy
+from residual_gait.training.config import validate_config
+from residual_gait.training.policy import PRETRAINED
+from residual_gait.training.train import make_envs, make_model, train
+from residual_gait.training.warm_start import warm_start
+
+SOURCE = PRETRAINED / "ppo_residual_v1"
+CONFIG = {
+    "env_id": "ResidualGait-v3",
+    "env_kwargs": {"scenario": "random-v2"},
+    "seed": 4,
+    "total_timesteps": 256,
+    "n_envs": 2,
+    "vec_env": "dummy",
+    "normalize": {"norm_obs": True, "norm_reward": True, "clip_obs": 10.0, "gamma": 0.99},
+    "ppo": {"n_steps": 128, "batch_size": 64, "n_epochs": 2},
+    "policy": {"net_arch": [64, 64], "activation": "tanh", "log_std_init": -2.3, "last_layer_gain": 0.01},
+    "init_from": str(SOURCE),
+    "anchor": {"kl_coef": 2.0},
+}
+
+
+@pytest.fixture(scope="module")
+def anchored():
+    validate_config(CONFIG)
+    venv = make_envs(CONFIG)
+    model = make_model(CONFIG, venv, None)
+    assert isinstance(model, AnchoredPPO)
+    rows = warm_start(model, venv, CONFIG, SOURCE, rollout_steps=8)
+    model.set_anchor(2.0, rows)
+    yield model
+    venv.close()
+
+
+def _observations(model, n=32):
+    return torch.as_tensor(np.random.default_rng(1).normal(size=(n, model.observation_space.shape[0])),
+                           dtype=torch.float32)  # fmt: skip
+
+
+def _perturbed(model):
+    """A copy of ``model`` whose policy has moved away from its reference (the anchor's gradient is not zero)."""
+    moved = copy.copy(model)
+    moved.policy = policy_copy(model.policy)
+    moved.policy.optimizer = torch.optim.Adam(moved.policy.parameters())
+    with torch.no_grad():
+        for p in moved.policy.mlp_extractor.policy_net.parameters():
+            p.add_(0.05 * torch.randn_like(p))
+        moved.policy.log_std.add_(0.1)
+    return moved
+
+
+def test_anchors_the_source_actions_only(anchored):
+    """v1 has 6 actions: the task rows are anchored, the two step rows of task+step are free."""
+    assert anchored.anchor_rows == 6 and anchored.policy.log_std.shape[0] == 8
+
+
+def test_kl_is_zero_at_the_reference_and_positive_away(anchored):
+    obs = _observations(anchored)
+    assert float(anchored.anchor_kl(obs).detach()) == pytest.approx(0.0, abs=1e-7)
+    assert float(_perturbed(anchored).anchor_kl(obs).detach()) > 1e-3
+
+
+def test_kl_matches_the_gaussian_formula(anchored):
+    """One row's KL(N(m0, s0) || N(m, s)) = log(s/s0) + (s0^2 + (m - m0)^2) / (2 s^2) - 1/2, summed over rows."""
+    moved, obs = _perturbed(anchored), _observations(anchored)
+    with torch.no_grad():
+        p = moved.policy.get_distribution(obs).distribution
+        p0 = moved.reference.get_distribution(obs).distribution
+        m, s, m0, s0 = p.loc[:, :6], p.scale[:, :6], p0.loc[:, :6], p0.scale[:, :6]
+        expected = (torch.log(s / s0) + (s0**2 + (m - m0) ** 2) / (2 * s**2) - 0.5).sum(dim=1).mean()
+        assert float(moved.anchor_kl(obs).detach()) == pytest.approx(float(expected), rel=1e-5)
+
+
+def test_gradient_is_the_sum_of_ppo_loss_and_anchor(anchored):
+    """Inside ``train()``, PPO's own steps (evaluate_actions, zero_grad, backward) give the gradient of its loss
+    plus kl_coef times the anchor."""
+    moved, obs = _perturbed(anchored), _observations(anchored)
+    actions = torch.zeros((obs.shape[0], 8))
+    params = list(moved.policy.parameters())
+
+    def ppo_loss(values, log_prob):  # any loss of what evaluate_actions returns
+        return values.pow(2).mean() - log_prob.mean()
+
+    with moved._anchored([]):
+        values, log_prob, _ = moved.policy.evaluate_actions(obs, actions)
+        moved.policy.optimizer.zero_grad()
+        ppo_loss(values, log_prob).backward()
+        got = [p.grad.clone() if p.grad is not None else torch.zeros_like(p) for p in params]
+    assert "evaluate_actions" not in vars(moved.policy)  # the hooks are gone after train()
+
+    moved.policy.optimizer.zero_grad()
+    values, log_prob, _ = moved.policy.evaluate_actions(obs, actions)
+    (ppo_loss(values, log_prob) + 2.0 * moved.anchor_kl(obs)).backward()
+    for p, g in zip(params, got, strict=True):
+        expected = p.grad if p.grad is not None else torch.zeros_like(p)
+        torch.testing.assert_close(g, expected, rtol=1e-5, atol=1e-7)
+    assert any(float(g.abs().max()) > 0 for g in got[:-1])
+
+
+def test_config_checks():
+    with pytest.raises(ValueError, match="anchor.kl_coef"):
+        validate_config({**CONFIG, "anchor": {"kl_coef": -1.0}})
+    with pytest.raises(ValueError, match="anchor: unknown keys"):
+        validate_config({**CONFIG, "anchor": {"weight": 1.0}})
+    with pytest.raises(ValueError, match="init_from is not"):
+        validate_config({**CONFIG, "init_from": None})
+
+
+def test_train_and_resume(tmp_path):
+    """An anchored run saves a plain PPO model and its reference, logs the anchor's KL, and resumes."""
+    path = tmp_path / "config.yaml"
+    path.write_text(yaml.safe_dump(CONFIG))
+    run = train(str(path), out=str(tmp_path / "run"), progress_bar=False, verbose=0)
+    assert (run / REFERENCE_FILE).is_file()
+    model = PPO.load(str(run / "model.zip"), device="cpu")
+    assert not hasattr(model, "reference") and type(model) is PPO
+    train(resume=str(run), timesteps=256, progress_bar=False, verbose=0)
+    (run / REFERENCE_FILE).unlink()
+    with pytest.raises(ValueError, match=REFERENCE_FILE):
+        train(resume=str(run), timesteps=256, progress_bar=False, verbose=0)
