@@ -14,7 +14,7 @@ from residual_gait.envs.observation import NEXT_STEP
 from residual_gait.training.config import validate_config
 from residual_gait.training.policy import CONSTANT_VARIANCE, PRETRAINED, load_policy, read_metadata
 from residual_gait.training.train import make_envs, make_model, train
-from residual_gait.training.warm_start import MIN_VARIANCE, warm_start
+from residual_gait.training.warm_start import MIN_VARIANCE, PartlyFrozenRunningMeanStd, warm_start
 
 SOURCE = PRETRAINED / "ppo_residual_v1"
 CONSTANT = NEXT_STEP + 2
@@ -175,3 +175,32 @@ def test_train_warm_started(tmp_path):
     run = train(str(path), out=str(tmp_path / "run"), progress_bar=False, verbose=0)
     assert yaml.safe_load((run / "config.yaml").read_text())["init_from"] == str(SOURCE)
     assert read_metadata(run)["timesteps"] == 512
+
+
+def test_partly_frozen_statistics_keep_their_entries():
+    stats = PartlyFrozenRunningMeanStd(np.zeros(3), np.ones(3), 10.0, frozen=np.array([0, 2]))
+    stats.update(np.full((5, 3), 4.0))
+    np.testing.assert_array_equal(stats.mean[[0, 2]], 0.0)
+    np.testing.assert_array_equal(stats.var[[0, 2]], 1.0)
+    assert stats.mean[1] == pytest.approx(4.0 * 5 / 15) and stats.count == 15
+
+
+def test_train_keeps_the_source_statistics(tmp_path):
+    """With normalize.keep_source_statistics the shared entries keep v1's statistics through training (all but
+    v1's constant T_ds, which is measured); the new entries and the sample count move on."""
+    config = _config()
+    config["normalize"] = {**config["normalize"], "keep_source_statistics": True}
+    path = tmp_path / "config.yaml"
+    path.write_text(yaml.safe_dump(config))
+    run = train(str(path), out=str(tmp_path / "run"), progress_bar=False, verbose=0)
+    with (run / "vecnormalize.pkl").open("rb") as f:
+        trained = pickle.load(f).obs_rms
+    with (SOURCE / "vecnormalize.pkl").open("rb") as f:
+        v1 = pickle.load(f).obs_rms
+    kept = np.setdiff1d(np.arange(55), [CONSTANT])
+    np.testing.assert_array_equal(trained.mean[kept], v1.mean[kept])
+    np.testing.assert_array_equal(trained.var[kept], v1.var[kept])
+    assert trained.count > v1.count
+    assert trained.var[CONSTANT] > 1e-6  # measured: other walks' T_ds
+    with pytest.raises(ValueError, match="keep_source_statistics"):
+        validate_config({**config, "init_from": None})

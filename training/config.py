@@ -38,7 +38,7 @@ def load_config(path: str | Path | None = None, **overrides: Any) -> dict[str, A
 TOP_LEVEL_KEYS = {"env_id", "env_kwargs", "seed", "total_timesteps", "n_envs", "vec_env", "normalize", "algo", "ppo",
                   "sac", "tqc", "crossq", "policy", "eval", "checkpoint_freq", "torch_threads",
                   "batch_threads", "max_wall_time_s", "init_from", "anchor"}  # fmt: skip
-NORMALIZE_KEYS = {"norm_obs", "norm_reward", "clip_obs", "gamma"}
+NORMALIZE_KEYS = {"norm_obs", "norm_reward", "clip_obs", "gamma", "keep_source_statistics"}
 POLICY_KEYS = {"net_arch", "activation", "log_std_init", "last_layer_gain"}
 EVAL_KEYS = {"freq", "episodes", "scenarios"}
 ANCHOR_KEYS = {"kl_coef"}
@@ -98,6 +98,9 @@ def validate_config(config: dict[str, Any]) -> None:
             raise ValueError(f"init_from={config['init_from']!r}; valid values are null or a run directory")
         if algo != "ppo":
             raise ValueError(f"init_from is set, but algo={algo!r}; warm starts train PPO only (algo: ppo)")
+    keep = config["normalize"].get("keep_source_statistics", False)
+    if not isinstance(keep, bool) or (keep and config.get("init_from") is None):
+        raise ValueError(f"normalize.keep_source_statistics={keep!r}; valid values are false, or true with init_from")
     if config.get("anchor") is not None:
         _known("anchor", config["anchor"], ANCHOR_KEYS)
         coef = config["anchor"].get("kl_coef")

@@ -14,6 +14,9 @@ entries to v1's 55-entry observation and two step residuals to its six task-spac
   and variance are measured on one rollout of the warm-started policy (``rollout_steps`` control steps of every
   env, without updating the rest), and the trained run's sample count is kept, so no statistic jumps in the first
   updates. The constant shared entries are measured in the same rollout.
+  With ``normalize.keep_source_statistics``, the shared entries that were not constant keep the source's
+  statistics for the whole run (:class:`PartlyFrozenRunningMeanStd`), so the policy's shared weights go on reading
+  the raw observation as the source did, whatever the new run's episodes look like.
 """
 
 from __future__ import annotations
@@ -119,14 +122,15 @@ def warm_start(model: BaseAlgorithm, venv: VecNormalize, config: dict[str, Any],
             new = old.clone()
         loaded[name] = new
     model.policy.load_state_dict(loaded)
-    _load_normalization(venv, model, trained_norm, n_obs, constant, rollout_steps)
+    _load_normalization(venv, model, trained_norm, n_obs, constant, rollout_steps,
+                        bool(config["normalize"].get("keep_source_statistics", False)))
     return int(n_act)
 
 
 def _load_normalization(venv: VecNormalize, model: BaseAlgorithm, trained: VecNormalize, n_obs: int,
-                        constant: np.ndarray, rollout_steps: int) -> None:  # fmt: skip
+                        constant: np.ndarray, rollout_steps: int, keep_source_statistics: bool) -> None:  # fmt: skip
     """The source's observation and return statistics; the new and the constant entries' measured on one
-    warm-started rollout."""
+    warm-started rollout; with ``keep_source_statistics``, the other shared entries frozen at the source's."""
     if trained.clip_obs != venv.clip_obs or trained.gamma != venv.gamma:
         raise ValueError(f"init_from's VecNormalize has clip_obs={trained.clip_obs}, gamma={trained.gamma}; the new "
                          f"run's normalize section has {venv.clip_obs}, {venv.gamma}: valid is the same")  # fmt: skip
@@ -140,6 +144,23 @@ def _load_normalization(venv: VecNormalize, model: BaseAlgorithm, trained: VecNo
         samples = _rollout(venv, model, rollout_steps)[:, measured]
         obs_rms.mean[measured] = samples.mean(axis=0)
         obs_rms.var[measured] = np.maximum(samples.var(axis=0), MIN_VARIANCE)
+    if keep_source_statistics:
+        kept = np.setdiff1d(np.arange(n_obs), constant)
+        venv.obs_rms = PartlyFrozenRunningMeanStd(obs_rms.mean, obs_rms.var, obs_rms.count, kept)
+
+
+class PartlyFrozenRunningMeanStd(RunningMeanStd):
+    """SB3's running mean and variance, except at the ``frozen`` entries, which keep their values."""
+
+    def __init__(self, mean: np.ndarray, var: np.ndarray, count: float, frozen: np.ndarray) -> None:
+        super().__init__(shape=mean.shape)
+        self.mean, self.var, self.count = mean.copy(), var.copy(), count
+        self.frozen = np.asarray(frozen, dtype=int)
+
+    def update(self, arr: np.ndarray) -> None:
+        mean, var = self.mean[self.frozen].copy(), self.var[self.frozen].copy()
+        super().update(arr)
+        self.mean[self.frozen], self.var[self.frozen] = mean, var
 
 
 def _rollout(venv: VecNormalize, model: BaseAlgorithm, steps: int) -> np.ndarray:

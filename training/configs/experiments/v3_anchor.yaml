@@ -1,5 +1,7 @@
 # Experiment: ppo_residual_v3.yaml with a KL anchor (training/anchor.py) that holds the task residual near the warm
-# start (v1, its T_ds input blinded) while the step residual learns. Everything else is v3's.
+# start (v1, its T_ds input blinded) while the step residual learns, and v1's observation statistics kept for the
+# shared entries (normalize.keep_source_statistics), so the task residual reads the raw observation as v1 did.
+# Everything else is v3's.
 # The run starts as the shipped v1 residual (init_from, training/warm_start.py): v1's weights on the task residuals,
 # with v1's observation statistics, and an exactly zero step residual. ResidualGait-v3's defaults (envs.V3_DEFAULTS)
 # are v2's on the re-tuned capture-point stepper. Plain YAML; `resgait train --config FILE` reads it and flags
@@ -27,6 +29,7 @@ normalize:
   norm_reward: true
   clip_obs: 10.0
   gamma: 0.99
+  keep_source_statistics: true  # v1's statistics on v1's entries for the whole run (training/warm_start.py)
 ppo:
   learning_rate: 0.0003
   n_steps: 256             # per env: 4096 samples per update
