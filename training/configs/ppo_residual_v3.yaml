@@ -1,9 +1,14 @@
 # PPO residual on ResidualGait-v3: the config of the shipped v3 stepping policy (training/pretrained/ppo_residual_v3).
-# The run starts as the shipped v1 residual (init_from, training/warm_start.py): v1's weights on the task residuals,
-# with v1's observation statistics, and an exactly zero step residual. ResidualGait-v3's defaults (envs.V3_DEFAULTS)
-# are v2's on the re-tuned capture-point stepper. Plain YAML; `resgait train --config FILE` reads it and flags
-# override it.
+# The run starts as the shipped v1 residual (init_from, training/warm_start.py), keeps v1's observation statistics on
+# v1's entries (normalize.keep_source_statistics) and a KL anchor to that start on the six task actions
+# (training/anchor.py), so the task residual stays v1's while the step residual learns. The first v3 training had
+# neither: training/configs/experiments/v3_unanchored.yaml.
+# At step 0 it is v1's weights on the task residuals and an exactly zero step residual. ResidualGait-v3's defaults
+# (envs.V3_DEFAULTS) are v2's on the re-tuned capture-point stepper. Plain YAML; `resgait train --config FILE`
+# reads it and flags override it.
 init_from: ppo_residual_v1     # a shipped policy's name, or a run directory
+anchor:
+  kl_coef: 1.0                  # PPO loss + 1.0 x KL(warm start || policy) on the 6 task actions (per sample)
 env_id: ResidualGait-v3          # v2's settings on the re-tuned stepper, pinned (envs.V3_STEPPING_GAINS)
 env_kwargs:
   scenario: random-v2
@@ -24,6 +29,7 @@ normalize:
   norm_reward: true
   clip_obs: 10.0
   gamma: 0.99
+  keep_source_statistics: true  # v1's statistics on v1's entries for the whole run (training/warm_start.py)
 ppo:
   learning_rate: 0.0003
   n_steps: 256             # per env: 4096 samples per update

@@ -1,14 +1,10 @@
-# Experiment: ppo_residual_v3.yaml with a KL anchor (training/anchor.py) that holds the task residual near the warm
-# start (v1, its T_ds input blinded) while the step residual learns, and v1's observation statistics kept for the
-# shared entries (normalize.keep_source_statistics), so the task residual reads the raw observation as v1 did.
-# Everything else is v3's.
+# Experiment: the first v3 training (stop 29), without the KL anchor and with VecNormalize updating v1's entries.
+# The current v3 config, training/configs/ppo_residual_v3.yaml, adds both; results in training/results/v3_unanchored/.
 # The run starts as the shipped v1 residual (init_from, training/warm_start.py): v1's weights on the task residuals,
 # with v1's observation statistics, and an exactly zero step residual. ResidualGait-v3's defaults (envs.V3_DEFAULTS)
 # are v2's on the re-tuned capture-point stepper. Plain YAML; `resgait train --config FILE` reads it and flags
 # override it.
 init_from: ppo_residual_v1     # a shipped policy's name, or a run directory
-anchor:
-  kl_coef: 1.0                  # PPO loss + 1.0 x KL(warm start || policy) on the 6 task actions (per sample)
 env_id: ResidualGait-v3          # v2's settings on the re-tuned stepper, pinned (envs.V3_STEPPING_GAINS)
 env_kwargs:
   scenario: random-v2
@@ -29,7 +25,6 @@ normalize:
   norm_reward: true
   clip_obs: 10.0
   gamma: 0.99
-  keep_source_statistics: true  # v1's statistics on v1's entries for the whole run (training/warm_start.py)
 ppo:
   learning_rate: 0.0003
   n_steps: 256             # per env: 4096 samples per update
