@@ -3,6 +3,9 @@
 from __future__ import annotations
 
 import copy
+import json
+import zipfile
+from unittest import mock
 
 import numpy as np
 import pytest
@@ -93,12 +96,14 @@ def test_gradient_is_the_sum_of_ppo_loss_and_anchor(anchored):
     def ppo_loss(values, log_prob):  # any loss of what evaluate_actions returns
         return values.pow(2).mean() - log_prob.mean()
 
-    with moved._anchored([]):
+    kls: list[float] = []
+    with moved._anchored(kls):
         values, log_prob, _ = moved.policy.evaluate_actions(obs, actions)
         moved.policy.optimizer.zero_grad()
         ppo_loss(values, log_prob).backward()
         got = [p.grad.clone() if p.grad is not None else torch.zeros_like(p) for p in params]
     assert "evaluate_actions" not in vars(moved.policy)  # the hooks are gone after train()
+    assert kls == [pytest.approx(float(moved.anchor_kl(obs).detach()))]
 
     moved.policy.optimizer.zero_grad()
     values, log_prob, _ = moved.policy.evaluate_actions(obs, actions)
@@ -106,7 +111,39 @@ def test_gradient_is_the_sum_of_ppo_loss_and_anchor(anchored):
     for p, g in zip(params, got, strict=True):
         expected = p.grad if p.grad is not None else torch.zeros_like(p)
         torch.testing.assert_close(g, expected, rtol=1e-5, atol=1e-7)
-    assert any(float(g.abs().max()) > 0 for g in got[:-1])
+    moved.policy.optimizer.zero_grad()
+    (2.0 * moved.anchor_kl(obs)).backward()
+    assert max(float(p.grad.abs().max()) for p in params if p.grad is not None) > 1e-3  # the anchor's own part
+
+
+def _moved_model(kl_coef):
+    """A fresh anchored model whose policy was moved away from its reference (the same move for every coef)."""
+    config = {**CONFIG, "ppo": {**CONFIG["ppo"], "learning_rate": 1e-3}}
+    venv = make_envs(config)
+    model = make_model(config, venv, None)
+    model.set_anchor(kl_coef, 6)
+    torch.manual_seed(0)
+    with torch.no_grad():
+        model.policy.action_net.weight.add_(0.02 * torch.randn_like(model.policy.action_net.weight))
+    return model, venv
+
+
+def test_learn_pulls_the_anchored_rows_back():
+    """Through SB3's own learn() and train(): from the same moved policy, one update with the anchor ends nearer
+    the reference than one without, and TensorBoard gets train/anchor_kl."""
+    after = {}
+    for coef in (0.0, 50.0):
+        model, venv = _moved_model(coef)
+        obs = _observations(model)
+        before = float(model.anchor_kl(obs).detach())
+        model.learn(256)
+        after[coef] = float(model.anchor_kl(obs).detach())
+        if coef:
+            with mock.patch.object(model.logger, "record", wraps=model.logger.record) as record:
+                model.train()  # once more, on the same rollout
+            assert "train/anchor_kl" in [call.args[0] for call in record.call_args_list]
+        venv.close()
+    assert after[50.0] < 0.85 * min(before, after[0.0])  # 2.40 against 3.10 and 3.25 nats when written
 
 
 def test_config_checks():
@@ -124,8 +161,10 @@ def test_train_and_resume(tmp_path):
     path.write_text(yaml.safe_dump(CONFIG))
     run = train(str(path), out=str(tmp_path / "run"), progress_bar=False, verbose=0)
     assert (run / REFERENCE_FILE).is_file()
-    model = PPO.load(str(run / "model.zip"), device="cpu")
-    assert not hasattr(model, "reference") and type(model) is PPO
+    with zipfile.ZipFile(run / "model.zip") as z:
+        data = json.loads(z.read("data"))
+    assert not {"reference", "anchor_coef", "anchor_rows"} & set(data)  # a plain PPO model
+    PPO.load(str(run / "model.zip"), device="cpu")
     train(resume=str(run), timesteps=256, progress_bar=False, verbose=0)
     (run / REFERENCE_FILE).unlink()
     with pytest.raises(ValueError, match=REFERENCE_FILE):

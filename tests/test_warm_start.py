@@ -180,9 +180,10 @@ def test_train_warm_started(tmp_path):
 def test_partly_frozen_statistics_keep_their_entries():
     stats = PartlyFrozenRunningMeanStd(np.zeros(3), np.ones(3), 10.0, frozen=np.array([0, 2]))
     stats.update(np.full((5, 3), 4.0))
+    stats.combine(stats.copy())
     np.testing.assert_array_equal(stats.mean[[0, 2]], 0.0)
     np.testing.assert_array_equal(stats.var[[0, 2]], 1.0)
-    assert stats.mean[1] == pytest.approx(4.0 * 5 / 15) and stats.count == 15
+    assert stats.mean[1] == pytest.approx(4.0 * 5 / 15) and stats.count == 30
 
 
 def test_train_keeps_the_source_statistics(tmp_path):
@@ -200,7 +201,13 @@ def test_train_keeps_the_source_statistics(tmp_path):
     kept = np.setdiff1d(np.arange(55), [CONSTANT])
     np.testing.assert_array_equal(trained.mean[kept], v1.mean[kept])
     np.testing.assert_array_equal(trained.var[kept], v1.var[kept])
-    assert trained.count > v1.count
+    assert isinstance(trained, PartlyFrozenRunningMeanStd) and trained.count > v1.count
     assert trained.var[CONSTANT] > 1e-6  # measured: other walks' T_ds
+    new = slice(55, None)  # the step entries move on with training; the kept ones survive --resume
+    train(resume=str(run), timesteps=256, progress_bar=False, verbose=0)
+    with (run / "vecnormalize.pkl").open("rb") as f:
+        resumed = pickle.load(f).obs_rms
+    np.testing.assert_array_equal(resumed.mean[kept], v1.mean[kept])
+    assert not np.array_equal(resumed.mean[new], trained.mean[new])
     with pytest.raises(ValueError, match="keep_source_statistics"):
         validate_config({**config, "init_from": None})

@@ -7,10 +7,14 @@ The anchor adds to PPO's loss, on every minibatch,
     kl_coef * mean over the minibatch of KL( pi_0(. | o) || pi(. | o) ) over the anchored action rows,
 
 where ``pi_0`` is the policy right after the warm start (frozen) and the anchored rows are the source's actions
-(the task residual when v1 starts a ``task+step`` run; the new step rows stay free). For the diagonal Gaussians
-of PPO the KL of one row is ``log(s/s0) + (s0^2 + (m - m0)^2) / (2 s^2) - 1/2``, so the anchor holds both the
-mean and the std. This is the KL regularisation to a prior policy of, for example, Jaques et al. (2019) and
-RLHF, here on a subset of the actions.
+(the task residual when v1 starts a ``task+step`` run). The step rows' own outputs and std are not in the term, but
+the hidden layers they share with the task rows are. For the diagonal Gaussians of PPO the KL of one row is
+``log(s/s0) + (s0^2 + (m - m0)^2) / (2 s^2) - 1/2``, so the anchor holds both the mean and the std. The direction is
+the teacher-to-student one of policy distillation (Rusu et al., "Policy distillation", ICLR 2016) and of the
+behaviour-cloning phase of phasic policy gradient (Cobbe et al., 2021), with the warm start as the teacher. In this
+direction a larger std ``s`` softens the mean term, so watch the task rows' std (TensorBoard ``train/std``).
+Without ``normalize.keep_source_statistics`` the anchor holds the network on inputs whose normalisation drifts, not
+the source's actions on the raw observation.
 
 :class:`AnchoredPPO` is SB3's PPO with that term: while its ``train()`` runs, the policy's ``evaluate_actions``
 computes the anchor on the minibatch's observations and the optimizer's ``zero_grad`` back-propagates it, so that
@@ -49,7 +53,7 @@ class AnchoredPPO(PPO):
         Raises:
             ValueError: ``kl_coef`` < 0, or ``rows`` outside [1, the number of actions].
         """
-        n_actions = int(self.policy.log_std.shape[0])
+        n_actions = int(self.action_space.shape[0])  # type: ignore[index]
         if not kl_coef >= 0:
             raise ValueError(f"anchor.kl_coef={kl_coef!r}; valid range is >= 0")
         if not 1 <= rows <= n_actions:
@@ -88,16 +92,15 @@ class AnchoredPPO(PPO):
         pending: list[torch.Tensor] = []
 
         def evaluate_actions(obs: torch.Tensor, actions: torch.Tensor) -> Any:
-            pending.clear()  # a minibatch that PPO's target_kl stopped before its step
-            kl = self.anchor_kl(obs)
-            kls.append(float(kl.detach()))
-            pending.append(self.anchor_coef * kl)
+            pending[:] = [self.anchor_kl(obs)]  # this minibatch's, applied by the zero_grad just before its step
             return type(policy).evaluate_actions(policy, obs, actions)
 
         def zero_grad(set_to_none: bool = True) -> None:
             type(optimizer).zero_grad(optimizer, set_to_none=set_to_none)
-            while pending:
-                pending.pop().backward()
+            for kl in pending:
+                kls.append(float(kl.detach()))
+                (self.anchor_coef * kl).backward()
+            pending.clear()
 
         policy.evaluate_actions, optimizer.zero_grad = evaluate_actions, zero_grad  # type: ignore[method-assign,assignment]
         try:
@@ -114,16 +117,13 @@ class AnchoredPPO(PPO):
 
     def load_reference(self, run: Path, kl_coef: float) -> None:
         """Anchor to the reference that ``run`` saved (``--resume``)."""
-        path = run / REFERENCE_FILE
-        if not path.is_file():
-            raise ValueError(f"resume={str(run)!r} has an anchor section but no {REFERENCE_FILE}")
-        saved = torch.load(path, map_location="cpu", weights_only=True)
+        saved = torch.load(run / REFERENCE_FILE, map_location="cpu", weights_only=True)
         self.set_anchor(kl_coef, int(saved["rows"]), saved["state"])
 
 
 def policy_copy(policy: Any) -> Any:
     """A new SB3 policy with ``policy``'s constructor arguments and weights (``copy.deepcopy`` fails on a policy
     whose last distribution holds a graph)."""
-    new = type(policy)(**policy._get_constructor_parameters())
+    new = type(policy)(**policy._get_constructor_parameters()).to(policy.device)
     new.load_state_dict(policy.state_dict())
     return new

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import copy
+import math
 from pathlib import Path
 from typing import Any
 
@@ -98,14 +99,20 @@ def validate_config(config: dict[str, Any]) -> None:
             raise ValueError(f"init_from={config['init_from']!r}; valid values are null or a run directory")
         if algo != "ppo":
             raise ValueError(f"init_from is set, but algo={algo!r}; warm starts train PPO only (algo: ppo)")
+        if not config["normalize"].get("norm_obs", True):
+            raise ValueError("init_from is set, but normalize.norm_obs is false; a warm start loads the source's "
+                             "observation statistics (norm_obs: true)")  # fmt: skip
+        if config[algo].get("use_sde"):
+            raise ValueError("init_from is set with ppo.use_sde: true; warm starts take a state-independent std "
+                             "(use_sde: false)")  # fmt: skip
     keep = config["normalize"].get("keep_source_statistics", False)
     if not isinstance(keep, bool) or (keep and config.get("init_from") is None):
         raise ValueError(f"normalize.keep_source_statistics={keep!r}; valid values are false, or true with init_from")
     if config.get("anchor") is not None:
         _known("anchor", config["anchor"], ANCHOR_KEYS)
         coef = config["anchor"].get("kl_coef")
-        if isinstance(coef, bool) or not isinstance(coef, (int, float)) or coef < 0:
-            raise ValueError(f"anchor.kl_coef={coef!r}; valid range is numbers >= 0")
+        if isinstance(coef, bool) or not isinstance(coef, (int, float)) or not 0 <= coef < math.inf:
+            raise ValueError(f"anchor.kl_coef={coef!r}; valid range is finite numbers >= 0")
         if config.get("init_from") is None:
             raise ValueError("anchor is set, but init_from is not: the anchor holds a warm start's actions")
     eval_cfg = config.get("eval") or {}

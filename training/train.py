@@ -20,7 +20,7 @@ from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv,
 
 from residual_gait import envs  # noqa: F401  (registers the env in this process)
 from residual_gait.training.algorithms import algorithm_class, start_at_nominal
-from residual_gait.training.anchor import AnchoredPPO
+from residual_gait.training.anchor import REFERENCE_FILE, AnchoredPPO
 from residual_gait.training.batch_vec_env import BatchVecEnv
 from residual_gait.training.callbacks import PaperScenarioEvalCallback, RewardTermsCallback, WallTimeBudgetCallback
 from residual_gait.training.config import dump_config, load_config, validate_config
@@ -136,6 +136,9 @@ def train(
         if not (run / MODEL_FILE).is_file():
             raise ValueError(f"resume={resume!r} has no {MODEL_FILE}")
         config = load_config(run / CONFIG_FILE, n_envs=n_envs, seed=seed)
+        if config.get("anchor") is not None and not (run / REFERENCE_FILE).is_file():
+            raise ValueError(f"resume={resume!r} has an anchor section but no {REFERENCE_FILE}: an anchor is set "
+                             "when a run starts from init_from, and cannot be added on resume")  # fmt: skip
         previous = json.loads((run / METADATA_FILE).read_text()) if (run / METADATA_FILE).is_file() else None
     elif config is not None:
         config = dict(config)

@@ -150,17 +150,23 @@ def _load_normalization(venv: VecNormalize, model: BaseAlgorithm, trained: VecNo
 
 
 class PartlyFrozenRunningMeanStd(RunningMeanStd):
-    """SB3's running mean and variance, except at the ``frozen`` entries, which keep their values."""
+    """SB3's running mean and variance, except at the ``frozen`` entries, which keep their values.
+
+    A run's ``vecnormalize.pkl`` then holds this class, so loading it needs ``residual_gait`` installed.
+    """
 
     def __init__(self, mean: np.ndarray, var: np.ndarray, count: float, frozen: np.ndarray) -> None:
         super().__init__(shape=mean.shape)
         self.mean, self.var, self.count = mean.copy(), var.copy(), count
         self.frozen = np.asarray(frozen, dtype=int)
 
-    def update(self, arr: np.ndarray) -> None:
+    def update_from_moments(self, batch_mean: np.ndarray, batch_var: np.ndarray, batch_count: float) -> None:
         mean, var = self.mean[self.frozen].copy(), self.var[self.frozen].copy()
-        super().update(arr)
+        super().update_from_moments(batch_mean, batch_var, batch_count)
         self.mean[self.frozen], self.var[self.frozen] = mean, var
+
+    def copy(self) -> PartlyFrozenRunningMeanStd:
+        return PartlyFrozenRunningMeanStd(self.mean, self.var, float(self.count), self.frozen)
 
 
 def _rollout(venv: VecNormalize, model: BaseAlgorithm, steps: int) -> np.ndarray:
