@@ -34,6 +34,7 @@ V1_DR_JSON = ROOT / "training/pretrained/ppo_residual_v1/eval_random_dr.json"
 SEEDS_JSON = ROOT / "training/results/v1_seeds/seeds.json"
 V2_SEEDS_JSON = ROOT / "training/results/v2_seeds/seeds.json"
 V3_SEEDS_JSON = ROOT / "training/results/v3_seeds/seeds.json"
+V3_UNANCHORED_SEEDS_JSON = ROOT / "training/results/v3_unanchored/seeds.json"
 ENVELOPE_JSON = ROOT / "training/results/envelope/envelope.json"
 ENVELOPE_SEEDS_JSON = ROOT / "training/results/envelope_seeds/seeds.json"
 STEPPING_TUNE_JSON = ROOT / "training/results/stepping/tune.json"
@@ -467,6 +468,8 @@ def tables() -> dict[Path, dict[str, str]]:
             "shipped-table": shipped_table(_load(SHIPPED_JSON), _load(SHIPPED_DR_JSON)),
             "v2-seeds-table": seeds_comparison_table(seeds, _load(V2_SEEDS_JSON), "v2 residual"),
             "v3-seeds-table": seeds_comparison_table(seeds, _load(V3_SEEDS_JSON), "v3 residual"),
+            "v3-unanchored-seeds-table": seeds_comparison_table(seeds, _load(V3_UNANCHORED_SEEDS_JSON),
+                                                                "first v3 (unanchored)"),  # fmt: skip
         },
         DOCS / "comparators.md": {
             "comparators-table": comparators_table(_load(COMPARATORS_JSON), _load(COMPARATORS_DR_JSON)),

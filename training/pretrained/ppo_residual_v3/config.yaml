@@ -1,4 +1,6 @@
 init_from: ppo_residual_v1
+anchor:
+  kl_coef: 1.0
 env_id: ResidualGait-v3
 env_kwargs:
   scenario: random-v2
@@ -21,6 +23,7 @@ normalize:
   norm_reward: true
   clip_obs: 10.0
   gamma: 0.99
+  keep_source_statistics: true
 ppo:
   learning_rate: 0.0003
   n_steps: 256
