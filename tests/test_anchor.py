@@ -12,6 +12,7 @@ import pytest
 import torch
 import yaml
 from stable_baselines3 import PPO
+from test_warm_start import V2_CONFIG
 
 from residual_gait.training.anchor import REFERENCE_FILE, AnchoredPPO, policy_copy
 from residual_gait.training.config import validate_config
@@ -20,19 +21,9 @@ from residual_gait.training.train import make_envs, make_model, train
 from residual_gait.training.warm_start import warm_start
 
 SOURCE = PRETRAINED / "ppo_residual_v1"
-CONFIG = {
-    "env_id": "ResidualGait-v3",
-    "env_kwargs": {"scenario": "random-v2"},
-    "seed": 4,
-    "total_timesteps": 256,
-    "n_envs": 2,
-    "vec_env": "dummy",
-    "normalize": {"norm_obs": True, "norm_reward": True, "clip_obs": 10.0, "gamma": 0.99},
-    "ppo": {"n_steps": 128, "batch_size": 64, "n_epochs": 2},
-    "policy": {"net_arch": [64, 64], "activation": "tanh", "log_std_init": -2.3, "last_layer_gain": 0.01},
-    "init_from": str(SOURCE),
-    "anchor": {"kl_coef": 2.0},
-}
+CONFIG = {**V2_CONFIG, "env_id": "ResidualGait-v3", "seed": 4, "total_timesteps": 256,
+          "ppo": {"n_steps": 128, "batch_size": 64, "n_epochs": 2}, "anchor": {"kl_coef": 2.0}}  # fmt: skip
+"""v1 warm-started into task+step (test_warm_start's config) on v3, with an anchor."""
 
 
 @pytest.fixture(scope="module")
