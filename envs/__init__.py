@@ -1,4 +1,4 @@
-"""Gymnasium environments. Importing this package registers ``ResidualGait-v0``, ``-v1`` and ``-v2``.
+"""Gymnasium environments. Importing this package registers ``ResidualGait-v0`` to ``-v4``.
 
 ``gym.make("ResidualGait-v1")`` after ``import residual_gait.envs``, or
 ``gym.make("residual_gait.envs:ResidualGait-v1")`` without it (a fresh interpreter, a subprocess worker).
@@ -15,6 +15,9 @@ Both ids are the same class, :class:`residual_gait.envs.residual_gait.ResidualGa
 * ``ResidualGait-v3``: :data:`V3_DEFAULTS`, the shipped v3 stepping policy's settings
   (``training/configs/ppo_residual_v3.yaml``): v2's, on the re-tuned stepper (:data:`V3_STEPPING_GAINS`, with steps
   behind the stance ankle). The v3 policy trains warm-started from the v1 residual (``init_from``).
+* ``ResidualGait-v4``: :data:`V4_DEFAULTS`, the v4 stepping policy's settings
+  (``training/configs/ppo_residual_v4.yaml``): v3's, with the step residual gated by the DCM
+  (``step_residual_gate=0.04``: it acts only while the measured DCM is more than 4 cm from the step's plan).
 
 Any keyword still overrides an id's defaults.
 """
@@ -25,6 +28,7 @@ ENV_ID = "ResidualGait-v0"
 ENV_ID_V1 = "ResidualGait-v1"
 ENV_ID_V2 = "ResidualGait-v2"
 ENV_ID_V3 = "ResidualGait-v3"
+ENV_ID_V4 = "ResidualGait-v4"
 MAX_EPISODE_STEPS = 1500
 """TimeLimit: 15 s at the default 100 Hz control."""
 
@@ -85,5 +89,13 @@ if ENV_ID_V3 not in registry:
     register(id=ENV_ID_V3, entry_point=_ENTRY_POINT, vector_entry_point=_VECTOR_ENTRY_POINT,
              max_episode_steps=MAX_EPISODE_STEPS, kwargs=dict(V3_DEFAULTS))  # fmt: skip
 
-__all__ = ["ENV_ID", "ENV_ID_V1", "ENV_ID_V2", "ENV_ID_V3", "MAX_EPISODE_STEPS", "V1_DEFAULTS", "V2_DEFAULTS",
-           "V2_STEPPING_GAINS", "V3_DEFAULTS", "V3_STEPPING_GAINS"]  # fmt: skip
+V4_DEFAULTS = {**V3_DEFAULTS, "step_residual_gate": 0.04}
+"""ResidualGait-v4's defaults, where they differ from the class's: v3's, with the step residual gated by the DCM (on
+clean walks the DCM stays within 4 cm of the plan, so the step residual is off there)."""
+
+if ENV_ID_V4 not in registry:
+    register(id=ENV_ID_V4, entry_point=_ENTRY_POINT, vector_entry_point=_VECTOR_ENTRY_POINT,
+             max_episode_steps=MAX_EPISODE_STEPS, kwargs=dict(V4_DEFAULTS))  # fmt: skip
+
+__all__ = ["ENV_ID", "ENV_ID_V1", "ENV_ID_V2", "ENV_ID_V3", "ENV_ID_V4", "MAX_EPISODE_STEPS", "V1_DEFAULTS",
+           "V2_DEFAULTS", "V2_STEPPING_GAINS", "V3_DEFAULTS", "V3_STEPPING_GAINS", "V4_DEFAULTS"]  # fmt: skip

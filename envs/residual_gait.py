@@ -366,6 +366,7 @@ class ResidualGaitEnv(gym.Env):
         step_residual_scale: float = 0.25,
         timing_residual_scale: float = 0.2,
         step_decision_period: int = 1,
+        step_residual_gate: float = 0.0,
         action_filter: float = 0.0,
         frame_skip: int = 10,
         reset_noise_scale: float = 5e-3,
@@ -422,6 +423,12 @@ class ResidualGaitEnv(gym.Env):
             raise InvalidParameterError(
                 f"step_decision_period={step_decision_period!r} is out of range; valid range is integers [1, 100]"
             )
+        require_range("step_residual_gate", step_residual_gate, 0.0, 0.5)
+        if step_residual_gate and (action_mode != "task+step" or stepping != "capture_point"):
+            raise InvalidParameterError(
+                f"step_residual_gate={step_residual_gate!r} needs action_mode='task+step' and "
+                f"stepping='capture_point' (got {action_mode!r}, {stepping!r}): it gates on the stepper's DCM"
+            )
         require_range("action_filter", action_filter, 0.0, 0.95)
         require_range("rest_duration", rest_duration, 0.0, 10.0)
         require_range("reset_noise_scale", reset_noise_scale, 0.0, 0.1)
@@ -470,6 +477,7 @@ class ResidualGaitEnv(gym.Env):
         self.step_residual_scale = float(step_residual_scale)
         self.timing_residual_scale = float(timing_residual_scale)
         self.step_decision_period = int(step_decision_period)
+        self.step_residual_gate = float(step_residual_gate)
         self._steps_by_action = action_mode == "task+step"
         self.action_filter = float(action_filter)
         self.frame_skip = int(frame_skip)
@@ -510,7 +518,7 @@ class ResidualGaitEnv(gym.Env):
         )  # fmt: skip
         self._stepper = None if stepping_used is None and not self._steps_by_action else Stepper(
             stepping_used, planner_model, self.control_dt, self.robot.ankle_to_heel, self.robot.ankle_to_toe,
-            self.step_decision_period)
+            self.step_decision_period, self.step_residual_gate)
         self._bind_data_views()
         # What the controllers read (residual_gait.envs.sensing) and the delay lines (residual_gait.envs.latency), per
         # episode; with every perturbation off the controllers read the true arrays.

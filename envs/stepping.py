@@ -245,13 +245,20 @@ class Stepper:
         decision_period: the residual is read on every ``decision_period``-th control tick of a single support,
             counted from the step's first tick (the step's first tick included); the ticks between keep the last
             one read. A new step starts from a zero residual.
+        residual_gate: the residual acts only on ticks where the measured DCM is more than this [m] from the
+            step's plan as it was at the step's start (the law's ``xi - xi_ref``); on the others it is 0 and the
+            plan stays as it is. 0: on every tick. Needs ``gains`` (the law's reference CoM).
     """
 
     def __init__(self, gains: SteppingGains | None, model: CoMModel, control_dt: float, heel: float,
-                 toe: float, decision_period: int = 1) -> None:  # fmt: skip
+                 toe: float, decision_period: int = 1, residual_gate: float = 0.0) -> None:  # fmt: skip
+        if residual_gate and gains is None:
+            raise ValueError(f"residual_gate={residual_gate!r} needs the capture-point law's gains, which define "
+                             "the DCM reference it gates on")
         self.gains, self.control_dt, self.heel, self.toe = gains, control_dt, heel, toe
         self.omega, self.body_share, self.feet_share = model.time_constant, model.b, model.alpha
         self.decision_period = decision_period
+        self.residual_gate = residual_gate
         self.reset()
 
     def reset(self, generator: WalkingPatternGenerator | None = None) -> None:
@@ -289,8 +296,14 @@ class Stepper:
         time = tick * self.control_dt
         if row[nom.DOUBLE_SUPPORT] != 0.0 or time > plan.touchdown_time - MIN_REMAINING_SWING or time < plan.origin:
             return False
-        residual = self.residual_in_force = self._residual(k, plan, tick, residual)
-        request = self._law(generator, plan, time, row, com, com_velocity)
+        residual = self._residual(k, plan, tick, residual)
+        request = None
+        if self.gains is not None:  # the DCM's reference is the stepper's
+            xi, deviation = self._deviation(generator, plan, time, row, com, com_velocity)
+            request = self._law(generator, plan, time, row, xi, deviation)
+        if self.residual_gate and abs(deviation) <= self.residual_gate:  # the gate is shut
+            residual = (0.0, 0.0)
+        self.residual_in_force = residual
         if request is None and residual == (0.0, 0.0):
             return False
         original = plan.original
@@ -332,26 +345,30 @@ class Stepper:
         drift = 0.0 if self._schedule is None else self._schedule.drift(plan)
         return plan.footprints[2] - original.footprints[2], plan.touchdown_time - original.touchdown_time, drift
 
-    def _law(self, generator: WalkingPatternGenerator, plan: StepPlan, time: float, row: np.ndarray, com: float,
-             com_velocity: float) -> StepRequest | None:  # fmt: skip
-        """The capture-point law's request (None: the ankle copes, or there is no law). The planner's limits are
-        asked for only when the ankle does not cope."""
-        if self.gains is None:
+    def _law(self, generator: WalkingPatternGenerator, plan: StepPlan, time: float, row: np.ndarray, xi: float,
+             deviation: float) -> StepRequest | None:  # fmt: skip
+        """The capture-point law's request from the measured DCM ``xi`` and its ``deviation`` (None: the ankle
+        copes). The planner's limits are asked for only when the ankle does not cope."""
+        assert self.gains is not None
+        stance = plan.footprints[1]
+        zmp = row[nom.ZMP] - stance
+        room = (max(self.heel + zmp, 0.0), max(self.toe - zmp, 0.0))
+        if abs(deviation - ankle_held(self.gains, deviation, room)) <= self.gains.dcm_deadband:
             return None
+        original = plan.original
+        return capture_point_step(self.gains, time, stance, original.footprints[2], original.touchdown_time, xi,
+                                  deviation, room, self.omega, *generator.step_limits(time), self.control_dt)
+
+    def _deviation(self, generator: WalkingPatternGenerator, plan: StepPlan, time: float, row: np.ndarray,
+                   com: float, com_velocity: float) -> tuple[float, float]:  # fmt: skip
+        """The measured DCM ``xi`` [m] and its deviation ``xi - xi_ref`` [m] from the step's plan as it was at the
+        step's start."""
         omega = self.omega
         xi = com + com_velocity / omega
         xi_ref = row[nom.COM_X] + row[nom.COM_XD] / omega
         if plan.previous is not None:  # the row is the adjusted plan's: the original's reference differs by as much
             xi_ref -= self._model_dcm(generator.sample(time)) - self._model_dcm(generator.unadjusted_sample(time))
-        stance = plan.footprints[1]
-        zmp = row[nom.ZMP] - stance
-        room = (max(self.heel + zmp, 0.0), max(self.toe - zmp, 0.0))
-        deviation = xi - xi_ref
-        if abs(deviation - ankle_held(self.gains, deviation, room)) <= self.gains.dcm_deadband:
-            return None
-        original = plan.original
-        return capture_point_step(self.gains, time, stance, original.footprints[2], original.touchdown_time, xi,
-                                  deviation, room, omega, *generator.step_limits(time), self.control_dt)
+        return xi, xi - xi_ref
 
     def observation(self, generator: WalkingPatternGenerator, tick: int, row: np.ndarray) -> tuple[float, ...]:
         """The running step's landing shift [m] and touchdown shift [s] against its plan at the step's start, the

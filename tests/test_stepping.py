@@ -360,3 +360,49 @@ def test_task_step_rejects_bad_actions_before_touching_the_plan():
     with pytest.raises(ValueError):
         env.step(action)
     assert env._stepper.adjustments == 0
+
+
+def _gated_walk(gate: float, pushes: list) -> list[dict]:
+    """The push walk in task+step mode on the stepper, with a constant step residual of +5 cm and ``gate``: every
+    control step's info, with the landing residual in force [m] as ``"in_force"``."""
+    env = _task_env("task+step", stepping="capture_point", step_residual_gate=gate)
+    env.reset(seed=0, options={"pushes": pushes})
+    action = np.zeros(8, dtype=np.float32)
+    action[6] = 0.2  # 5 cm longer
+    infos = []
+    for _ in range(400):
+        _, reward, terminated, truncated, info = env.step(action)
+        assert reward == sum(info[f"reward_{name}"] for name in REWARD_TERMS)
+        infos.append({**info, "in_force": env._stepper.residual_in_force[0]})
+        if terminated or truncated:
+            break
+    return infos
+
+
+def test_a_shut_gate_keeps_the_step_residual_off_an_unpushed_walk():
+    """step_residual_gate=0.1 m: on an unpushed walk the DCM stays within 10 cm of the plan, so the +5 cm residual
+    never moves a step; without the gate it moves every step."""
+    gated, open_ = _gated_walk(0.1, []), _gated_walk(0.0, [])
+    assert not any(i["step_adjusted"] for i in gated) and all(i["landing_shift"] == 0.0 for i in gated)
+    assert all(i["in_force"] == 0.0 for i in gated)
+    assert sum(i["step_adjusted"] for i in open_) >= 3
+
+
+def test_the_gate_opens_under_a_push():
+    """80 N s forward at mid single support moves the DCM past the gate: the residual acts only after the push."""
+    onset = push_onset("mid-ss")
+    gated = _gated_walk(0.1, [(onset, 80.0)])
+    acting = [i["time"] for i in gated if i["in_force"] != 0.0]
+    assert acting and min(acting) > onset
+    assert all(i["in_force"] == pytest.approx(0.05, abs=1e-7) for i in gated if i["in_force"] != 0.0)
+
+
+@pytest.mark.parametrize("kwargs", [
+    {"step_residual_gate": 0.1},  # task mode
+    {"step_residual_gate": 0.1, "action_mode": "task+step"},  # no stepper
+    {"step_residual_gate": -0.1, "action_mode": "task+step", "stepping": "capture_point"},
+    {"step_residual_gate": 0.6, "action_mode": "task+step", "stepping": "capture_point"},
+])  # fmt: skip
+def test_bad_gate_is_named(kwargs):
+    with pytest.raises(ValueError, match="step_residual_gate"):
+        ResidualGaitEnv(**kwargs)
