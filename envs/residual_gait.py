@@ -127,7 +127,10 @@ class ResidualGaitEnv(gym.Env):
       current plan re-plans the step (``WalkingPatternGenerator.adjust_step``, clipped to its limits; the stepper's
       ``info`` keys report it); a zero residual without the stepper is exactly ``"task"`` mode. The step residual is
       read on every ``step_decision_period``-th control step of a single support, from its first, and held between
-      (each re-plan costs about as much as 100 physics steps); a new step starts from zero. A held request that the
+      (each re-plan costs about as much as 100 physics steps); a new step starts from zero. With
+      ``step_residual_gate = g > 0`` the step residual acts only on ticks where the stepper's measured DCM is more
+      than ``g`` from the step's plan as it was at the step's start; on the others it is 0 (in force and in the
+      ``step`` reward term) and the plan stays as it is. A held request that the
       legs could not reach (only part of it was taken, ``info["step_rejected"]``) is tried again on the next ticks.
       The observation then has :data:`STEP_OBSERVATIONS` more entries (55-58: landing shift [m], touchdown shift
       [s], time to touchdown [s], the walk's drift from its command [m], see the ``schedule`` reward).
@@ -255,6 +258,7 @@ class ResidualGaitEnv(gym.Env):
     | step_residual_scale | 0.25 | ``task+step``: landing residual per unit action [m], in (0, 0.5] |
     | timing_residual_scale | 0.2 | ``task+step``: touchdown residual per unit action [s], in (0, 0.3] |
     | step_decision_period | 1 | ``task+step``: control steps between readings of the step residual, integers [1, 100] |
+    | step_residual_gate | 0.0 | ``task+step``, stepper: DCM deviation [m] that opens the step residual, in [0, 0.5] |
     | action_filter | 0.0 | low-pass factor in [0, 0.95]: applied = f * applied_prev + (1 - f) * action |
     | frame_skip | 10 | physics steps (1 ms) per control step: 100 Hz control |
     | zmp_weight, zmp_sigma | 1.0, 0.05 | ZMP term weight and kernel width [m] |
@@ -345,6 +349,9 @@ class ResidualGaitEnv(gym.Env):
     * v3: v2's defaults on the re-tuned stepper (``residual_gait.envs.V3_DEFAULTS``): its gains are pinned to
       ``residual_gait.envs.V3_STEPPING_GAINS``, the committed gains of 2026-12-17, with steps up to 0.3 m behind the
       stance ankle. Spaces, rewards and termination are v2's.
+    * v4: v3's defaults with the step residual gated by the DCM (``residual_gait.envs.V4_DEFAULTS``,
+      ``step_residual_gate=0.04``). Spaces, rewards and termination are v3's; only when the step residual acts
+      differs. The ``step_residual_gate`` keyword is new (0, no gate, by default and in v0-v3).
     """
 
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 100}

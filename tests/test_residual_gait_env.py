@@ -111,6 +111,15 @@ def test_v3_is_v2_on_the_retuned_stepper():
     assert v3.observation_space == v2.observation_space and v3.action_space == v2.action_space
 
 
+def test_v4_is_v3_with_the_gated_step_residual():
+    """ResidualGait-v4 is v3's settings with step_residual_gate 0.04 m; spaces as v3's."""
+    v3, v4 = gym.make(envs.ENV_ID_V3).unwrapped, gym.make(envs.ENV_ID_V4).unwrapped
+    assert v4.step_residual_gate == 0.04 and v3.step_residual_gate == 0.0
+    assert envs.V4_DEFAULTS == {**envs.V3_DEFAULTS, "step_residual_gate": 0.04}
+    assert v4.stepping_gains == v3.stepping_gains
+    assert v4.observation_space == v3.observation_space and v4.action_space == v3.action_space
+
+
 @pytest.mark.float_paths
 def test_same_seed_same_rollout_different_seed_differs():
     """Two envs with one seed roll out identically; another seed gives another random walk."""
