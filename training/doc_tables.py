@@ -35,6 +35,7 @@ SEEDS_JSON = ROOT / "training/results/v1_seeds/seeds.json"
 V2_SEEDS_JSON = ROOT / "training/results/v2_seeds/seeds.json"
 V3_SEEDS_JSON = ROOT / "training/results/v3_seeds/seeds.json"
 V3_UNANCHORED_SEEDS_JSON = ROOT / "training/results/v3_unanchored/seeds.json"
+V4_SEEDS_JSON = ROOT / "training/results/v4_seeds/seeds.json"
 ENVELOPE_JSON = ROOT / "training/results/envelope/envelope.json"
 ENVELOPE_SEEDS_JSON = ROOT / "training/results/envelope_seeds/seeds.json"
 STEPPING_TUNE_JSON = ROOT / "training/results/stepping/tune.json"
@@ -309,7 +310,8 @@ def seeds_comparison_table(reference: dict[str, Any], candidate: dict[str, Any],
     return "\n".join(lines)
 
 
-TARGET_COLUMNS = (("v3 residual", "v3_residual", "residual_ppo_residual_v3"),
+TARGET_COLUMNS = (("v4 residual", "v4_residual", "residual_ppo_residual_v4"),
+                  ("v3 residual", "v3_residual", "residual_ppo_residual_v3"),
                   ("v2 residual", "v2_residual", "residual_ppo_residual_v2"),
                   ("v1 residual", "v1_residual", "residual_ppo_residual_v1"), ("stepping", "stepping", "stepping"))
 """The stepping targets table's columns: (header, the envelope's name, ``resgait evaluate``'s name)."""
@@ -452,7 +454,8 @@ def tables() -> dict[Path, dict[str, str]]:
     v1, v1_dr = _load(V1_JSON), _load(V1_DR_JSON)
     v1_rows, seeds = _with_random_dr(v1, v1_dr), _load(SEEDS_JSON)
     targets = stepping_targets_table(_load(ENVELOPE_JSON), _load(HELD_OUT_JSON), seeds,
-                                        {"v3 residual": _load(V3_SEEDS_JSON), "v2 residual": _load(V2_SEEDS_JSON)},
+                                        {"v4 residual": _load(V4_SEEDS_JSON), "v3 residual": _load(V3_SEEDS_JSON),
+                                         "v2 residual": _load(V2_SEEDS_JSON)},
                                         _load(V2_REALISM_DIR / "clean.json"), _load(V2_REALISM_DIR / "preset.json"))
     return {
         README: {"headline-table": headline_table(seeds, v1_rows),
@@ -470,6 +473,7 @@ def tables() -> dict[Path, dict[str, str]]:
             "v3-seeds-table": seeds_comparison_table(seeds, _load(V3_SEEDS_JSON), "v3 residual"),
             "v3-unanchored-seeds-table": seeds_comparison_table(seeds, _load(V3_UNANCHORED_SEEDS_JSON),
                                                                 "first v3 (unanchored)"),  # fmt: skip
+            "v4-seeds-table": seeds_comparison_table(seeds, _load(V4_SEEDS_JSON), "v4 residual"),
         },
         DOCS / "comparators.md": {
             "comparators-table": comparators_table(_load(COMPARATORS_JSON), _load(COMPARATORS_DR_JSON)),
