@@ -91,7 +91,7 @@ if ENV_ID_V3 not in registry:
 
 V4_DEFAULTS = {**V3_DEFAULTS, "step_residual_gate": 0.04}
 """ResidualGait-v4's defaults, where they differ from the class's: v3's, with the step residual gated by the DCM (on
-clean walks the DCM stays within 4 cm of the plan, so the step residual is off there)."""
+clean walks the DCM's deviation from the plan rarely passes 4 cm, so the step residual is off there)."""
 
 if ENV_ID_V4 not in registry:
     register(id=ENV_ID_V4, entry_point=_ENTRY_POINT, vector_entry_point=_VECTOR_ENTRY_POINT,

@@ -55,7 +55,7 @@ import yaml
 
 from residual_gait.envs import nominal as nom
 from residual_gait.envs.gains import override_gains
-from residual_gait.pattern.errors import UnreachableError, require_range
+from residual_gait.pattern.errors import InvalidParameterError, UnreachableError, require_range
 from residual_gait.pattern.generator import (
     MAX_BACKWARD_STEP,
     MIN_REMAINING_SWING,
@@ -246,15 +246,18 @@ class Stepper:
             counted from the step's first tick (the step's first tick included); the ticks between keep the last
             one read. A new step starts from a zero residual.
         residual_gate: the residual acts only on ticks where the measured DCM is more than this [m] from the
-            step's plan as it was at the step's start (the law's ``xi - xi_ref``); on the others it is 0 and the
-            plan stays as it is. 0: on every tick. Needs ``gains`` (the law's reference CoM).
+            step's plan as it was at the step's start (the law's ``xi - xi_ref``); on the others (the gate shut)
+            it is 0, so the tick asks for the law's request alone: a quiet law leaves the plan as it is (with any
+            shift an open tick gave it), an acting one re-plans the step to its own request. 0: on every tick.
+            Needs ``gains``: the deviation is the stepper's, against the reference CoM that the env rows carry
+            only with a stabilizer or a stepper.
     """
 
     def __init__(self, gains: SteppingGains | None, model: CoMModel, control_dt: float, heel: float,
                  toe: float, decision_period: int = 1, residual_gate: float = 0.0) -> None:  # fmt: skip
         if residual_gate and gains is None:
-            raise ValueError(f"residual_gate={residual_gate!r} needs the capture-point law's gains, which define "
-                             "the DCM reference it gates on")
+            raise InvalidParameterError(f"residual_gate={residual_gate!r} needs the capture-point stepper (gains): "
+                                        "the gate reads the stepper's DCM deviation")
         self.gains, self.control_dt, self.heel, self.toe = gains, control_dt, heel, toe
         self.omega, self.body_share, self.feet_share = model.time_constant, model.b, model.alpha
         self.decision_period = decision_period
@@ -297,7 +300,7 @@ class Stepper:
         if row[nom.DOUBLE_SUPPORT] != 0.0 or time > plan.touchdown_time - MIN_REMAINING_SWING or time < plan.origin:
             return False
         residual = self._residual(k, plan, tick, residual)
-        request = None
+        request, deviation = None, 0.0
         if self.gains is not None:  # the DCM's reference is the stepper's
             xi, deviation = self._deviation(generator, plan, time, row, com, com_velocity)
             request = self._law(generator, plan, time, row, xi, deviation)

@@ -363,9 +363,9 @@ def test_task_step_rejects_bad_actions_before_touching_the_plan():
 
 
 def _gated_walk(gate: float, pushes: list) -> list[dict]:
-    """The push walk in task+step mode on the stepper, with a constant step residual of +5 cm and ``gate``: every
-    control step's info, with the landing residual in force [m] as ``"in_force"``."""
-    env = _task_env("task+step", stepping="capture_point", step_residual_gate=gate)
+    """The push walk in task+step mode on the stepper, with a constant step residual of +5 cm, the step term priced
+    (weight 0.4) and ``gate``: every control step's info, with the landing residual in force [m] as ``"in_force"``."""
+    env = _task_env("task+step", stepping="capture_point", step_residual_gate=gate, step_weight=0.4, alive_weight=1.0)
     env.reset(seed=0, options={"pushes": pushes})
     action = np.zeros(8, dtype=np.float32)
     action[6] = 0.2  # 5 cm longer
@@ -381,20 +381,30 @@ def _gated_walk(gate: float, pushes: list) -> list[dict]:
 
 def test_a_shut_gate_keeps_the_step_residual_off_an_unpushed_walk():
     """step_residual_gate=0.1 m: on an unpushed walk the DCM stays within 10 cm of the plan, so the +5 cm residual
-    never moves a step; without the gate it moves every step."""
+    never moves a step and the step term prices nothing; without the gate it moves every step, and is priced."""
     gated, open_ = _gated_walk(0.1, []), _gated_walk(0.0, [])
     assert not any(i["step_adjusted"] for i in gated) and all(i["landing_shift"] == 0.0 for i in gated)
-    assert all(i["in_force"] == 0.0 for i in gated)
-    assert sum(i["step_adjusted"] for i in open_) >= 3
+    assert all(i["in_force"] == 0.0 and i["reward_step"] == 0.0 for i in gated)
+    assert sum(i["step_adjusted"] for i in open_) >= 3 and min(i["reward_step"] for i in open_) < 0.0
 
 
 def test_the_gate_opens_under_a_push():
-    """80 N s forward at mid single support moves the DCM past the gate: the residual acts only after the push."""
+    """80 N s forward at mid single support moves the DCM past the gate: the residual acts only after the push, and
+    the step term prices it exactly on the ticks it acts."""
     onset = push_onset("mid-ss")
     gated = _gated_walk(0.1, [(onset, 80.0)])
-    acting = [i["time"] for i in gated if i["in_force"] != 0.0]
-    assert acting and min(acting) > onset
-    assert all(i["in_force"] == pytest.approx(0.05, abs=1e-7) for i in gated if i["in_force"] != 0.0)
+    acting = [i for i in gated if i["in_force"] != 0.0]
+    assert acting and min(i["time"] for i in acting) > onset
+    assert all(i["reward_step"] == pytest.approx(-0.4 * 0.2**2 / 2, rel=1e-6) for i in acting)
+    assert all(i["reward_step"] == 0.0 for i in gated if i["in_force"] == 0.0)
+
+
+def test_a_gate_needs_the_stepper():
+    from residual_gait.envs.stepping import Stepper
+    from residual_gait.pattern.models import make_model
+
+    with pytest.raises(ValueError, match="residual_gate"):
+        Stepper(None, make_model("proposed", RobotParams()), TICK, 0.09, 0.16, residual_gate=0.05)
 
 
 @pytest.mark.parametrize("kwargs", [
