@@ -404,7 +404,7 @@ def test_a_gate_needs_the_stepper():
     from residual_gait.pattern.models import make_model
 
     with pytest.raises(ValueError, match="residual_gate"):
-        Stepper(None, make_model("proposed", RobotParams()), TICK, 0.09, 0.16, residual_gate=0.05)
+        Stepper(None, make_model("proposed", RobotParams()), TICK, *ROOM, residual_gate=0.05)
 
 
 @pytest.mark.parametrize("kwargs", [
