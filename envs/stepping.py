@@ -39,6 +39,14 @@ stabilizer for a centre of pressure past the toe to slow the body for the farthe
 reach is refused by the planner (``info["step_rejected"]``) and tried again with half the change, three tries in
 all; then the plan stays.
 
+**The DCM's bias.** With domain randomisation the measured DCM of an unpushed steady walk sits several centimetres
+from the plan's for a whole episode (on the envelope's 0.3 m, T_ss 0.9 s walk, per-episode means of -4 to +7 cm,
+within 0.5 cm without randomisation): the CoM estimate is off, not the body, and the stabilizer copes, but the law
+reads it as a deviation and steps. With ``dcm_bias_time`` > 0 the stepper keeps an exponential moving average of the
+deviation over its single-support ticks, with that time constant, and the law (and the step residual's gate) read the
+deviation and the DCM less that estimate, as the integral term of Caron's DCM stabilizer does (an exponential moving
+average of the DCM error, ``lipm_walking_controller``). A push moves the deviation faster than the estimate follows.
+
 The gains and their ranges: :class:`SteppingGains`; the tuned values are in ``envs/assets/stepping.yaml``
 (``resgait tune-stepping``).
 """
@@ -87,6 +95,8 @@ class SteppingGains:
         max_backward_step: how far behind the stance ankle a step may land [m], in [0, 0.5] (the planner's
             ``max_backward_step``; 0: no farther back than beside it). A DCM pushed behind the heel can only be
             caught by a foot behind it.
+        dcm_bias_time: the time constant of the DCM bias estimate [s], in [0, 30]; 0: none (the law reads the
+            deviation as measured). See the module docstring.
     """
 
     ankle_share: float = 0.5
@@ -95,6 +105,7 @@ class SteppingGains:
     timing_weight: float = 5.0
     replan_fraction: float = 0.0
     max_backward_step: float = 0.0
+    dcm_bias_time: float = 0.0
 
     def __post_init__(self) -> None:
         require_range("ankle_share", self.ankle_share, 0.0, 1.0)
@@ -103,6 +114,7 @@ class SteppingGains:
         require_range("timing_weight", self.timing_weight, 0.0, 1000.0)
         require_range("replan_fraction", self.replan_fraction, 0.0, 1.0)
         require_range("max_backward_step", self.max_backward_step, 0.0, MAX_BACKWARD_STEP)
+        require_range("dcm_bias_time", self.dcm_bias_time, 0.0, 30.0)
 
     @classmethod
     def from_mapping(cls, values: dict[str, float] | None, base: SteppingGains) -> SteppingGains:
@@ -115,7 +127,7 @@ class SteppingGains:
 
 
 UNITS = {"ankle_share": "-", "dcm_deadband": "m", "offset_weight": "-", "timing_weight": "1/m^2",
-         "replan_fraction": "-", "max_backward_step": "m"}  # fmt: skip
+         "replan_fraction": "-", "max_backward_step": "m", "dcm_bias_time": "s"}  # fmt: skip
 MAX_TRIES = 3
 """A request the legs cannot follow is tried again with half the change, at most this many tries in all."""
 LANDING_RESOLUTION = 0.01
@@ -270,6 +282,8 @@ class Stepper:
         self.landing_shift = self.touchdown_shift = self.schedule_drift = 0.0
         self._schedule = None if generator is None else CommandedSchedule(generator)
         self.adjustments = 0
+        self.dcm_bias = 0.0
+        """The DCM bias estimate [m] (``dcm_bias_time``; 0 without it)."""
         self._held_step, self._held = -1, (0.0, 0.0)
         self.residual_in_force = (0.0, 0.0)
         """The residual (landing [m], touchdown [s]) that this tick's request carries; 0 where none can act."""
@@ -303,6 +317,7 @@ class Stepper:
         request, deviation = None, 0.0
         if self.gains is not None:  # the DCM's reference is the stepper's
             xi, deviation = self._deviation(generator, plan, time, row, com, com_velocity)
+            xi, deviation = self._debiased(xi, deviation)
             request = self._law(generator, plan, time, row, xi, deviation)
         if self.residual_gate and abs(deviation) <= self.residual_gate:  # the gate is shut
             residual = (0.0, 0.0)
@@ -347,6 +362,16 @@ class Stepper:
         original = plan.original
         drift = 0.0 if self._schedule is None else self._schedule.drift(plan)
         return plan.footprints[2] - original.footprints[2], plan.touchdown_time - original.touchdown_time, drift
+
+    def _debiased(self, xi: float, deviation: float) -> tuple[float, float]:
+        """The DCM [m] and its deviation [m] less the bias estimate, which this tick's deviation then updates
+        (``dcm_bias_time``; unchanged without it)."""
+        assert self.gains is not None
+        if not self.gains.dcm_bias_time:
+            return xi, deviation
+        bias = self.dcm_bias
+        self.dcm_bias += min(self.control_dt / self.gains.dcm_bias_time, 1.0) * (deviation - bias)
+        return xi - bias, deviation - bias
 
     def _law(self, generator: WalkingPatternGenerator, plan: StepPlan, time: float, row: np.ndarray, xi: float,
              deviation: float) -> StepRequest | None:  # fmt: skip

@@ -91,8 +91,11 @@ def build_parser() -> argparse.ArgumentParser:
 
     _tuning_arguments(sub.add_parser("tune-stabilizer", help="sweep the ZMP stabilizer's gains on random walks "
                                                               "(zero residual)"), "stabilizer_kajita.yaml")  # fmt: skip
-    _tuning_arguments(sub.add_parser("tune-stepping", help="sweep the capture-point stepper's gains on pushed random "
-                                                           "walks"), "stepping.yaml")  # fmt: skip
+    ts = sub.add_parser("tune-stepping", help="sweep the capture-point stepper's gains on pushed random walks")
+    _tuning_arguments(ts, "stepping.yaml")
+    ts.add_argument("--gains", nargs="+", metavar="GAIN",
+                    help="sweep only these gains, in this order, the others held at their committed values "
+                         "(default: all)")  # fmt: skip
 
     en = sub.add_parser("envelope", help="speed grid and push recovery of the baseline, comparators and policies")
     en.add_argument("--policy", nargs="+", default=["none"], metavar="[NAME=]RUN",
@@ -207,7 +210,7 @@ def _run(args: argparse.Namespace) -> int:
     if args.command == "tune-stepping":
         from residual_gait.training.tune_stepping import main as tune_stepping
 
-        return tune_stepping(args.plan_corrections, args.rounds, args.workers, args.json_path, args.write)
+        return tune_stepping(args.plan_corrections, args.rounds, args.workers, args.json_path, args.write, args.gains)
     if args.command == "envelope":
         from residual_gait.training.envelope import main as envelope
 

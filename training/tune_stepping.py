@@ -41,8 +41,23 @@ GRID: dict[str, tuple[float, ...]] = {
     "ankle_share": (0.0, 0.25, 0.5, 0.75, 1.0),
     "replan_fraction": (0.0, 0.25, 0.5, 1.0),
     "max_backward_step": (0.0, 0.1, 0.2, 0.3, 0.4, 0.5),  # the committed tune.json swept 0-0.3, 0.4-0.5 by hand
+    "dcm_bias_time": (0.0, 0.5, 1.0, 2.0, 4.0),
 }
 """Values tried per gain (units as in :class:`residual_gait.envs.stepping.SteppingGains`)."""
+
+
+def grid_for(gains: list[str] | None) -> dict[str, tuple[float, ...]]:
+    """The sweep over ``gains`` only, in that order (None: every gain of :data:`GRID`).
+
+    Raises:
+        ValueError: a gain :data:`GRID` does not have.
+    """
+    if not gains:
+        return dict(GRID)
+    unknown = [g for g in gains if g not in GRID]
+    if unknown:
+        raise ValueError(f"gains: {', '.join(unknown)} unknown; valid gains are {', '.join(GRID)}")
+    return {g: GRID[g] for g in gains}
 
 
 def score(plan_correction: str, gains: dict[str, float] | None, seeds: range | None = None) -> dict[str, float]:
@@ -74,9 +89,11 @@ def _key(result: dict[str, float]) -> tuple[float, float]:
     return result["fall_rate_pushed"] + result["fall_rate_unpushed"], result["zmp_rmse_cm_unpushed"]
 
 
-def tune(plan_correction: str, start: SteppingGains, rounds: int, workers: int) -> dict[str, Any]:
-    """Coordinate descent for one nominal: the chosen gains, their result, the last round's sweeps, every point."""
-    search = coordinate_descent(partial(score, plan_correction), asdict(start), GRID, rounds, workers, _key,
+def tune(plan_correction: str, start: SteppingGains, rounds: int, workers: int,
+         grid: dict[str, tuple[float, ...]] | None = None) -> dict[str, Any]:  # fmt: skip
+    """Coordinate descent for one nominal over ``grid`` (default :data:`GRID`): the chosen gains, their result, the
+    last round's sweeps, every point."""
+    search = coordinate_descent(partial(score, plan_correction), asdict(start), grid or GRID, rounds, workers, _key,
                                 plan_correction)  # fmt: skip
     chosen = SteppingGains(**search["gains"])
     return {**search, "gains": asdict(chosen), "result": score(plan_correction, asdict(chosen)),
@@ -98,11 +115,13 @@ def format_sweeps(results: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
-def main(corrections: list[str] | None, rounds: int, workers: int, json_path: str | None, write: bool) -> int:
-    """The CLI: sweep, print, and optionally write the JSON and the gains file."""
+def main(corrections: list[str] | None, rounds: int, workers: int, json_path: str | None, write: bool,
+         gains: list[str] | None = None) -> int:  # fmt: skip
+    """The CLI: sweep (``gains`` only, if given), print, and optionally write the JSON and the gains file."""
+    grid = grid_for(gains)
     settings = {"seeds": [TUNING_SEEDS.start, TUNING_SEEDS.stop - 1],
-                "pushed_seeds": [PUSHED_SEEDS.start, PUSHED_SEEDS.stop - 1], "pushes": PUSHES, "grid": GRID}
-    results = tune_nominals(corrections, rounds, lambda c, r: tune(c, committed_gains(c), r, workers), settings)
+                "pushed_seeds": [PUSHED_SEEDS.start, PUSHED_SEEDS.stop - 1], "pushes": PUSHES, "grid": grid}
+    results = tune_nominals(corrections, rounds, lambda c, r: tune(c, committed_gains(c), r, workers, grid), settings)
     print(format_sweeps(results))
     if json_path:
         write_json(results, json_path)
