@@ -1,4 +1,4 @@
-"""Gymnasium environments. Importing this package registers ``ResidualGait-v0`` to ``-v4``.
+"""Gymnasium environments. Importing this package registers ``ResidualGait-v0`` to ``-v5``.
 
 ``gym.make("ResidualGait-v1")`` after ``import residual_gait.envs``, or
 ``gym.make("residual_gait.envs:ResidualGait-v1")`` without it (a fresh interpreter, a subprocess worker).
@@ -18,6 +18,9 @@ Both ids are the same class, :class:`residual_gait.envs.residual_gait.ResidualGa
 * ``ResidualGait-v4``: :data:`V4_DEFAULTS`, the v4 stepping policy's settings
   (``training/configs/ppo_residual_v4.yaml``): v3's, with the step residual gated by the DCM
   (``step_residual_gate=0.04``: it acts only while the measured DCM is more than 4 cm from the step's plan).
+* ``ResidualGait-v5``: :data:`V5_DEFAULTS`, the v5 stepping policy's settings
+  (``training/configs/ppo_residual_v5.yaml``): v4's, with the stepper's DCM bias estimate on (:data:`V5_STEPPING_GAINS`:
+  ``dcm_bias_time=1`` s), so that neither the law nor the gate reads a steady error of the CoM estimate as a push.
 
 Any keyword still overrides an id's defaults.
 """
@@ -29,6 +32,7 @@ ENV_ID_V1 = "ResidualGait-v1"
 ENV_ID_V2 = "ResidualGait-v2"
 ENV_ID_V3 = "ResidualGait-v3"
 ENV_ID_V4 = "ResidualGait-v4"
+ENV_ID_V5 = "ResidualGait-v5"
 MAX_EPISODE_STEPS = 1500
 """TimeLimit: 15 s at the default 100 Hz control."""
 
@@ -97,5 +101,19 @@ if ENV_ID_V4 not in registry:
     register(id=ENV_ID_V4, entry_point=_ENTRY_POINT, vector_entry_point=_VECTOR_ENTRY_POINT,
              max_episode_steps=MAX_EPISODE_STEPS, kwargs=dict(V4_DEFAULTS))  # fmt: skip
 
-__all__ = ["ENV_ID", "ENV_ID_V1", "ENV_ID_V2", "ENV_ID_V3", "ENV_ID_V4", "MAX_EPISODE_STEPS", "V1_DEFAULTS",
-           "V2_DEFAULTS", "V2_STEPPING_GAINS", "V3_DEFAULTS", "V3_STEPPING_GAINS", "V4_DEFAULTS"]  # fmt: skip
+V5_STEPPING_GAINS = {**V3_STEPPING_GAINS, "dcm_bias_time": 1.0}
+"""v3's and v4's stepper gains with the DCM bias estimate (``dcm_bias_time`` 1 s, ``residual_gait.envs.stepping``):
+with domain randomisation the measured DCM of an unpushed walk sits up to 7 cm from the plan for a whole episode,
+which the law and v4's gate read as a push. The stepping comparator keeps 0: its tuning (``resgait tune-stepping
+--gains dcm_bias_time ...``) scored 0 best on its pushed walks."""
+
+V5_DEFAULTS = {**V4_DEFAULTS, "stepping_gains": V5_STEPPING_GAINS}
+"""ResidualGait-v5's defaults, where they differ from the class's: v4's, on the stepper with the DCM bias estimate."""
+
+if ENV_ID_V5 not in registry:
+    register(id=ENV_ID_V5, entry_point=_ENTRY_POINT, vector_entry_point=_VECTOR_ENTRY_POINT,
+             max_episode_steps=MAX_EPISODE_STEPS, kwargs=dict(V5_DEFAULTS))  # fmt: skip
+
+__all__ = ["ENV_ID", "ENV_ID_V1", "ENV_ID_V2", "ENV_ID_V3", "ENV_ID_V4", "ENV_ID_V5", "MAX_EPISODE_STEPS",
+           "V1_DEFAULTS", "V2_DEFAULTS", "V2_STEPPING_GAINS", "V3_DEFAULTS", "V3_STEPPING_GAINS", "V4_DEFAULTS",
+           "V5_DEFAULTS", "V5_STEPPING_GAINS"]  # fmt: skip

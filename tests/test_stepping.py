@@ -1,6 +1,7 @@
 """envs.stepping: the capture-point stepper's law, and its place in the env and the vector env."""
 
 import math
+from dataclasses import asdict
 
 import gymnasium as gym
 import numpy as np
@@ -416,3 +417,56 @@ def test_a_gate_needs_the_stepper():
 def test_bad_gate_is_named(kwargs):
     with pytest.raises(ValueError, match="step_residual_gate"):
         ResidualGaitEnv(**kwargs)
+
+
+def test_bias_estimate_is_the_deviations_moving_average():
+    """dcm_bias_time=1 s on 10 ms ticks: a constant deviation d is taken in as d (1 - (1 - 0.01)^n) after n ticks,
+    and what the law reads decays by as much; without it the deviation passes unchanged."""
+    from residual_gait.envs.stepping import Stepper
+    from residual_gait.pattern.models import make_model
+
+    model = make_model("proposed", RobotParams())
+    stepper = Stepper(SteppingGains(dcm_bias_time=1.0), model, TICK, *ROOM)
+    seen = [stepper._debiased(0.3, 0.05) for _ in range(300)]
+    assert seen[0] == (0.3, 0.05)
+    assert stepper.dcm_bias == pytest.approx(0.05 * (1.0 - 0.99**300), rel=1e-12)
+    assert seen[-1][1] == pytest.approx(0.05 * 0.99**299, rel=1e-12)
+    assert seen[-1][0] - seen[-1][1] == pytest.approx(0.25, rel=1e-12)  # the DCM and its deviation move together
+    stepper.reset()
+    assert stepper.dcm_bias == 0.0
+    plain = Stepper(SteppingGains(), model, TICK, *ROOM)
+    assert plain._debiased(0.3, 0.05) == (0.3, 0.05) and plain.dcm_bias == 0.0
+
+
+def _biased_gains(bias_time: float) -> dict[str, float]:
+    return {**asdict(committed_gains("multibody")), "dcm_bias_time": bias_time}
+
+
+def _slow_walk(bias_time: float, seed: int = 7) -> ResidualGaitEnv:
+    """The envelope's 0.3 m, T_ss 0.9 s walk (10 steps) with domain randomisation and zero actions, on the stepper
+    with the committed gains and ``bias_time``; the env after the walk."""
+    env = ResidualGaitEnv(plan_correction="multibody", stabilizer="kajita", stepping="capture_point",
+                          stepping_gains=_biased_gains(bias_time), domain_randomization=True,
+                          scenario=[StepCommand(0.3, 0.9, 0.1)] * 10)  # fmt: skip
+    env.reset(seed=seed)
+    while True:
+        _, _, terminated, truncated, info = env.step(np.zeros(6))
+        if terminated or truncated:
+            assert info["termination_reason"] == "none"
+            return env
+
+
+def test_bias_estimate_keeps_the_stepper_off_an_unpushed_randomised_walk():
+    """With domain randomisation (seed 7) the measured DCM of this unpushed walk sits 6 cm or more from the plan's:
+    the stepper without the estimate changes the plan, with it (1 s) it does not. On the push walk it still steps
+    out of the 80 N s push that topples corrected+stabilized."""
+    assert _slow_walk(0.0)._stepper.adjustments > 0
+    debiased = _slow_walk(1.0)._stepper
+    assert debiased.adjustments == 0 and 0.03 < debiased.dcm_bias < 0.15
+    reason, infos = _push_walk("capture_point", 80.0, "mid-ss", stepping_gains=_biased_gains(1.0))
+    assert reason == "none" and max(i["landing_shift"] for i in infos) > 0.05
+
+
+def test_bad_bias_time_is_named():
+    with pytest.raises(ValueError, match="dcm_bias_time"):
+        SteppingGains(dcm_bias_time=-1.0)

@@ -171,7 +171,7 @@ def main(argv: list[str] | None = None) -> int:
     # after.)
     import gymnasium.logger  # noqa: F401
 
-    warnings.filterwarnings("ignore", message=".*ResidualGait-v[0-3] is out of date")
+    warnings.filterwarnings("ignore", message=".*ResidualGait-v[0-4] is out of date")
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
