@@ -2,6 +2,7 @@
 
 import pickle
 import re
+from dataclasses import asdict
 
 import gymnasium as gym
 import numpy as np
@@ -118,6 +119,18 @@ def test_v4_is_v3_with_the_gated_step_residual():
     assert envs.V4_DEFAULTS == {**envs.V3_DEFAULTS, "step_residual_gate": 0.04}
     assert v4.stepping_gains == v3.stepping_gains
     assert v4.observation_space == v3.observation_space and v4.action_space == v3.action_space
+
+
+def test_v5_is_v4_on_the_debiased_stepper():
+    """ResidualGait-v5 is v4's settings with the stepper's DCM bias estimate (1 s): v4's gains otherwise, v4's
+    spaces."""
+    from residual_gait.envs.stepping import SteppingGains
+
+    v4, v5 = gym.make(envs.ENV_ID_V4).unwrapped, gym.make(envs.ENV_ID_V5).unwrapped
+    assert v5.stepping_gains == SteppingGains(**{**asdict(v4.stepping_gains), "dcm_bias_time": 1.0})
+    assert v4.stepping_gains.dcm_bias_time == 0.0 and v5.step_residual_gate == v4.step_residual_gate
+    assert envs.V5_DEFAULTS == {**envs.V4_DEFAULTS, "stepping_gains": envs.V5_STEPPING_GAINS}
+    assert v5.observation_space == v4.observation_space and v5.action_space == v4.action_space
 
 
 @pytest.mark.float_paths

@@ -41,3 +41,10 @@ def test_bad_arguments():
         main(["kajita2003"], rounds=1, workers=1, json_path=None, write=False)
     with pytest.raises(ValueError, match="rounds"):
         main(None, rounds=0, workers=1, json_path=None, write=False)
+    with pytest.raises(ValueError, match="gains: bias unknown"):
+        main(["multibody"], rounds=1, workers=1, json_path=None, write=False, gains=["bias"])
+
+
+def test_a_sweep_of_some_gains_keeps_their_order():
+    assert list(tune_stepping.grid_for(["dcm_bias_time", "ankle_share"])) == ["dcm_bias_time", "ankle_share"]
+    assert tune_stepping.grid_for(None) == tune_stepping.GRID
