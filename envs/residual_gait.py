@@ -353,6 +353,10 @@ class ResidualGaitEnv(gym.Env):
     * v4: v3's defaults with the step residual gated by the DCM (``residual_gait.envs.V4_DEFAULTS``,
       ``step_residual_gate=0.04``). Spaces, rewards and termination are v3's; only when the step residual acts
       differs. The ``step_residual_gate`` keyword is new (0, no gate, by default and in v0-v3).
+    * v5: v4's defaults on the stepper with its DCM bias estimate (``residual_gait.envs.V5_DEFAULTS``,
+      ``V5_STEPPING_GAINS``: ``dcm_bias_time=1`` s, ``residual_gait.envs.stepping``). Spaces, rewards and
+      termination are v4's; the stepper's law and the gate read the DCM deviation less its moving average. The gain
+      ``dcm_bias_time`` is new (0, no estimate, by default and in v0-v4).
     """
 
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 100}
