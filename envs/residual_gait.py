@@ -129,7 +129,8 @@ class ResidualGaitEnv(gym.Env):
       read on every ``step_decision_period``-th control step of a single support, from its first, and held between
       (each re-plan costs about as much as 100 physics steps); a new step starts from zero. With
       ``step_residual_gate = g > 0`` the step residual acts only on ticks where the stepper's measured DCM is more
-      than ``g`` from the step's plan as it was at the step's start; on the others it is 0 (in force and in the
+      than ``g`` from the step's plan as it was at the step's start (less the stepper's bias estimate, with its gain
+      ``dcm_bias_time``); on the others it is 0 (in force and in the
       ``step`` reward term): the step then follows the stepper's request alone, and while the stepper is quiet too
       it keeps its plan, with any shift that an open tick gave it. A held request that the
       legs could not reach (only part of it was taken, ``info["step_rejected"]``) is tried again on the next ticks.

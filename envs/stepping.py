@@ -95,8 +95,10 @@ class SteppingGains:
         max_backward_step: how far behind the stance ankle a step may land [m], in [0, 0.5] (the planner's
             ``max_backward_step``; 0: no farther back than beside it). A DCM pushed behind the heel can only be
             caught by a foot behind it.
-        dcm_bias_time: the time constant of the DCM bias estimate [s], in [0, 30]; 0: none (the law reads the
-            deviation as measured). See the module docstring.
+        dcm_bias_time: the time constant of the DCM bias estimate [s], 0 (none: the law and the gate read the
+            deviation as measured) or in [0.05, 30]. It counts the ticks the estimate is updated on (those the law
+            runs on: single support, up to the last ``MIN_REMAINING_SWING`` of the swing), so in walking time the
+            average is longer, by the walk's share of those ticks. See the module docstring.
     """
 
     ankle_share: float = 0.5
@@ -115,6 +117,9 @@ class SteppingGains:
         require_range("replan_fraction", self.replan_fraction, 0.0, 1.0)
         require_range("max_backward_step", self.max_backward_step, 0.0, MAX_BACKWARD_STEP)
         require_range("dcm_bias_time", self.dcm_bias_time, 0.0, 30.0)
+        if 0.0 < self.dcm_bias_time < MIN_BIAS_TIME:
+            raise InvalidParameterError(f"dcm_bias_time={self.dcm_bias_time!r}; valid values are 0 (off) or "
+                                        f"[{MIN_BIAS_TIME}, 30] s: a shorter average follows the deviation itself")
 
     @classmethod
     def from_mapping(cls, values: dict[str, float] | None, base: SteppingGains) -> SteppingGains:
@@ -126,6 +131,8 @@ class SteppingGains:
         return override_gains(cls, values, base, "stepping_gains")
 
 
+MIN_BIAS_TIME = 0.05
+"""The shortest ``dcm_bias_time`` [s] other than 0 (5 control ticks)."""
 UNITS = {"ankle_share": "-", "dcm_deadband": "m", "offset_weight": "-", "timing_weight": "1/m^2",
          "replan_fraction": "-", "max_backward_step": "m", "dcm_bias_time": "s"}  # fmt: skip
 MAX_TRIES = 3
@@ -258,7 +265,8 @@ class Stepper:
             counted from the step's first tick (the step's first tick included); the ticks between keep the last
             one read. A new step starts from a zero residual.
         residual_gate: the residual acts only on ticks where the measured DCM is more than this [m] from the
-            step's plan as it was at the step's start (the law's ``xi - xi_ref``); on the others (the gate shut)
+            step's plan as it was at the step's start (the law's ``xi - xi_ref``, less the bias estimate with
+            ``dcm_bias_time``); on the others (the gate shut)
             it is 0, so the tick asks for the law's request alone: a quiet law leaves the plan as it is (with any
             shift an open tick gave it), an acting one re-plans the step to its own request. 0: on every tick.
             Needs ``gains``: the deviation is the stepper's, against the reference CoM that the env rows carry
@@ -314,7 +322,7 @@ class Stepper:
         if row[nom.DOUBLE_SUPPORT] != 0.0 or time > plan.touchdown_time - MIN_REMAINING_SWING or time < plan.origin:
             return False
         residual = self._residual(k, plan, tick, residual)
-        request, deviation = None, 0.0
+        request, xi, deviation = None, 0.0, 0.0
         if self.gains is not None:  # the DCM's reference is the stepper's
             xi, deviation = self._deviation(generator, plan, time, row, com, com_velocity)
             xi, deviation = self._debiased(xi, deviation)
@@ -334,7 +342,7 @@ class Stepper:
         velocity_change = 0.0
         if self.gains is not None and self.gains.replan_fraction:
             xi_row = row[nom.COM_X] + row[nom.COM_XD] / self.omega
-            velocity_change = self.gains.replan_fraction * self.omega * (com + com_velocity / self.omega - xi_row)
+            velocity_change = self.gains.replan_fraction * self.omega * (xi - xi_row)  # xi: less the bias estimate
             velocity_change = max(-3.0, min(3.0, velocity_change / self.body_share))
         for _ in range(MAX_TRIES):
             try:

@@ -160,9 +160,11 @@ def test_the_stepper_gain_sets_the_planners_backward_limit():
     assert env._generator.max_backward_step == 0.0
 
 
-def test_vector_env_with_the_stepper_is_bitwise_the_single_env():
+@pytest.mark.parametrize("gains", [None, {"dcm_bias_time": 1.0}])
+def test_vector_env_with_the_stepper_is_bitwise_the_single_env(gains):
+    """Also with the bias estimate, which each sub-env's stepper keeps and resets (autoreset included)."""
     kwargs = {"stepping": "capture_point", "domain_randomization": True, "push_impulse": (40.0, 110.0),
-              "push_probability": 0.02, "schedule_weight": 0.5}  # fmt: skip
+              "push_probability": 0.02, "schedule_weight": 0.5, "stepping_gains": gains}  # fmt: skip
     n, steps = 2, 250
     venv = gym.make_vec(envs.ENV_ID_V1, num_envs=n, vectorization_mode="vector_entry_point", **kwargs)
     singles = [gym.make(envs.ENV_ID_V1, **kwargs) for _ in range(n)]
@@ -468,6 +470,7 @@ def test_bias_estimate_keeps_the_stepper_off_an_unpushed_randomised_walk():
     assert reason == "none" and max(i["landing_shift"] for i in infos) > 0.05
 
 
-def test_bad_bias_time_is_named():
+@pytest.mark.parametrize("value", [-1.0, 0.01, 31.0])
+def test_bad_bias_time_is_named(value):
     with pytest.raises(ValueError, match="dcm_bias_time"):
-        SteppingGains(dcm_bias_time=-1.0)
+        SteppingGains(dcm_bias_time=value)

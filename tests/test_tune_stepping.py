@@ -48,3 +48,14 @@ def test_bad_arguments():
 def test_a_sweep_of_some_gains_keeps_their_order():
     assert list(tune_stepping.grid_for(["dcm_bias_time", "ankle_share"])) == ["dcm_bias_time", "ankle_share"]
     assert tune_stepping.grid_for(None) == tune_stepping.GRID
+    with pytest.raises(ValueError, match="twice"):
+        tune_stepping.grid_for(["ankle_share", "ankle_share"])
+
+
+def test_the_cli_passes_the_gains_on(monkeypatch):
+    from residual_gait.training import cli
+
+    seen = {}
+    monkeypatch.setattr(tune_stepping, "main", lambda *args: seen.setdefault("args", args) and 0)
+    cli.main(["tune-stepping", "--plan-corrections", "multibody", "--gains", "dcm_bias_time", "ankle_share"])
+    assert seen["args"][0] == ["multibody"] and seen["args"][-1] == ["dcm_bias_time", "ankle_share"]

@@ -166,7 +166,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``resgait`` console script."""
-    # The baseline and comparator rows, and the older policies, run on ResidualGait-v0 to -v3 on purpose: Gymnasium's
+    # The baseline and comparator rows, and the older policies, run on ResidualGait-v0 to -v4 on purpose: Gymnasium's
     # note that a newer version exists is not news here. (gymnasium.logger installs its own filter on import: ours goes
     # after.)
     import gymnasium.logger  # noqa: F401

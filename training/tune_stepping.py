@@ -50,13 +50,15 @@ def grid_for(gains: list[str] | None) -> dict[str, tuple[float, ...]]:
     """The sweep over ``gains`` only, in that order (None: every gain of :data:`GRID`).
 
     Raises:
-        ValueError: a gain :data:`GRID` does not have.
+        ValueError: a gain :data:`GRID` does not have, or one named twice.
     """
     if not gains:
         return dict(GRID)
     unknown = [g for g in gains if g not in GRID]
     if unknown:
         raise ValueError(f"gains: {', '.join(unknown)} unknown; valid gains are {', '.join(GRID)}")
+    if len(set(gains)) < len(gains):
+        raise ValueError(f"gains: {' '.join(gains)} names a gain twice; name each at most once")
     return {g: GRID[g] for g in gains}
 
 
