@@ -45,7 +45,9 @@ within 0.5 cm without randomisation): the CoM estimate is off, not the body, and
 reads it as a deviation and steps. With ``dcm_bias_time`` > 0 the stepper keeps an exponential moving average of the
 deviation over its single-support ticks, with that time constant, and the law (and the step residual's gate) read the
 deviation and the DCM less that estimate, as the integral term of Caron's DCM stabilizer does (an exponential moving
-average of the DCM error, ``lipm_walking_controller``). A push moves the deviation faster than the estimate follows.
+average of the DCM error, ``lipm_walking_controller``). A push moves the deviation faster than the estimate follows,
+but a 1 s average still takes in about a quarter of a deviation held for 0.3 s; with ``dcm_bias_window`` it takes in
+only ticks whose deviation is within that of the estimate, so a push is kept out of it.
 
 The gains and their ranges: :class:`SteppingGains`; the tuned values are in ``envs/assets/stepping.yaml``
 (``resgait tune-stepping``).
@@ -99,6 +101,8 @@ class SteppingGains:
             deviation as measured) or in [0.05, 30]. It counts the ticks the estimate is updated on (those the law
             runs on: single support, up to the last ``MIN_REMAINING_SWING`` of the swing), so in walking time the
             average is longer, by the walk's share of those ticks. See the module docstring.
+        dcm_bias_window: the estimate takes in only ticks whose deviation is within this [m] of it, in [0, 0.5]; 0:
+            every tick. A push then does not leak into the estimate while it is being recovered from.
     """
 
     ankle_share: float = 0.5
@@ -108,6 +112,7 @@ class SteppingGains:
     replan_fraction: float = 0.0
     max_backward_step: float = 0.0
     dcm_bias_time: float = 0.0
+    dcm_bias_window: float = 0.0
 
     def __post_init__(self) -> None:
         require_range("ankle_share", self.ankle_share, 0.0, 1.0)
@@ -120,6 +125,7 @@ class SteppingGains:
         if 0.0 < self.dcm_bias_time < MIN_BIAS_TIME:
             raise InvalidParameterError(f"dcm_bias_time={self.dcm_bias_time!r}; valid values are 0 (off) or "
                                         f"[{MIN_BIAS_TIME}, 30] s: a shorter average follows the deviation itself")
+        require_range("dcm_bias_window", self.dcm_bias_window, 0.0, 0.5)
 
     @classmethod
     def from_mapping(cls, values: dict[str, float] | None, base: SteppingGains) -> SteppingGains:
@@ -134,7 +140,7 @@ class SteppingGains:
 MIN_BIAS_TIME = 0.05
 """The shortest ``dcm_bias_time`` [s] other than 0 (5 control ticks)."""
 UNITS = {"ankle_share": "-", "dcm_deadband": "m", "offset_weight": "-", "timing_weight": "1/m^2",
-         "replan_fraction": "-", "max_backward_step": "m", "dcm_bias_time": "s"}  # fmt: skip
+         "replan_fraction": "-", "max_backward_step": "m", "dcm_bias_time": "s", "dcm_bias_window": "m"}  # fmt: skip
 MAX_TRIES = 3
 """A request the legs cannot follow is tried again with half the change, at most this many tries in all."""
 LANDING_RESOLUTION = 0.01
@@ -373,12 +379,13 @@ class Stepper:
 
     def _debiased(self, xi: float, deviation: float) -> tuple[float, float]:
         """The DCM [m] and its deviation [m] less the bias estimate, which this tick's deviation then updates
-        (``dcm_bias_time``; unchanged without it)."""
+        (``dcm_bias_time``; unchanged without it), if it is within ``dcm_bias_window`` of the estimate."""
         assert self.gains is not None
         if not self.gains.dcm_bias_time:
             return xi, deviation
-        bias = self.dcm_bias
-        self.dcm_bias += min(self.control_dt / self.gains.dcm_bias_time, 1.0) * (deviation - bias)
+        bias, window = self.dcm_bias, self.gains.dcm_bias_window
+        if not window or abs(deviation - bias) <= window:
+            self.dcm_bias += min(self.control_dt / self.gains.dcm_bias_time, 1.0) * (deviation - bias)
         return xi - bias, deviation - bias
 
     def _law(self, generator: WalkingPatternGenerator, plan: StepPlan, time: float, row: np.ndarray, xi: float,

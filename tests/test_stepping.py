@@ -440,6 +440,24 @@ def test_bias_estimate_is_the_deviations_moving_average():
     assert plain._debiased(0.3, 0.05) == (0.3, 0.05) and plain.dcm_bias == 0.0
 
 
+def test_bias_window_keeps_a_push_out_of_the_estimate():
+    """A deviation that jumps by 15 cm for 30 ticks (a push): a 1 s estimate takes in 1 - 0.99^30 of it, one with a
+    4 cm window none; both take in a 3 cm offset."""
+    from residual_gait.envs.stepping import Stepper
+    from residual_gait.pattern.models import make_model
+
+    model = make_model("proposed", RobotParams())
+    for window, taken in ((0.0, 0.15 * (1.0 - 0.99**30)), (0.04, 0.0)):
+        stepper = Stepper(SteppingGains(dcm_bias_time=1.0, dcm_bias_window=window), model, TICK, *ROOM)
+        for _ in range(30):
+            stepper._debiased(0.0, 0.15)
+        assert stepper.dcm_bias == pytest.approx(taken, abs=1e-12)
+        stepper.reset()
+        for _ in range(30):
+            stepper._debiased(0.0, 0.03)
+        assert stepper.dcm_bias == pytest.approx(0.03 * (1.0 - 0.99**30), rel=1e-12)
+
+
 def _biased_gains(bias_time: float) -> dict[str, float]:
     return {**asdict(committed_gains("multibody")), "dcm_bias_time": bias_time}
 
@@ -470,7 +488,13 @@ def test_bias_estimate_keeps_the_stepper_off_an_unpushed_randomised_walk():
     assert reason == "none" and max(i["landing_shift"] for i in infos) > 0.05
 
 
-@pytest.mark.parametrize("value", [-1.0, 0.01, 31.0])
-def test_bad_bias_time_is_named(value):
-    with pytest.raises(ValueError, match="dcm_bias_time"):
-        SteppingGains(dcm_bias_time=value)
+@pytest.mark.parametrize("gains, name", [
+    ({"dcm_bias_time": -1.0}, "dcm_bias_time"),
+    ({"dcm_bias_time": 0.01}, "dcm_bias_time"),
+    ({"dcm_bias_time": 31.0}, "dcm_bias_time"),
+    ({"dcm_bias_time": 1.0, "dcm_bias_window": -0.01}, "dcm_bias_window"),
+    ({"dcm_bias_time": 1.0, "dcm_bias_window": 0.6}, "dcm_bias_window"),
+])  # fmt: skip
+def test_bad_bias_gains_are_named(gains, name):
+    with pytest.raises(ValueError, match=name):
+        SteppingGains(**gains)

@@ -42,6 +42,7 @@ GRID: dict[str, tuple[float, ...]] = {
     "replan_fraction": (0.0, 0.25, 0.5, 1.0),
     "max_backward_step": (0.0, 0.1, 0.2, 0.3, 0.4, 0.5),  # the committed tune.json swept 0-0.3, 0.4-0.5 by hand
     "dcm_bias_time": (0.0, 0.5, 1.0, 2.0, 4.0),
+    "dcm_bias_window": (0.0, 0.02, 0.04, 0.08),
 }
 """Values tried per gain (units as in :class:`residual_gait.envs.stepping.SteppingGains`)."""
 
