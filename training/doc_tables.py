@@ -10,6 +10,7 @@ installed package does not ship.
 from __future__ import annotations
 
 import json
+import math
 import re
 from pathlib import Path
 from typing import Any
@@ -36,11 +37,16 @@ V2_SEEDS_JSON = ROOT / "training/results/v2_seeds/seeds.json"
 V3_SEEDS_JSON = ROOT / "training/results/v3_seeds/seeds.json"
 V3_UNANCHORED_SEEDS_JSON = ROOT / "training/results/v3_unanchored/seeds.json"
 V4_SEEDS_JSON = ROOT / "training/results/v4_seeds/seeds.json"
+V5_SEEDS_JSON = ROOT / "training/results/v5_seeds/seeds.json"
 ENVELOPE_JSON = ROOT / "training/results/envelope/envelope.json"
+ENVELOPE_V5_JSON = ROOT / "training/results/envelope/envelope_v5.json"
+"""The envelope of the v5 policy (and the baseline, which every envelope run sweeps), run after the others'."""
 ENVELOPE_SEEDS_JSON = ROOT / "training/results/envelope_seeds/seeds.json"
 STEPPING_TUNE_JSON = ROOT / "training/results/stepping/tune.json"
 PILOT_DIR = ROOT / "training/results/stepping/pilot"
 HELD_OUT_JSON = ROOT / "training/results/held_out/held_out.json"
+HELD_OUT_V5_JSON = ROOT / "training/results/held_out/held_out_v5.json"
+"""The held-out walks of the v5 policy (and the comparators), run after the others'."""
 REALISM_JSON = ROOT / "training/results/realism/realism.json"
 V2_REALISM_DIR = ROOT / "training/results/v2_realism"
 COMPARISON_JSON = ROOT / "training/results/algorithms/comparison.json"
@@ -49,6 +55,55 @@ MODELS = ("one_mass", "three_mass", "proposed")
 
 def _load(path: Path) -> dict[str, Any]:
     return json.loads(path.read_text())
+
+
+def merged_rows(first: dict[str, Any], later: dict[str, Any], key: str, depth: int) -> dict[str, Any]:
+    """``first`` with the rows of ``later[key]`` added: ``depth`` 1 for rows directly under ``key`` (an envelope's
+    ``controllers``), 2 for rows under each of its entries (an evaluation's ``scenarios``). A row both have must be
+    the same (:func:`same_result`): both runs walked it alike.
+
+    Raises:
+        ValueError: the runs' settings (every other top-level key) differ, a shared row differs, or ``later`` has an
+            entry ``first`` has not.
+    """
+    for name in (set(first) | set(later)) - {key}:
+        if not same_result(first.get(name), later.get(name)):
+            raise ValueError(f"{name}: the two runs' settings differ")
+    merged = json.loads(json.dumps(first))
+    entries, later_entries = ({"": merged[key]}, {"": later[key]}) if depth == 1 else (merged[key], later[key])
+    for entry, rows in later_entries.items():
+        if entry not in entries:
+            raise ValueError(f"{key}: {entry!r} is in the later run only")
+        for name, row in rows.items():
+            if name not in entries[entry]:
+                entries[entry][name] = row
+            elif not same_result(entries[entry][name], row):  # a shared row: the first run's stays
+                raise ValueError(f"{key}: {entry!r}/{name!r} differs between the two runs")
+    return merged
+
+
+SAME_RTOL = 1e-6
+""":func:`same_result`'s relative tolerance on numbers: runs on two machines differ in the last bits (measured: 1e-12
+to 1e-10 of the held-out walks' RMSEs), a change of code or settings by far more."""
+
+
+def same_result(a: Any, b: Any) -> bool:
+    """Two JSON results are the same: equal structure and text, numbers within :data:`SAME_RTOL`."""
+    if isinstance(a, dict) and isinstance(b, dict):
+        return a.keys() == b.keys() and all(same_result(a[k], b[k]) for k in a)
+    if isinstance(a, list) and isinstance(b, list):
+        return len(a) == len(b) and all(same_result(x, y) for x, y in zip(a, b))
+    if isinstance(a, (int, float)) and isinstance(b, (int, float)) and not isinstance(a, bool):
+        return math.isclose(a, b, rel_tol=SAME_RTOL, abs_tol=1e-12)
+    return bool(a == b)
+
+
+def _envelope() -> dict[str, Any]:
+    return merged_rows(_load(ENVELOPE_JSON), _load(ENVELOPE_V5_JSON), "controllers", 1)
+
+
+def _held_out() -> dict[str, Any]:
+    return merged_rows(_load(HELD_OUT_JSON), _load(HELD_OUT_V5_JSON), "scenarios", 2)
 
 
 def _rmse_cell(r: dict[str, float]) -> str:
@@ -310,7 +365,8 @@ def seeds_comparison_table(reference: dict[str, Any], candidate: dict[str, Any],
     return "\n".join(lines)
 
 
-TARGET_COLUMNS = (("v4 residual", "v4_residual", "residual_ppo_residual_v4"),
+TARGET_COLUMNS = (("v5 residual", "v5_residual", "residual_ppo_residual_v5"),
+                  ("v4 residual", "v4_residual", "residual_ppo_residual_v4"),
                   ("v3 residual", "v3_residual", "residual_ppo_residual_v3"),
                   ("v2 residual", "v2_residual", "residual_ppo_residual_v2"),
                   ("v1 residual", "v1_residual", "residual_ppo_residual_v1"), ("stepping", "stepping", "stepping"))
@@ -453,8 +509,10 @@ def tables() -> dict[Path, dict[str, str]]:
     """Each file's tables: {file: {section name: rendered table}}."""
     v1, v1_dr = _load(V1_JSON), _load(V1_DR_JSON)
     v1_rows, seeds = _with_random_dr(v1, v1_dr), _load(SEEDS_JSON)
-    targets = stepping_targets_table(_load(ENVELOPE_JSON), _load(HELD_OUT_JSON), seeds,
-                                        {"v4 residual": _load(V4_SEEDS_JSON), "v3 residual": _load(V3_SEEDS_JSON),
+    envelope = _envelope()
+    targets = stepping_targets_table(envelope, _held_out(), seeds,
+                                        {"v5 residual": _load(V5_SEEDS_JSON), "v4 residual": _load(V4_SEEDS_JSON),
+                                         "v3 residual": _load(V3_SEEDS_JSON),
                                          "v2 residual": _load(V2_SEEDS_JSON)},
                                         _load(V2_REALISM_DIR / "clean.json"), _load(V2_REALISM_DIR / "preset.json"))
     return {
@@ -462,7 +520,7 @@ def tables() -> dict[Path, dict[str, str]]:
                  "algorithms-table": comparison_table(_load(COMPARISON_JSON)),
                  "bench-batch-table": bench_table(_load(BENCH_JSON), BATCH_KEYS),
                  "realism-headline": realism_headline(_load(REALISM_JSON)),
-                 "stepping-headline": stepping_headline(_load(ENVELOPE_JSON)),
+                 "stepping-headline": stepping_headline(envelope),
                  "stepping-targets-table": targets},  # fmt: skip
         DOCS / "physics.md": {"models-table": models_table(_load(MODELS_JSON))},
         DOCS / "policies.md": {
@@ -474,20 +532,21 @@ def tables() -> dict[Path, dict[str, str]]:
             "v3-unanchored-seeds-table": seeds_comparison_table(seeds, _load(V3_UNANCHORED_SEEDS_JSON),
                                                                 "first v3 (unanchored)"),  # fmt: skip
             "v4-seeds-table": seeds_comparison_table(seeds, _load(V4_SEEDS_JSON), "v4 residual"),
+            "v5-seeds-table": seeds_comparison_table(seeds, _load(V5_SEEDS_JSON), "v5 residual"),
         },
         DOCS / "comparators.md": {
             "comparators-table": comparators_table(_load(COMPARATORS_JSON), _load(COMPARATORS_DR_JSON)),
             "stabilizer-sweep": sweep_table(_load(TUNE_JSON)),
         },
         DOCS / "envelope.md": {
-            "envelope-table": envelope_table(_load(ENVELOPE_JSON)),
-            "capture-bound-table": capture_bound_table(_load(ENVELOPE_JSON)),
+            "envelope-table": envelope_table(envelope),
+            "capture-bound-table": capture_bound_table(envelope),
             "envelope-seeds-table": seeds_comparison_table(seeds, _load(ENVELOPE_SEEDS_JSON)),
         },
         DOCS / "performance.md": {"bench-table": bench_table(_load(BENCH_JSON))},
         DOCS / "stepping.md": {"stepping-sweep": stepping_sweep_table(_load(STEPPING_TUNE_JSON)),
-                               "stepping-results": stepping_headline(_load(ENVELOPE_JSON)),
-                               "held-out-table": held_out_table(_load(HELD_OUT_JSON)),
+                               "stepping-results": stepping_headline(envelope),
+                               "held-out-table": held_out_table(_held_out()),
                                "stepping-targets-table": targets,
                                "v2-pilot-table": pilot_table(_load(PILOT_DIR / "pilot_pushed60.json"),
                                                              _load(PILOT_DIR / "pilot_unpushed.json"))},
