@@ -13,11 +13,13 @@ from residual_gait.envs.stepping import (
     GAINS_FILE,
     INFO_KEYS,
     CommandedSchedule,
+    Stepper,
     SteppingGains,
     capture_point_step,
     committed_gains,
 )
 from residual_gait.pattern.generator import WalkingPatternGenerator
+from residual_gait.pattern.models import make_model
 from residual_gait.pattern.params import RobotParams, StepCommand
 from residual_gait.pattern.plan_correction import CORRECTIONS
 from residual_gait.training.envelope import PUSH_WALK, PUSH_WALK_STEPS, push_onset
@@ -403,9 +405,6 @@ def test_the_gate_opens_under_a_push():
 
 
 def test_a_gate_needs_the_stepper():
-    from residual_gait.envs.stepping import Stepper
-    from residual_gait.pattern.models import make_model
-
     with pytest.raises(ValueError, match="residual_gate"):
         Stepper(None, make_model("proposed", RobotParams()), TICK, *ROOM, residual_gate=0.05)
 
@@ -421,14 +420,15 @@ def test_bad_gate_is_named(kwargs):
         ResidualGaitEnv(**kwargs)
 
 
+def _bare_stepper(**gains: float) -> Stepper:
+    """A stepper on 10 ms ticks with these gains, outside any env (for its bias estimate alone)."""
+    return Stepper(SteppingGains(**gains), make_model("proposed", RobotParams()), TICK, *ROOM)
+
+
 def test_bias_estimate_is_the_deviations_moving_average():
     """dcm_bias_time=1 s on 10 ms ticks: a constant deviation d is taken in as d (1 - (1 - 0.01)^n) after n ticks,
     and what the law reads decays by as much; without it the deviation passes unchanged."""
-    from residual_gait.envs.stepping import Stepper
-    from residual_gait.pattern.models import make_model
-
-    model = make_model("proposed", RobotParams())
-    stepper = Stepper(SteppingGains(dcm_bias_time=1.0), model, TICK, *ROOM)
+    stepper = _bare_stepper(dcm_bias_time=1.0)
     seen = [stepper._debiased(0.3, 0.05) for _ in range(300)]
     assert seen[0] == (0.3, 0.05)
     assert stepper.dcm_bias == pytest.approx(0.05 * (1.0 - 0.99**300), rel=1e-12)
@@ -436,19 +436,15 @@ def test_bias_estimate_is_the_deviations_moving_average():
     assert seen[-1][0] - seen[-1][1] == pytest.approx(0.25, rel=1e-12)  # the DCM and its deviation move together
     stepper.reset()
     assert stepper.dcm_bias == 0.0
-    plain = Stepper(SteppingGains(), model, TICK, *ROOM)
+    plain = _bare_stepper()
     assert plain._debiased(0.3, 0.05) == (0.3, 0.05) and plain.dcm_bias == 0.0
 
 
 def test_bias_window_keeps_a_push_out_of_the_estimate():
     """A deviation that jumps by 15 cm for 30 ticks (a push): a 1 s estimate takes in 1 - 0.99^30 of it, one with a
     4 cm window none; both take in a 3 cm offset."""
-    from residual_gait.envs.stepping import Stepper
-    from residual_gait.pattern.models import make_model
-
-    model = make_model("proposed", RobotParams())
     for window, taken in ((0.0, 0.15 * (1.0 - 0.99**30)), (0.04, 0.0)):
-        stepper = Stepper(SteppingGains(dcm_bias_time=1.0, dcm_bias_window=window), model, TICK, *ROOM)
+        stepper = _bare_stepper(dcm_bias_time=1.0, dcm_bias_window=window)
         for _ in range(30):
             stepper._debiased(0.0, 0.15)
         assert stepper.dcm_bias == pytest.approx(taken, abs=1e-12)

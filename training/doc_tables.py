@@ -509,8 +509,8 @@ def tables() -> dict[Path, dict[str, str]]:
     """Each file's tables: {file: {section name: rendered table}}."""
     v1, v1_dr = _load(V1_JSON), _load(V1_DR_JSON)
     v1_rows, seeds = _with_random_dr(v1, v1_dr), _load(SEEDS_JSON)
-    envelope = _envelope()
-    targets = stepping_targets_table(envelope, _held_out(), seeds,
+    envelope, held_out = _envelope(), _held_out()
+    targets = stepping_targets_table(envelope, held_out, seeds,
                                         {"v5 residual": _load(V5_SEEDS_JSON), "v4 residual": _load(V4_SEEDS_JSON),
                                          "v3 residual": _load(V3_SEEDS_JSON),
                                          "v2 residual": _load(V2_SEEDS_JSON)},
@@ -546,7 +546,7 @@ def tables() -> dict[Path, dict[str, str]]:
         DOCS / "performance.md": {"bench-table": bench_table(_load(BENCH_JSON))},
         DOCS / "stepping.md": {"stepping-sweep": stepping_sweep_table(_load(STEPPING_TUNE_JSON)),
                                "stepping-results": stepping_headline(envelope),
-                               "held-out-table": held_out_table(_held_out()),
+                               "held-out-table": held_out_table(held_out),
                                "stepping-targets-table": targets,
                                "v2-pilot-table": pilot_table(_load(PILOT_DIR / "pilot_pushed60.json"),
                                                              _load(PILOT_DIR / "pilot_unpushed.json"))},
