@@ -337,7 +337,12 @@ class ResidualGaitEnv(gym.Env):
       by default). ``info["commanded_speed"]`` is the step's commanded speed (it used to follow a changed step's).
       A rest start begins in the plan's standing pose, not the ``home`` keyframe: the same pose on the plain plan up
       to the keyframe's 6-decimal rounding, and on the corrected plan the hip behind the ankles. No id moved for
-      it: the ids' defaults start walking, and every shipped result starts walking.
+      it: the ids' defaults start walking, and every shipped result starts walking. Fixed on 2026-12-17: under
+      ``domain_randomization`` the whole-body CoM sensors read the randomised bodies' mass moment over the nominal
+      total mass (MuJoCo's compiled subtree masses were not recomputed after the draw), that is the true CoM x and
+      velocity times M'/M, in [0.9, 1.1]: an error that grows with the distance walked (5 cm after 1 m at 5 %),
+      which the stabilizer, the stepper and the policies read. No id moved: no id randomises by default, and no
+      shipped policy trained with it; results measured with it before the fix say so where they are quoted.
     * v1: the same class registered with the defaults of the shipped v1 residual (``residual_gait.envs.V1_DEFAULTS``):
       the multibody-corrected plan (``plan_correction="multibody"``) with the ZMP stabilizer (``stabilizer="kajita"``),
       task-space residuals of 3 cm with a 0.7 low-pass, and a 6 cm ZMP kernel with weight 2 (alive 1, smoothness
@@ -781,6 +786,9 @@ class ResidualGaitEnv(gym.Env):
         gain = rng.uniform(0.8, 1.2, self.model.nu)
         self.model.actuator_gainprm[:, 0] *= gain
         self.model.actuator_biasprm[:, 1:3] *= gain[:, None]
+        # The constants MuJoCo derives from the masses at compile time, the subtree masses that the CoM sensors
+        # divide by among them: without this they read the mass moment over the nominal mass, M' / M times the CoM.
+        mujoco.mj_setConst(self.model, self.data)
 
     def _start_realism(self) -> None:
         """This episode's perturbations (``residual_gait.envs.realism``): drawn under ``realism_randomization``, the

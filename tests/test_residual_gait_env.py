@@ -11,7 +11,7 @@ from gymnasium.utils.env_checker import check_env as gym_check_env
 from stable_baselines3.common.env_checker import check_env as sb3_check_env
 
 from residual_gait import envs
-from residual_gait.envs import nominal, step_kernels
+from residual_gait.envs import names, nominal, step_kernels
 from residual_gait.envs.residual_gait import (
     OBS_LAYOUT,
     OBS_SIZE,
@@ -24,6 +24,7 @@ from residual_gait.pattern.errors import UnreachableError
 from residual_gait.pattern.kinematics import leg_ik_point
 from residual_gait.pattern.models import MODEL_NAMES
 from residual_gait.pattern.multibody_zmp import standing_hip_offset
+from residual_gait.pattern.params import StepCommand
 
 
 def _rollout(env, seed, n=60, action_seed=0):
@@ -324,6 +325,23 @@ def test_rest_start_and_domain_randomization():
         _, _, term, _, info = env.step(np.zeros(6))
         assert not term
     assert info["step_index"] == -1  # still standing during rest_duration
+
+
+def test_randomised_masses_leave_the_com_sensors_true():
+    """Under domain randomisation the CoM sensors read the mass-weighted mean of the randomised bodies (and its
+    rate), not that mass moment over the nominal total mass, which drifts from it with the distance walked."""
+    env = ResidualGaitEnv(domain_randomization=True, scenario=[StepCommand(0.3, 0.9, 0.1)] * 4)
+    env.reset(seed=7)
+    model, data = env.model, env.data
+    robot = model.body_rootid == model.body_rootid[env._torso]
+    mass = model.body_mass[robot]
+    assert abs(mass.sum() / model.body_mass.sum() - 1.0) < 1e-12  # the floor has no mass
+    assert abs(mass.sum() / env._nominal_physics["body_mass"][robot].sum() - 1.0) > 0.01  # this draw moved it
+    position = model.sensor(names.COM_POSITION_SENSOR).adr[0]
+    for _ in range(300):  # 3 s: more than 1 m at the nominal mass ratio
+        env.step(np.zeros(6))
+    expected = mass @ data.xipos[robot, 0] / mass.sum()
+    assert data.sensordata[position] == pytest.approx(expected, abs=1e-9)  # 1 nm on metres walked
 
 
 def _standing_zmp_error_rms(env_id: str) -> float:

@@ -472,14 +472,16 @@ def _slow_walk(bias_time: float, seed: int = 7) -> ResidualGaitEnv:
             return env
 
 
-def test_bias_estimate_keeps_the_stepper_off_an_unpushed_randomised_walk():
-    """With domain randomisation (seeds 3 and 7) the measured DCM of this unpushed walk sits 4-6 cm from the plan's
-    for the whole walk: without the estimate the law first asks for a step about 5.7 s in, with a few millimetres to
-    spare, and then ever more (14-22 cm past its deadband); with a 1 s estimate the deviation it reads stays inside
-    the ankle's room. On the push walk it still steps out of the 80 N s push that topples corrected+stabilized."""
-    assert _slow_walk(0.0, seed=3)._stepper.adjustments + _slow_walk(0.0, seed=7)._stepper.adjustments > 0
-    debiased = _slow_walk(1.0)._stepper
-    assert debiased.adjustments == 0 and 0.03 < debiased.dcm_bias < 0.15
+def test_stepper_stays_off_an_unpushed_randomised_walk():
+    """With domain randomisation (seeds 3 and 7) the measured DCM of this unpushed walk stays within about 1.5 cm
+    of the plan's, so the law never steps, with or without a 1 s bias estimate, and the estimate stays within 3 cm.
+    Before the CoM sensors read the randomised masses (``mj_setConst`` after the draw) they read M'/M times the CoM,
+    and the law stepped on both walks. With the estimate the stepper still steps out of the 80 N s push that topples
+    corrected+stabilized."""
+    for seed in (3, 7):
+        assert _slow_walk(0.0, seed)._stepper.adjustments == 0
+        debiased = _slow_walk(1.0, seed)._stepper
+        assert debiased.adjustments == 0 and abs(debiased.dcm_bias) < 0.03
     reason, infos = _push_walk("capture_point", 80.0, "mid-ss", stepping_gains=_biased_gains(1.0))
     assert reason == "none" and max(i["landing_shift"] for i in infos) > 0.05
 
