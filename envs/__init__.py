@@ -20,7 +20,9 @@ Both ids are the same class, :class:`residual_gait.envs.residual_gait.ResidualGa
   (``step_residual_gate=0.04``: it acts only while the measured DCM is more than 4 cm from the step's plan).
 * ``ResidualGait-v5``: :data:`V5_DEFAULTS`, the v5 stepping policy's settings
   (``training/configs/ppo_residual_v5.yaml``): v4's, with the stepper's DCM bias estimate on (:data:`V5_STEPPING_GAINS`:
-  ``dcm_bias_time=1`` s), so that neither the law nor the gate reads a steady error of the CoM estimate as a push.
+  ``dcm_bias_time=1`` s), so that neither the law nor the gate reads a steady offset of the measured DCM as a push.
+  That offset came from the env's CoM sensors under domain randomisation, fixed on 2026-12-17 (the env's Version
+  History); v5 trained without randomisation, as every shipped policy.
 
 Any keyword still overrides an id's defaults.
 """
@@ -103,9 +105,9 @@ if ENV_ID_V4 not in registry:
 
 V5_STEPPING_GAINS = {**V3_STEPPING_GAINS, "dcm_bias_time": 1.0}
 """v3's and v4's stepper gains with the DCM bias estimate (``dcm_bias_time`` 1 s, ``residual_gait.envs.stepping``):
-with domain randomisation the measured DCM of an unpushed walk sits up to 7 cm from the plan for a whole episode,
-which the law and v4's gate read as a push. The stepping comparator keeps 0: its tuning (``resgait tune-stepping
---gains dcm_bias_time ...``) scored 0 best on its pushed walks."""
+with domain randomisation the measured DCM of an unpushed walk sat up to 7 cm from the plan for a whole episode,
+which the law and v4's gate read as a push. The offset was the CoM sensors' error (M'/M times the CoM, fixed on
+2026-12-17), not the robot's. The stepping comparator keeps 0."""
 
 V5_DEFAULTS = {**V4_DEFAULTS, "stepping_gains": V5_STEPPING_GAINS}
 """ResidualGait-v5's defaults, where they differ from the class's: v4's, on the stepper with the DCM bias estimate."""

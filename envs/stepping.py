@@ -39,15 +39,14 @@ stabilizer for a centre of pressure past the toe to slow the body for the farthe
 reach is refused by the planner (``info["step_rejected"]``) and tried again with half the change, three tries in
 all; then the plan stays.
 
-**The DCM's bias.** With domain randomisation the measured DCM of an unpushed steady walk sits several centimetres
-from the plan's for a whole episode (on the envelope's 0.3 m, T_ss 0.9 s walk, per-episode means of -4 to +7 cm,
-within 0.5 cm without randomisation): the CoM estimate is off, not the body, and the stabilizer copes, but the law
-reads it as a deviation and steps. With ``dcm_bias_time`` > 0 the stepper keeps an exponential moving average of the
-deviation over its single-support ticks, with that time constant, and the law (and the step residual's gate) read the
+**The DCM's bias.** With ``dcm_bias_time`` > 0 the stepper keeps an exponential moving average of the deviation
+over its single-support ticks, with that time constant, and the law (and the step residual's gate) read the
 deviation and the DCM less that estimate, as the integral term of Caron's DCM stabilizer does (an exponential moving
 average of the DCM error, ``lipm_walking_controller``). A push moves the deviation faster than the estimate follows,
 but a 1 s average still takes in about a quarter of a deviation held for 0.3 s; with ``dcm_bias_window`` it takes in
-only ticks whose deviation is within that of the estimate, so a push is kept out of it.
+only ticks whose deviation is within that of the estimate, so a push is kept out of it. It was built for a steady
+offset of the measured DCM under domain randomisation that turned out to be the env's error, not the robot's: the CoM
+sensors read M'/M times the CoM until 2026-12-17 (fixed since: the env's Version History).
 
 The gains and their ranges: :class:`SteppingGains`; the tuned values are in ``envs/assets/stepping.yaml``
 (``resgait tune-stepping``).

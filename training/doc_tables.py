@@ -32,6 +32,9 @@ COMPARATORS_DR_JSON = ROOT / "training/results/comparators/random_dr.json"
 TUNE_JSON = ROOT / "training/results/stabilizer/tune.json"
 V1_JSON = ROOT / "training/pretrained/ppo_residual_v1/eval.json"
 V1_DR_JSON = ROOT / "training/pretrained/ppo_residual_v1/eval_random_dr.json"
+V1_DR_BEFORE_FIX_JSON = ROOT / "training/pretrained/ppo_residual_v1/eval_random_dr_before_com_fix.json"
+"""The same command's result before the CoM sensors' fix under domain randomisation (2026-12-17): the seeds
+reports' random walks were measured then, and their seed runs are not kept, so the seeds tables compare them with it."""
 SEEDS_JSON = ROOT / "training/results/v1_seeds/seeds.json"
 V2_SEEDS_JSON = ROOT / "training/results/v2_seeds/seeds.json"
 V3_SEEDS_JSON = ROOT / "training/results/v3_seeds/seeds.json"
@@ -39,10 +42,10 @@ V3_UNANCHORED_SEEDS_JSON = ROOT / "training/results/v3_unanchored/seeds.json"
 V4_SEEDS_JSON = ROOT / "training/results/v4_seeds/seeds.json"
 V5_SEEDS_JSON = ROOT / "training/results/v5_seeds/seeds.json"
 ENVELOPE_JSON = ROOT / "training/results/envelope/envelope.json"
-ENVELOPE_V5_JSON = ROOT / "training/results/envelope/envelope_v5.json"
 """The envelope of the v5 policy (and the baseline, which every envelope run sweeps), run after the others'."""
 ENVELOPE_SEEDS_JSON = ROOT / "training/results/envelope_seeds/seeds.json"
 STEPPING_TUNE_JSON = ROOT / "training/results/stepping/tune.json"
+STEPPING_TUNE_FIXED_JSON = ROOT / "training/results/stepping/tune_fixed_com.json"
 PILOT_DIR = ROOT / "training/results/stepping/pilot"
 HELD_OUT_JSON = ROOT / "training/results/held_out/held_out.json"
 HELD_OUT_V5_JSON = ROOT / "training/results/held_out/held_out_v5.json"
@@ -96,10 +99,6 @@ def same_result(a: Any, b: Any) -> bool:
     if isinstance(a, (int, float)) and isinstance(b, (int, float)) and not isinstance(a, bool):
         return math.isclose(a, b, rel_tol=SAME_RTOL, abs_tol=1e-12)
     return bool(a == b)
-
-
-def _envelope() -> dict[str, Any]:
-    return merged_rows(_load(ENVELOPE_JSON), _load(ENVELOPE_V5_JSON), "controllers", 1)
 
 
 def _held_out() -> dict[str, Any]:
@@ -455,14 +454,18 @@ def _ratio_text(ratio: float) -> str:
 
 def headline_table(report: dict[str, Any], comparators: dict[str, dict[str, Any]]) -> str:
     """Per scenario: the RMSE of the open-loop baseline, of each model-based comparator and of the v1 residual over
-    its seeds (mean, min-max)."""
+    its seeds (mean, min-max). On the domain-randomised random walks, whose seeds were walked before the CoM sensors'
+    fix, the v1 cell is the shipped seed's, walked with the comparators."""
     names = [name for name in COMPARATOR_ROWS if name != "residual"]
     lines = [f"| scenario | {' | '.join(names)} | v1 residual, {len(report['runs'])} seeds |",
              "|---" * (len(names) + 2) + "|"]  # fmt: skip
     for scenario, entry in report["aggregate"].items():
         rmse, rows = entry["zmp_rmse_cm"], comparators[scenario]
         cells = " | ".join(f"{rows[name]['zmp_rmse_cm']:.2f}" for name in names)
-        lines.append(f"| {scenario} | {cells} | **{rmse['mean']:.2f}** ({rmse['min']:.2f}-{rmse['max']:.2f}) |")
+        spread = f"({rmse['min']:.2f}-{rmse['max']:.2f})"
+        if scenario == RANDOM_DR:
+            rmse, spread = {"mean": rows["residual"]["zmp_rmse_cm"]}, "(the shipped seed)"
+        lines.append(f"| {scenario} | {cells} | **{rmse['mean']:.2f}** {spread} |")
     return "\n".join(lines)
 
 
@@ -509,7 +512,7 @@ def tables() -> dict[Path, dict[str, str]]:
     """Each file's tables: {file: {section name: rendered table}}."""
     v1, v1_dr = _load(V1_JSON), _load(V1_DR_JSON)
     v1_rows, seeds = _with_random_dr(v1, v1_dr), _load(SEEDS_JSON)
-    envelope, held_out = _envelope(), _held_out()
+    envelope, held_out = _load(ENVELOPE_JSON), _held_out()
     targets = stepping_targets_table(envelope, held_out, seeds,
                                         {"v5 residual": _load(V5_SEEDS_JSON), "v4 residual": _load(V4_SEEDS_JSON),
                                          "v3 residual": _load(V3_SEEDS_JSON),
@@ -525,7 +528,7 @@ def tables() -> dict[Path, dict[str, str]]:
         DOCS / "physics.md": {"models-table": models_table(_load(MODELS_JSON))},
         DOCS / "policies.md": {
             "v1-table": comparators_table(v1, v1_dr),
-            "seeds-table": seeds_table(seeds, v1_rows),
+            "seeds-table": seeds_table(seeds, _with_random_dr(v1, _load(V1_DR_BEFORE_FIX_JSON))),
             "shipped-table": shipped_table(_load(SHIPPED_JSON), _load(SHIPPED_DR_JSON)),
             "v2-seeds-table": seeds_comparison_table(seeds, _load(V2_SEEDS_JSON), "v2 residual"),
             "v3-seeds-table": seeds_comparison_table(seeds, _load(V3_SEEDS_JSON), "v3 residual"),
@@ -545,6 +548,7 @@ def tables() -> dict[Path, dict[str, str]]:
         },
         DOCS / "performance.md": {"bench-table": bench_table(_load(BENCH_JSON))},
         DOCS / "stepping.md": {"stepping-sweep": stepping_sweep_table(_load(STEPPING_TUNE_JSON)),
+                               "stepping-sweep-fixed-com": stepping_sweep_table(_load(STEPPING_TUNE_FIXED_JSON)),
                                "stepping-results": stepping_headline(envelope),
                                "held-out-table": held_out_table(held_out),
                                "stepping-targets-table": targets,
