@@ -325,16 +325,16 @@ def capture_bound_table(result: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
-def stepping_sweep_table(tune: dict[str, Any]) -> str:
+def stepping_sweep_table(tune: dict[str, Any], bold_label: str = "the chosen gains") -> str:
     """The last round of the stepper's coordinate descent: falls pushed / unpushed and the unpushed RMSE [cm] per
-    gain value, per nominal."""
+    gain value, per nominal; ``bold_label`` names the bold point (the sweep's best)."""
     lines = []
     for correction, entry in tune["nominals"].items():
         chosen, result = entry["gains"], entry["result"]
         lines += [
             f"Nominal `plan_correction={correction}`: falls {result['fall_rate_pushed']:.0%} pushed and "
             f"{result['fall_rate_unpushed']:.0%} unpushed, {result['zmp_rmse_cm_unpushed']:.2f} cm unpushed, on the "
-            "tuning walks with the chosen gains (**bold**)" + (
+            f"tuning walks with {bold_label} (**bold**)" + (
                 f"; without the stepper {entry['reference']['fall_rate_pushed']:.0%} and "
                 f"{entry['reference']['fall_rate_unpushed']:.0%}, {entry['reference']['zmp_rmse_cm_unpushed']:.2f} cm."
                 if "reference" in entry else "."
@@ -548,7 +548,8 @@ def tables() -> dict[Path, dict[str, str]]:
         },
         DOCS / "performance.md": {"bench-table": bench_table(_load(BENCH_JSON))},
         DOCS / "stepping.md": {"stepping-sweep": stepping_sweep_table(_load(STEPPING_TUNE_JSON)),
-                               "stepping-sweep-fixed-com": stepping_sweep_table(_load(STEPPING_TUNE_FIXED_JSON)),
+                               "stepping-sweep-fixed-com": stepping_sweep_table(
+                                   _load(STEPPING_TUNE_FIXED_JSON), "the sweep's best point, not committed"),
                                "stepping-results": stepping_headline(envelope),
                                "held-out-table": held_out_table(held_out),
                                "stepping-targets-table": targets,
