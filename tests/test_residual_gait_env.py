@@ -338,7 +338,7 @@ def test_randomised_masses_leave_the_com_sensors_true():
     assert abs(mass.sum() / model.body_mass.sum() - 1.0) < 1e-12  # the floor has no mass
     assert abs(mass.sum() / env._nominal_physics["body_mass"][robot].sum() - 1.0) > 0.01  # this draw moved it
     position = model.sensor(names.COM_POSITION_SENSOR).adr[0]
-    for _ in range(300):  # 3 s: more than 1 m at the nominal mass ratio
+    for _ in range(300):  # 3 s, about 1 m walked: the unfixed sensors read about 4 cm off by then
         env.step(np.zeros(6))
     expected = mass @ data.xipos[robot, 0] / mass.sum()
     assert data.sensordata[position] == pytest.approx(expected, abs=1e-9)  # 1 nm on metres walked
