@@ -42,7 +42,8 @@ V3_UNANCHORED_SEEDS_JSON = ROOT / "training/results/v3_unanchored/seeds.json"
 V4_SEEDS_JSON = ROOT / "training/results/v4_seeds/seeds.json"
 V5_SEEDS_JSON = ROOT / "training/results/v5_seeds/seeds.json"
 ENVELOPE_JSON = ROOT / "training/results/envelope/envelope.json"
-"""The envelope of the v5 policy (and the baseline, which every envelope run sweeps), run after the others'."""
+"""Every controller's envelope, run on the fixed CoM sensors (2026-12-17; the run before is
+``envelope_before_com_fix.json``)."""
 ENVELOPE_SEEDS_JSON = ROOT / "training/results/envelope_seeds/seeds.json"
 STEPPING_TUNE_JSON = ROOT / "training/results/stepping/tune.json"
 STEPPING_TUNE_FIXED_JSON = ROOT / "training/results/stepping/tune_fixed_com.json"
@@ -462,10 +463,11 @@ def headline_table(report: dict[str, Any], comparators: dict[str, dict[str, Any]
     for scenario, entry in report["aggregate"].items():
         rmse, rows = entry["zmp_rmse_cm"], comparators[scenario]
         cells = " | ".join(f"{rows[name]['zmp_rmse_cm']:.2f}" for name in names)
-        spread = f"({rmse['min']:.2f}-{rmse['max']:.2f})"
         if scenario == RANDOM_DR:
-            rmse, spread = {"mean": rows["residual"]["zmp_rmse_cm"]}, "(the shipped seed)"
-        lines.append(f"| {scenario} | {cells} | **{rmse['mean']:.2f}** {spread} |")
+            v1 = f"**{rows['residual']['zmp_rmse_cm']:.2f}** (the shipped seed)"
+        else:
+            v1 = f"**{rmse['mean']:.2f}** ({rmse['min']:.2f}-{rmse['max']:.2f})"
+        lines.append(f"| {scenario} | {cells} | {v1} |")
     return "\n".join(lines)
 
 
