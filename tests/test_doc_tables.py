@@ -2,7 +2,7 @@
 
 import pytest
 
-from residual_gait.training.doc_tables import merged_rows, replace_section, tables
+from residual_gait.training.doc_tables import merged_rows, replace_section, seeds_comparison_table, tables
 
 
 def test_every_table_renders_into_its_section():
@@ -30,3 +30,14 @@ def test_merged_rows_adds_a_later_runs_rows_and_checks_the_shared_ones():
     assert added["scenarios"]["walk"] == {"stepping": {"x": 1}, "v5": {"x": 4}}
     with pytest.raises(ValueError, match="other"):
         merged_rows(evaluation, {"scenarios": {"other": {}}}, "scenarios", 2)
+
+
+def test_seeds_comparison_table_leaves_out_the_skipped_scenarios():
+    def report(rmse: float) -> dict:
+        row = {"zmp_rmse_cm": {"mean": rmse, "min": rmse, "max": rmse}}
+        return {"runs": {"a": {}}, "aggregate": {"paper-40-0.8": row, "random + DR": row}}
+
+    table = seeds_comparison_table(report(3.0), report(2.7), "candidate", ("random + DR",))
+    assert "paper-40-0.8" in table and "0.900" in table
+    assert "random + DR" not in table
+    assert "random + DR" in seeds_comparison_table(report(3.0), report(2.7), "candidate")

@@ -44,6 +44,9 @@ V5_SEEDS_JSON = ROOT / "training/results/v5_seeds/seeds.json"
 ENVELOPE_JSON = ROOT / "training/results/envelope/envelope.json"
 """Every controller's envelope, run on the fixed CoM sensors (2026-12-17; the run before is
 ``envelope_before_com_fix.json``)."""
+V4_PUSHES_DIR = ROOT / "training/results/v4_pushes"
+"""The experiment of v4's training on 4x the pushes (``training/configs/experiments/v4_pushes.yaml``, not shipped): its
+seeds report, the median seed's envelope, held-out and realism runs."""
 ENVELOPE_SEEDS_JSON = ROOT / "training/results/envelope_seeds/seeds.json"
 STEPPING_TUNE_JSON = ROOT / "training/results/stepping/tune.json"
 STEPPING_TUNE_FIXED_JSON = ROOT / "training/results/stepping/tune_fixed_com.json"
@@ -104,6 +107,14 @@ def same_result(a: Any, b: Any) -> bool:
 
 def _held_out() -> dict[str, Any]:
     return merged_rows(_load(HELD_OUT_JSON), _load(HELD_OUT_V5_JSON), "scenarios", 2)
+
+
+def v4_pushes_envelope() -> dict[str, Any]:
+    """The stepping comparator's and v4's rows of the committed envelope with the experiment's policy added (the two
+    runs' settings and shared baseline row must agree, :func:`merged_rows`)."""
+    committed = _load(ENVELOPE_JSON)
+    kept = {name: committed["controllers"][name] for name in (BASELINE, "stepping", "v4_residual")}
+    return merged_rows({**committed, "controllers": kept}, _load(V4_PUSHES_DIR / "envelope.json"), "controllers", 1)
 
 
 def _rmse_cell(r: dict[str, float]) -> str:
@@ -354,11 +365,14 @@ def stepping_sweep_table(tune: dict[str, Any], bold_label: str = "the chosen gai
 
 
 def seeds_comparison_table(reference: dict[str, Any], candidate: dict[str, Any],
-                           label: str = "envelope residual") -> str:  # fmt: skip
-    """Per scenario: the mean and min-max RMSE over seeds of two ``resgait seeds`` reports, and their ratio."""
+                           label: str = "envelope residual", skip: tuple[str, ...] = ()) -> str:  # fmt: skip
+    """Per scenario but those in ``skip``: the mean and min-max RMSE over seeds of two ``resgait seeds`` reports, and
+    their ratio."""
     lines = [f"| scenario | v1 residual, {len(reference['runs'])} seeds [cm] | {label}, {len(candidate['runs'])} seeds "
              "[cm] | ratio of means |", "|---|---|---|---|"]  # fmt: skip
     for scenario, ours in candidate["aggregate"].items():
+        if scenario in skip:
+            continue
         a, b = reference["aggregate"][scenario]["zmp_rmse_cm"], ours["zmp_rmse_cm"]
         lines.append(f"| {scenario} | {a['mean']:.2f} ({a['min']:.2f}-{a['max']:.2f}) | {b['mean']:.2f} "
                      f"({b['min']:.2f}-{b['max']:.2f}) | {b['mean'] / a['mean']:.3f} |")  # fmt: skip
@@ -554,6 +568,9 @@ def tables() -> dict[Path, dict[str, str]]:
                                    _load(STEPPING_TUNE_FIXED_JSON), "the sweep's best point, not committed"),
                                "stepping-results": stepping_headline(envelope),
                                "held-out-table": held_out_table(held_out),
+                               "v4-pushes-envelope": stepping_headline(v4_pushes_envelope()),
+                               "v4-pushes-seeds": seeds_comparison_table(seeds, _load(V4_PUSHES_DIR / "seeds.json"),
+                                                                         "v4 on 4x the pushes", (RANDOM_DR,)),
                                "stepping-targets-table": targets,
                                "v2-pilot-table": pilot_table(_load(PILOT_DIR / "pilot_pushed60.json"),
                                                              _load(PILOT_DIR / "pilot_unpushed.json"))},
