@@ -21,6 +21,16 @@ def test_speed_figures():
     assert en.speed_no_falls_below([_cell(0.3, 0.5)]) is None and en.max_speed_no_falls([_cell(0.3, 0.5)]) is None
 
 
+def test_cells_of_one_speed_count_together():
+    """A cell that falls is not hidden by a fall-free one of the same commanded speed, in any order, even when the
+    two speeds differ in the last bit (as 0.6 m at T_ss 0.5 s and 0.5 m at T_ss 0.4 s do)."""
+    one, other = 1.0, 1.0 + 1e-15
+    for tie in ([_cell(one, 0.0), _cell(other, 0.2)], [_cell(other, 0.2), _cell(one, 0.0)]):
+        grid = [_cell(0.5, 0.0), *tie]
+        assert en.speed_no_falls_below(grid) == 0.5
+    assert en.speed_no_falls_below([_cell(0.5, 0.0), _cell(one, 0.0), _cell(other, 0.0)]) == pytest.approx(1.0)
+
+
 def test_speed_tracked_below_needs_rmse_speed_and_no_falls_in_every_slower_cell():
     """Tracked: no falls, RMSE <= 6 cm, achieved speed within 5 %; the first slower cell that fails any stops it."""
 

@@ -229,11 +229,19 @@ def speed_tracked_below(speed_grid: list[dict]) -> float | None:
     return _speed_below(speed_grid, tracks)
 
 
+SAME_SPEED = 1e-9
+"""Commanded speeds [m/s] closer than this are one speed (0.6 m at T_ss 0.5 s and 0.5 m at T_ss 0.4 s, both 1 m/s,
+differ in the last bit)."""
+
+
 def _speed_below(speed_grid: list[dict], good: Callable[[dict], bool]) -> float | None:
-    """The fastest commanded speed [m/s] at or below which every reachable cell is ``good``."""
+    """The fastest commanded speed [m/s] at or below which every reachable cell is ``good``: cells of one speed (to
+    :data:`SAME_SPEED`) count together, so a bad cell is not hidden by a good one at its speed sorted before it."""
+    cells = sorted((c for c in speed_grid if c["reachable"]), key=lambda c: c["commanded_speed"])
     safe = None
-    for cell in sorted((c for c in speed_grid if c["reachable"]), key=lambda c: c["commanded_speed"]):
-        if not good(cell):
+    for i, cell in enumerate(cells):
+        same = [c for c in cells[i:] if c["commanded_speed"] - cell["commanded_speed"] < SAME_SPEED]
+        if not all(good(c) for c in same):
             break
         safe = cell["commanded_speed"]
     return safe

@@ -16,7 +16,7 @@ env_kwargs:
   realism_randomization: true   # each magnitude drawn per episode in [0, preset]
   realism_probability: 0.5      # half the episodes clean: the policy meets clean walks as they are
 seed: 0
-total_timesteps: 1000000   # about 7 min per seed on 2 cores (one training at a time)
+total_timesteps: 1000000   # 14-17 min per seed on 2 cores here (one training at a time)
 n_envs: 16                 # one forward pass serves 16 envs (README, "Training speed")
 vec_env: batch            # one mujoco.batch on all cores; the same run, bitwise, as dummy (docs/training.md)
 batch_threads: null       # the batch's threads (null: all cores)
