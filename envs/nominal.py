@@ -24,6 +24,7 @@ from residual_gait.pattern.joints import joint_targets
 from residual_gait.pattern.kinematics import leg_ik_rates, planar_leg_ik
 from residual_gait.pattern.multibody_zmp import static_com_x
 from residual_gait.pattern.params import RobotParams
+from residual_gait.pattern.leg_dynamics import leg_torques
 
 TICK_TOLERANCE = 1e-9
 """A tick this close [s] to a step's start belongs to that step (step start times are sums of durations, so they
@@ -34,7 +35,8 @@ carry rounding errors; without the tolerance a tick could fall a hair before its
 STEP, PHASE, DOUBLE_SUPPORT, STANCE, BODY_X, BODY_XD, ZMP, REAR, FRONT, SUPPORT_PROGRESS, COMMANDED_SPEED = range(11)
 BODY_Z, ANKLES, ANKLE_RATES = 11, 12, 16
 COM_X, COM_XD = 20, 21  # the plan's CoM x [m] and velocity [m/s] (see com_reference; 0 without)
-WIDTH = 22
+SERVO_OFFSET = 22  # 6: the legs' torque feed-forward tau / kp on the servo targets [rad] (0 without)
+WIDTH = 28
 
 # Joint vectors (18,) of one tick: q [rad], qd [rad/s] and servo targets [rad], 6 each.
 Q, QD, SERVO = 0, 6, 12
@@ -48,7 +50,8 @@ leg_ik_rates_compiled = numba.njit(leg_ik_rates)
 
 @numba.njit
 def tick_joints(row: np.ndarray, thigh: float, shank: float, feedforward: np.ndarray, joints: np.ndarray) -> bool:
-    """Joint angles, rates and servo targets ``q + feedforward * qd`` of one row into ``joints`` (18,).
+    """Joint angles, rates and servo targets ``q + feedforward * qd + servo offset`` of one row into ``joints`` (18,)
+    (the offset: the row's SERVO_OFFSET columns, the legs' torque feed-forward).
 
     Returns False if an ankle is out of the leg's reach.
     """
@@ -63,7 +66,7 @@ def tick_joints(row: np.ndarray, thigh: float, shank: float, feedforward: np.nda
         joints[Q + 3 * foot], joints[Q + 3 * foot + 1], joints[Q + 3 * foot + 2] = hip, knee, ankle
         joints[QD + 3 * foot], joints[QD + 3 * foot + 1], joints[QD + 3 * foot + 2] = rates
     for i in range(6):
-        joints[SERVO + i] = joints[Q + i] + feedforward[i] * joints[QD + i]
+        joints[SERVO + i] = joints[Q + i] + feedforward[i] * joints[QD + i] + row[SERVO_OFFSET + i]
     return True
 
 
@@ -83,7 +86,7 @@ class NominalTick(NamedTuple):
         commanded_speed: the step's commanded length / period [m/s], as the walk was given (a step change,
             ``adjust_step``, does not move it; 0 while standing).
         q, qd: 6 joint targets [rad] and velocities [rad/s].
-        servo: 6 servo position targets q + feedforward * qd [rad].
+        servo: 6 servo position targets q + feedforward * qd + the legs' torque feed-forward [rad].
 
     """
 
@@ -121,6 +124,9 @@ class NominalTrajectory:
         com_reference: what fills the COM_X and COM_XD columns, the stabilizer's reference CoM: ``"none"`` (0),
             ``"model"`` (the reduced model's CoM ``B x + alpha (x_R + x_L)``: the CoM the plain plan is consistent
             with) or ``"multibody"`` (the nominal pose's whole-body CoM: the one a corrected plan is consistent with).
+        leg_compliance: (6,) 1 / kp of the servos [rad/(N m)] to feed each leg's own inverse dynamics forward
+            (:func:`residual_gait.pattern.leg_dynamics.leg_torques` along the plan, as ``tau / kp`` in the
+            SERVO_OFFSET columns), or None (the columns stay 0).
     """
 
     def __init__(
@@ -130,9 +136,11 @@ class NominalTrajectory:
         control_dt: float,
         feedforward: np.ndarray,
         com_reference: str = "none",
+        leg_compliance: np.ndarray | None = None,
     ) -> None:
         self.generator = generator
         self.com_reference = com_reference
+        self.leg_compliance = leg_compliance
         self.robot = robot
         self.control_dt = control_dt
         self.feedforward = feedforward
@@ -181,6 +189,19 @@ class NominalTrajectory:
         rate = np.gradient(offset, self.control_dt) if offset.size > 1 else np.zeros(1)
         return com, sample.body_xd + rate
 
+    def _servo_offsets(self, sample: GaitSample) -> np.ndarray | float:
+        """The SERVO_OFFSET columns at the sample's ticks [rad]: ``tau / kp`` of each leg's own inverse dynamics
+        along the plan (:func:`~residual_gait.pattern.leg_dynamics.leg_torques`), or 0 without ``leg_compliance``.
+        The second differences run over the sample (one walking step, or its rest after a step change), one-sided
+        at its ends; a sample of fewer than 3 ticks gets none."""
+        n = sample.body_x.shape[0]
+        if self.leg_compliance is None or n < 3:
+            return 0.0
+        joints, _ = joint_targets(sample, self.robot)
+        hip = np.stack([sample.body_x, sample.body_z], axis=-1)
+        torques = [leg_torques(hip, joints[:, 3 * foot : 3 * foot + 3], self.control_dt, self.robot) for foot in (0, 1)]
+        return np.concatenate(torques, axis=-1) * self.leg_compliance
+
     def _evaluate_step_of(self, tick: int) -> None:
         dt = self.control_dt
         gen = self.generator
@@ -212,6 +233,7 @@ class NominalTrajectory:
             s.ankle_xd, s.ankle_zd
         )
         table[:, COM_X], table[:, COM_XD] = self._com_reference(s)
+        table[:, SERVO_OFFSET : SERVO_OFFSET + 6] = self._servo_offsets(s)
         table.setflags(write=False)
         self._table = table
         self._first = tick

@@ -252,6 +252,7 @@ class ResidualGaitEnv(gym.Env):
     | stabilizer_gains | None | overrides of the committed gains by name (``envs/stabilizer.py``, ``StabilizerGains``) |
     | stepping | "none" | "none", or "capture_point": the stepper of ``residual_gait.envs.stepping`` (see below) |
     | stepping_gains | None | overrides of the stepper's committed gains by name (``SteppingGains``) |
+    | leg_feedforward | False | True: each leg's own inverse dynamics fed to its servos as ``tau / kp`` (see below) |
     | start | "walking" | "walking", "rest" or "random" (either, per episode) |
     | rest_duration | 0.5 | standing time before a rest start [s] |
     | action_mode | "joint" | "joint", "task" or "task+step" (see Action Space) |
@@ -328,6 +329,13 @@ class ResidualGaitEnv(gym.Env):
     and ``landing_shift`` [m] and ``touchdown_shift`` [s] of the running step against its plan at the step's
     start. The observation, built before the stepper acts, shows a change from the next control step on.
 
+    ``leg_feedforward=True`` adds to each leg's servo targets ``tau / kp``: the hip, knee and ankle torques that
+    move its thigh, shank and foot along the plan against gravity and their inertia, as if the leg hung free from
+    the moving hip (``residual_gait.pattern.leg_dynamics``; nominal links and gains, not the randomised ones). The
+    position servos otherwise make those torques from a tracking error, so the swing foot lags its plan and lands
+    late. Ground contact is not in it: the body's weight on a stance leg is left to the servos, as without it. It
+    acts on any plan, controller and action mode.
+
     ## Version History
     * v0: initial release. Later additions keep v0's behaviour at their defaults: the ``plan_correction``,
       ``stabilizer`` and ``stabilizer_gains`` keywords, the model's whole-body CoM sensors (no change to the
@@ -376,6 +384,7 @@ class ResidualGaitEnv(gym.Env):
         stabilizer_gains: dict[str, float] | None = None,
         stepping: str = "none",
         stepping_gains: dict[str, float] | None = None,
+        leg_feedforward: bool = False,
         start: str = "walking",
         rest_duration: float = 0.5,
         action_mode: str = "joint",
@@ -425,6 +434,9 @@ class ResidualGaitEnv(gym.Env):
         stepping_used = None
         if stepping == "capture_point":
             stepping_used = SteppingGains.from_mapping(stepping_gains, committed_stepping_gains(plan_correction))
+        if not isinstance(leg_feedforward, (bool, np.bool_)):
+            raise InvalidParameterError(f"leg_feedforward={leg_feedforward!r} is invalid; valid values are True "
+                                        "and False")  # fmt: skip
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise InvalidParameterError(f"render_mode={render_mode!r} is unknown; valid modes are human, rgb_array")
         if not isinstance(frame_skip, (int, np.integer)) or not 1 <= frame_skip <= 100:
@@ -527,6 +539,8 @@ class ResidualGaitEnv(gym.Env):
         gains = ActuatorGains()
         self._feedforward = np.array([gains.kv[i] / gains.kp[i] for i in range(3)] * 2)
         self._feedforward.setflags(write=False)  # typed as the kernels' slice of params: one compiled variant
+        self.leg_feedforward = bool(leg_feedforward)
+        self._leg_compliance = np.array([1.0 / gains.kp[i] for i in range(3)] * 2) if leg_feedforward else None
         self._params = self._kernel_params()
         self._reward_params = parameter_array(self.reward_parameters)
         planner_model = make_model(model, self.robot)
@@ -733,7 +747,8 @@ class ResidualGaitEnv(gym.Env):
             self.episode_start = STARTS[int(self.np_random.integers(2))]
         self._generator = self._walk_generator()
         self._nominal = NominalTrajectory(
-            self._generator, self.robot, self.control_dt, self._feedforward, com_reference=self._com_reference
+            self._generator, self.robot, self.control_dt, self._feedforward, com_reference=self._com_reference,
+            leg_compliance=self._leg_compliance,
         )
         self._tick = self._step_tick = 0
         self._randomize_physics()

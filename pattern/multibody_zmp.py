@@ -77,9 +77,13 @@ def multibody_zmp(times: np.ndarray, hip: np.ndarray, joints: np.ndarray, robot:
     inertias = np.array([i for _, i, _, _ in links])
     com = np.stack([c for _, _, c, _ in links], axis=1)  # (n, links, 2)
     pitch = np.stack([p for _, _, _, p in links], axis=1)  # (n, links)
-    com_acc = np.gradient(np.gradient(com, dt, axis=0, edge_order=2), dt, axis=0, edge_order=2)
-    pitch_acc = np.gradient(np.gradient(pitch, dt, axis=0, edge_order=2), dt, axis=0, edge_order=2)
-    return zmp_from_links(masses, inertias, com, com_acc, pitch_acc)
+    return zmp_from_links(masses, inertias, com, second_derivative(com, dt), second_derivative(pitch, dt))
+
+
+def second_derivative(samples: np.ndarray, dt: float) -> np.ndarray:
+    """The second time derivative of samples on a uniform grid (axis 0, spacing ``dt`` [s], at least 3 samples):
+    central differences of central differences, second-order one-sided at the ends."""
+    return np.gradient(np.gradient(samples, dt, axis=0, edge_order=2), dt, axis=0, edge_order=2)
 
 
 def static_com_x(hip: np.ndarray, joints: np.ndarray, robot: RobotParams) -> np.ndarray:

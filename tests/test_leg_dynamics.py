@@ -1,0 +1,70 @@
+"""pattern.leg_dynamics: a free leg's torques against MuJoCo's inverse dynamics, and their limits."""
+
+import mujoco
+import numpy as np
+import pytest
+
+from residual_gait.envs.mjcf import load_model
+from residual_gait.pattern.kinematics import leg_fk
+from residual_gait.pattern.params import GRAVITY, RobotParams
+from residual_gait.pattern.leg_dynamics import leg_torques
+
+ROBOT = RobotParams()
+DT = 1e-4  # s: second differences of smooth trajectories, accurate to ~1e-6 relative
+
+
+def _trajectory(t):
+    """A smooth hip path and right-leg swing (positions, rates, accelerations) at times t."""
+    hip = np.stack([0.3 * t + 0.05 * np.sin(3 * t), 0.78 + 0.02 * np.cos(5 * t)], axis=-1)
+    hip_d = np.stack([0.3 + 0.15 * np.cos(3 * t), -0.1 * np.sin(5 * t)], axis=-1)
+    hip_dd = np.stack([-0.45 * np.sin(3 * t), -0.5 * np.cos(5 * t)], axis=-1)
+    base, amp, freq = np.array([-0.4, 0.8, -0.4]), np.array([0.5, 0.6, -0.3]), np.array([6.0, 8.0, 7.0])
+    q = base + amp * np.sin(freq * t[:, None])
+    qd = amp * freq * np.cos(freq * t[:, None])
+    qdd = -amp * freq**2 * np.sin(freq * t[:, None])
+    return hip, hip_d, hip_dd, q, qd, qdd
+
+
+def test_torques_match_mujoco_inverse_dynamics():
+    """On the env's model, floating and out of contact: the torques equal MuJoCo's recursive Newton-Euler at the
+    right leg's joints, to 1e-4 of their scale."""
+    model = load_model()
+    data = mujoco.MjData(model)
+    t0 = 0.37
+    t = t0 + DT * np.arange(-1, 2)
+    hip, hip_d, hip_dd, q, qd, qdd = _trajectory(t)
+    torques = leg_torques(hip, q, DT, ROBOT)[1]
+    joints = [model.joint(f"right_{j}") for j in ("hip", "knee", "ankle")]
+    qacc = np.zeros(model.nv)
+    data.qpos[:] = data.qvel[:] = 0.0  # planar root: x, z slides and the pitch hinge (upright)
+    data.qpos[:2], data.qvel[:2], qacc[:2] = hip[1], hip_d[1], hip_dd[1]
+    for i, joint in enumerate(joints):
+        data.qpos[joint.qposadr[0]], data.qvel[joint.dofadr[0]], qacc[joint.dofadr[0]] = q[1, i], qd[1, i], qdd[1, i]
+    mujoco.mj_forward(model, data)
+    data.qacc[:] = qacc  # after mj_forward, which writes its own
+    expected = np.empty(model.nv)
+    mujoco.mj_rne(model, data, 1, expected)
+    dofs = [joint.dofadr[0] for joint in joints]
+    scale = np.abs(expected[dofs]).max()
+    assert scale > 10.0  # N m: the case loads the joints
+    assert torques == pytest.approx(expected[dofs], abs=1e-4 * scale)
+
+
+def test_a_leg_held_still_carries_its_weight_moments():
+    """Hip at rest and joints still: each torque holds the links below it against gravity's moment about the joint."""
+    q = np.tile([-0.3, 0.7, -0.4], (5, 1))
+    hip = np.tile([0.0, 0.8], (5, 1))
+    torques = leg_torques(hip, q, 0.01, ROBOT)
+    pose = leg_fk(hip[0], q[0], ROBOT)
+    masses = (ROBOT.thigh_mass, ROBOT.shank_mass, ROBOT.foot_mass)
+    coms = (pose.thigh_com, pose.shank_com, pose.foot_com)
+    for j, point in enumerate((hip[0], pose.knee, pose.ankle)):
+        held = sum(m * GRAVITY * (point[0] - c[0]) for m, c in zip(masses[j:], coms[j:]))  # -[r x (-m g z)]_y
+        assert torques[:, j] == pytest.approx(np.full(5, held), abs=1e-9)
+
+
+def test_massless_legs_need_no_torque():
+    """With massless legs (inertias 1e-9 kg m^2) nothing has to be moved or held."""
+    t = 0.1 + 0.01 * np.arange(20)
+    hip, _, _, q, _, _ = _trajectory(t)
+    assert np.abs(leg_torques(hip, q, 0.01, ROBOT.with_massless_legs())).max() < 1e-6
