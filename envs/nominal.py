@@ -36,7 +36,8 @@ STEP, PHASE, DOUBLE_SUPPORT, STANCE, BODY_X, BODY_XD, ZMP, REAR, FRONT, SUPPORT_
 BODY_Z, ANKLES, ANKLE_RATES = 11, 12, 16
 COM_X, COM_XD = 20, 21  # the plan's CoM x [m] and velocity [m/s] (see com_reference; 0 without)
 SERVO_OFFSET = 22  # 6: the legs' torque feed-forward tau / kp on the servo targets [rad] (0 without)
-WIDTH = 28
+RATE_OFFSET = 28  # 6: the servo target's rate over the control step less qd [rad/s] (0 without)
+WIDTH = 34
 
 # Joint vectors (18,) of one tick: q [rad], qd [rad/s] and servo targets [rad], 6 each.
 Q, QD, SERVO = 0, 6, 12
@@ -124,9 +125,9 @@ class NominalTrajectory:
         com_reference: what fills the COM_X and COM_XD columns, the stabilizer's reference CoM: ``"none"`` (0),
             ``"model"`` (the reduced model's CoM ``B x + alpha (x_R + x_L)``: the CoM the plain plan is consistent
             with) or ``"multibody"`` (the nominal pose's whole-body CoM: the one a corrected plan is consistent with).
-        leg_compliance: (6,) 1 / kp of the servos [rad/(N m)] to feed each leg's own inverse dynamics forward
-            (:func:`residual_gait.pattern.leg_dynamics.leg_torques` along the plan, as ``tau / kp`` in the
-            SERVO_OFFSET columns), or None (the columns stay 0).
+        leg_compliance: (6,) 1 / kp of the servos [rad/(N m)] to feed each leg's own inverse dynamics and the
+            targets' rate forward (the SERVO_OFFSET and RATE_OFFSET columns: :meth:`_servo_feedforward`), or None
+            (the columns stay 0).
     """
 
     def __init__(
@@ -189,18 +190,29 @@ class NominalTrajectory:
         rate = np.gradient(offset, self.control_dt) if offset.size > 1 else np.zeros(1)
         return com, sample.body_xd + rate
 
-    def _servo_offsets(self, sample: GaitSample) -> np.ndarray | float:
-        """The SERVO_OFFSET columns at the sample's ticks [rad]: ``tau / kp`` of each leg's own inverse dynamics
-        along the plan (:func:`~residual_gait.pattern.leg_dynamics.leg_torques`), or 0 without ``leg_compliance``.
-        The second differences run over the sample (one walking step, or its rest after a step change), one-sided
-        at its ends; a sample of fewer than 3 ticks gets none."""
+    def _servo_feedforward(self, sample: GaitSample) -> np.ndarray | float:
+        """The SERVO_OFFSET and RATE_OFFSET columns at the sample's ticks, (n, 12), or 0 without ``leg_compliance``.
+
+        SERVO_OFFSET is ``tau / kp`` [rad] of each leg's own inverse dynamics along the plan
+        (:func:`~residual_gait.pattern.leg_dynamics.leg_torques`; its second differences run over the sample, one
+        walking step or its rest after a step change, one-sided at its ends). RATE_OFFSET [rad/s] makes the servo
+        target's rate over each control step the step's difference of the nominal targets
+        ``q + feedforward qd + tau / kp`` over ``control_dt``, less the ``qd`` the servo command uses anyway: the
+        target then moves from each tick's to the next tick's instead of along ``qd`` held for the step (the last
+        tick takes its predecessor's difference). A sample of fewer than 3 ticks gets neither.
+        """
         n = sample.body_x.shape[0]
         if self.leg_compliance is None or n < 3:
             return 0.0
-        joints, _ = joint_targets(sample, self.robot)
+        q, qd = joint_targets(sample, self.robot)
         hip = np.stack([sample.body_x, sample.body_z], axis=-1)
-        torques = [leg_torques(hip, joints[:, 3 * foot : 3 * foot + 3], self.control_dt, self.robot) for foot in (0, 1)]
-        return np.concatenate(torques, axis=-1) * self.leg_compliance
+        torques = np.concatenate([leg_torques(hip, q[:, 3 * foot : 3 * foot + 3], self.control_dt, self.robot)
+                                  for foot in (0, 1)], axis=-1)  # fmt: skip
+        offsets = torques * self.leg_compliance
+        targets = q + self.feedforward * qd + offsets
+        rates = np.diff(targets, axis=0) / self.control_dt
+        rates = np.concatenate([rates, rates[-1:]], axis=0)
+        return np.concatenate([offsets, rates - qd], axis=-1)
 
     def _evaluate_step_of(self, tick: int) -> None:
         dt = self.control_dt
@@ -233,7 +245,7 @@ class NominalTrajectory:
             s.ankle_xd, s.ankle_zd
         )
         table[:, COM_X], table[:, COM_XD] = self._com_reference(s)
-        table[:, SERVO_OFFSET : SERVO_OFFSET + 6] = self._servo_offsets(s)
+        table[:, SERVO_OFFSET : RATE_OFFSET + 6] = self._servo_feedforward(s)
         table.setflags(write=False)
         self._table = table
         self._first = tick

@@ -252,7 +252,7 @@ class ResidualGaitEnv(gym.Env):
     | stabilizer_gains | None | overrides of the committed gains by name (``envs/stabilizer.py``, ``StabilizerGains``) |
     | stepping | "none" | "none", or "capture_point": the stepper of ``residual_gait.envs.stepping`` (see below) |
     | stepping_gains | None | overrides of the stepper's committed gains by name (``SteppingGains``) |
-    | leg_feedforward | False | True: each leg's own inverse dynamics fed to its servos as ``tau / kp`` (see below) |
+    | servo_feedforward | False | True: the servos get each leg's inverse dynamics and the targets' rate (see below) |
     | start | "walking" | "walking", "rest" or "random" (either, per episode) |
     | rest_duration | 0.5 | standing time before a rest start [s] |
     | action_mode | "joint" | "joint", "task" or "task+step" (see Action Space) |
@@ -329,12 +329,19 @@ class ResidualGaitEnv(gym.Env):
     and ``landing_shift`` [m] and ``touchdown_shift`` [s] of the running step against its plan at the step's
     start. The observation, built before the stepper acts, shows a change from the next control step on.
 
-    ``leg_feedforward=True`` adds to each leg's servo targets ``tau / kp``: the hip, knee and ankle torques that
-    move its thigh, shank and foot along the plan against gravity and their inertia, as if the leg hung free from
-    the moving hip (``residual_gait.pattern.leg_dynamics``; nominal links and gains, not the randomised ones). The
-    position servos otherwise make those torques from a tracking error, so the swing foot lags its plan and lands
-    late. Ground contact is not in it: the body's weight on a stance leg is left to the servos, as without it. It
-    acts on any plan, controller and action mode.
+    ``servo_feedforward=True`` feeds the servos what the plan needs, in two parts (``residual_gait.envs.nominal``):
+
+    * each leg's targets get ``tau / kp``: the hip, knee and ankle torques that move its thigh, shank and foot along
+      the plan against gravity and their inertia, as if the leg hung free from the moving hip
+      (``residual_gait.pattern.leg_dynamics``; nominal links and gains, not the randomised ones). The servos otherwise
+      make those torques from a tracking error, so the swing foot lags its plan and lands late. Ground contact is not
+      in it: the body's weight on a stance leg is left to the servos, as without it;
+    * the targets' rate over a control step (``ctrl``) is the step's difference of the nominal targets over 10 ms, so
+      that a target reaches the next tick's instead of moving along this tick's ``qd`` (on a plan that curves within
+      the step, ``qd`` held for 10 ms falls behind by about ``qdd dt^2 / 2``).
+
+    Each part alone removes part of a free leg's lag; both remove most of it (``tests/test_leg_dynamics.py``). It acts
+    on any plan, controller and action mode; the residual and the stabilizer's corrections act as without it.
 
     ## Version History
     * v0: initial release. Later additions keep v0's behaviour at their defaults: the ``plan_correction``,
@@ -384,7 +391,7 @@ class ResidualGaitEnv(gym.Env):
         stabilizer_gains: dict[str, float] | None = None,
         stepping: str = "none",
         stepping_gains: dict[str, float] | None = None,
-        leg_feedforward: bool = False,
+        servo_feedforward: bool = False,
         start: str = "walking",
         rest_duration: float = 0.5,
         action_mode: str = "joint",
@@ -434,8 +441,8 @@ class ResidualGaitEnv(gym.Env):
         stepping_used = None
         if stepping == "capture_point":
             stepping_used = SteppingGains.from_mapping(stepping_gains, committed_stepping_gains(plan_correction))
-        if not isinstance(leg_feedforward, (bool, np.bool_)):
-            raise InvalidParameterError(f"leg_feedforward={leg_feedforward!r} is invalid; valid values are True "
+        if not isinstance(servo_feedforward, (bool, np.bool_)):
+            raise InvalidParameterError(f"servo_feedforward={servo_feedforward!r} is invalid; valid values are True "
                                         "and False")  # fmt: skip
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise InvalidParameterError(f"render_mode={render_mode!r} is unknown; valid modes are human, rgb_array")
@@ -539,8 +546,8 @@ class ResidualGaitEnv(gym.Env):
         gains = ActuatorGains()
         self._feedforward = np.array([gains.kv[i] / gains.kp[i] for i in range(3)] * 2)
         self._feedforward.setflags(write=False)  # typed as the kernels' slice of params: one compiled variant
-        self.leg_feedforward = bool(leg_feedforward)
-        self._leg_compliance = np.array([1.0 / gains.kp[i] for i in range(3)] * 2) if leg_feedforward else None
+        self.servo_feedforward = bool(servo_feedforward)
+        self._leg_compliance = np.array([1.0 / gains.kp[i] for i in range(3)] * 2) if servo_feedforward else None
         self._params = self._kernel_params()
         self._reward_params = parameter_array(self.reward_parameters)
         planner_model = make_model(model, self.robot)

@@ -111,7 +111,8 @@ def any_nonzero(values: np.ndarray) -> bool:
 @numba.njit
 def command_servos(action: np.ndarray, row: np.ndarray, joints: np.ndarray, params: np.ndarray, state: np.ndarray,
                    stabilizer: np.ndarray, act: np.ndarray, ctrl: np.ndarray) -> int:  # fmt: skip
-    """Servo targets ``act = servo_nom + stabilizer + residual`` and ``ctrl = qd_nom`` for ``action`` (6,) at
+    """Servo targets ``act = servo_nom + stabilizer + residual`` and ``ctrl = qd_nom`` (plus the row's RATE_OFFSET,
+    under ``servo_feedforward``) for ``action`` (6,) at
     nominal ``row`` with nominal ``joints`` (:func:`residual_gait.envs.nominal.tick_joints`).
 
     Clips the action to [-1, 1] into ``state[ACTION:]``, low-passes it into ``state[APPLIED:]`` and maps the
@@ -136,7 +137,7 @@ def command_servos(action: np.ndarray, row: np.ndarray, joints: np.ndarray, para
     task = params[TASK_MODE] != 0.0
     joint_scale = 0.0 if task else scale
     for i in range(6):
-        ctrl[i] = joints[nom.QD + i]
+        ctrl[i] = joints[nom.QD + i] + row[nom.RATE_OFFSET + i]  # the offset: 0 without servo_feedforward
         act[i] = joints[nom.SERVO + i] + joint_scale * state[APPLIED + i]
     act[2] += stabilizer[stab.ANKLE_PITCH]
     act[5] += stabilizer[stab.ANKLE_PITCH + 1]

@@ -3,7 +3,7 @@
 A position servo ``tau = kp (q_target - q) + kv (qd_target - qd)`` makes torque only from a tracking error, so a
 leg that must be accelerated and held against gravity lags its plan by about ``tau / kp``. Adding the torque the
 plan needs to the target, ``q_target += tau / kp``, is the servo's torque feed-forward
-(``ResidualGait(..., leg_feedforward=True)``). For the thigh, shank and foot (k = 1..3) of one leg, with CoMs
+(``ResidualGait(..., servo_feedforward=True)``). For the thigh, shank and foot (k = 1..3) of one leg, with CoMs
 ``r_k`` and accelerations ``a_k``, pitches about +y with accelerations ``theta_ddot_k`` and pitch inertias ``I_k``,
 the torque of joint j at ``p_j`` (hip, knee, ankle) on the links below it is
 

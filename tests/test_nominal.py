@@ -3,7 +3,8 @@
 import numpy as np
 import pytest
 
-from residual_gait.envs.nominal import NominalTrajectory
+from residual_gait.envs.nominal import RATE_OFFSET, SERVO_OFFSET, NominalTrajectory
+from residual_gait.pattern.leg_dynamics import leg_torques
 from residual_gait.pattern import RobotParams, StepCommand, WalkingPatternGenerator, get_scenario, joint_targets
 
 pytestmark = pytest.mark.float_paths  # also run with numpy's newest SIMD paths off (Makefile)
@@ -74,3 +75,26 @@ def test_joints_of_an_unreachable_row_raise():
     row[layout.ANKLES] = row[layout.BODY_X] + 2.0
     with pytest.raises(UnreachableError, match="out of the leg's reach"):
         nominal.joints(row, np.empty(layout.N_JOINT_VALUES))
+
+
+def test_servo_feedforward_adds_each_legs_torques_and_the_targets_rate():
+    """With ``leg_compliance`` the servo targets carry tau / kp of each leg's own inverse dynamics along the plan
+    (the step's second differences), and qd plus the rate offset is the targets' difference over the tick; without
+    it the targets are q + feedforward * qd and the rate offset 0, as before."""
+    gen, plain = _trajectory()
+    compliance = np.array([1 / 20000, 1 / 20000, 1 / 10000] * 2)
+    fed = NominalTrajectory(gen, ROBOT, 0.01, np.full(6, 0.02), leg_compliance=compliance)
+    start, end = (round(gen.plan(1).start_time / 0.01), round(gen.plan(1).end_time / 0.01))  # one whole step
+    ticks = np.arange(start, end)
+    sample = gen.sample(0.01 * ticks)
+    q, _ = joint_targets(sample, ROBOT)
+    hip = np.stack([sample.body_x, sample.body_z], axis=-1)
+    torques = np.concatenate([leg_torques(hip, q[:, :3], 0.01, ROBOT), leg_torques(hip, q[:, 3:], 0.01, ROBOT)], axis=1)
+    servo = np.array([fed.at(k).servo for k in ticks])
+    offsets = servo - np.array([plain.at(k).servo for k in ticks])
+    np.testing.assert_allclose(offsets, torques * compliance, rtol=1e-9, atol=1e-12)
+    assert np.abs(offsets).max() > 1e-3  # rad: the legs' torques are not negligible
+    rates = np.array([fed.at(k).qd for k in ticks[:-1]]) + np.array([fed.row(k)[RATE_OFFSET : RATE_OFFSET + 6]
+                                                                      for k in ticks[:-1]])  # fmt: skip
+    np.testing.assert_allclose(rates, np.diff(servo, axis=0) / 0.01, rtol=1e-9, atol=1e-9)
+    assert not np.any([plain.row(k)[SERVO_OFFSET : RATE_OFFSET + 6] for k in ticks])

@@ -294,6 +294,7 @@ def test_observation_contents():
         ({"scenario": [(0.6, 0.3, 0.1)] * 3, "plan_correction": "multibody"}, "step 0 .length 0.6 m, T_ss 0.3 s"),
         ({"scenario": [(0.4, 0.5, 0.1)] * 3 + [(0.8, 0.5, 0.1)] * 2}, "step 3 .length 0.8 m"),
         ({"scenario": [(1.1, 0.5, 0.1)] * 3}, "length"),
+        ({"servo_feedforward": "yes"}, "servo_feedforward"),
     ],
 )
 def test_invalid_kwargs_name_themselves(kwargs, name):

@@ -317,14 +317,14 @@ def capture_bounds(robot: RobotParams | None = None, model: str = "proposed") ->
 
 def envelope(
     controllers: list[Controller], grid: Grid, workers: int = 2, domain_randomization: bool = True,
-    progress: bool = True, realism: str | None = None, leg_feedforward: bool = False,
+    progress: bool = True, realism: str | None = None, servo_feedforward: bool = False,
 ) -> dict[str, Any]:  # fmt: skip
     """Run both sweeps for every controller (``realism``: a preset of ``residual_gait.envs.realism`` on every env;
-    ``leg_feedforward``: that env keyword on every env). Returns the JSON-ready result (see the module docstring)."""
+    ``servo_feedforward``: that env keyword on every env). Returns the JSON-ready result (see the module docstring)."""
     from residual_gait.training.evaluate import feedforward_overrides, realism_overrides
 
     overrides = {"domain_randomization": domain_randomization, **realism_overrides(False, realism),
-                 **feedforward_overrides(leg_feedforward)}  # fmt: skip
+                 **feedforward_overrides(servo_feedforward)}  # fmt: skip
     tasks: list[tuple] = []
     for c in controllers:
         tasks += [("speed", c, length, single, grid.episodes, overrides) for single in grid.single_supports
@@ -351,7 +351,7 @@ def envelope(
             "speed_tolerance": SPEED_TOLERANCE,
             "domain_randomization": domain_randomization,
             "realism": realism,
-            "leg_feedforward": leg_feedforward,
+            "servo_feedforward": servo_feedforward,
         },  # fmt: skip
         "controllers": {
             name: {
@@ -392,7 +392,7 @@ def main(
     quick: bool = False, step_lengths: list[float] | None = None, single_supports: list[float] | None = None,
     impulses: list[float] | None = None, workers: int | None = None, domain_randomization: bool = True,
     video: bool = False, realism: str | None = None, video_impulse: float | None = None,
-    video_phase: str | None = None, leg_feedforward: bool = False,
+    video_phase: str | None = None, servo_feedforward: bool = False,
 ) -> int:  # fmt: skip
     """The CLI: validate everything, run the sweeps, print the summary, write JSON and heat maps (and, with
     ``video``, a GIF of each controller under a push of ``video_impulse`` [N s] at ``video_phase``; None:
@@ -411,7 +411,7 @@ def main(
     )
     controllers = controllers_for(policy_args, comparators)
     workers = worker_count(workers)
-    result = envelope(controllers, grid, workers, domain_randomization, realism=realism, leg_feedforward=leg_feedforward)
+    result = envelope(controllers, grid, workers, domain_randomization, realism=realism, servo_feedforward=servo_feedforward)
     print(format_summary(result))
     if json_path:
         write_json(result, json_path)
