@@ -35,6 +35,7 @@ def test_env_bench_smoke():
     assert result["env_efficiency_realism"] > 0 and result["env_efficiency_stepping"] > 0
     traj = bench_traj_eval(raw_mj_step)
     assert traj["traj_eval_isolated_us"] > 0
+    assert bench_traj_eval(raw_mj_step, servo_feedforward=True)["traj_eval_feedforward_isolated_us"] > 0
     adjust = bench_step_adjust(raw_mj_step)
     assert adjust["step_adjust_corrected_us"] > 0 and adjust["step_adjust_us"] > 0  # no ordering: timings are noisy
     assert adjust["step_adjust_per_mj_step"] == pytest.approx(adjust["step_adjust_us"] / result["mj_step_us"],

@@ -70,11 +70,11 @@ def test_massless_legs_need_no_torque():
     assert np.abs(leg_torques(hip, q, 0.01, ROBOT.with_massless_legs())).max() < 1e-6
 
 
-def _servo_tracking_error(feedforward: bool, substeps: int) -> float:
+def _servo_tracking_error(torque: bool, rate: bool, substeps: int) -> float:
     """RMS joint error [rad] of the right leg swinging along ``_trajectory``'s angles for 1 s in the env's model, the
-    torso held still in the air (its root dofs given an immense armature), under the env's servo law updated every
-    ``substeps`` physics steps of 1 ms: targets ``q + (kv / kp) qd`` at the rate ``qd``, plus ``tau / kp`` with
-    ``feedforward``."""
+    torso held still in the air (its root dofs given an immense armature), under the env's servo command updated
+    every ``substeps`` physics steps of 1 ms: targets ``q + (kv / kp) qd`` (plus ``tau / kp`` with ``torque``) moving
+    at ``qd`` within the step (with ``rate``: at the step's difference of the targets, as ``servo_feedforward`` does)."""
     model = load_model()
     model.dof_armature[:3] = 1e9  # the planar root: x, z, pitch
     data = mujoco.MjData(model)
@@ -87,22 +87,27 @@ def _servo_tracking_error(feedforward: bool, substeps: int) -> float:
     t = dt * np.arange(ticks + 1)
     _, _, _, q, qd, _ = _trajectory(t)
     hip = np.tile([0.0, 1.5], (ticks + 1, 1))
-    torques = leg_torques(hip, q, dt, ROBOT) if feedforward else np.zeros_like(q)
+    torques = leg_torques(hip, q, dt, ROBOT) if torque else np.zeros_like(q)
+    targets = q + kv / kp * qd + torques / kp
     data.qpos[qadr], data.qvel[[j.dofadr[0] for j in joints]] = q[0], qd[0]
     errors = []
     for k in range(ticks):
-        data.act[:3] = q[k] + kv / kp * qd[k] + torques[k] / kp
-        data.ctrl[:3] = qd[k]
+        data.act[:3] = targets[k]
+        data.ctrl[:3] = (targets[k + 1] - targets[k]) / dt if rate else qd[k]
         mujoco.mj_step(model, data, substeps)
         errors.append(data.qpos[qadr] - q[k + 1])
     return float(np.sqrt(np.mean(np.square(errors))))
 
 
-@pytest.mark.parametrize("substeps, most", [(1, 0.2), (10, 0.7)])
-def test_the_feedforward_makes_the_servos_track_a_free_swing(substeps, most):
-    """A free leg on the env's servos lags its plan by about tau / kp; feeding tau forward removes most of it when
-    the targets are updated every physics step. At the env's 100 Hz less goes: the rest of the error is the control
-    step's hold of the target rate (the plan curves within 10 ms), which the feed-forward does not address."""
-    without, with_torques = _servo_tracking_error(False, substeps), _servo_tracking_error(True, substeps)
-    assert without > 2e-3  # rad: the plain servos lag measurably
-    assert with_torques < most * without
+def test_the_feedforward_makes_the_servos_track_a_free_swing():
+    """A free leg on the env's servos lags its plan: by about tau / kp, and at 100 Hz also by the target's rate held
+    for the control step while the plan curves. Updated every 1 ms, the torques remove most of the lag; at the env's
+    100 Hz each part alone removes less than half, and both together most of it."""
+    fine = _servo_tracking_error(False, False, 1)
+    assert fine > 2e-3  # rad: the plain servos lag measurably
+    assert _servo_tracking_error(True, False, 1) < 0.2 * fine
+    plain = _servo_tracking_error(False, False, 10)
+    assert plain > fine
+    assert 0.3 * plain < _servo_tracking_error(True, False, 10) < 0.7 * plain
+    assert 0.3 * plain < _servo_tracking_error(False, True, 10) < 0.7 * plain
+    assert _servo_tracking_error(True, True, 10) < 0.15 * plain

@@ -12,7 +12,7 @@ class Blocker:
         return None
 sys.meta_path.insert(0, Blocker())
 import residual_gait.pattern, residual_gait.pattern.replication, residual_gait.pattern.multibody_zmp
-import residual_gait.pattern.horizon
+import residual_gait.pattern.horizon, residual_gait.pattern.leg_dynamics
 print('ok')
 """
 

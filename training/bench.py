@@ -335,9 +335,10 @@ def bench_step_adjust(raw_mj_step: Callable[[], float]) -> dict[str, float]:
             "step_adjust_corrected_per_mj_step": corrected_ratio}  # fmt: skip
 
 
-def bench_traj_eval(raw_mj_step: Callable[[], float]) -> dict[str, float]:
+def bench_traj_eval(raw_mj_step: Callable[[], float], servo_feedforward: bool = False) -> dict[str, float]:
     """The nominal evaluation per control tick in isolation: a long walk's steps evaluated back to back, plus the
-    tick's compiled IK.
+    tick's compiled IK (with ``servo_feedforward``, also the legs' inverse dynamics and the targets' rate:
+    keys ``traj_eval_feedforward_isolated_*``).
 
     Measured like ``replan_us`` (replans included); ``traj_eval_us`` is the same work inside env.step, where it
     runs with caches cooled by the physics.
@@ -345,9 +346,11 @@ def bench_traj_eval(raw_mj_step: Callable[[], float]) -> dict[str, float]:
     robot = RobotParams()
     commands = [StepCommand(0.4, 0.8, 0.1)] * 40
     feedforward = np.full(6, 0.02)
+    compliance = np.array([1 / 20000, 1 / 20000, 1 / 10000] * 2) if servo_feedforward else None
 
     def build() -> NominalTrajectory:
-        return NominalTrajectory(WalkingPatternGenerator(robot, "proposed", commands), robot, 0.01, feedforward)
+        return NominalTrajectory(WalkingPatternGenerator(robot, "proposed", commands), robot, 0.01, feedforward,
+                                 leg_compliance=compliance)  # fmt: skip
 
     ticks = int(build().generator.end_time / 0.01)
 
@@ -364,7 +367,8 @@ def bench_traj_eval(raw_mj_step: Callable[[], float]) -> dict[str, float]:
 
     one_walk()  # warm-up: the first walk also solves the horizon gains for these timings
     per_tick, per_mj_step = _paired_with_physics(per_tick_us, raw_mj_step)
-    return {"traj_eval_isolated_us": per_tick, "traj_eval_isolated_per_mj_step": per_mj_step}
+    name = "traj_eval_feedforward_isolated" if servo_feedforward else "traj_eval_isolated"
+    return {f"{name}_us": per_tick, f"{name}_per_mj_step": per_mj_step}
 
 
 def bench_walker2d(steps: int = 3000) -> dict[str, float]:
@@ -672,6 +676,7 @@ def run_bench(quick: bool = False) -> dict[str, Any]:
     results.update(bench_replan(raw_mj_step))
     results.update(bench_step_adjust(raw_mj_step))
     results.update(bench_traj_eval(raw_mj_step))
+    results.update(bench_traj_eval(raw_mj_step, servo_feedforward=True))
     results.update(bench_ppo(timesteps=2048 if quick else 8192, pairs=1 if quick else 3))
     results.update(bench_training_batch(timesteps=4096 if quick else 16384, pairs=1 if quick else 3))
     results.update(bench_batch(steps=30 if quick else 100, blocks=1 if quick else 3))

@@ -54,6 +54,10 @@ PILOT_DIR = ROOT / "training/results/stepping/pilot"
 HELD_OUT_JSON = ROOT / "training/results/held_out/held_out.json"
 HELD_OUT_V5_JSON = ROOT / "training/results/held_out/held_out_v5.json"
 """The held-out walks of the v5 policy (and the comparators), run after the others'."""
+RANDOM_DR_FIXED_JSON = ROOT / "training/results/stepping/random_dr_fixed_com.json"
+"""Every controller on 20 random walks with domain randomisation, on the fixed CoM sensors."""
+FEEDFORWARD_DIR = ROOT / "training/results/servo_feedforward"
+"""The comparators' (and v4's) paper, held-out and random + DR runs with ``--servo-feedforward``, and the envelope."""
 REALISM_JSON = ROOT / "training/results/realism/realism.json"
 V2_REALISM_DIR = ROOT / "training/results/v2_realism"
 COMPARISON_JSON = ROOT / "training/results/algorithms/comparison.json"
@@ -387,6 +391,21 @@ TARGET_COLUMNS = (("v5 residual", "v5_residual", "residual_ppo_residual_v5"),
 """The stepping targets table's columns: (header, the envelope's name, ``resgait evaluate``'s name)."""
 
 
+def feedforward_table(without: dict[str, Any], with_: dict[str, Any], rows: tuple[str, ...]) -> str:
+    """Per scenario of ``with_``: each row's ZMP RMSE [cm] without and with the servo feed-forward (two results of
+    one ``resgait evaluate`` command, the second with ``--servo-feedforward``), the change, and falls with it."""
+    lines = [f"| scenario | {' | '.join(rows)} |", "|---" * (len(rows) + 1) + "|"]
+    for scenario, by_row in with_["scenarios"].items():
+        cells = []
+        for row in rows:
+            old, new = without["scenarios"][scenario][row], by_row[row]
+            falls = f", {new['fall_rate']:.0%} falls" if new["fall_rate"] else ""
+            cells.append(f"{old['zmp_rmse_cm']:.2f} -> {new['zmp_rmse_cm']:.2f} "
+                         f"({new['zmp_rmse_cm'] / old['zmp_rmse_cm'] - 1:+.0%}{falls})")  # fmt: skip
+        lines.append(f"| {scenario} | {' | '.join(cells)} |")
+    return "\n".join(lines)
+
+
 def _held_out_cut(held_out: dict[str, Any], name: str, nominal: str) -> str:
     """The smallest RMSE cut of ``name`` against its zero-residual ``nominal`` over the held-out walks, and falls."""
     scenarios = held_out["scenarios"].values()
@@ -541,7 +560,15 @@ def tables() -> dict[Path, dict[str, str]]:
                  "realism-headline": realism_headline(_load(REALISM_JSON)),
                  "stepping-headline": stepping_headline(envelope),
                  "stepping-targets-table": targets},  # fmt: skip
-        DOCS / "physics.md": {"models-table": models_table(_load(MODELS_JSON))},
+        DOCS / "physics.md": {
+            "models-table": models_table(_load(MODELS_JSON)),
+            "feedforward-paper": feedforward_table(_load(COMPARATORS_JSON), _load(FEEDFORWARD_DIR / "paper.json"),
+                                                   COMPARATOR_ROWS[:-1]),
+            "feedforward-held-out": feedforward_table(held_out, _load(FEEDFORWARD_DIR / "held_out.json"),
+                                                      COMPARATOR_ROWS[:-1]),
+            "feedforward-random-dr": feedforward_table(_load(RANDOM_DR_FIXED_JSON),
+                                                       _load(FEEDFORWARD_DIR / "random_dr.json"), COMPARATOR_ROWS[:-1]),
+        },
         DOCS / "policies.md": {
             "v1-table": comparators_table(v1, v1_dr),
             "seeds-table": seeds_table(seeds, _with_random_dr(v1, _load(V1_DR_BEFORE_FIX_JSON))),
