@@ -393,13 +393,13 @@ TARGET_COLUMNS = (("v5 residual", "v5_residual", "residual_ppo_residual_v5"),
 
 def feedforward_table(without: dict[str, Any], with_: dict[str, Any], rows: tuple[str, ...]) -> str:
     """Per scenario of ``with_``: each row's ZMP RMSE [cm] without and with the servo feed-forward (two results of
-    one ``resgait evaluate`` command, the second with ``--servo-feedforward``), the change, and falls with it."""
+    one ``resgait evaluate`` command, the second with ``--servo-feedforward``), the change, and the falls if any."""
     lines = [f"| scenario | {' | '.join(rows)} |", "|---" * (len(rows) + 1) + "|"]
     for scenario, by_row in with_["scenarios"].items():
         cells = []
         for row in rows:
             old, new = without["scenarios"][scenario][row], by_row[row]
-            falls = f", {new['fall_rate']:.0%} falls" if new["fall_rate"] else ""
+            falls = f", falls {old['fall_rate']:.0%} -> {new['fall_rate']:.0%}" if old["fall_rate"] or new["fall_rate"] else ""
             cells.append(f"{old['zmp_rmse_cm']:.2f} -> {new['zmp_rmse_cm']:.2f} "
                          f"({new['zmp_rmse_cm'] / old['zmp_rmse_cm'] - 1:+.0%}{falls})")  # fmt: skip
         lines.append(f"| {scenario} | {' | '.join(cells)} |")
