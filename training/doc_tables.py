@@ -121,6 +121,19 @@ def v4_pushes_envelope() -> dict[str, Any]:
     return merged_rows({**committed, "controllers": kept}, _load(V4_PUSHES_DIR / "envelope.json"), "controllers", 1)
 
 
+def feedforward_held_out() -> dict[str, Any]:
+    """The held-out walks on servo feed-forward: every comparator and v4's weights (trained without it) from one run,
+    with v4 trained on it (the experiment's median seed) from another."""
+    shared = _load(FEEDFORWARD_DIR / "held_out.json")
+    trained = _load(FEEDFORWARD_DIR / "held_out_v4_servo_feedforward.json")
+    scenarios = {}
+    for scenario, rows in shared["scenarios"].items():
+        kept = {name: row for name, row in rows.items() if name != "residual"}
+        scenarios[scenario] = {**kept, "v4 (trained without)": rows["residual"],
+                               "v4 trained on it": trained["scenarios"][scenario]["residual"]}  # fmt: skip
+    return {**shared, "scenarios": scenarios}
+
+
 def _rmse_cell(r: dict[str, float]) -> str:
     return f"{r['zmp_rmse_cm']:.1f} ({r['zmp_rmse_ss_cm']:.1f} / {r['zmp_rmse_ds_cm']:.1f})"
 
@@ -599,6 +612,11 @@ def tables() -> dict[Path, dict[str, str]]:
                                "v4-pushes-seeds": seeds_comparison_table(seeds, _load(V4_PUSHES_DIR / "seeds.json"),
                                                                          "v4 on 4x the pushes", (RANDOM_DR,)),
                                "stepping-targets-table": targets,
+                               "v4-ff-seeds": seeds_comparison_table(seeds, _load(FEEDFORWARD_DIR / "seeds.json"),
+                                                                     "v4 trained on servo feed-forward", (RANDOM_DR,)),
+                               "v4-ff-held-out": held_out_table(feedforward_held_out()),
+                               "v4-ff-envelope": envelope_table(_load(FEEDFORWARD_DIR / "envelope.json")),
+                               "v4-ff-pushes": stepping_headline(_load(FEEDFORWARD_DIR / "envelope.json")),
                                "v2-pilot-table": pilot_table(_load(PILOT_DIR / "pilot_pushed60.json"),
                                                              _load(PILOT_DIR / "pilot_unpushed.json"))},
         DOCS / "realism.md": {"realism-keywords": realism_keywords_table(),
