@@ -22,9 +22,9 @@ from residual_gait.pattern.errors import UnreachableError
 from residual_gait.pattern.generator import GaitSample, WalkingPatternGenerator
 from residual_gait.pattern.joints import joint_targets
 from residual_gait.pattern.kinematics import leg_ik_rates, planar_leg_ik
+from residual_gait.pattern.leg_dynamics import leg_torques
 from residual_gait.pattern.multibody_zmp import static_com_x
 from residual_gait.pattern.params import RobotParams
-from residual_gait.pattern.leg_dynamics import leg_torques
 
 TICK_TOLERANCE = 1e-9
 """A tick this close [s] to a step's start belongs to that step (step start times are sums of durations, so they

@@ -349,7 +349,8 @@ class ResidualGaitEnv(gym.Env):
       dynamics), the ``push_*`` keywords, steps up to 1 m where the legs reach them, the legs' colours, the
       realism keywords (``info["zmp_sensed"]``), contact sensors of 32 contacts per sole, the ``stepping``
       keywords, ``action_mode="task+step"`` and its ``step_*`` keywords, the ``schedule`` reward term (weight 0
-      by default), and ``servo_feedforward`` (False in every id). ``info["commanded_speed"]`` is the step's commanded speed (it used to follow a changed step's).
+      by default), and ``servo_feedforward`` (False in every id). ``info["commanded_speed"]`` is the step's
+      commanded speed (it used to follow a changed step's).
       A rest start begins in the plan's standing pose, not the ``home`` keyframe: the same pose on the plain plan up
       to the keyframe's 6-decimal rounding, and on the corrected plan the hip behind the ankles. No id moved for
       it: the ids' defaults start walking, and every shipped result starts walking. Fixed on 2026-12-17: under

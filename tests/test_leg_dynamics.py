@@ -6,8 +6,8 @@ import pytest
 
 from residual_gait.envs.mjcf import load_model
 from residual_gait.pattern.kinematics import leg_fk
-from residual_gait.pattern.params import GRAVITY, RobotParams
 from residual_gait.pattern.leg_dynamics import leg_torques
+from residual_gait.pattern.params import GRAVITY, RobotParams
 
 ROBOT = RobotParams()
 DT = 1e-4  # s: second differences of smooth trajectories, accurate to ~1e-6 relative
@@ -74,7 +74,8 @@ def _servo_tracking_error(torque: bool, rate: bool, substeps: int) -> float:
     """RMS joint error [rad] of the right leg swinging along ``_trajectory``'s angles for 1 s in the env's model, the
     torso held still in the air (its root dofs given an immense armature), under the env's servo command updated
     every ``substeps`` physics steps of 1 ms: targets ``q + (kv / kp) qd`` (plus ``tau / kp`` with ``torque``) moving
-    at ``qd`` within the step (with ``rate``: at the step's difference of the targets, as ``servo_feedforward`` does)."""
+    at ``qd`` within the step (with ``rate``: at the step's difference of the targets, as ``servo_feedforward``
+    does)."""
     model = load_model()
     model.dof_armature[:3] = 1e9  # the planar root: x, z, pitch
     data = mujoco.MjData(model)

@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from residual_gait.envs.nominal import RATE_OFFSET, SERVO_OFFSET, NominalTrajectory
-from residual_gait.pattern.leg_dynamics import leg_torques
 from residual_gait.pattern import RobotParams, StepCommand, WalkingPatternGenerator, get_scenario, joint_targets
+from residual_gait.pattern.leg_dynamics import leg_torques
 
 pytestmark = pytest.mark.float_paths  # also run with numpy's newest SIMD paths off (Makefile)
 

@@ -412,7 +412,8 @@ def feedforward_table(without: dict[str, Any], with_: dict[str, Any], rows: tupl
         cells = []
         for row in rows:
             old, new = without["scenarios"][scenario][row], by_row[row]
-            falls = f", falls {old['fall_rate']:.0%} -> {new['fall_rate']:.0%}" if old["fall_rate"] or new["fall_rate"] else ""
+            fell = old["fall_rate"] or new["fall_rate"]
+            falls = f", falls {old['fall_rate']:.0%} -> {new['fall_rate']:.0%}" if fell else ""
             cells.append(f"{old['zmp_rmse_cm']:.2f} -> {new['zmp_rmse_cm']:.2f} "
                          f"({new['zmp_rmse_cm'] / old['zmp_rmse_cm'] - 1:+.0%}{falls})")  # fmt: skip
         lines.append(f"| {scenario} | {' | '.join(cells)} |")

@@ -411,7 +411,8 @@ def main(
     )
     controllers = controllers_for(policy_args, comparators)
     workers = worker_count(workers)
-    result = envelope(controllers, grid, workers, domain_randomization, realism=realism, servo_feedforward=servo_feedforward)
+    result = envelope(controllers, grid, workers, domain_randomization, realism=realism,
+                      servo_feedforward=servo_feedforward)  # fmt: skip
     print(format_summary(result))
     if json_path:
         write_json(result, json_path)
