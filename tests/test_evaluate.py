@@ -1,4 +1,4 @@
-"""resgait evaluate (training.evaluate): random pushes in an evaluation."""
+"""resgait evaluate (training.evaluate): random pushes and the servo feed-forward in an evaluation."""
 
 import json
 
@@ -28,3 +28,15 @@ BAD_PUSHES = [({"push_impulse": (50.0, 10.0)}, "push_impulse"), ({"push_impulse"
 def test_bad_pushes_are_named_before_simulating(kwargs, name):
     with pytest.raises(ValueError, match=name):
         evaluate_main(["none"], None, ["paper-40-0.6"], 1, None, None, False, **kwargs)
+
+
+def test_servo_feedforward_is_recorded_and_lowers_the_corrected_plans_error(tmp_path):
+    """``--servo-feedforward`` reaches every row's env and the JSON says so: the corrected plan, whose correction
+    assumes the planned motion, tracks its ZMP better when the servos follow that motion (docs/physics.md)."""
+    plain, fed = tmp_path / "plain.json", tmp_path / "fed.json"
+    evaluate_main(["none"], None, ["paper-40-0.8"], 1, str(plain), None, False, comparators=True)
+    evaluate_main(["none"], None, ["paper-40-0.8"], 1, str(fed), None, False, comparators=True, servo_feedforward=True)
+    a, b = json.loads(plain.read_text()), json.loads(fed.read_text())
+    assert a["servo_feedforward"] is False and b["servo_feedforward"] is True
+    rmse = [r["scenarios"]["paper-40-0.8"]["corrected"]["zmp_rmse_cm"] for r in (a, b)]
+    assert rmse[1] < 0.8 * rmse[0]
