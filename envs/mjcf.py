@@ -50,6 +50,10 @@ class ActuatorGains:
     kv: tuple[float, float, float] = (400.0, 400.0, 200.0)
     torque_limit: tuple[float, float, float] = (400.0, 400.0, 300.0)
 
+    def compliance(self) -> np.ndarray:
+        """(6,) 1 / kp of the six joints, right leg then left [rad/(N m)]: a torque's servo target offset."""
+        return 1.0 / np.array(self.kp * 2)
+
 
 JOINT_RANGES = {"hip": (-1.6, 1.2), "knee": (0.0, 2.6), "ankle": (-1.2, 1.2)}
 """Joint limits [rad]. Hip pitch positive moves the thigh's lower end back."""

@@ -39,6 +39,9 @@ SERVO_OFFSET = 22  # 6: the legs' torque feed-forward tau / kp on the servo targ
 RATE_OFFSET = 28  # 6: the servo target's rate over the control step less qd [rad/s] (0 without)
 WIDTH = 34
 
+JointTargets = tuple[np.ndarray, np.ndarray]
+"""What :func:`~residual_gait.pattern.joints.joint_targets` returns: (q, qd), each (n, 6) [rad], [rad/s]."""
+
 # Joint vectors (18,) of one tick: q [rad], qd [rad/s] and servo targets [rad], 6 each.
 Q, QD, SERVO = 0, 6, 12
 N_JOINT_VALUES = 18
@@ -175,23 +178,26 @@ class NominalTrajectory:
         self.joints(row, joints)
         return NominalTick.from_row(row, joints)
 
-    def _com_reference(self, sample: GaitSample) -> tuple[np.ndarray | float, np.ndarray | float]:
-        """The reference CoM x [m] and velocity [m/s] at the sample's ticks (see ``com_reference``). The multibody
-        CoM's velocity is the hip's plus the difference quotient of the CoM's offset from the hip across the ticks."""
+    def _com_reference(self, sample: GaitSample, joints: JointTargets | None) -> tuple[np.ndarray | float,
+                                                                                       np.ndarray | float]:
+        """The reference CoM x [m] and velocity [m/s] at the sample's ticks (see ``com_reference``; ``joints``: the
+        sample's :func:`joint_targets`, given for ``"multibody"``). The multibody CoM's velocity is the hip's plus the
+        difference quotient of the CoM's offset from the hip across the ticks."""
         if self.com_reference == "none":
             return 0.0, 0.0
         if self.com_reference == "model":
             model = self.generator.model
             return (model.b * sample.body_x + model.alpha * sample.ankle_x.sum(axis=-1),
                     model.b * sample.body_xd + model.alpha * sample.ankle_xd.sum(axis=-1))  # fmt: skip
-        joints, _ = joint_targets(sample, self.robot)
-        com = static_com_x(np.stack([sample.body_x, sample.body_z], axis=-1), joints, self.robot)
+        assert joints is not None
+        com = static_com_x(np.stack([sample.body_x, sample.body_z], axis=-1), joints[0], self.robot)
         offset = com - sample.body_x
         rate = np.gradient(offset, self.control_dt) if offset.size > 1 else np.zeros(1)
         return com, sample.body_xd + rate
 
-    def _servo_feedforward(self, sample: GaitSample) -> np.ndarray | float:
-        """The SERVO_OFFSET and RATE_OFFSET columns at the sample's ticks, (n, 12), or 0 without ``leg_compliance``.
+    def _servo_feedforward(self, sample: GaitSample, joints: JointTargets | None) -> np.ndarray | float:
+        """The SERVO_OFFSET and RATE_OFFSET columns at the sample's ticks, (n, 12), or 0 without ``leg_compliance``
+        (``joints``: the sample's :func:`joint_targets`, given with it).
 
         SERVO_OFFSET is ``tau / kp`` [rad] of each leg's own inverse dynamics along the plan
         (:func:`~residual_gait.pattern.leg_dynamics.leg_torques`; its second differences run over the sample, one
@@ -204,7 +210,8 @@ class NominalTrajectory:
         n = sample.body_x.shape[0]
         if self.leg_compliance is None or n < 3:
             return 0.0
-        q, qd = joint_targets(sample, self.robot)
+        assert joints is not None
+        q, qd = joints
         hip = np.stack([sample.body_x, sample.body_z], axis=-1)
         torques = np.concatenate([leg_torques(hip, q[:, 3 * foot : 3 * foot + 3], self.control_dt, self.robot)
                                   for foot in (0, 1)], axis=-1)  # fmt: skip
@@ -244,8 +251,11 @@ class NominalTrajectory:
         table[:, ANKLE_RATES : ANKLE_RATES + 4 : 2], table[:, ANKLE_RATES + 1 : ANKLE_RATES + 4 : 2] = (
             s.ankle_xd, s.ankle_zd
         )
-        table[:, COM_X], table[:, COM_XD] = self._com_reference(s)
-        table[:, SERVO_OFFSET : RATE_OFFSET + 6] = self._servo_feedforward(s)
+        # The step's joint targets, once, for the columns that need them (the env's ticks use tick_joints).
+        need = self.com_reference == "multibody" or self.leg_compliance is not None
+        joints = joint_targets(s, self.robot) if need else None
+        table[:, COM_X], table[:, COM_XD] = self._com_reference(s, joints)
+        table[:, SERVO_OFFSET : RATE_OFFSET + 6] = self._servo_feedforward(s, joints)
         table.setflags(write=False)
         self._table = table
         self._first = tick

@@ -548,7 +548,7 @@ class ResidualGaitEnv(gym.Env):
         self._feedforward = np.array([gains.kv[i] / gains.kp[i] for i in range(3)] * 2)
         self._feedforward.setflags(write=False)  # typed as the kernels' slice of params: one compiled variant
         self.servo_feedforward = bool(servo_feedforward)
-        self._leg_compliance = np.array([1.0 / gains.kp[i] for i in range(3)] * 2) if servo_feedforward else None
+        self._leg_compliance = gains.compliance() if servo_feedforward else None
         self._params = self._kernel_params()
         self._reward_params = parameter_array(self.reward_parameters)
         planner_model = make_model(model, self.robot)

@@ -21,6 +21,7 @@ import numpy as np
 
 from residual_gait import envs
 from residual_gait.envs import step_kernels
+from residual_gait.envs.mjcf import ActuatorGains
 from residual_gait.envs.nominal import N_JOINT_VALUES, NominalTrajectory, tick_joints
 from residual_gait.envs.plan_kernels import compiled_corrector
 from residual_gait.envs.residual_gait import OBS_SIZE, ResidualGaitEnv
@@ -346,7 +347,7 @@ def bench_traj_eval(raw_mj_step: Callable[[], float], servo_feedforward: bool = 
     robot = RobotParams()
     commands = [StepCommand(0.4, 0.8, 0.1)] * 40
     feedforward = np.full(6, 0.02)
-    compliance = np.array([1 / 20000, 1 / 20000, 1 / 10000] * 2) if servo_feedforward else None
+    compliance = ActuatorGains().compliance() if servo_feedforward else None
 
     def build() -> NominalTrajectory:
         return NominalTrajectory(WalkingPatternGenerator(robot, "proposed", commands), robot, 0.01, feedforward,

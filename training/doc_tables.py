@@ -183,6 +183,8 @@ def shipped_table(paper: dict[str, Any], random_dr: dict[str, Any]) -> str:
 
 
 COMPARATOR_ROWS = (BASELINE, *COMPARATORS, "residual")
+NOMINAL_ROWS = COMPARATOR_ROWS[:-1]
+"""The zero-residual rows: the open loop and the comparators."""
 
 
 def comparators_table(paper: dict[str, Any], random_dr: dict[str, Any]) -> str:
@@ -405,8 +407,9 @@ TARGET_COLUMNS = (("v5 residual", "v5_residual", "residual_ppo_residual_v5"),
 
 
 def feedforward_table(without: dict[str, Any], with_: dict[str, Any], rows: tuple[str, ...]) -> str:
-    """Per scenario of ``with_``: each row's ZMP RMSE [cm] without and with the servo feed-forward (two results of
-    one ``resgait evaluate`` command, the second with ``--servo-feedforward``), the change, and the falls if any."""
+    """Per scenario of ``with_``: each row's ZMP RMSE [cm] without and with the servo feed-forward (two
+    ``resgait evaluate`` results on the same walks, the second with ``--servo-feedforward``), the change, and the
+    falls if any."""
     lines = [f"| scenario | {' | '.join(rows)} |", "|---" * (len(rows) + 1) + "|"]
     for scenario, by_row in with_["scenarios"].items():
         cells = []
@@ -562,6 +565,7 @@ def tables() -> dict[Path, dict[str, str]]:
     v1, v1_dr = _load(V1_JSON), _load(V1_DR_JSON)
     v1_rows, seeds = _with_random_dr(v1, v1_dr), _load(SEEDS_JSON)
     envelope, held_out = _load(ENVELOPE_JSON), _held_out()
+    feedforward_envelope = _load(FEEDFORWARD_DIR / "envelope.json")
     targets = stepping_targets_table(envelope, held_out, seeds,
                                         {"v5 residual": _load(V5_SEEDS_JSON), "v4 residual": _load(V4_SEEDS_JSON),
                                          "v3 residual": _load(V3_SEEDS_JSON),
@@ -577,11 +581,11 @@ def tables() -> dict[Path, dict[str, str]]:
         DOCS / "physics.md": {
             "models-table": models_table(_load(MODELS_JSON)),
             "feedforward-paper": feedforward_table(_load(COMPARATORS_JSON), _load(FEEDFORWARD_DIR / "paper.json"),
-                                                   COMPARATOR_ROWS[:-1]),
+                                                   NOMINAL_ROWS),
             "feedforward-held-out": feedforward_table(held_out, _load(FEEDFORWARD_DIR / "held_out.json"),
-                                                      COMPARATOR_ROWS[:-1]),
+                                                      NOMINAL_ROWS),
             "feedforward-random-dr": feedforward_table(_load(RANDOM_DR_FIXED_JSON),
-                                                       _load(FEEDFORWARD_DIR / "random_dr.json"), COMPARATOR_ROWS[:-1]),
+                                                       _load(FEEDFORWARD_DIR / "random_dr.json"), NOMINAL_ROWS),
         },
         DOCS / "policies.md": {
             "v1-table": comparators_table(v1, v1_dr),
@@ -616,8 +620,8 @@ def tables() -> dict[Path, dict[str, str]]:
                                "v4-ff-seeds": seeds_comparison_table(seeds, _load(FEEDFORWARD_DIR / "seeds.json"),
                                                                      "v4 trained on servo feed-forward", (RANDOM_DR,)),
                                "v4-ff-held-out": held_out_table(feedforward_held_out()),
-                               "v4-ff-envelope": envelope_table(_load(FEEDFORWARD_DIR / "envelope.json")),
-                               "v4-ff-pushes": stepping_headline(_load(FEEDFORWARD_DIR / "envelope.json")),
+                               "v4-ff-envelope": envelope_table(feedforward_envelope),
+                               "v4-ff-pushes": stepping_headline(feedforward_envelope),
                                "v2-pilot-table": pilot_table(_load(PILOT_DIR / "pilot_pushed60.json"),
                                                              _load(PILOT_DIR / "pilot_unpushed.json"))},
         DOCS / "realism.md": {"realism-keywords": realism_keywords_table(),
