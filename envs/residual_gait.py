@@ -253,6 +253,7 @@ class ResidualGaitEnv(gym.Env):
     | stepping | "none" | "none", or "capture_point": the stepper of ``residual_gait.envs.stepping`` (see below) |
     | stepping_gains | None | overrides of the stepper's committed gains by name (``SteppingGains``) |
     | servo_feedforward | False | True: the servos get each leg's inverse dynamics and the targets' rate (see below) |
+    | touchdown_adaptation | False | True: each foot's target follows the ground its touchdowns find (see below) |
     | start | "walking" | "walking", "rest" or "random" (either, per episode) |
     | rest_duration | 0.5 | standing time before a rest start [s] |
     | action_mode | "joint" | "joint", "task" or "task+step" (see Action Space) |
@@ -343,14 +344,22 @@ class ResidualGaitEnv(gym.Env):
     Each part alone removes part of a free leg's lag; both remove most of it (``tests/test_leg_dynamics.py``). It acts
     on any plan, controller and action mode; the residual and the stabilizer's corrections act as without it.
 
+    ``touchdown_adaptation=True`` lets the flat plan meet ground it does not know (``residual_gait.envs.stabilizer``,
+    item 6): at each touchdown it reads the foot's ground height from the sensed joints and torso pitch (where the
+    sole touches, under its centre of pressure, relative to the stance sole), early (a load in the second half of
+    the swing) or late (a landing foot without load in double support searches down at 0.2 m/s, at most 5 cm);
+    each foot's target gets its ground height, the swing foot aims at its stance foot's, and the hip follows the
+    loaded feet. ``info`` then has ``ground_estimate`` (right, left) [m] and ``ground_body`` [m]. It acts with or
+    without the stabilizer, on any plan and action mode; the observation keeps the flat plan's nominal joints.
+
     ## Version History
     * v0: initial release. Later additions keep v0's behaviour at their defaults: the ``plan_correction``,
       ``stabilizer`` and ``stabilizer_gains`` keywords, the model's whole-body CoM sensors (no change to the
       dynamics), the ``push_*`` keywords, steps up to 1 m where the legs reach them, the legs' colours, the
       realism keywords (``info["zmp_sensed"]``), contact sensors of 32 contacts per sole, the ``stepping``
       keywords, ``action_mode="task+step"`` and its ``step_*`` keywords, the ``schedule`` reward term (weight 0
-      by default), and ``servo_feedforward`` (False in every id). ``info["commanded_speed"]`` is the step's
-      commanded speed (it used to follow a changed step's).
+      by default), ``servo_feedforward`` and ``touchdown_adaptation`` (False in every id).
+      ``info["commanded_speed"]`` is the step's commanded speed (it used to follow a changed step's).
       A rest start begins in the plan's standing pose, not the ``home`` keyframe: the same pose on the plain plan up
       to the keyframe's 6-decimal rounding, and on the corrected plan the hip behind the ankles. No id moved for
       it: the ids' defaults start walking, and every shipped result starts walking. Fixed on 2026-12-17: under
@@ -393,6 +402,7 @@ class ResidualGaitEnv(gym.Env):
         stepping: str = "none",
         stepping_gains: dict[str, float] | None = None,
         servo_feedforward: bool = False,
+        touchdown_adaptation: bool = False,
         start: str = "walking",
         rest_duration: float = 0.5,
         action_mode: str = "joint",
@@ -445,6 +455,9 @@ class ResidualGaitEnv(gym.Env):
         if not isinstance(servo_feedforward, (bool, np.bool_)):
             raise InvalidParameterError(f"servo_feedforward={servo_feedforward!r} is invalid; valid values are True "
                                         "and False")  # fmt: skip
+        if not isinstance(touchdown_adaptation, (bool, np.bool_)):
+            raise InvalidParameterError(f"touchdown_adaptation={touchdown_adaptation!r} is invalid; valid values are "
+                                        "True and False")  # fmt: skip
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise InvalidParameterError(f"render_mode={render_mode!r} is unknown; valid modes are human, rgb_array")
         if not isinstance(frame_skip, (int, np.integer)) or not 1 <= frame_skip <= 100:
@@ -549,12 +562,13 @@ class ResidualGaitEnv(gym.Env):
         self._feedforward.setflags(write=False)  # typed as the kernels' slice of params: one compiled variant
         self.servo_feedforward = bool(servo_feedforward)
         self._leg_compliance = gains.compliance() if servo_feedforward else None
+        self.touchdown_adaptation = bool(touchdown_adaptation)
         self._params = self._kernel_params()
         self._reward_params = parameter_array(self.reward_parameters)
         planner_model = make_model(model, self.robot)
         self._stabilizer_params = stabilizer_params(
             gains_used, planner_model.time_constant, self.control_dt, self.robot.ankle_to_heel,
-            self.robot.ankle_to_toe,
+            self.robot.ankle_to_toe, self.touchdown_adaptation, self.robot.ankle_height,
         )  # fmt: skip
         self._stepper = None if stepping_used is None and not self._steps_by_action else Stepper(
             stepping_used, planner_model, self.control_dt, self.robot.ankle_to_heel, self.robot.ankle_to_toe,
@@ -1061,12 +1075,16 @@ class ResidualGaitEnv(gym.Env):
         }
         if self._stepper is not None:
             info.update(self._stepper.info())
+        st = self._stabilizer_state.tolist()
         if self.stabilizer != "none":
-            st = self._stabilizer_state.tolist()
             for key, index in STABILIZER_SCALARS:
                 info[key] = st[index]
             for key, index in STABILIZER_PAIRS:
                 info[key] = (st[index], st[index + 1])
+        if self.touchdown_adaptation:
+            state = self._stabilizer_state
+            info["ground_estimate"] = (float(stab.ground_estimate(state, 0)), float(stab.ground_estimate(state, 1)))
+            info["ground_body"] = st[stab.GROUND_BODY]
         return info
 
     # ------------------------------------------------------------- rendering

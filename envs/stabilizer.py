@@ -38,6 +38,18 @@ residual acts on top of the stabilized targets):
    ``dz / 2``. In single support the swing foot's desired force is 0, so a
    swing foot that lands early is lifted off its load.
 
+6. **Touchdown adaptation** (``touchdown_adaptation=True`` of the env; it also runs without the
+   stabilizer, on the contact forces alone). The plan walks a flat floor; this estimates each foot's
+   ground height ``g`` [m] at its touchdowns and adds it to the foot's target, and the hip follows the
+   loaded feet: its height offset low-passes the force-weighted mean of their ``g`` (time constant
+   :data:`TOUCHDOWN_BODY_TIME`). A foot's ``g`` is read from leg kinematics (the sensed joints and torso
+   pitch) where its sole touches, under its centre of pressure, relative to the stance sole's
+   (:func:`contact_height`). A swing foot aims at its stance foot's ground (blended in over the first
+   half of the swing); one that carries load in the second half of its swing has landed early and takes
+   the ``g`` it measures. A landing foot that still carries no load in double support searches down at
+   :data:`TOUCHDOWN_SEARCH_RATE`, at most :data:`TOUCHDOWN_SEARCH_DEPTH` below its stance foot's
+   ground, until it does (and on into the next single support, if it has to).
+
 The corrections are clipped to ``max_ankle_correction`` [rad],
 ``max_body_correction`` and ``max_height_correction`` [m]. The reference CoM
 is the one the plan is consistent with (:class:`residual_gait.envs.nominal.NominalTrajectory`):
@@ -138,10 +150,25 @@ def committed_gains(plan_correction: str = "none") -> StabilizerGains:
     return StabilizerGains(**{name: float(entry["value"]) for name, entry in entries.items()})
 
 
+TOUCHDOWN_SEARCH_RATE = 0.2
+"""Speed [m/s] at which a landing foot without load searches down for the ground in double support."""
+TOUCHDOWN_SEARCH_DEPTH = 0.05
+"""Deepest search [m] below the stance foot's ground."""
+TOUCHDOWN_BODY_TIME = 0.1
+"""Time constant [s] of the hip's height offset following the loaded feet's ground."""
+TOUCHDOWN_FILTER_TIME = 0.05
+"""Time constant [s] of a landed foot's height following its measurement in double support."""
+TOUCHDOWN_FORCE = 50.0
+"""A foot with more normal force [N] has touched down (the stabilizer's ``loaded_force`` with it on)."""
+LIFTOFF_PROGRESS, LANDING_PROGRESS = 0.1, 0.5
+"""Single-support progress: the swing starts from its lift-off ground until the first, aims at the stance foot's
+ground by the second, and a load after the second is an early touchdown."""
+
 # params: the stabilizer's constants, set at construction (see stabilizer_params).
 (ENABLED, DCM_GAIN, OMEGA, FOOT_DAMPING, FOOT_TIME_CONSTANT, FORCE_GAIN, FORCE_TIME_CONSTANT, MAX_ANKLE, MAX_HEIGHT,
- COP_MARGIN, LOADED_FORCE, DT, HEEL, TOE, COM_ADMITTANCE, COM_TIME_CONSTANT, MAX_BODY) = range(17)  # fmt: skip
-N_PARAMS = 17
+ COP_MARGIN, LOADED_FORCE, DT, HEEL, TOE, COM_ADMITTANCE, COM_TIME_CONSTANT, MAX_BODY, TOUCHDOWN,
+ ANKLE_HEIGHT) = range(19)  # fmt: skip
+N_PARAMS = 19
 
 # state: carried from step to step; ANKLE_PITCH, HEIGHT and BODY are the corrections command_servos applies.
 ANKLE_PITCH = 0  # 2: right, left ankle-pitch corrections [rad]
@@ -152,14 +179,25 @@ COP_DESIRED = 6  # 2: the feet's desired CoPs [m]
 FORCE = 8  # 2: the feet's normal forces [N]
 FORCE_DESIRED = 10  # 2: their desired values [N]
 BODY = 12  # hip x correction dx [m]
-N_STATE = 13
+GROUND = 13  # 2: the right, left foot's ground-height estimate [m], added to its ankle target (touchdown adaptation)
+GROUND_BODY = 15  # the hip's height offset [m]
+LIFTOFF = 16  # 2: each foot's ground estimate when its swing started [m]
+LANDED = 18  # 2: 1 once the foot has touched down in this swing
+TOUCHDOWN_HEIGHT = 20  # 2: the ground each foot found at its last touchdown [m]
+N_STATE = 22
 
 
 def stabilizer_params(
-    gains: StabilizerGains | None, omega: float, control_dt: float, ankle_to_heel: float, ankle_to_toe: float
+    gains: StabilizerGains | None, omega: float, control_dt: float, ankle_to_heel: float, ankle_to_toe: float,
+    touchdown_adaptation: bool = False, ankle_height: float = 0.0,
 ) -> np.ndarray:
-    """The read-only params vector; ``gains=None`` gives a disabled stabilizer."""
+    """The read-only params vector; ``gains=None`` gives a disabled stabilizer (the touchdown adaptation then
+    detects touchdowns at :data:`TOUCHDOWN_FORCE`). The sole's size (``ankle_to_heel``, ``ankle_to_toe``,
+    ``ankle_height`` [m]) places its lowest point for the adaptation."""
     params = np.zeros(N_PARAMS)
+    params[LOADED_FORCE] = TOUCHDOWN_FORCE
+    params[TOUCHDOWN] = 1.0 if touchdown_adaptation else 0.0
+    params[ANKLE_HEIGHT] = ankle_height
     if gains is not None:
         params[ENABLED] = 1.0
         params[[DCM_GAIN, FOOT_DAMPING, FOOT_TIME_CONSTANT, FORCE_GAIN, FORCE_TIME_CONSTANT]] = (
@@ -194,20 +232,33 @@ def _clip(value: float, bound: float) -> float:
 
 
 @numba.njit
-def update(sensordata: np.ndarray, soles: int, ankle_x: tuple[float, float], com: float, com_velocity: float,
-           row: np.ndarray, zmp_desired: float, zmp_measured: float, params: np.ndarray,
-           state: np.ndarray) -> None:  # fmt: skip
+def update(sensordata: np.ndarray, soles: int, ankle_x: tuple[float, float], legs: tuple[float, float, float, float],
+           com: float, com_velocity: float, row: np.ndarray, zmp_desired: float, zmp_measured: float,
+           params: np.ndarray, state: np.ndarray) -> None:  # fmt: skip
     """One control step of the stabilizer (see the module docstring); updates ``state``.
 
     Args:
         sensordata, soles: MuJoCo's sensordata and the right sole's contact sensor address.
         ankle_x: the actual right and left ankle x [m].
+        legs: the right and left ankle's height above the hip [m] and foot pitch [rad] (> 0: toe down), from the
+            sensed joints (:func:`leg_kinematics`; the touchdown adaptation's measurement).
         com, com_velocity: the measured whole-body CoM x [m] and its velocity [m/s].
         row: the tick's nominal row (:mod:`residual_gait.envs.nominal`; its COM_X, COM_XD give the reference CoM).
         zmp_desired: the plan's ZMP on the actual feet [m].
         zmp_measured: the measured ZMP [m] (NaN without contact: no CoM admittance then).
         params, state: the arrays laid out above.
     """
+    if params[ENABLED] == 0.0 and params[TOUCHDOWN] == 0.0:
+        return
+    forces = np.empty(2)
+    cops = np.empty(2)
+    for foot in range(2):
+        forces[foot], cops[foot] = foot_reading(sensordata, soles, foot)
+    if params[TOUCHDOWN] != 0.0:
+        offsets = [cops[f] - ankle_x[f] if forces[f] > params[LOADED_FORCE] else math.nan for f in range(2)]
+        heights = (contact_height(legs[0], legs[2], offsets[0], params),
+                   contact_height(legs[1], legs[3], offsets[1], params))
+        adapt_to_ground(row, forces, heights, params, state)
     if params[ENABLED] == 0.0:
         return
     dt, omega = params[DT], params[OMEGA]
@@ -215,10 +266,6 @@ def update(sensordata: np.ndarray, soles: int, ankle_x: tuple[float, float], com
     xi_ref = row[nom.COM_X] + row[nom.COM_XD] / omega
     zmp_cmd = zmp_desired + (1.0 + params[DCM_GAIN] / omega) * (xi - xi_ref)
     state[ZMP_COMMAND] = zmp_cmd
-    forces = np.empty(2)
-    cops = np.empty(2)
-    for foot in range(2):
-        forces[foot], cops[foot] = foot_reading(sensordata, soles, foot)
     total = forces[0] + forces[1]
     stance = int(row[nom.STANCE])
     desired_force = np.zeros(2)
@@ -261,6 +308,100 @@ def update(sensordata: np.ndarray, soles: int, ankle_x: tuple[float, float], com
     height = state[HEIGHT]
     rate = params[FORCE_GAIN] * difference - height / params[FORCE_TIME_CONSTANT]
     state[HEIGHT] = _clip(height + dt * rate, params[MAX_HEIGHT])
+
+
+@numba.njit
+def adapt_to_ground(row: np.ndarray, forces: np.ndarray, contact_z: tuple[float, float], params: np.ndarray,
+                    state: np.ndarray) -> None:  # fmt: skip
+    """One control step of the touchdown adaptation (item 6 of the module docstring): updates GROUND, GROUND_BODY,
+    LIFTOFF, LANDED and TOUCHDOWN_HEIGHT of ``state`` from the feet's normal forces [N] and the heights [m] (above
+    the hip) of their soles where they touch the ground (:func:`contact_height`) at nominal ``row``.
+
+    A foot that lands has found its ground where its sole touches (its heel or toe, if it lands tilted; the edge of
+    a step, if it stands on one): ``TOUCHDOWN_HEIGHT``, that point above the stance sole's plus the stance foot's
+    ground, which becomes its offset: the rest of the plan's swing lands on it. While both feet carry load in double
+    support it follows that measurement (time constant :data:`TOUCHDOWN_FILTER_TIME`).
+
+    Holding an early-landing foot where it touched (the plan's remaining descent taken off) was tried and dropped:
+    on 40 random walks with a 2 cm step down it made the v4 policy fall on 6 (0 without the adaptation), where a
+    foot pivoting on the step's edge misread the ground; without the hold, 0 (docs/realism.md)."""
+    if row[nom.STEP] < 0.0:  # standing before a rest start: on the ground the robot starts on
+        return
+    dt = params[DT]
+    stance = int(row[nom.STANCE])
+    other = 1 - stance  # the swing foot, or in double support the landing one
+    progress = row[nom.SUPPORT_PROGRESS]
+    loaded = forces[other] > params[LOADED_FORCE]
+    measured = contact_z[other] - contact_z[stance] + state[GROUND + stance]
+    if row[nom.DOUBLE_SUPPORT] == 0.0:
+        if state[LANDED + stance] == 0.0:  # landed after its double support: searching on, or landed now
+            if forces[stance] > params[LOADED_FORCE]:
+                state[LANDED + stance] = 1.0
+                state[TOUCHDOWN_HEIGHT + stance] = state[GROUND + stance]
+            else:
+                lowest = state[TOUCHDOWN_HEIGHT + other] - TOUCHDOWN_SEARCH_DEPTH
+                state[GROUND + stance] = max(lowest, state[GROUND + stance] - TOUCHDOWN_SEARCH_RATE * dt)
+        if progress < LIFTOFF_PROGRESS:
+            state[LANDED + other] = 0.0
+            state[LIFTOFF + other] = state[GROUND + other]
+        elif state[LANDED + other] == 0.0 and loaded and progress > LANDING_PROGRESS:
+            state[LANDED + other] = 1.0
+            state[TOUCHDOWN_HEIGHT + other] = measured
+        if state[LANDED + other] == 0.0:
+            blend = min(1.0, max(0.0, (progress - LIFTOFF_PROGRESS) / (LANDING_PROGRESS - LIFTOFF_PROGRESS)))
+            blend = blend * blend * (3.0 - 2.0 * blend)
+            liftoff = state[LIFTOFF + other]
+            state[GROUND + other] = liftoff + blend * (state[GROUND + stance] - liftoff)
+    elif state[LANDED + other] == 0.0:
+        if loaded:
+            state[LANDED + other] = 1.0
+            state[TOUCHDOWN_HEIGHT + other] = measured
+        else:
+            lowest = state[GROUND + stance] - TOUCHDOWN_SEARCH_DEPTH
+            state[GROUND + other] = max(lowest, state[GROUND + other] - TOUCHDOWN_SEARCH_RATE * dt)
+    elif loaded and forces[stance] > params[LOADED_FORCE]:  # landed, both loaded: follow the measurement
+        state[TOUCHDOWN_HEIGHT + other] += min(1.0, dt / TOUCHDOWN_FILTER_TIME) * (
+            measured - state[TOUCHDOWN_HEIGHT + other])
+    if state[LANDED + other] != 0.0:
+        state[GROUND + other] = state[TOUCHDOWN_HEIGHT + other]
+    right, left = max(forces[0], 0.0), max(forces[1], 0.0)
+    if right + left > params[LOADED_FORCE]:
+        target = (right * ground_estimate(state, 0) + left * ground_estimate(state, 1)) / (right + left)
+        state[GROUND_BODY] += min(1.0, dt / TOUCHDOWN_BODY_TIME) * (target - state[GROUND_BODY])
+
+
+@numba.njit
+def leg_kinematics(torso_pitch: float, joints: np.ndarray, thigh: float,
+                   shank: float) -> tuple[float, float, float, float]:  # fmt: skip
+    """The right and left ankle's height above the hip [m] and the right and left foot's pitch [rad] (> 0: toe down),
+    from the torso pitch [rad] and the six leg joints (right hip, knee, ankle, left ...) [rad]: what leg kinematics
+    tells a robot about its feet."""
+    out = [0.0, 0.0, 0.0, 0.0]
+    for foot in range(2):
+        thigh_pitch = torso_pitch + joints[3 * foot]
+        shank_pitch = thigh_pitch + joints[3 * foot + 1]
+        out[foot] = -thigh * math.cos(thigh_pitch) - shank * math.cos(shank_pitch)
+        out[2 + foot] = shank_pitch + joints[3 * foot + 2]
+    return out[0], out[1], out[2], out[3]
+
+
+@numba.njit
+def contact_height(ankle_z: float, foot_pitch: float, cop_offset: float, params: np.ndarray) -> float:
+    """Height [m] of the sole's point under its centre of pressure, ``cop_offset`` [m] ahead of the ankle (NaN, an
+    unloaded foot: its lowest point, heel or toe), from the ankle's height ``ankle_z`` [m] and the foot's pitch
+    [rad]: where a tilted foot, or one pivoting on a step's edge, touches its ground."""
+    tilt, cosine = math.sin(foot_pitch), math.cos(foot_pitch)
+    sole = ankle_z - params[ANKLE_HEIGHT] * cosine
+    if math.isnan(cop_offset):
+        return sole - max(params[TOE] * tilt, -params[HEEL] * tilt)
+    along = min(params[TOE], max(-params[HEEL], (cop_offset + params[ANKLE_HEIGHT] * tilt) / cosine))
+    return sole - along * tilt
+
+
+@numba.njit
+def ground_estimate(state: np.ndarray, foot: int) -> float:
+    """The touchdown adaptation's ground height under ``foot`` [m]: where it landed, or, in the air, where it aims."""
+    return state[TOUCHDOWN_HEIGHT + foot] if state[LANDED + foot] != 0.0 else state[GROUND + foot]
 
 
 def gains_document(gains: StabilizerGains) -> dict:

@@ -119,7 +119,8 @@ def command_servos(action: np.ndarray, row: np.ndarray, joints: np.ndarray, para
     applied action to the joint residual (joint mode: ``scale * a`` [rad]; task mode: hip and ankle offsets of
     ``scale * a`` [m] through IK, a leg out of reach keeping its nominal target). The stabilizer's corrections
     (``stabilizer``: the state of :mod:`residual_gait.envs.stabilizer`, all 0 when it is off) add hip and ankle
-    height offsets, through the same IK, and an ankle-pitch offset. Returns a return code.
+    height offsets, through the same IK, and an ankle-pitch offset; so do the touchdown adaptation's ground heights
+    of each foot and of the hip. Returns a return code.
 
     The actuators are MuJoCo ``intvelocity`` servos: the activation ``act`` is the position target and the control
     its rate, so within a control step the target moves with the plan's velocity instead of jumping at 100 Hz.
@@ -142,15 +143,18 @@ def command_servos(action: np.ndarray, row: np.ndarray, joints: np.ndarray, para
     act[2] += stabilizer[stab.ANKLE_PITCH]
     act[5] += stabilizer[stab.ANKLE_PITCH + 1]
     half_height, body = 0.5 * stabilizer[stab.HEIGHT], stabilizer[stab.BODY]
+    ground = stabilizer[stab.GROUND : stab.GROUND + 2]  # the touchdown adaptation's (0 without it)
+    body_height = stabilizer[stab.GROUND_BODY]
     task_scale = scale if task else 0.0
-    if half_height == 0.0 and body == 0.0 and not (task and any_nonzero(state[APPLIED : APPLIED + 6])):
+    offsets = half_height != 0.0 or body != 0.0 or body_height != 0.0 or ground[0] != 0.0 or ground[1] != 0.0
+    if not offsets and not (task and any_nonzero(state[APPLIED : APPLIED + 6])):
         return OK  # a zero action gives exactly the nominal (and stabilized) targets
     status = OK
     hip_x = row[nom.BODY_X] + body + task_scale * state[APPLIED]
-    hip_z = row[nom.BODY_Z] + task_scale * state[APPLIED + 1]
+    hip_z = row[nom.BODY_Z] + body_height + task_scale * state[APPLIED + 1]
     for foot in range(2):
         ankle_x = row[nom.ANKLES + 2 * foot] + task_scale * state[APPLIED + 2 + 2 * foot]
-        ankle_z = row[nom.ANKLES + 2 * foot + 1] + task_scale * state[APPLIED + 3 + 2 * foot]
+        ankle_z = row[nom.ANKLES + 2 * foot + 1] + ground[foot] + task_scale * state[APPLIED + 3 + 2 * foot]
         ankle_z += half_height if foot == 0 else -half_height
         angles = leg_ik(ankle_x - hip_x, ankle_z - hip_z, params[THIGH], params[SHANK])
         if math.isnan(angles[0]):
@@ -208,8 +212,11 @@ def measure(qpos: np.ndarray, qvel: np.ndarray, sensordata: np.ndarray, sensed_q
         _, zmp_sensed, sensed_right, sensed_left, _, _, _ = contact_reading(sd, addresses)
         sensed_desired, stance_x = desired_zmp(sd, addresses, row)
         ankles = (sd[addresses[RIGHT_ANKLE_X]], sd[addresses[LEFT_ANKLE_X]])
-        stab.update(sd, addresses[SOLES], ankles, sd[addresses[COM_X]], sd[addresses[COM_XD]], row, sensed_desired,
-                    zmp_sensed, stabilizer_params, stabilizer)  # fmt: skip
+        j0 = addresses[JOINT0]
+        legs = stab.leg_kinematics(sensed_qpos[addresses[ROOT_PITCH]], sensed_qpos[j0 : j0 + 6], params[THIGH],
+                                   params[SHANK])  # fmt: skip
+        stab.update(sd, addresses[SOLES], ankles, legs, sd[addresses[COM_X]], sd[addresses[COM_XD]], row,
+                    sensed_desired, zmp_sensed, stabilizer_params, stabilizer)  # fmt: skip
     zmp_error = zmp_measured - zmp_desired
     sensed_error = zmp_sensed - sensed_desired
     terms = out[REWARD_TERMS_START : REWARD_TERMS_START + len(REWARD_TERMS)]

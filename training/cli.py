@@ -23,6 +23,8 @@ if "DISPLAY" not in os.environ and "WAYLAND_DISPLAY" not in os.environ:
 DEBUG_VARIABLE = "RESGAIT_DEBUG"
 SERVO_FEEDFORWARD_HELP = ("every env feeds its servos each leg's inverse dynamics and the targets' rate (env keyword "
                           "servo_feedforward=True; a policy trained without it meets servos it did not learn on)")
+TOUCHDOWN_ADAPTATION_HELP = ("every env adapts each foot's target to the ground its touchdowns find (env keyword "
+                             "touchdown_adaptation=True)")
 USER_ERRORS = (ValueError, FileNotFoundError)
 """What a user's mistake raises: bad parameters (the project's ``InvalidParameterError`` is a ``ValueError``) and
 missing files or run folders."""
@@ -80,6 +82,7 @@ def build_parser() -> argparse.ArgumentParser:
                     help="with --push-impulse: chance per control step that a push starts (default: 0.00125, "
                          "about one per 8 s)")  # fmt: skip
     ev.add_argument("--servo-feedforward", action="store_true", help=SERVO_FEEDFORWARD_HELP)
+    ev.add_argument("--touchdown-adaptation", action="store_true", help=TOUCHDOWN_ADAPTATION_HELP)
     ev.add_argument("--episodes", type=int, default=10, help="episodes per scenario and policy (default: 10)")
     ev.add_argument("--json", dest="json_path", help="write the results as JSON to this file")
     ev.add_argument("--out", help="folder for the PNG plots (and videos)")
@@ -113,6 +116,7 @@ def build_parser() -> argparse.ArgumentParser:
     en.add_argument("--no-domain-randomization", action="store_true", help="nominal physics in every episode")
     en.add_argument("--realism", metavar="PRESET", help="sensor noise, latency and unknown ground (preset: default)")
     en.add_argument("--servo-feedforward", action="store_true", help=SERVO_FEEDFORWARD_HELP)
+    en.add_argument("--touchdown-adaptation", action="store_true", help=TOUCHDOWN_ADAPTATION_HELP)
     en.add_argument("--json", dest="json_path", help="write the envelope as JSON to this file")
     en.add_argument("--out", help="folder for the heat maps")
     en.add_argument("--video", action="store_true",
@@ -159,6 +163,7 @@ def build_parser() -> argparse.ArgumentParser:
     re_.add_argument("--preset", default="default", help="the realism preset of the last row (default: default)")
     re_.add_argument("--episodes", type=int, default=10, help="random walks per cell (default: 10)")
     re_.add_argument("--workers", type=int, help="worker processes (default: the machine's cores)")
+    re_.add_argument("--touchdown-adaptation", action="store_true", help=TOUCHDOWN_ADAPTATION_HELP)
     re_.add_argument("--json", dest="json_path", help="write the results as JSON to this file")
     re_.add_argument("--out", help="folder for realism.png")
 
@@ -202,7 +207,7 @@ def _run(args: argparse.Namespace) -> int:
 
         return evaluate(args.policy, args.models, args.scenarios, args.episodes, args.json_path, args.out, args.video,
                         args.domain_randomization, args.comparators, args.realism, args.push_impulse,
-                        args.push_probability, args.servo_feedforward)  # fmt: skip
+                        args.push_probability, args.servo_feedforward, args.touchdown_adaptation)  # fmt: skip
     if args.command == "seeds":
         from residual_gait.training.seeds import main as seeds
 
@@ -221,7 +226,8 @@ def _run(args: argparse.Namespace) -> int:
         return envelope(args.policy, args.comparators, args.episodes, args.json_path, args.out, args.quick,
                         args.step_lengths, args.single_supports, args.impulses, args.workers,
                         not args.no_domain_randomization, args.video, args.realism,
-                        args.video_impulse, args.video_phase, args.servo_feedforward)  # fmt: skip
+                        args.video_impulse, args.video_phase, args.servo_feedforward,
+                        args.touchdown_adaptation)  # fmt: skip
     if args.command == "sweep":
         from residual_gait.training.sweep import main as sweep
 
@@ -231,7 +237,7 @@ def _run(args: argparse.Namespace) -> int:
         from residual_gait.training.realism_study import main as realism
 
         return realism(args.policy, args.comparators, args.preset, args.episodes, args.json_path, args.out,
-                       args.workers)  # fmt: skip
+                       args.workers, args.touchdown_adaptation)  # fmt: skip
     if args.command == "compare-sweeps":
         from residual_gait.training.compare_sweeps import main as compare_sweeps
 

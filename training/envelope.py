@@ -318,13 +318,15 @@ def capture_bounds(robot: RobotParams | None = None, model: str = "proposed") ->
 def envelope(
     controllers: list[Controller], grid: Grid, workers: int = 2, domain_randomization: bool = True,
     progress: bool = True, realism: str | None = None, servo_feedforward: bool = False,
+    touchdown_adaptation: bool = False,
 ) -> dict[str, Any]:  # fmt: skip
     """Run both sweeps for every controller (``realism``: a preset of ``residual_gait.envs.realism`` on every env;
-    ``servo_feedforward``: that env keyword on every env). Returns the JSON-ready result (see the module docstring)."""
-    from residual_gait.training.evaluate import feedforward_overrides, realism_overrides
+    ``servo_feedforward``, ``touchdown_adaptation``: those env keywords on every env). Returns the JSON-ready result
+    (see the module docstring)."""
+    from residual_gait.training.evaluate import option_overrides, realism_overrides
 
     overrides = {"domain_randomization": domain_randomization, **realism_overrides(False, realism),
-                 **feedforward_overrides(servo_feedforward)}  # fmt: skip
+                 **option_overrides(servo_feedforward, touchdown_adaptation)}  # fmt: skip
     tasks: list[tuple] = []
     for c in controllers:
         tasks += [("speed", c, length, single, grid.episodes, overrides) for single in grid.single_supports
@@ -352,6 +354,7 @@ def envelope(
             "domain_randomization": domain_randomization,
             "realism": realism,
             "servo_feedforward": servo_feedforward,
+            "touchdown_adaptation": touchdown_adaptation,
         },  # fmt: skip
         "controllers": {
             name: {
@@ -392,7 +395,7 @@ def main(
     quick: bool = False, step_lengths: list[float] | None = None, single_supports: list[float] | None = None,
     impulses: list[float] | None = None, workers: int | None = None, domain_randomization: bool = True,
     video: bool = False, realism: str | None = None, video_impulse: float | None = None,
-    video_phase: str | None = None, servo_feedforward: bool = False,
+    video_phase: str | None = None, servo_feedforward: bool = False, touchdown_adaptation: bool = False,
 ) -> int:  # fmt: skip
     """The CLI: validate everything, run the sweeps, print the summary, write JSON and heat maps (and, with
     ``video``, a GIF of each controller under a push of ``video_impulse`` [N s] at ``video_phase``; None:
@@ -412,7 +415,7 @@ def main(
     controllers = controllers_for(policy_args, comparators)
     workers = worker_count(workers)
     result = envelope(controllers, grid, workers, domain_randomization, realism=realism,
-                      servo_feedforward=servo_feedforward)  # fmt: skip
+                      servo_feedforward=servo_feedforward, touchdown_adaptation=touchdown_adaptation)  # fmt: skip
     print(format_summary(result))
     if json_path:
         write_json(result, json_path)

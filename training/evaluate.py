@@ -118,9 +118,11 @@ def realism_overrides(domain_randomization: bool, realism: str | None) -> dict[s
     return overrides
 
 
-def feedforward_overrides(servo_feedforward: bool) -> dict[str, Any]:
-    """The env keywords of ``--servo-feedforward``: none without it, so every env keeps its own default."""
-    return {"servo_feedforward": True} if servo_feedforward else {}
+def option_overrides(servo_feedforward: bool = False, touchdown_adaptation: bool = False) -> dict[str, Any]:
+    """The env keywords of ``--servo-feedforward`` and ``--touchdown-adaptation``: only those given, so every env
+    keeps its own default of the others."""
+    options = {"servo_feedforward": servo_feedforward, "touchdown_adaptation": touchdown_adaptation}
+    return {name: True for name, on in options.items() if on}
 
 
 def push_overrides(push_impulse: Sequence[float] | None, push_probability: float) -> dict[str, Any]:
@@ -189,19 +191,22 @@ def main(
     push_impulse: Sequence[float] | None = None,
     push_probability: float | None = None,
     servo_feedforward: bool = False,
+    touchdown_adaptation: bool = False,
 ) -> int:
     """The CLI: evaluate, print the table, write JSON, plots and videos (``realism``: a preset of
     ``residual_gait.envs.realism`` on every env; ``push_impulse``: random pushes in that range [N s], starting with
-    ``push_probability`` per control step; ``servo_feedforward``: the env keyword on every env)."""
+    ``push_probability`` per control step; ``servo_feedforward``, ``touchdown_adaptation``: those env keywords on every
+    env)."""
     scenarios = scenarios or list(PAPER_SCENARIOS)
     push_probability = DEFAULT_PUSH_PROBABILITY if push_probability is None else push_probability
     overrides = {**realism_overrides(domain_randomization, realism), **push_overrides(push_impulse, push_probability),
-                 **feedforward_overrides(servo_feedforward)}  # fmt: skip
+                 **option_overrides(servo_feedforward, touchdown_adaptation)}  # fmt: skip
     policies = build_policies(policy_args, models, comparators)
     results, recorded = evaluate(policies, scenarios, episodes, overrides or None)
     results["domain_randomization"] = domain_randomization
     results["realism"] = realism
     results["servo_feedforward"] = servo_feedforward
+    results["touchdown_adaptation"] = touchdown_adaptation
     results["random_pushes"] = None if push_impulse is None else {"impulse": list(push_impulse),
                                                                   "probability": push_probability}  # fmt: skip
     print(format_table(results))

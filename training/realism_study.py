@@ -70,10 +70,12 @@ def axes(preset: Realism) -> dict[str, Axis]:
 AXES = tuple(axes(PRESETS["default"]))
 
 
-def cell(controller: Controller, axis: str, level: float, keywords: dict[str, Any], episodes: int) -> dict:
-    """One controller under one setting: its metrics over ``episodes`` random walks."""
+def cell(controller: Controller, axis: str, level: float, keywords: dict[str, Any], episodes: int,
+         options: dict[str, Any] | None = None) -> dict:  # fmt: skip
+    """One controller under one setting: its metrics over ``episodes`` random walks (``options``: further env
+    keywords, on every cell)."""
     policy = controller_policy(controller)
-    env = make_eval_env(policy, "random", overrides=keywords)
+    env = make_eval_env(policy, "random", overrides={**keywords, **(options or {})})
     try:
         summary = summarize([run_episode(env, policy, seed) for seed in range(FIRST_SEED, FIRST_SEED + episodes)])
     finally:
@@ -87,8 +89,11 @@ def _run(task: tuple) -> tuple[str, dict]:
 
 
 def study(controllers: list[Controller], preset: str = "default", episodes: int = 10, workers: int = 2,
-          progress: bool = True) -> dict[str, Any]:  # fmt: skip
-    """Every controller on the clean env, along every axis and under ``preset``. Returns the JSON-ready result."""
+          progress: bool = True, touchdown_adaptation: bool = False) -> dict[str, Any]:  # fmt: skip
+    """Every controller on the clean env, along every axis and under ``preset`` (``touchdown_adaptation``: that env
+    keyword on every env). Returns the JSON-ready result."""
+    from residual_gait.training.evaluate import option_overrides
+
     if preset not in PRESETS or preset == "none":
         valid = ", ".join(p for p in PRESETS if p != "none")
         raise ValueError(f"realism={preset!r} is unknown; valid presets are {valid}")
@@ -98,13 +103,16 @@ def study(controllers: list[Controller], preset: str = "default", episodes: int 
     settings = [("clean", 0.0, {})]
     settings += [(name, level, axis.keywords(level)) for name, axis in sweeps.items() for level in axis.levels]
     settings.append(("preset", 1.0, {"realism": preset}))
-    tasks = [(c, name, level, keywords, episodes) for c in controllers for name, level, keywords in settings]
+    options = option_overrides(touchdown_adaptation=touchdown_adaptation)
+    tasks = [(c, name, level, keywords, episodes, options) for c in controllers for name, level, keywords in
+             settings]  # fmt: skip
     cells: dict[str, list[dict]] = {c.name: [] for c in controllers}
     for name, result in run_tasks(_run, tasks, workers, "realism", progress):
         cells[name].append(result)
     return {
         "settings": {"preset": preset, "preset_values": PRESETS[preset].as_dict(), "episodes": episodes,
                      "first_seed": FIRST_SEED, "scenario": "random", "domain_randomization": False,
+                     "touchdown_adaptation": touchdown_adaptation,
                      "axes": {name: {"levels": list(a.levels), "unit": a.unit} for name, a in sweeps.items()}},
         "controllers": cells,
     }  # fmt: skip
@@ -134,10 +142,10 @@ def format_table(result: dict[str, Any]) -> str:
 
 
 def main(policy_args: list[str], comparators: bool, preset: str, episodes: int, json_path: str | None,
-         out: str | None, workers: int | None = None) -> int:  # fmt: skip
+         out: str | None, workers: int | None = None, touchdown_adaptation: bool = False) -> int:  # fmt: skip
     """The CLI: run the study, print the table, write JSON and the degradation plot."""
     controllers = controllers_for(policy_args, comparators)
-    result = study(controllers, preset, episodes, worker_count(workers))
+    result = study(controllers, preset, episodes, worker_count(workers), touchdown_adaptation=touchdown_adaptation)
     print(format_table(result))
     if json_path:
         write_json(result, json_path)
