@@ -1082,8 +1082,7 @@ class ResidualGaitEnv(gym.Env):
             for key, index in STABILIZER_PAIRS:
                 info[key] = (st[index], st[index + 1])
         if self.touchdown_adaptation:
-            state = self._stabilizer_state
-            info["ground_estimate"] = (float(stab.ground_estimate(state, 0)), float(stab.ground_estimate(state, 1)))
+            info["ground_estimate"] = tuple(stab.ground_estimates(self._stabilizer_state).tolist())
             info["ground_body"] = st[stab.GROUND_BODY]
         return info
 

@@ -398,6 +398,12 @@ def contact_height(ankle_z: float, foot_pitch: float, cop_offset: float, params:
     return sole - along * tilt
 
 
+def ground_estimates(state: np.ndarray) -> np.ndarray:
+    """:func:`ground_estimate` of both feet [m], (..., 2), for one state (N_STATE,) or a batch's (N, N_STATE)."""
+    landed = state[..., LANDED : LANDED + 2] != 0.0
+    return np.where(landed, state[..., TOUCHDOWN_HEIGHT : TOUCHDOWN_HEIGHT + 2], state[..., GROUND : GROUND + 2])
+
+
 @numba.njit
 def ground_estimate(state: np.ndarray, foot: int) -> float:
     """The touchdown adaptation's ground height under ``foot`` [m]: where it landed, or, in the air, where it aims."""

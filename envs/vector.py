@@ -32,6 +32,7 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from residual_gait.envs import nominal, step_kernels
+from residual_gait.envs import stabilizer as stab
 from residual_gait.envs.latency import schedule, step_split
 from residual_gait.envs.push import NO_PUSH_TIME
 from residual_gait.envs.residual_gait import (
@@ -348,6 +349,9 @@ class ResidualGaitVectorEnv(VectorEnv):
             st = self._stabilizer_state.copy()
             infos.update({key: st[:, index] for key, index in STABILIZER_SCALARS})
             infos.update({key: st[:, index : index + 2] for key, index in STABILIZER_PAIRS})
+        if self.envs[0].touchdown_adaptation:
+            st = self._stabilizer_state
+            infos.update(ground_estimate=stab.ground_estimates(st), ground_body=st[:, stab.GROUND_BODY].copy())
         masks = np.ones((len(infos), n), dtype=bool)
         return {**infos, **{f"_{key}": mask for key, mask in zip(infos, masks)}}
 

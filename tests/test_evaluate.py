@@ -40,3 +40,13 @@ def test_servo_feedforward_is_recorded_and_lowers_the_corrected_plans_error(tmp_
     assert a["servo_feedforward"] is False and b["servo_feedforward"] is True
     rmse = [r["scenarios"]["paper-40-0.8"]["corrected"]["zmp_rmse_cm"] for r in (a, b)]
     assert rmse[1] < 0.8 * rmse[0]
+
+
+def test_option_overrides_give_only_the_options_asked_for():
+    """``--servo-feedforward`` and ``--touchdown-adaptation`` become env keywords only when given, so every env keeps
+    its own default of the other."""
+    from residual_gait.training.evaluate import option_overrides
+
+    assert option_overrides() == {}
+    assert option_overrides(touchdown_adaptation=True) == {"touchdown_adaptation": True}
+    assert option_overrides(True, True) == {"servo_feedforward": True, "touchdown_adaptation": True}

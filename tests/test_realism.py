@@ -309,9 +309,12 @@ def test_ground_heights_are_where_the_soles_stand():
 
 
 # ------------------------------------------------------------------ vector env
-def test_vector_env_with_the_preset_is_bitwise_the_single_env():
-    """Sub-env i under the randomised default preset is the single env with seed + i, bit for bit."""
-    kwargs = dict(realism="default", realism_randomization=True, push_impulse=(20.0, 60.0), push_probability=0.02)
+@pytest.mark.parametrize("touchdown_adaptation", [False, True])
+def test_vector_env_with_the_preset_is_bitwise_the_single_env(touchdown_adaptation):
+    """Sub-env i under the randomised default preset is the single env with seed + i, bit for bit (with and without
+    the touchdown adaptation, whose state the batch carries per env)."""
+    kwargs = dict(realism="default", realism_randomization=True, push_impulse=(20.0, 60.0), push_probability=0.02,
+                  touchdown_adaptation=touchdown_adaptation)  # fmt: skip
     n, steps = 3, 150
     vec = gym.make_vec("ResidualGait-v1", num_envs=n, vectorization_mode="vector_entry_point", **kwargs)
     singles = [gym.make("ResidualGait-v1", **kwargs) for _ in range(n)]
@@ -330,6 +333,8 @@ def test_vector_env_with_the_preset_is_bitwise_the_single_env():
             assert rewards[i] == r and terminated[i] == te and truncated[i] == tr
             if not (te or tr):  # else the vector info is the next episode's first
                 np.testing.assert_array_equal(infos["zmp_sensed"][i], info["zmp_sensed"])
+                if touchdown_adaptation:
+                    assert infos["ground_body"][i] == info["ground_body"]
 
 
 def test_a_seed_gives_the_clean_envs_walk_start_and_masses_under_realism():

@@ -59,6 +59,11 @@ RANDOM_DR_FIXED_JSON = ROOT / "training/results/stepping/random_dr_fixed_com.jso
 FEEDFORWARD_DIR = ROOT / "training/results/servo_feedforward"
 """The comparators' (and v4's) paper, held-out and random + DR runs with ``--servo-feedforward``, and the envelope."""
 REALISM_JSON = ROOT / "training/results/realism/realism.json"
+TOUCHDOWN_DIR = ROOT / "training/results/touchdown"
+"""``resgait realism`` and ``resgait evaluate`` (paper scenarios; 20 random walks, clean and under the preset) of the
+comparators and v4, without and with ``--touchdown-adaptation``."""
+TOUCHDOWN_ROWS = ("corrected+stabilized", "stepping", "v1_residual", "v4_residual")
+TOUCHDOWN_EVALUATE_ROWS = ("corrected", "stabilized", "corrected+stabilized", "stepping", "residual")
 V2_REALISM_DIR = ROOT / "training/results/v2_realism"
 COMPARISON_JSON = ROOT / "training/results/algorithms/comparison.json"
 MODELS = ("one_mass", "three_mass", "proposed")
@@ -406,10 +411,9 @@ TARGET_COLUMNS = (("v5 residual", "v5_residual", "residual_ppo_residual_v5"),
 """The stepping targets table's columns: (header, the envelope's name, ``resgait evaluate``'s name)."""
 
 
-def feedforward_table(without: dict[str, Any], with_: dict[str, Any], rows: tuple[str, ...]) -> str:
-    """Per scenario of ``with_``: each row's ZMP RMSE [cm] without and with the servo feed-forward (two
-    ``resgait evaluate`` results on the same walks, the second with ``--servo-feedforward``), the change, and the
-    falls if any."""
+def before_after_table(without: dict[str, Any], with_: dict[str, Any], rows: tuple[str, ...]) -> str:
+    """Per scenario of ``with_``: each row's ZMP RMSE [cm] without and with an env option (two ``resgait evaluate``
+    results on the same walks, the second with, say, ``--servo-feedforward``), the change, and the falls if any."""
     lines = [f"| scenario | {' | '.join(rows)} |", "|---" * (len(rows) + 1) + "|"]
     for scenario, by_row in with_["scenarios"].items():
         cells = []
@@ -420,6 +424,24 @@ def feedforward_table(without: dict[str, Any], with_: dict[str, Any], rows: tupl
             cells.append(f"{old['zmp_rmse_cm']:.2f} -> {new['zmp_rmse_cm']:.2f} "
                          f"({new['zmp_rmse_cm'] / old['zmp_rmse_cm'] - 1:+.0%}{falls})")  # fmt: skip
         lines.append(f"| {scenario} | {' | '.join(cells)} |")
+    return "\n".join(lines)
+
+
+def realism_change_table(without: dict[str, Any], with_: dict[str, Any], names: tuple[str, ...]) -> str:
+    """Two ``resgait realism`` results on the same walks, the second with an env option (``--touchdown-adaptation``):
+    per setting, each of ``names``' RMSE [cm] (fall rate) without -> with it."""
+    from residual_gait.training.realism_study import level_text
+
+    lines = [f"| perturbation | level | {' | '.join(names)} |", "|---|---|" + "---|" * len(names)]
+    for index, row in enumerate(with_["controllers"][names[0]]):
+        cells = []
+        for name in names:
+            old, new = without["controllers"][name][index], with_["controllers"][name][index]
+            assert (old["axis"], old["level"]) == (row["axis"], row["level"]), "the two studies' settings differ"
+            falls = f" ({old['fall_rate']:.0%} -> {new['fall_rate']:.0%} falls)" if old["fall_rate"] or new[
+                "fall_rate"] else ""
+            cells.append(f"{old['zmp_rmse_cm']:.1f} -> {new['zmp_rmse_cm']:.1f}{falls}")
+        lines.append(f"| {row['axis']} | {level_text(row, with_['settings'])} | {' | '.join(cells)} |")
     return "\n".join(lines)
 
 
@@ -580,11 +602,11 @@ def tables() -> dict[Path, dict[str, str]]:
                  "stepping-targets-table": targets},  # fmt: skip
         DOCS / "physics.md": {
             "models-table": models_table(_load(MODELS_JSON)),
-            "feedforward-paper": feedforward_table(_load(COMPARATORS_JSON), _load(FEEDFORWARD_DIR / "paper.json"),
+            "feedforward-paper": before_after_table(_load(COMPARATORS_JSON), _load(FEEDFORWARD_DIR / "paper.json"),
                                                    NOMINAL_ROWS),
-            "feedforward-held-out": feedforward_table(held_out, _load(FEEDFORWARD_DIR / "held_out.json"),
+            "feedforward-held-out": before_after_table(held_out, _load(FEEDFORWARD_DIR / "held_out.json"),
                                                       NOMINAL_ROWS),
-            "feedforward-random-dr": feedforward_table(_load(RANDOM_DR_FIXED_JSON),
+            "feedforward-random-dr": before_after_table(_load(RANDOM_DR_FIXED_JSON),
                                                        _load(FEEDFORWARD_DIR / "random_dr.json"), NOMINAL_ROWS),
         },
         DOCS / "policies.md": {
@@ -625,7 +647,14 @@ def tables() -> dict[Path, dict[str, str]]:
                                "v2-pilot-table": pilot_table(_load(PILOT_DIR / "pilot_pushed60.json"),
                                                              _load(PILOT_DIR / "pilot_unpushed.json"))},
         DOCS / "realism.md": {"realism-keywords": realism_keywords_table(),
-                              "realism-table": realism_table(_load(REALISM_JSON))},
+                              "realism-table": realism_table(_load(REALISM_JSON)),
+                              "touchdown-realism": realism_change_table(_load(TOUCHDOWN_DIR / "realism.json"),
+                                                                        _load(TOUCHDOWN_DIR / "realism_touchdown.json"),
+                                                                        TOUCHDOWN_ROWS),
+                              **{f"touchdown-{run}": before_after_table(_load(TOUCHDOWN_DIR / f"{run}.json"),
+                                                                        _load(TOUCHDOWN_DIR / f"{run}_touchdown.json"),
+                                                                        TOUCHDOWN_EVALUATE_ROWS)
+                                 for run in ("paper", "clean", "preset")}},
         DOCS / "training.md": {"algorithms-table": comparison_table(_load(COMPARISON_JSON))},
     }  # fmt: skip
 

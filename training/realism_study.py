@@ -126,19 +126,21 @@ def _cell_text(result: dict) -> str:
 def format_table(result: dict[str, Any]) -> str:
     """A Markdown table: one row per setting, one column per controller, each cell RMSE [cm] (fall rate)."""
     names = list(result["controllers"])
-    units = {name: a["unit"] for name, a in result["settings"]["axes"].items()}
     lines = ["| perturbation | level | " + " | ".join(names) + " |", "|---|---|" + "---|" * len(names)]
     rows = result["controllers"][names[0]]
     for index, row in enumerate(rows):
-        if row["axis"] == "clean":
-            level = "-"
-        elif row["axis"] == "preset":
-            level = result["settings"]["preset"]
-        else:
-            level = f"{row['level']:g} {units[row['axis']]}"
         cells = [_cell_text(result["controllers"][n][index]) for n in names]
-        lines.append(f"| {row['axis']} | {level} | " + " | ".join(cells) + " |")
+        lines.append(f"| {row['axis']} | {level_text(row, result['settings'])} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
+
+
+def level_text(row: dict[str, Any], settings: dict[str, Any]) -> str:
+    """A cell's level as the table shows it: "-" clean, the preset's name, else the level with its axis' unit."""
+    if row["axis"] == "clean":
+        return "-"
+    if row["axis"] == "preset":
+        return settings["preset"]
+    return f"{row['level']:g} {settings['axes'][row['axis']]['unit']}"
 
 
 def main(policy_args: list[str], comparators: bool, preset: str, episodes: int, json_path: str | None,
