@@ -55,6 +55,8 @@ STABILIZER_SCALARS = (("stabilizer_zmp_command", stab.ZMP_COMMAND), ("height_cor
 STABILIZER_PAIRS = (("foot_cop", stab.COP), ("foot_cop_desired", stab.COP_DESIRED), ("foot_force", stab.FORCE),
                     ("foot_force_desired", stab.FORCE_DESIRED), ("ankle_correction", stab.ANKLE_PITCH))  # fmt: skip
 """``info`` keys of the stabilizer's state (with the stabilizer on): one value, or (right, left)."""
+TOUCHDOWN_SCALARS, TOUCHDOWN_PAIRS = (("ground_body", stab.GROUND_BODY),), (("ground_estimate", stab.GROUND),)
+"""``info`` keys of the touchdown adaptation's state (with it on), laid out as :data:`STABILIZER_SCALARS`."""
 """``info["termination_reason"]``: the compiled fall checks' reasons, then the physics' failures."""
 
 TORSO_HEIGHT_RANGE = (0.40, 0.85)
@@ -1075,16 +1077,19 @@ class ResidualGaitEnv(gym.Env):
         }
         if self._stepper is not None:
             info.update(self._stepper.info())
-        st = self._stabilizer_state.tolist()
-        if self.stabilizer != "none":
-            for key, index in STABILIZER_SCALARS:
-                info[key] = st[index]
-            for key, index in STABILIZER_PAIRS:
-                info[key] = (st[index], st[index + 1])
-        if self.touchdown_adaptation:
-            info["ground_estimate"] = tuple(stab.ground_estimates(self._stabilizer_state).tolist())
-            info["ground_body"] = st[stab.GROUND_BODY]
+        keys = self._state_info_keys()
+        if keys:
+            st = self._stabilizer_state.tolist()
+            for scalars, pairs in keys:
+                info.update({key: st[index] for key, index in scalars})
+                info.update({key: (st[index], st[index + 1]) for key, index in pairs})
         return info
+
+    def _state_info_keys(self) -> list[tuple[tuple, tuple]]:
+        """(scalars, pairs) of the ``info`` keys read from the stabilizer's state: its own with it on, the touchdown
+        adaptation's with that on."""
+        keys = [(STABILIZER_SCALARS, STABILIZER_PAIRS)] if self.stabilizer != "none" else []
+        return keys + ([(TOUCHDOWN_SCALARS, TOUCHDOWN_PAIRS)] if self.touchdown_adaptation else [])
 
     # ------------------------------------------------------------- rendering
     def render(self) -> np.ndarray | None:

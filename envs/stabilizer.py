@@ -182,9 +182,8 @@ BODY = 12  # hip x correction dx [m]
 GROUND = 13  # 2: the right, left foot's ground-height estimate [m], added to its ankle target (touchdown adaptation)
 GROUND_BODY = 15  # the hip's height offset [m]
 LIFTOFF = 16  # 2: each foot's ground estimate when its swing started [m]
-LANDED = 18  # 2: 1 once the foot has touched down in this swing
-TOUCHDOWN_HEIGHT = 20  # 2: the ground each foot found at its last touchdown [m]
-N_STATE = 22
+LANDED = 18  # 2: 1 once the foot has touched down in this swing (its GROUND is then the ground it found)
+N_STATE = 20
 
 
 def stabilizer_params(
@@ -314,12 +313,12 @@ def update(sensordata: np.ndarray, soles: int, ankle_x: tuple[float, float], leg
 def adapt_to_ground(row: np.ndarray, forces: np.ndarray, contact_z: tuple[float, float], params: np.ndarray,
                     state: np.ndarray) -> None:  # fmt: skip
     """One control step of the touchdown adaptation (item 6 of the module docstring): updates GROUND, GROUND_BODY,
-    LIFTOFF, LANDED and TOUCHDOWN_HEIGHT of ``state`` from the feet's normal forces [N] and the heights [m] (above
-    the hip) of their soles where they touch the ground (:func:`contact_height`) at nominal ``row``.
+    LIFTOFF and LANDED of ``state`` from the feet's normal forces [N] and the heights [m] (above the hip) of their
+    soles where they touch the ground (:func:`contact_height`) at nominal ``row``.
 
     A foot that lands has found its ground where its sole touches (its heel or toe, if it lands tilted; the edge of
-    a step, if it stands on one): ``TOUCHDOWN_HEIGHT``, that point above the stance sole's plus the stance foot's
-    ground, which becomes its offset: the rest of the plan's swing lands on it. While both feet carry load in double
+    a step, if it stands on one): that point above the stance sole's plus the stance foot's ground becomes its
+    GROUND, on which the rest of the plan's swing lands. While both feet carry load in double
     support it follows that measurement (time constant :data:`TOUCHDOWN_FILTER_TIME`).
 
     Holding an early-landing foot where it touched (the plan's remaining descent taken off) was tried and dropped:
@@ -337,16 +336,16 @@ def adapt_to_ground(row: np.ndarray, forces: np.ndarray, contact_z: tuple[float,
         if state[LANDED + stance] == 0.0:  # landed after its double support: searching on, or landed now
             if forces[stance] > params[LOADED_FORCE]:
                 state[LANDED + stance] = 1.0
-                state[TOUCHDOWN_HEIGHT + stance] = state[GROUND + stance]
-            else:
-                lowest = state[TOUCHDOWN_HEIGHT + other] - TOUCHDOWN_SEARCH_DEPTH
+            else:  # at most the depth below the ground the swing foot lifted off
+                landed = state[GROUND + other] if state[LANDED + other] != 0.0 else state[LIFTOFF + other]
+                lowest = landed - TOUCHDOWN_SEARCH_DEPTH
                 state[GROUND + stance] = max(lowest, state[GROUND + stance] - TOUCHDOWN_SEARCH_RATE * dt)
         if progress < LIFTOFF_PROGRESS:
             state[LANDED + other] = 0.0
             state[LIFTOFF + other] = state[GROUND + other]
         elif state[LANDED + other] == 0.0 and loaded and progress > LANDING_PROGRESS:
             state[LANDED + other] = 1.0
-            state[TOUCHDOWN_HEIGHT + other] = measured
+            state[GROUND + other] = measured
         if state[LANDED + other] == 0.0:
             blend = min(1.0, max(0.0, (progress - LIFTOFF_PROGRESS) / (LANDING_PROGRESS - LIFTOFF_PROGRESS)))
             blend = blend * blend * (3.0 - 2.0 * blend)
@@ -355,18 +354,15 @@ def adapt_to_ground(row: np.ndarray, forces: np.ndarray, contact_z: tuple[float,
     elif state[LANDED + other] == 0.0:
         if loaded:
             state[LANDED + other] = 1.0
-            state[TOUCHDOWN_HEIGHT + other] = measured
+            state[GROUND + other] = measured
         else:
             lowest = state[GROUND + stance] - TOUCHDOWN_SEARCH_DEPTH
             state[GROUND + other] = max(lowest, state[GROUND + other] - TOUCHDOWN_SEARCH_RATE * dt)
     elif loaded and forces[stance] > params[LOADED_FORCE]:  # landed, both loaded: follow the measurement
-        state[TOUCHDOWN_HEIGHT + other] += min(1.0, dt / TOUCHDOWN_FILTER_TIME) * (
-            measured - state[TOUCHDOWN_HEIGHT + other])
-    if state[LANDED + other] != 0.0:
-        state[GROUND + other] = state[TOUCHDOWN_HEIGHT + other]
+        state[GROUND + other] += min(1.0, dt / TOUCHDOWN_FILTER_TIME) * (measured - state[GROUND + other])
     right, left = max(forces[0], 0.0), max(forces[1], 0.0)
     if right + left > params[LOADED_FORCE]:
-        target = (right * ground_estimate(state, 0) + left * ground_estimate(state, 1)) / (right + left)
+        target = (right * state[GROUND] + left * state[GROUND + 1]) / (right + left)
         state[GROUND_BODY] += min(1.0, dt / TOUCHDOWN_BODY_TIME) * (target - state[GROUND_BODY])
 
 
@@ -396,18 +392,6 @@ def contact_height(ankle_z: float, foot_pitch: float, cop_offset: float, params:
         return sole - max(params[TOE] * tilt, -params[HEEL] * tilt)
     along = min(params[TOE], max(-params[HEEL], (cop_offset + params[ANKLE_HEIGHT] * tilt) / cosine))
     return sole - along * tilt
-
-
-def ground_estimates(state: np.ndarray) -> np.ndarray:
-    """:func:`ground_estimate` of both feet [m], (..., 2), for one state (N_STATE,) or a batch's (N, N_STATE)."""
-    landed = state[..., LANDED : LANDED + 2] != 0.0
-    return np.where(landed, state[..., TOUCHDOWN_HEIGHT : TOUCHDOWN_HEIGHT + 2], state[..., GROUND : GROUND + 2])
-
-
-@numba.njit
-def ground_estimate(state: np.ndarray, foot: int) -> float:
-    """The touchdown adaptation's ground height under ``foot`` [m]: where it landed, or, in the air, where it aims."""
-    return state[TOUCHDOWN_HEIGHT + foot] if state[LANDED + foot] != 0.0 else state[GROUND + foot]
 
 
 def gains_document(gains: StabilizerGains) -> dict:

@@ -212,9 +212,11 @@ def measure(qpos: np.ndarray, qvel: np.ndarray, sensordata: np.ndarray, sensed_q
         _, zmp_sensed, sensed_right, sensed_left, _, _, _ = contact_reading(sd, addresses)
         sensed_desired, stance_x = desired_zmp(sd, addresses, row)
         ankles = (sd[addresses[RIGHT_ANKLE_X]], sd[addresses[LEFT_ANKLE_X]])
-        j0 = addresses[JOINT0]
-        legs = stab.leg_kinematics(sensed_qpos[addresses[ROOT_PITCH]], sensed_qpos[j0 : j0 + 6], params[THIGH],
-                                   params[SHANK])  # fmt: skip
+        legs = (0.0, 0.0, 0.0, 0.0)  # read only by the touchdown adaptation
+        if stabilizer_params[stab.TOUCHDOWN] != 0.0:
+            j0 = addresses[JOINT0]
+            legs = stab.leg_kinematics(sensed_qpos[addresses[ROOT_PITCH]], sensed_qpos[j0 : j0 + 6], params[THIGH],
+                                       params[SHANK])  # fmt: skip
         stab.update(sd, addresses[SOLES], ankles, legs, sd[addresses[COM_X]], sd[addresses[COM_XD]], row,
                     sensed_desired, zmp_sensed, stabilizer_params, stabilizer)  # fmt: skip
     zmp_error = zmp_measured - zmp_desired

@@ -32,12 +32,9 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from residual_gait.envs import nominal, step_kernels
-from residual_gait.envs import stabilizer as stab
 from residual_gait.envs.latency import schedule, step_split
 from residual_gait.envs.push import NO_PUSH_TIME
 from residual_gait.envs.residual_gait import (
-    STABILIZER_PAIRS,
-    STABILIZER_SCALARS,
     ResidualGaitEnv,
     check_action_status,
     termination_reason,
@@ -124,7 +121,6 @@ class ResidualGaitVectorEnv(VectorEnv):
         self._rows = np.zeros((n, nominal.WIDTH))  # each sub-env's current nominal row, gathered for the kernels
         self._upcoming = np.zeros((n, 3))
         self._statuses = np.zeros(n, dtype=np.int64)
-        self._stabilized = first.stabilizer != "none"
         self._stepping = first._stepper is not None
         self._steps_by_action = first._steps_by_action
         self._senses = first.realism.sensing  # what the controllers read is a sensed copy, gathered here
@@ -345,13 +341,11 @@ class ResidualGaitVectorEnv(VectorEnv):
         if self._stepping:
             steps = [env._stepper.info() for env in self.envs]
             infos.update({key: np.array([info[key] for info in steps]) for key in STEPPING_INFO_KEYS})
-        if self._stabilized:
-            st = self._stabilizer_state.copy()
-            infos.update({key: st[:, index] for key, index in STABILIZER_SCALARS})
-            infos.update({key: st[:, index : index + 2] for key, index in STABILIZER_PAIRS})
-        if self.envs[0].touchdown_adaptation:
-            st = self._stabilizer_state
-            infos.update(ground_estimate=stab.ground_estimates(st), ground_body=st[:, stab.GROUND_BODY].copy())
+        keys = self.envs[0]._state_info_keys()
+        st = self._stabilizer_state.copy() if keys else None
+        for scalars, pairs in keys:
+            infos.update({key: st[:, index] for key, index in scalars})
+            infos.update({key: st[:, index : index + 2] for key, index in pairs})
         masks = np.ones((len(infos), n), dtype=bool)
         return {**infos, **{f"_{key}": mask for key, mask in zip(infos, masks)}}
 

@@ -123,7 +123,7 @@ def test_an_early_touchdown_takes_the_ground_where_the_foot_touched():
     for progress, planned in ((0.8, 0.03), (0.9, 0.01), (1.0, 0.0)):
         stab.adapt_to_ground(_row(False, progress, 0.1, 0.1 + planned), forces, contact, params, state)
         targets.append(planned + state[stab.GROUND + 1])
-        assert state[stab.GROUND + 1] == stab.ground_estimate(state, 1) == pytest.approx(0.02)
+        assert state[stab.GROUND + 1] == pytest.approx(0.02)
     np.testing.assert_allclose(targets, [0.05, 0.03, 0.02], atol=1e-12)
     assert state[stab.LANDED + 1] == 1.0 and state[stab.GROUND] == 0.0
     assert 0.0 < state[stab.GROUND_BODY] < 0.02 * 200.0 / 900.0
@@ -141,14 +141,14 @@ def test_a_late_landing_foot_searches_down_and_stops_at_load():
     assert state[stab.GROUND + 1] == pytest.approx(-stab.TOUCHDOWN_SEARCH_DEPTH)
     stab.adapt_to_ground(row, np.array([600.0, 200.0]), (-0.5, -0.53), params, state)
     assert state[stab.LANDED + 1] == 1.0
-    assert state[stab.GROUND + 1] == pytest.approx(-0.03) == stab.ground_estimate(state, 1)
+    assert state[stab.GROUND + 1] == pytest.approx(-0.03)
 
 
 def test_a_swing_foot_aims_at_its_stance_foots_ground():
     """From lift-off (progress < LIFTOFF_PROGRESS) to LANDING_PROGRESS the swing foot's offset moves monotonically from
     its lift-off ground to the stance foot's, and stays there."""
     params, state = _adaptation_params(), np.zeros(stab.N_STATE)
-    state[stab.GROUND] = state[stab.TOUCHDOWN_HEIGHT] = 0.02
+    state[stab.GROUND] = 0.02
     state[stab.LANDED] = 1.0
     offsets = []
     for progress in np.linspace(0.0, 0.7, 15):
