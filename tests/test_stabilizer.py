@@ -162,7 +162,7 @@ def test_a_swing_foot_aims_at_its_stance_foots_ground():
 def test_touchdown_adaptation_finds_an_unknown_step(height):
     """Walking onto a step of +-2 cm that the plan does not know, with the stabilizer: on the flat floor before it a
     landed foot's ground estimate stays within 4 mm of 0; once both feet stand on the step, their estimates are 2 cm
-    above (or below) the last one before it, to 30 % of the step (measured: under 2 mm up, 4.4 mm down: the rear
+    above (or below) the last one before it, to a quarter of the step (measured: 1.5-1.8 mm up and down, the rear
     foot's roll at the landing and a drift of under 1 mm per step after it), and the hip's offset is theirs to
     2 mm."""
     kwargs = dict(scenario=[(0.4, 0.6, 0.1)] * 8, stabilizer="kajita", plan_correction="multibody",
@@ -184,7 +184,7 @@ def test_touchdown_adaptation_finds_an_unknown_step(height):
             before += list(np.array(info["ground_estimate"])[landed])
     assert not terminated and len(before) > 100
     np.testing.assert_allclose(before, 0.0, atol=0.004)
-    np.testing.assert_allclose(np.array(info["ground_estimate"]) - before[-1], height, atol=0.3 * abs(height))
+    np.testing.assert_allclose(np.array(info["ground_estimate"]) - before[-1], height, atol=0.25 * abs(height))
     assert info["ground_body"] == pytest.approx(np.mean(info["ground_estimate"]), abs=0.002)
 
 
