@@ -24,9 +24,9 @@ _correction_passes = numba.njit(correction_passes)
 @numba.njit
 def node_errors_compiled(interval: np.ndarray, tau: np.ndarray, basis: np.ndarray, swing: np.ndarray,
                          feet: np.ndarray, com: np.ndarray, zmp: np.ndarray, footprints: np.ndarray,
-                         robot: np.ndarray, out: np.ndarray) -> bool:  # fmt: skip
+                         robot: np.ndarray, shift: np.ndarray, out: np.ndarray) -> bool:  # fmt: skip
     """:func:`residual_gait.pattern.plan_correction.node_errors`, compiled, with the compiled IK."""
-    return _node_errors(interval, tau, basis, swing, feet, com, zmp, footprints, robot, out, leg_ik)
+    return _node_errors(interval, tau, basis, swing, feet, com, zmp, footprints, robot, shift, out, leg_ik)
 
 
 @numba.njit
@@ -41,7 +41,9 @@ def correction_passes_compiled(interval: np.ndarray, tau: np.ndarray, basis: np.
                               robot, iterations, forcing, history, leg_ik, _node_errors)  # fmt: skip
 
 
-def compiled_corrector(robot: RobotParams, gait: GaitParams, iterations: int = DEFAULT_ITERATIONS) -> PlanCorrector:
+def compiled_corrector(robot: RobotParams, gait: GaitParams, iterations: int = DEFAULT_ITERATIONS,
+                       solver: str = "fixed_point") -> PlanCorrector:  # fmt: skip
     """A :class:`~residual_gait.pattern.plan_correction.PlanCorrector` running the compiled loops (the Python
-    results, about 100x faster)."""
-    return PlanCorrector(robot, gait, iterations, kernel=node_errors_compiled, passes=correction_passes_compiled)
+    results, about 100x faster), with the given ``solver``."""
+    return PlanCorrector(robot, gait, iterations, kernel=node_errors_compiled, passes=correction_passes_compiled,
+                         solver=solver)  # fmt: skip

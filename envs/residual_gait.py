@@ -33,7 +33,7 @@ from residual_gait.pattern.generator import STARTS, WalkingPatternGenerator
 from residual_gait.pattern.joints import joint_targets
 from residual_gait.pattern.models import MODEL_NAMES, make_model
 from residual_gait.pattern.params import GaitParams, RobotParams, StepCommand
-from residual_gait.pattern.plan_correction import CORRECTIONS
+from residual_gait.pattern.plan_correction import CORRECTIONS, SOLVERS
 from residual_gait.pattern.scenarios import SCENARIOS
 
 __all__ = [
@@ -250,6 +250,7 @@ class ResidualGaitEnv(gym.Env):
     | model | "proposed" | CoM model of the planner: "one_mass", "three_mass", "proposed" |
     | scenario | "random" | "random", "random-envelope", "random-v2" (``envs/random_walk.py``), a scenario, or steps |
     | plan_correction | "none" | "none", or "multibody": each replan corrected by its multibody ZMP (see below) |
+    | correction_solver | "fixed_point" | the multibody correction's solver: "fixed_point" or "newton" (see below) |
     | stabilizer | "none" | "none", or "kajita": the ZMP stabilizer of ``residual_gait.envs.stabilizer`` (see below) |
     | stabilizer_gains | None | overrides of the committed gains by name (``envs/stabilizer.py``, ``StabilizerGains``) |
     | stepping | "none" | "none", or "capture_point": the stepper of ``residual_gait.envs.stepping`` (see below) |
@@ -313,6 +314,10 @@ class ResidualGaitEnv(gym.Env):
     ## Model-based comparators
     ``plan_correction="multibody"`` plans every step with the reduced model's
     error removed by the plan's own multibody ZMP (``residual_gait.pattern.plan_correction``).
+    ``correction_solver="newton"`` solves that correction by Newton passes instead of the fixed-point ones: the
+    fixed point stalls on short single supports (a kinematic error of 6.4 cm RMS on steady 0.3 m steps at T_ss
+    0.3 s, 0.17 cm with Newton; ``docs/comparators.md``). It costs more per replan (``resgait bench``) and has no
+    effect without the correction.
     ``stabilizer="kajita"`` runs a ZMP stabilizer on the measured contact
     forces between the plan and the servos (``residual_gait.envs.stabilizer``): the residual
     acts on top of the stabilized targets. Its gains default to the committed
@@ -360,7 +365,8 @@ class ResidualGaitEnv(gym.Env):
       dynamics), the ``push_*`` keywords, steps up to 1 m where the legs reach them, the legs' colours, the
       realism keywords (``info["zmp_sensed"]``), contact sensors of 32 contacts per sole, the ``stepping``
       keywords, ``action_mode="task+step"`` and its ``step_*`` keywords, the ``schedule`` reward term (weight 0
-      by default), ``servo_feedforward`` and ``touchdown_adaptation`` (False in every id).
+      by default), ``servo_feedforward`` and ``touchdown_adaptation`` (False in every id), ``correction_solver``
+      ("fixed_point" in every id).
       ``info["commanded_speed"]`` is the step's commanded speed (it used to follow a changed step's).
       A rest start begins in the plan's standing pose, not the ``home`` keyframe: the same pose on the plain plan up
       to the keyframe's 6-decimal rounding, and on the corrected plan the hip behind the ankles. No id moved for
@@ -399,6 +405,7 @@ class ResidualGaitEnv(gym.Env):
         model: str = "proposed",
         scenario: str | Sequence[StepCommand | Sequence[float]] = "random",
         plan_correction: str = "none",
+        correction_solver: str = "fixed_point",
         stabilizer: str = "none",
         stabilizer_gains: dict[str, float] | None = None,
         stepping: str = "none",
@@ -436,6 +443,10 @@ class ResidualGaitEnv(gym.Env):
         if plan_correction not in CORRECTIONS:
             raise InvalidParameterError(
                 f"plan_correction={plan_correction!r} is unknown; valid values are {', '.join(CORRECTIONS)}"
+            )
+        if correction_solver not in SOLVERS:
+            raise InvalidParameterError(
+                f"correction_solver={correction_solver!r} is unknown; valid values are {', '.join(SOLVERS)}"
             )
         if stabilizer not in STABILIZERS:
             valid = ", ".join(STABILIZERS)
@@ -511,7 +522,10 @@ class ResidualGaitEnv(gym.Env):
         self.gait = GaitParams()
         self.planner_model = model
         self.plan_correction = plan_correction
-        self._corrector = compiled_corrector(self.robot, self.gait) if plan_correction == "multibody" else None
+        self.correction_solver = correction_solver
+        self._corrector = (
+            compiled_corrector(self.robot, self.gait, solver=correction_solver) if plan_correction == "multibody" else None
+        )
         self.stabilizer = stabilizer
         self.stabilizer_gains = gains_used
         self.stepping = stepping

@@ -26,6 +26,19 @@ accelerations) and adds the least-squares degree-5 fit of the remaining error,
 interval by interval, to ``r``. It stops after ``iterations`` passes, or as
 soon as a pass does not lower the RMS error at the nodes (that pass is undone).
 
+That fixed-point iteration (``solver="fixed_point"``, the default) takes the
+error to fall by what the forcing adds, as it would if the multibody ZMP moved
+like the model's. On short single supports it does not: the legs' inertia makes
+the error depend on the corrected body's own motion, and the passes stall (on
+steady 0.3 m steps at T_ss 0.3 s the node error goes 8.2 -> 5.0 -> 4.9 cm).
+``solver="newton"`` solves the linearised problem instead. Each node's error
+depends on the forcing only through the body's x, velocity and acceleration
+at that node and the designed ZMP there, all linear in ``r``
+(:func:`forcing_maps`), so the Jacobian costs three more kernel calls, one
+finite difference per state (:data:`NEWTON_SHIFTS`); each pass adds the
+least-squares solution of ``J dr = -e`` over the nodes, with the same rule
+for undoing a pass.
+
 Readings chosen: the multibody model is the planner's own
 :class:`~residual_gait.pattern.params.RobotParams` (the numbers that also generate the
 MuJoCo model); the designed ZMP of the first single support, which the
@@ -61,6 +74,15 @@ DEFAULT_ITERATIONS = 2
 is 1.1-2.7 cm^2 after one pass, 0.06-0.46 after two and 0.006-0.095 after three (33-39 uncorrected; ``resgait
 replicate``); two keep the env's replan near 7 raw ``mj_step`` s (``resgait bench``)."""
 MAX_ITERATIONS = 10
+SOLVERS = ("fixed_point", "newton")
+"""Accepted ``solver`` names of :class:`PlanCorrector` (see the module docstring, "Iteration")."""
+NO_SHIFT = np.zeros(3)
+"""The body state shift of :func:`node_errors` that evaluates the plan itself."""
+NO_SHIFT.setflags(write=False)
+NEWTON_SHIFTS = np.diag([1e-6, 1e-6, 1e-6])
+"""Rows: the body x [m], velocity [m/s] and acceleration [m/s^2] steps of the Newton solver's one-sided finite
+differences of the node errors."""
+NEWTON_SHIFTS.setflags(write=False)
 
 # Interval j of the horizon: the stance foot's footprint, and the other foot's lift-off and touchdown footprints
 # (indices into the five footprints f_prev, f_stance, f_next, f_next2, f_next3). In double support the other foot
@@ -148,8 +170,8 @@ def nodes(durations: tuple[float, ...], time_constant: float) -> Nodes:
 
 
 def node_errors(interval: np.ndarray, tau: np.ndarray, basis: np.ndarray, swing: np.ndarray, feet: np.ndarray,
-                com: np.ndarray, zmp: np.ndarray, footprints: np.ndarray, robot: np.ndarray, out: np.ndarray,
-                ik: Callable = planar_leg_ik) -> bool:  # fmt: skip
+                com: np.ndarray, zmp: np.ndarray, footprints: np.ndarray, robot: np.ndarray, shift: np.ndarray,
+                out: np.ndarray, ik: Callable = planar_leg_ik) -> bool:  # fmt: skip
     """Multibody minus designed ZMP [m] at each node into ``out`` (n,); False if an ankle is out of reach.
 
     Args:
@@ -158,6 +180,8 @@ def node_errors(interval: np.ndarray, tau: np.ndarray, basis: np.ndarray, swing:
         zmp: (7, 2) the plan's designed ZMP ``[offset, slope]`` per interval [m], [m/s].
         footprints: (5,) ankle x of f_prev, f_stance, f_next, f_next2, f_next3 [m].
         robot: :func:`robot_vector`.
+        shift: (3,) added to the body's x [m], velocity [m/s] and acceleration [m/s^2] at every node: zeros for
+            the plan itself; the Newton solver's finite differences move one of them (:data:`NO_SHIFT`).
         out: (n,) written.
         ik: :func:`residual_gait.pattern.kinematics.planar_leg_ik`, or its compiled version.
 
@@ -170,7 +194,7 @@ def node_errors(interval: np.ndarray, tau: np.ndarray, basis: np.ndarray, swing:
     masses = (robot[THIGH_MASS], robot[SHANK_MASS])
     for i in range(tau.shape[0]):
         j = interval[i]
-        x, xd, xdd = 0.0, 0.0, 0.0
+        x, xd, xdd = shift[0], shift[1], shift[2]
         for c in range(com.shape[1]):
             x += basis[i, 0, c] * com[j, c]
             xd += basis[i, 1, c] * com[j, c]
@@ -252,7 +276,8 @@ def correction_passes(interval: np.ndarray, tau: np.ndarray, basis: np.ndarray, 
     trial_com, trial_zmp = np.empty(com.shape), np.empty(zmp.shape)
     for k in range(m):
         forcing[k] = 0.0
-    if not errors(interval, tau, basis, swing, feet, com, zmp, footprints, robot, error, ik):
+    no_shift = np.zeros(3)
+    if not errors(interval, tau, basis, swing, feet, com, zmp, footprints, robot, no_shift, error, ik):
         return -1
     square = 0.0
     for i in range(n):
@@ -276,7 +301,8 @@ def correction_passes(interval: np.ndarray, tau: np.ndarray, basis: np.ndarray, 
                 for k in range(m):
                     value += zmp_forcing[j, c, k] * trial[k]
                 trial_zmp[j, c] = value
-        if not errors(interval, tau, basis, swing, feet, trial_com, trial_zmp, footprints, robot, trial_error, ik):
+        if not errors(interval, tau, basis, swing, feet, trial_com, trial_zmp, footprints, robot, no_shift, trial_error,
+                      ik):  # fmt: skip
             return -1
         square = 0.0
         for i in range(n):
@@ -316,9 +342,11 @@ class PlanCorrector:
         kernel: :func:`node_errors`, or a compiled version of it with the same arguments.
         passes: :func:`correction_passes`, or a compiled version of it with the same arguments (bound to its own
             compiled ``ik`` and ``errors``).
+        solver: ``"fixed_point"`` (each pass adds the fit of the remaining error) or ``"newton"`` (each pass solves
+            the error's linearisation in the forcing; see the module docstring). :data:`SOLVERS`.
 
     Raises:
-        ValueError: ``iterations`` out of range.
+        ValueError: ``iterations`` out of range, or an unknown ``solver``.
     """
 
     def __init__(
@@ -328,11 +356,14 @@ class PlanCorrector:
         iterations: int = DEFAULT_ITERATIONS,
         kernel: Callable[..., bool] = node_errors,
         passes: Callable[..., int] = correction_passes,
+        solver: str = "fixed_point",
     ) -> None:
         if not isinstance(iterations, (int, np.integer)):
             raise InvalidParameterError(f"iterations={iterations!r}; valid values are integers in [1, 10]")
         require_range("iterations", iterations, 1, MAX_ITERATIONS)
-        self.robot, self.gait, self.iterations = robot, gait, int(iterations)
+        if solver not in SOLVERS:
+            raise InvalidParameterError(f"solver={solver!r} is unknown; valid values are {', '.join(SOLVERS)}")
+        self.robot, self.gait, self.iterations, self.solver = robot, gait, int(iterations), solver
         self.kernel, self.passes = kernel, passes
         self._robot_vector = robot_vector(robot, gait)
 
@@ -348,11 +379,7 @@ class PlanCorrector:
         n = self._nodes(gains, swing)
         com = gains.com @ inputs + gains.com_forcing @ forcing
         zmp = gains.zmp @ inputs + gains.zmp_forcing @ forcing
-        out = np.empty(n.tau.shape)
-        if not self.kernel(n.interval, n.tau, n.basis, n.swing, n.feet, com, zmp, inputs[3:8], self._robot_vector,
-                           out):  # fmt: skip
-            raise _unreachable()
-        return out
+        return self._errors(n, com, zmp, inputs, NO_SHIFT)
 
     def __call__(self, gains: HorizonGains, inputs: np.ndarray, forcing: np.ndarray | None = None,
                  swing: np.ndarray | None = None) -> Correction:  # fmt: skip
@@ -374,21 +401,82 @@ class PlanCorrector:
         com, zmp = gains.com @ inputs, gains.zmp @ inputs
         if forcing is not None:
             com, zmp = com + gains.com_forcing @ forcing, zmp + gains.zmp_forcing @ forcing
-        correction, history = np.empty(N_FORCING), np.empty(self.iterations + 1)
-        kept = self.passes(n.interval, n.tau, n.basis, n.swing, n.feet, n.fit, com, zmp, gains.com_forcing,
-                           gains.zmp_forcing, inputs[3:8], self._robot_vector, self.iterations, correction,
-                           history)  # fmt: skip
-        if kept < 0:
-            raise _unreachable()
+        if self.solver == "newton":
+            correction, history = self._newton(n, gains, com, zmp, inputs)
+        else:
+            correction, history = np.empty(N_FORCING), np.empty(self.iterations + 1)
+            kept = self.passes(n.interval, n.tau, n.basis, n.swing, n.feet, n.fit, com, zmp, gains.com_forcing,
+                               gains.zmp_forcing, inputs[3:8], self._robot_vector, self.iterations, correction,
+                               history)  # fmt: skip
+            if kept < 0:
+                raise _unreachable()
+            history = history[: kept + 1]
         if forcing is not None:
             correction += forcing
         correction.setflags(write=False)
-        return Correction(correction, tuple(history[: kept + 1].tolist()))
+        return Correction(correction, tuple(history.tolist()))
+
+    def _errors(self, n: Nodes, com: np.ndarray, zmp: np.ndarray, inputs: np.ndarray,
+                shift: np.ndarray) -> np.ndarray:  # fmt: skip
+        out = np.empty(n.tau.shape)
+        if not self.kernel(n.interval, n.tau, n.basis, n.swing, n.feet, com, zmp, inputs[3:8], self._robot_vector,
+                           shift, out):  # fmt: skip
+            raise _unreachable()
+        return out
+
+    def jacobian(self, gains: HorizonGains, inputs: np.ndarray, forcing: np.ndarray,
+                 swing: np.ndarray | None = None) -> np.ndarray:  # fmt: skip
+        """d :meth:`errors` / d forcing at ``forcing``, as the Newton solver computes it: (7 * NODES, 42) [m/m]."""
+        n = self._nodes(gains, swing)
+        com = gains.com @ inputs + gains.com_forcing @ forcing
+        zmp = gains.zmp @ inputs + gains.zmp_forcing @ forcing
+        error = self._errors(n, com, zmp, inputs, NO_SHIFT)
+        return self._jacobian(n, forcing_maps(n, gains), com, zmp, inputs, error)
+
+    def _jacobian(self, n: Nodes, maps: tuple[np.ndarray, np.ndarray], com: np.ndarray, zmp: np.ndarray,
+                  inputs: np.ndarray, error: np.ndarray) -> np.ndarray:  # fmt: skip
+        """Each node's error moves with the body's state there (one finite difference per state variable) and with
+        the designed ZMP; both are linear in the forcing (:func:`forcing_maps`)."""
+        state_maps, zmp_map = maps
+        jacobian = -zmp_map
+        for k in range(3):
+            shifted = self._errors(n, com, zmp, inputs, NEWTON_SHIFTS[k])
+            jacobian = jacobian + ((shifted - error) / NEWTON_SHIFTS[k, k])[:, None] * state_maps[k]
+        return jacobian
+
+    def _newton(self, n: Nodes, gains: HorizonGains, com: np.ndarray, zmp: np.ndarray,
+                inputs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
+        """Newton passes from a zero correction (the module docstring): the correction (42,) and the RMS history."""
+        maps = forcing_maps(n, gains)
+        correction = np.zeros(N_FORCING)
+        error = self._errors(n, com, zmp, inputs, NO_SHIFT)
+        history = [math.sqrt(float(np.mean(error**2)))]
+        for _ in range(self.iterations):
+            jacobian = self._jacobian(n, maps, com, zmp, inputs, error)
+            trial = correction + np.linalg.lstsq(jacobian, -error, rcond=None)[0]
+            trial_error = self._errors(n, com + gains.com_forcing @ (trial - correction),
+                                       zmp + gains.zmp_forcing @ (trial - correction), inputs, NO_SHIFT)
+            rms = math.sqrt(float(np.mean(trial_error**2)))
+            if rms >= history[-1]:
+                break
+            com, zmp = com + gains.com_forcing @ (trial - correction), zmp + gains.zmp_forcing @ (trial - correction)
+            correction, error = trial, trial_error
+            history.append(rms)
+        return correction, np.array(history)
 
     @staticmethod
     def _nodes(gains: HorizonGains, swing: np.ndarray | None) -> Nodes:
         n = nodes(gains.durations, gains.time_constant)
         return n if swing is None else replace(n, swing=swing)
+
+
+def forcing_maps(n: Nodes, gains: HorizonGains) -> tuple[np.ndarray, np.ndarray]:
+    """How the forcing moves the plan at the nodes: (3, n, 42) the body's x [m], velocity [m/s] and acceleration
+    [m/s^2] per unit of each forcing coefficient, and (n, 42) the designed ZMP's [m]."""
+    com_forcing = gains.com_forcing[n.interval]  # (n, 8, 42)
+    state_maps = np.einsum("nkc,ncf->knf", n.basis, com_forcing)
+    zmp_forcing = gains.zmp_forcing[n.interval]  # (n, 2, 42)
+    return state_maps, zmp_forcing[:, 0] + n.tau[:, None] * zmp_forcing[:, 1]
 
 
 def _unreachable() -> UnreachableError:

@@ -43,10 +43,11 @@ def test_servo_feedforward_is_recorded_and_lowers_the_corrected_plans_error(tmp_
 
 
 def test_option_overrides_give_only_the_options_asked_for():
-    """``--servo-feedforward`` and ``--touchdown-adaptation`` become env keywords only when given, so every env keeps
-    its own default of the other."""
+    """``--servo-feedforward``, ``--touchdown-adaptation`` and ``--newton-correction`` become env keywords only when
+    given, so every env keeps its own default of the others."""
     from residual_gait.training.evaluate import option_overrides
 
     assert option_overrides() == {}
     assert option_overrides(touchdown_adaptation=True) == {"touchdown_adaptation": True}
     assert option_overrides(True, True) == {"servo_feedforward": True, "touchdown_adaptation": True}
+    assert option_overrides(newton_correction=True) == {"correction_solver": "newton"}

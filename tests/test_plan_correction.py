@@ -11,7 +11,7 @@ from residual_gait.pattern.params import GaitParams, RobotParams, StepCommand
 from residual_gait.pattern.plan_correction import NODES, PlanCorrector, nodes
 from residual_gait.pattern.polynomial import N_COEF, derivative_matrix
 from residual_gait.pattern.replication import compare_zmp
-from residual_gait.pattern.scenarios import PAPER_SCENARIOS
+from residual_gait.pattern.scenarios import PAPER_SCENARIOS, Scenario
 
 pytestmark = pytest.mark.float_paths  # also run with numpy's newest SIMD paths off (Makefile)
 
@@ -124,3 +124,53 @@ def test_bad_correction_arguments():
         PlanCorrector(ROBOT, GAIT, iterations=0)
     with pytest.raises(ValueError, match="iterations"):
         PlanCorrector(ROBOT, GAIT, iterations=2.5)  # type: ignore[arg-type]
+
+
+FAST_STEADY = Scenario("steady-30-0.3", (StepCommand(0.3, 0.3, 0.1),) * 10, 0.3, 1.2, "0.3 m steps at T_ss 0.3 s")
+"""A steady walk of short single supports, where the fixed-point passes stall (about 0.75 m/s)."""
+
+
+def test_newton_jacobian_matches_finite_differences_of_the_forcing():
+    """The Newton solver's Jacobian (three state differences mapped through the forcing) equals the brute-force
+    one-sided difference of the node errors in each of the 42 forcing coefficients."""
+    gains = horizon_gains(make_model("proposed", ROBOT), SINGLE, DOUBLE)
+    corrector = PlanCorrector(ROBOT, GAIT, solver="newton")
+    forcing = corrector(gains, INPUTS).forcing
+    jacobian = corrector.jacobian(gains, INPUTS, forcing)
+    base, step = corrector.errors(gains, INPUTS, forcing), 1e-6
+    brute = np.empty_like(jacobian)
+    for k in range(N_FORCING):
+        moved = np.array(forcing)
+        moved[k] += step
+        brute[:, k] = (corrector.errors(gains, INPUTS, moved) - base) / step
+    scale = np.abs(brute).max(axis=0)
+    np.testing.assert_allclose(jacobian, brute, atol=1e-4 * scale.max(), rtol=1e-3)
+
+
+def test_newton_solver_removes_the_error_where_the_fixed_point_stalls():
+    """On 0.3 m steps at T_ss 0.3 s the fixed-point passes leave about 6 cm RMS of multibody error (1 ms grid,
+    finite-difference multibody ZMP); Newton passes leave under 1 cm (measured 0.17), and their node error falls
+    pass after pass (the fixed point's stalls: 8.2 -> 5.0 -> 4.9 cm)."""
+    fixed = compare_zmp(FAST_STEADY, "proposed", plan_correction="multibody").metrics()["mse_cm2"]
+    newton = PlanCorrector(ROBOT, GAIT, solver="newton")
+    solved = compare_zmp(FAST_STEADY, "proposed", plan_correction=newton).metrics()["mse_cm2"]
+    assert fixed > 3.0**2
+    assert solved < 1.0**2
+    gen = WalkingPatternGenerator(ROBOT, "proposed", FAST_STEADY.steps, initial_step_length=0.3, plan_correction=newton)
+    history = gen.plan(4).correction_rms
+    assert len(history) == 3 and history[2] < history[1] < 0.2 * history[0]
+
+
+@pytest.mark.parametrize("scenario", list(PAPER_SCENARIOS))
+def test_newton_solver_is_no_worse_on_the_paper_walks(scenario):
+    """Where the fixed point converges (the paper's walks, 0.06-0.46 cm^2), Newton passes end at most as far from
+    the design."""
+    fixed = compare_zmp(PAPER_SCENARIOS[scenario], "proposed", plan_correction="multibody").metrics()["mse_cm2"]
+    newton = PlanCorrector(ROBOT, GAIT, solver="newton")
+    solved = compare_zmp(PAPER_SCENARIOS[scenario], "proposed", plan_correction=newton).metrics()["mse_cm2"]
+    assert solved <= fixed
+
+
+def test_bad_solver_is_a_value_error():
+    with pytest.raises(ValueError, match="solver"):
+        PlanCorrector(ROBOT, GAIT, solver="gauss")

@@ -10,7 +10,7 @@ from residual_gait.pattern.horizon import horizon_gains
 from residual_gait.pattern.models import make_model
 from residual_gait.pattern.params import GaitParams, RobotParams
 from residual_gait.pattern.plan_correction import PlanCorrector
-from residual_gait.pattern.scenarios import PAPER_SCENARIOS
+from residual_gait.pattern.scenarios import FAST_SCENARIOS, PAPER_SCENARIOS
 
 pytestmark = pytest.mark.float_paths  # also run with numpy's newest SIMD paths off (Makefile)
 
@@ -40,3 +40,32 @@ def test_env_plans_the_corrected_walk():
         np.testing.assert_allclose(env._generator.sample(times).body_x, reference.sample(times).body_x, atol=1e-9)
     plain = WalkingPatternGenerator(ROBOT, "proposed", scenario.steps, initial_step_length=0.2)
     assert np.abs(plain.sample(times).body_x - reference.sample(times).body_x).max() > 0.02
+
+
+def test_compiled_newton_solver_matches_python():
+    """The Newton solver on the compiled kernel gives the Python kernel's forcing and history."""
+    gains = horizon_gains(make_model("proposed", ROBOT), (0.3, 0.3, 0.4), (0.1, 0.1, 0.1))
+    inputs = np.array([0.02, 0.7, 0.0, -0.3, 0.0, 0.3, 0.6, 0.9])
+    python = PlanCorrector(ROBOT, GAIT, solver="newton")
+    compiled = compiled_corrector(ROBOT, GAIT, solver="newton")
+    a, b = python(gains, inputs), compiled(gains, inputs)
+    np.testing.assert_allclose(b.forcing, a.forcing, atol=1e-8)
+    np.testing.assert_allclose(b.rms_history, a.rms_history, atol=1e-10)
+
+
+def test_env_plans_the_newton_corrected_walk():
+    """correction_solver="newton" in the env gives the pattern generator's Newton-corrected plan, which differs from
+    the fixed-point one; an unknown solver is a ValueError that names the keyword."""
+    scenario = FAST_SCENARIOS["fast-50-0.4"]
+    times = np.arange(0.0, scenario.duration, 0.05)
+    env = ResidualGaitEnv(scenario=scenario.name, plan_correction="multibody", correction_solver="newton")
+    env.reset(seed=0)
+    newton = WalkingPatternGenerator(ROBOT, "proposed", scenario.steps, initial_step_length=0.2,
+                                     plan_correction=PlanCorrector(ROBOT, GAIT, solver="newton"))  # fmt: skip
+    fixed = WalkingPatternGenerator(ROBOT, "proposed", scenario.steps, initial_step_length=0.2,
+                                    plan_correction="multibody")  # fmt: skip
+    body = env._generator.sample(times).body_x
+    np.testing.assert_allclose(body, newton.sample(times).body_x, atol=1e-7)
+    assert np.abs(body - fixed.sample(times).body_x).max() > 1e-3
+    with pytest.raises(ValueError, match="correction_solver"):
+        ResidualGaitEnv(plan_correction="multibody", correction_solver="gauss")

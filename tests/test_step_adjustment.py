@@ -13,6 +13,7 @@ from residual_gait.pattern.generator import (
 from residual_gait.pattern.joints import joint_targets
 from residual_gait.pattern.multibody_zmp import multibody_zmp
 from residual_gait.pattern.params import GaitParams, RobotParams, StepCommand
+from residual_gait.pattern.plan_correction import PlanCorrector
 from residual_gait.pattern.swing import longest_warp, phase_warp
 
 pytestmark = pytest.mark.float_paths  # also run with numpy's newest SIMD paths off (Makefile)
@@ -28,6 +29,8 @@ BACKWARD = 0.3
 
 
 def _walk(plan_correction="none", model="proposed"):
+    if plan_correction == "newton":  # the multibody correction, solved by Newton passes
+        plan_correction = PlanCorrector(ROBOT, GaitParams(), solver="newton")
     gen = WalkingPatternGenerator(ROBOT, model, STEPS, plan_correction=plan_correction, max_backward_step=BACKWARD)
     time = gen.step_start(2) + ADJUST_AT
     gen.sample(np.array([time]))  # plans up to step 2
@@ -41,7 +44,7 @@ def _adjusted(change, plan_correction="none", model="proposed"):
     return gen, time, result
 
 
-@pytest.mark.parametrize("plan_correction", ["none", "multibody"])
+@pytest.mark.parametrize("plan_correction", ["none", "multibody", "newton"])
 @pytest.mark.parametrize("change", CHANGES)
 def test_plan_continuous_at_the_change(change, plan_correction):
     """Body and swing ankle positions and velocities, and the planned ZMP, are continuous at the change."""
@@ -94,7 +97,7 @@ def test_adjusted_plain_plan_satisfies_the_model(change, model):
 def test_corrected_adjustment_removes_the_multibody_error(change):
     """The correction is solved again for the adjusted swing: the multibody ZMP stays on the plan."""
     errors = {}
-    for correction in ("none", "multibody"):
+    for correction in ("none", "multibody", "newton"):
         gen, time, _ = _adjusted(change, correction)
         t = np.arange(time, gen.step_start(4), 0.002)
         s = gen.sample(t)
@@ -103,6 +106,7 @@ def test_corrected_adjustment_removes_the_multibody_error(change):
         errors[correction] = np.sqrt(np.mean(error[5:-5] ** 2))
     assert errors["none"] > 0.05  # about 6 cm
     assert errors["multibody"] < errors["none"] / 5  # 0.3-0.75 cm
+    assert errors["newton"] < errors["none"] / 5
 
 
 def test_later_footholds_and_timeline_follow_the_adjusted_step():

@@ -25,6 +25,9 @@ SERVO_FEEDFORWARD_HELP = ("every env feeds its servos each leg's inverse dynamic
                           "servo_feedforward=True; a policy trained without it meets servos it did not learn on)")
 TOUCHDOWN_ADAPTATION_HELP = ("every env adapts each foot's target to the ground its touchdowns find (env keyword "
                              "touchdown_adaptation=True)")
+NEWTON_CORRECTION_HELP = ("every env with the multibody-corrected plan solves the correction by Newton passes (env "
+                          "keyword correction_solver=\"newton\"; the fixed-point passes stall on short single "
+                          "supports)")
 USER_ERRORS = (ValueError, FileNotFoundError)
 """What a user's mistake raises: bad parameters (the project's ``InvalidParameterError`` is a ``ValueError``) and
 missing files or run folders."""
@@ -83,6 +86,7 @@ def build_parser() -> argparse.ArgumentParser:
                          "about one per 8 s)")  # fmt: skip
     ev.add_argument("--servo-feedforward", action="store_true", help=SERVO_FEEDFORWARD_HELP)
     ev.add_argument("--touchdown-adaptation", action="store_true", help=TOUCHDOWN_ADAPTATION_HELP)
+    ev.add_argument("--newton-correction", action="store_true", help=NEWTON_CORRECTION_HELP)
     ev.add_argument("--episodes", type=int, default=10, help="episodes per scenario and policy (default: 10)")
     ev.add_argument("--json", dest="json_path", help="write the results as JSON to this file")
     ev.add_argument("--out", help="folder for the PNG plots (and videos)")
@@ -117,6 +121,7 @@ def build_parser() -> argparse.ArgumentParser:
     en.add_argument("--realism", metavar="PRESET", help="sensor noise, latency and unknown ground (preset: default)")
     en.add_argument("--servo-feedforward", action="store_true", help=SERVO_FEEDFORWARD_HELP)
     en.add_argument("--touchdown-adaptation", action="store_true", help=TOUCHDOWN_ADAPTATION_HELP)
+    en.add_argument("--newton-correction", action="store_true", help=NEWTON_CORRECTION_HELP)
     en.add_argument("--json", dest="json_path", help="write the envelope as JSON to this file")
     en.add_argument("--out", help="folder for the heat maps")
     en.add_argument("--video", action="store_true",
@@ -207,7 +212,8 @@ def _run(args: argparse.Namespace) -> int:
 
         return evaluate(args.policy, args.models, args.scenarios, args.episodes, args.json_path, args.out, args.video,
                         args.domain_randomization, args.comparators, args.realism, args.push_impulse,
-                        args.push_probability, args.servo_feedforward, args.touchdown_adaptation)  # fmt: skip
+                        args.push_probability, args.servo_feedforward, args.touchdown_adaptation,
+                        args.newton_correction)  # fmt: skip
     if args.command == "seeds":
         from residual_gait.training.seeds import main as seeds
 
@@ -227,7 +233,7 @@ def _run(args: argparse.Namespace) -> int:
                         args.step_lengths, args.single_supports, args.impulses, args.workers,
                         not args.no_domain_randomization, args.video, args.realism,
                         args.video_impulse, args.video_phase, args.servo_feedforward,
-                        args.touchdown_adaptation)  # fmt: skip
+                        args.touchdown_adaptation, args.newton_correction)  # fmt: skip
     if args.command == "sweep":
         from residual_gait.training.sweep import main as sweep
 

@@ -118,11 +118,15 @@ def realism_overrides(domain_randomization: bool, realism: str | None) -> dict[s
     return overrides
 
 
-def option_overrides(servo_feedforward: bool = False, touchdown_adaptation: bool = False) -> dict[str, Any]:
-    """The env keywords of ``--servo-feedforward`` and ``--touchdown-adaptation``: only those given, so every env
-    keeps its own default of the others."""
+def option_overrides(servo_feedforward: bool = False, touchdown_adaptation: bool = False,
+                     newton_correction: bool = False) -> dict[str, Any]:  # fmt: skip
+    """The env keywords of ``--servo-feedforward``, ``--touchdown-adaptation`` and ``--newton-correction``
+    (``correction_solver="newton"``): only those given, so every env keeps its own default of the others."""
     options = {"servo_feedforward": servo_feedforward, "touchdown_adaptation": touchdown_adaptation}
-    return {name: True for name, on in options.items() if on}
+    overrides: dict[str, Any] = {name: True for name, on in options.items() if on}
+    if newton_correction:
+        overrides["correction_solver"] = "newton"
+    return overrides
 
 
 def push_overrides(push_impulse: Sequence[float] | None, push_probability: float) -> dict[str, Any]:
@@ -192,21 +196,23 @@ def main(
     push_probability: float | None = None,
     servo_feedforward: bool = False,
     touchdown_adaptation: bool = False,
+    newton_correction: bool = False,
 ) -> int:
     """The CLI: evaluate, print the table, write JSON, plots and videos (``realism``: a preset of
     ``residual_gait.envs.realism`` on every env; ``push_impulse``: random pushes in that range [N s], starting with
-    ``push_probability`` per control step; ``servo_feedforward``, ``touchdown_adaptation``: those env keywords on every
-    env)."""
+    ``push_probability`` per control step; ``servo_feedforward``, ``touchdown_adaptation``, ``newton_correction``:
+    those env options on every env, :func:`option_overrides`)."""
     scenarios = scenarios or list(PAPER_SCENARIOS)
     push_probability = DEFAULT_PUSH_PROBABILITY if push_probability is None else push_probability
     overrides = {**realism_overrides(domain_randomization, realism), **push_overrides(push_impulse, push_probability),
-                 **option_overrides(servo_feedforward, touchdown_adaptation)}  # fmt: skip
+                 **option_overrides(servo_feedforward, touchdown_adaptation, newton_correction)}  # fmt: skip
     policies = build_policies(policy_args, models, comparators)
     results, recorded = evaluate(policies, scenarios, episodes, overrides or None)
     results["domain_randomization"] = domain_randomization
     results["realism"] = realism
     results["servo_feedforward"] = servo_feedforward
     results["touchdown_adaptation"] = touchdown_adaptation
+    results["newton_correction"] = newton_correction
     results["random_pushes"] = None if push_impulse is None else {"impulse": list(push_impulse),
                                                                   "probability": push_probability}  # fmt: skip
     print(format_table(results))
