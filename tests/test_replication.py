@@ -7,6 +7,7 @@ import pytest
 from residual_gait.pattern.models import MODEL_NAMES
 from residual_gait.pattern.scenarios import PAPER_SCENARIOS, get_scenario
 from residual_gait.training.cli import main
+from residual_gait.training.replicate import SOLVER_WALKS
 
 
 def test_scenario_windows():
@@ -31,3 +32,10 @@ def test_replicate_cli_json(tmp_path):
         mse = [entry[m]["mse_cm2"] for m in MODEL_NAMES]
         assert mse[0] > mse[1] > mse[2]
     assert len(list(out.glob("*.png"))) == 5
+    # The correction's solvers on the paper's, the held-out, steady and fast walks: Newton passes never end further
+    # from the design than the fixed-point ones (they stall on short single supports: 6.4 against 0.17 cm RMS).
+    assert set(data["solvers"]) == set(SOLVER_WALKS)
+    for name, entry in data["solvers"].items():
+        assert entry["newton"]["mse_cm2"] <= entry["fixed_point"]["mse_cm2"], name
+    assert data["solvers"]["steady-30-0.3"]["fixed_point"]["mse_cm2"] > 10 * data["solvers"]["steady-30-0.3"]["newton"][
+        "mse_cm2"]

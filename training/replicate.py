@@ -5,10 +5,10 @@ from __future__ import annotations
 from pathlib import Path
 
 from residual_gait.pattern.models import MODEL_NAMES
-from residual_gait.pattern.params import GaitParams, RobotParams
-from residual_gait.pattern.plan_correction import PlanCorrector
+from residual_gait.pattern.params import GaitParams, RobotParams, StepCommand
+from residual_gait.pattern.plan_correction import SOLVERS, PlanCorrector
 from residual_gait.pattern.replication import ZmpComparison, compare_zmp
-from residual_gait.pattern.scenarios import PAPER_SCENARIOS
+from residual_gait.pattern.scenarios import FAST_SCENARIOS, HELD_OUT_SCENARIOS, PAPER_SCENARIOS, Scenario
 from residual_gait.training.output import write_json
 from residual_gait.training.paper_results import PAPER_MSE_CM2
 
@@ -18,6 +18,19 @@ CORRECTED = "corrected"
 passes)."""
 PASSES = (1, 2, 3, 4)
 """Correction passes whose kinematic error ``corrected_passes`` reports."""
+
+
+def _steady(length: float, single_support: float) -> Scenario:
+    steps = (StepCommand(length, single_support, 0.1),) * 10
+    return Scenario(f"steady-{round(length * 100)}-{single_support}", steps, length, 3 * steps[0].period,
+                    f"10 steps of {length} m, T_ss {single_support} s ({steps[0].speed:.2f} m/s), from step 4")  # fmt: skip
+
+
+STEADY_WALKS: dict[str, Scenario] = {s.name: s for s in (_steady(0.4, 0.6), _steady(0.55, 0.6), _steady(0.5, 0.5),
+                                                         _steady(0.4, 0.4), _steady(0.4, 0.35), _steady(0.3, 0.3))}
+"""Steady walks of the envelope's cells (a walking start, evaluated from the fourth step on)."""
+SOLVER_WALKS: dict[str, Scenario] = {**PAPER_SCENARIOS, **HELD_OUT_SCENARIOS, **STEADY_WALKS, **FAST_SCENARIOS}
+"""The walks on which ``solvers`` compares the correction's solvers (``residual_gait.pattern.plan_correction``)."""
 
 
 def run_replication() -> tuple[dict, dict[str, dict[str, ZmpComparison]]]:
@@ -37,6 +50,11 @@ def run_replication() -> tuple[dict, dict[str, dict[str, ZmpComparison]]]:
         }
         entry["paper"] = PAPER_MSE_CM2[name]
         results["scenarios"][name] = entry
+    results["solvers"] = {
+        name: {solver: compare_zmp(scenario, "proposed", plan_correction=PlanCorrector(robot, gait, solver=solver))
+               .metrics() for solver in SOLVERS}
+        for name, scenario in SOLVER_WALKS.items()
+    }  # fmt: skip
     return results, comparisons
 
 
@@ -60,6 +78,11 @@ def format_table(results: dict) -> str:
         order = sorted(MODEL_NAMES, key=lambda m: -entry[m]["mse_cm2"])
         holds = order == ["one_mass", "three_mass", "proposed"]
         lines.append(f"ordering one_mass > three_mass > proposed: {'holds' if holds else 'DOES NOT hold'}")
+    lines += ["", "corrected plan by solver (2 passes), RMS ZMP error [cm] / max |error| [cm]:",
+              f"{'walk':<24}" + "".join(f"{solver:>18}" for solver in SOLVERS)]  # fmt: skip
+    for name, entry in results["solvers"].items():
+        cells = "".join(f"{entry[s]['mse_cm2'] ** 0.5:>10.2f} / {entry[s]['max_abs_err_cm']:>5.1f}" for s in SOLVERS)
+        lines.append(f"{name:<24}{cells}")
     return "\n".join(lines)
 
 
