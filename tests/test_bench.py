@@ -31,6 +31,7 @@ def test_env_bench_smoke():
     assert replan["replan_us"] > 0 and replan["replan_cold_us"] > replan["replan_us"]
     assert replan["replan_per_mj_step"] == pytest.approx(replan["replan_us"] / result["mj_step_us"], rel=0.5)
     assert replan["replan_corrected_us"] > replan["replan_us"]
+    assert replan["replan_newton_us"] > 0 and replan["replan_newton_per_mj_step"] > 0
     assert result["env_efficiency_stabilized"] > 0 and result["env_efficiency_corrected_stabilized"] > 0
     assert result["env_efficiency_realism"] > 0 and result["env_efficiency_stepping"] > 0
     traj = bench_traj_eval(raw_mj_step)
@@ -38,6 +39,7 @@ def test_env_bench_smoke():
     assert bench_traj_eval(raw_mj_step, servo_feedforward=True)["traj_eval_feedforward_isolated_us"] > 0
     adjust = bench_step_adjust(raw_mj_step)
     assert adjust["step_adjust_corrected_us"] > 0 and adjust["step_adjust_us"] > 0  # no ordering: timings are noisy
+    assert adjust["step_adjust_newton_us"] > 0
     assert adjust["step_adjust_per_mj_step"] == pytest.approx(adjust["step_adjust_us"] / result["mj_step_us"],
                                                               rel=0.5)  # fmt: skip
     assert "env_efficiency" in format_table({**result, **replan, **traj})

@@ -282,12 +282,15 @@ def _replan_us(robot: RobotParams, plan_correction: str | PlanCorrector = "none"
 
 def bench_replan(raw_mj_step: Callable[[], float]) -> dict[str, float]:
     """One receding-horizon replan (factorisation reused), a cold one that builds the gains, and a replan with the
-    multibody correction as the env runs it (compiled kernel, default passes)."""
+    multibody correction as the env runs it (compiled kernel, default passes), by fixed-point and by Newton passes
+    (``correction_solver="newton"``)."""
     robot = RobotParams()
     replan, per_mj_step = _paired_with_physics(lambda: _replan_us(robot), raw_mj_step)
     corrector = compiled_corrector(robot, GaitParams())
     _replan_us(robot, corrector, steps=3)  # compile the kernel
     corrected, corrected_per_mj_step = _paired_with_physics(lambda: _replan_us(robot, corrector, 200), raw_mj_step)
+    newton = compiled_corrector(robot, GaitParams(), solver="newton")
+    newton_us, newton_per_mj_step = _paired_with_physics(lambda: _replan_us(robot, newton, 200), raw_mj_step)
     from residual_gait.pattern.horizon import horizon_gains
     from residual_gait.pattern.models import make_model
 
@@ -299,6 +302,8 @@ def bench_replan(raw_mj_step: Callable[[], float]) -> dict[str, float]:
         "replan_cold_us": cold_us,
         "replan_corrected_us": corrected,
         "replan_corrected_per_mj_step": corrected_per_mj_step,
+        "replan_newton_us": newton_us,
+        "replan_newton_per_mj_step": newton_per_mj_step,
     }
 
 
@@ -332,8 +337,11 @@ def bench_step_adjust(raw_mj_step: Callable[[], float]) -> dict[str, float]:
     corrector = compiled_corrector(robot, GaitParams())
     _step_adjust_us(robot, corrector, number=2)  # compile the kernel
     corrected, corrected_ratio = _paired_with_physics(lambda: _step_adjust_us(robot, corrector), raw_mj_step)
+    newton = compiled_corrector(robot, GaitParams(), solver="newton")
+    newton_us, newton_ratio = _paired_with_physics(lambda: _step_adjust_us(robot, newton), raw_mj_step)
     return {"step_adjust_us": plain, "step_adjust_per_mj_step": plain_ratio, "step_adjust_corrected_us": corrected,
-            "step_adjust_corrected_per_mj_step": corrected_ratio}  # fmt: skip
+            "step_adjust_corrected_per_mj_step": corrected_ratio, "step_adjust_newton_us": newton_us,
+            "step_adjust_newton_per_mj_step": newton_ratio}  # fmt: skip
 
 
 def bench_traj_eval(raw_mj_step: Callable[[], float], servo_feedforward: bool = False) -> dict[str, float]:
