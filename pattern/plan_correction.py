@@ -446,21 +446,27 @@ class PlanCorrector:
 
     def _newton(self, n: Nodes, gains: HorizonGains, com: np.ndarray, zmp: np.ndarray,
                 inputs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
-        """Newton passes from a zero correction (the module docstring): the correction (42,) and the RMS history."""
+        """Newton passes from a zero correction (the module docstring): the correction (42,) and the RMS history.
+
+        A pass is undone if it does not lower the RMS node error or if its plan (or a finite difference's) puts an
+        ankle out of reach; only an unreachable uncorrected plan raises, as with the fixed-point passes.
+        """
         maps = forcing_maps(n, gains)
         correction = np.zeros(N_FORCING)
         error = self._errors(n, com, zmp, inputs, NO_SHIFT)
         history = [math.sqrt(float(np.mean(error**2)))]
         for _ in range(self.iterations):
-            jacobian = self._jacobian(n, maps, com, zmp, inputs, error)
-            trial = correction + np.linalg.lstsq(jacobian, -error, rcond=None)[0]
-            trial_error = self._errors(n, com + gains.com_forcing @ (trial - correction),
-                                       zmp + gains.zmp_forcing @ (trial - correction), inputs, NO_SHIFT)
+            try:
+                jacobian = self._jacobian(n, maps, com, zmp, inputs, error)
+                step = np.linalg.lstsq(jacobian, -error, rcond=None)[0]
+                trial_com, trial_zmp = com + gains.com_forcing @ step, zmp + gains.zmp_forcing @ step
+                trial_error = self._errors(n, trial_com, trial_zmp, inputs, NO_SHIFT)
+            except UnreachableError:
+                break
             rms = math.sqrt(float(np.mean(trial_error**2)))
             if rms >= history[-1]:
                 break
-            com, zmp = com + gains.com_forcing @ (trial - correction), zmp + gains.zmp_forcing @ (trial - correction)
-            correction, error = trial, trial_error
+            com, zmp, correction, error = trial_com, trial_zmp, correction + step, trial_error
             history.append(rms)
         return correction, np.array(history)
 

@@ -17,7 +17,7 @@ from typing import Any
 
 from residual_gait.training.bench import TARGETS
 from residual_gait.training.comparators import BASELINE, BEST_NOMINAL, COMPARATORS
-from residual_gait.training.envelope import push_ratio
+from residual_gait.training.envelope import TRACKING_RMSE_CM, push_ratio
 from residual_gait.training.seeds import RANDOM_DR
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -64,6 +64,12 @@ TOUCHDOWN_DIR = ROOT / "training/results/touchdown"
 comparators and v4, without and with ``--touchdown-adaptation``."""
 TOUCHDOWN_ROWS = ("corrected+stabilized", "stepping", "v1_residual", "v4_residual")
 TOUCHDOWN_EVALUATE_ROWS = ("corrected", "stabilized", "corrected+stabilized", "stepping", "residual")
+NEWTON_DIR = ROOT / "training/results/newton_correction"
+"""The envelope of the comparators and v4's weights with ``--servo-feedforward --newton-correction`` (the
+feed-forward envelope of :data:`FEEDFORWARD_DIR` is the same run without the Newton passes), and the other runs of
+``docs/comparators.md``'s "Solving the correction by Newton passes"."""
+REPLICATE_JSON = ROOT / "training/results/replicate/replicate.json"
+NEWTON_ROWS = ("corrected+stabilized", "stepping", "v4_residual")
 V2_REALISM_DIR = ROOT / "training/results/v2_realism"
 COMPARISON_JSON = ROOT / "training/results/algorithms/comparison.json"
 MODELS = ("one_mass", "three_mass", "proposed")
@@ -305,6 +311,46 @@ def envelope_table(result: dict[str, Any]) -> str:
 
 STEPPING_IMPULSES = (60.0, 80.0, 100.0, 120.0)
 """The push sizes the stepping tables show [N s]."""
+
+
+def solver_table(replicate: dict[str, Any]) -> str:
+    """``resgait replicate``'s ``solvers``: per walk, the corrected plan's kinematic ZMP error by solver."""
+    solvers = list(next(iter(replicate["solvers"].values())))
+    lines = ["| walk | " + " | ".join(f"{s}: RMS / max [cm]" for s in solvers) + " |",
+             "|---|" + "---|" * len(solvers)]  # fmt: skip
+    for name, entry in replicate["solvers"].items():
+        cells = [f"{math.sqrt(entry[s]['mse_cm2']):.2f} / {entry[s]['max_abs_err_cm']:.1f}" for s in solvers]
+        lines.append(f"| {name} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def speed_cells_table(without: dict[str, Any], with_: dict[str, Any], names: tuple[str, ...],
+                      top_speed: float = 0.85) -> str:  # fmt: skip
+    """Two envelopes on the same grid, the second with an env option: per reachable speed cell up to ``top_speed``
+    [m/s], each controller's ZMP RMSE [cm] without -> with (falls in 10, when any), then ``speed_tracked_below``."""
+    def grid(result: dict[str, Any], name: str) -> dict[tuple[float, float], dict]:
+        return {(g["step_length"], g["single_support"]): g for g in result["controllers"][name]["speed_grid"]}
+
+    def cell(g: dict) -> str:
+        falls = round(g["fall_rate"] * without["settings"]["episodes"])
+        return f"{g['zmp_rmse_cm']:.2f}" + (f" ({falls})" if falls else "")
+
+    lines = ["| step [m] / T_ss [s] | speed [m/s] | " + " | ".join(names) + " |", "|---|---|" + "---|" * len(names)]
+    cells = sorted((g for g in without["controllers"][names[0]]["speed_grid"]
+                    if g["reachable"] and g["commanded_speed"] <= top_speed),
+                   key=lambda g: (g["commanded_speed"], g["step_length"]))  # fmt: skip
+    for g in cells:
+        key = (g["step_length"], g["single_support"])
+        parts = []
+        for name in names:
+            a, b = grid(without, name)[key], grid(with_, name)[key]
+            tracked = a["zmp_rmse_cm"] <= TRACKING_RMSE_CM, b["zmp_rmse_cm"] <= TRACKING_RMSE_CM
+            parts.append(f"{cell(a)} -> " + (f"**{cell(b)}**" if tracked == (False, True) else cell(b)))
+        lines.append(f"| {key[0]} / {key[1]} | {g['commanded_speed']:.2f} | " + " | ".join(parts) + " |")
+    tracked = [f"{without['controllers'][n]['speed_tracked_below']:.2f} -> {with_['controllers'][n]['speed_tracked_below']:.2f}"
+               for n in names]  # fmt: skip
+    lines.append("| tracked below [m/s] | | " + " | ".join(tracked) + " |")
+    return "\n".join(lines)
 
 
 def _survival(cells: list[dict], impulse: float, direction: str, phase: str | None = None) -> float:
