@@ -669,6 +669,7 @@ def tables() -> dict[Path, dict[str, str]]:
         DOCS / "comparators.md": {
             "comparators-table": comparators_table(_load(COMPARATORS_JSON), _load(COMPARATORS_DR_JSON)),
             "stabilizer-sweep": sweep_table(_load(TUNE_JSON)),
+            "solver-table": solver_table(_load(REPLICATE_JSON)),
         },
         DOCS / "envelope.md": {
             "envelope-table": envelope_table(envelope),
