@@ -70,6 +70,7 @@ feed-forward envelope of :data:`FEEDFORWARD_DIR` is the same run without the New
 ``docs/comparators.md``'s "Solving the correction by Newton passes"."""
 REPLICATE_JSON = ROOT / "training/results/replicate/replicate.json"
 NEWTON_ROWS = ("corrected+stabilized", "stepping", "v4_residual")
+NEWTON_EVALUATE_ROWS = ("corrected", "corrected+stabilized", "stepping", "residual")
 V2_REALISM_DIR = ROOT / "training/results/v2_realism"
 COMPARISON_JSON = ROOT / "training/results/algorithms/comparison.json"
 MODELS = ("one_mass", "three_mass", "proposed")
@@ -670,6 +671,13 @@ def tables() -> dict[Path, dict[str, str]]:
             "comparators-table": comparators_table(_load(COMPARATORS_JSON), _load(COMPARATORS_DR_JSON)),
             "stabilizer-sweep": sweep_table(_load(TUNE_JSON)),
             "solver-table": solver_table(_load(REPLICATE_JSON)),
+            "newton-speed-cells": speed_cells_table(feedforward_envelope,
+                                                    _load(NEWTON_DIR / "envelope_servo_feedforward.json"),
+                                                    ("corrected", *NEWTON_ROWS)),
+            "newton-pushes": stepping_headline(_load(NEWTON_DIR / "envelope_servo_feedforward.json")),
+            **{f"newton-{run.replace('_', '-')}": before_after_table(
+                _load(FEEDFORWARD_DIR / f"{run}.json"), _load(NEWTON_DIR / f"{run}_servo_feedforward.json"),
+                NEWTON_EVALUATE_ROWS) for run in ("paper", "held_out", "random_dr")},
         },
         DOCS / "envelope.md": {
             "envelope-table": envelope_table(envelope),
