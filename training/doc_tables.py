@@ -348,8 +348,11 @@ def speed_cells_table(without: dict[str, Any], with_: dict[str, Any], names: tup
             tracked = a["zmp_rmse_cm"] <= TRACKING_RMSE_CM, b["zmp_rmse_cm"] <= TRACKING_RMSE_CM
             parts.append(f"{cell(a)} -> " + (f"**{cell(b)}**" if tracked == (False, True) else cell(b)))
         lines.append(f"| {key[0]} / {key[1]} | {g['commanded_speed']:.2f} | " + " | ".join(parts) + " |")
-    tracked = [f"{without['controllers'][n]['speed_tracked_below']:.2f} -> {with_['controllers'][n]['speed_tracked_below']:.2f}"
-               for n in names]  # fmt: skip
+    def below(result: dict[str, Any], name: str) -> str:
+        value = result["controllers"][name]["speed_tracked_below"]
+        return "none" if value is None else f"{value:.2f}"
+
+    tracked = [f"{below(without, n)} -> {below(with_, n)}" for n in names]
     lines.append("| tracked below [m/s] | | " + " | ".join(tracked) + " |")
     return "\n".join(lines)
 
@@ -675,6 +678,9 @@ def tables() -> dict[Path, dict[str, str]]:
                                                     _load(NEWTON_DIR / "envelope_servo_feedforward.json"),
                                                     ("corrected", *NEWTON_ROWS)),
             "newton-pushes": stepping_headline(_load(NEWTON_DIR / "envelope_servo_feedforward.json")),
+            "newton-speed-cells-plain": speed_cells_table(envelope, _load(NEWTON_DIR / "envelope.json"),
+                                                          ("corrected", *NEWTON_ROWS)),
+            "newton-pushes-plain": stepping_headline(_load(NEWTON_DIR / "envelope.json")),
             **{f"newton-{run.replace('_', '-')}": before_after_table(
                 _load(FEEDFORWARD_DIR / f"{run}.json"), _load(NEWTON_DIR / f"{run}_servo_feedforward.json"),
                 NEWTON_EVALUATE_ROWS) for run in ("paper", "held_out", "random_dr")},
