@@ -35,9 +35,10 @@ steady 0.3 m steps at T_ss 0.3 s the node error goes 8.2 -> 5.0 -> 4.9 cm).
 depends on the forcing only through the body's x, velocity and acceleration
 at that node and the designed ZMP there, all linear in ``r``
 (:func:`forcing_maps`), so the Jacobian costs three more kernel calls, one
-finite difference per state (:data:`NEWTON_SHIFTS`); each pass adds the
-least-squares solution of ``J dr = -e`` over the nodes, with the same rule
-for undoing a pass.
+finite difference per state (:data:`NEWTON_SHIFTS`). Each pass solves
+``(F J) dr = -F e``, with ``F`` the nodes' degree-5 fit that the fixed point
+applies to ``e`` alone (it takes ``F J`` to be minus the identity), and the
+same rule for undoing a pass.
 
 Readings chosen: the multibody model is the planner's own
 :class:`~residual_gait.pattern.params.RobotParams` (the numbers that also generate the
@@ -458,7 +459,7 @@ class PlanCorrector:
         for _ in range(self.iterations):
             try:
                 jacobian = self._jacobian(n, maps, com, zmp, inputs, error)
-                step = np.linalg.lstsq(jacobian, -error, rcond=None)[0]
+                step = np.linalg.solve(n.fit @ jacobian, -(n.fit @ error))
                 trial_com, trial_zmp = com + gains.com_forcing @ step, zmp + gains.zmp_forcing @ step
                 trial_error = self._errors(n, trial_com, trial_zmp, inputs, NO_SHIFT)
             except UnreachableError:
@@ -479,10 +480,9 @@ class PlanCorrector:
 def forcing_maps(n: Nodes, gains: HorizonGains) -> tuple[np.ndarray, np.ndarray]:
     """How the forcing moves the plan at the nodes: (3, n, 42) the body's x [m], velocity [m/s] and acceleration
     [m/s^2] per unit of each forcing coefficient, and (n, 42) the designed ZMP's [m]."""
-    com_forcing = gains.com_forcing[n.interval]  # (n, 8, 42)
-    state_maps = np.einsum("nkc,ncf->knf", n.basis, com_forcing)
+    state_maps = np.matmul(n.basis, gains.com_forcing[n.interval])  # (n, 3, 8) @ (n, 8, 42)
     zmp_forcing = gains.zmp_forcing[n.interval]  # (n, 2, 42)
-    return state_maps, zmp_forcing[:, 0] + n.tau[:, None] * zmp_forcing[:, 1]
+    return state_maps.transpose(1, 0, 2), zmp_forcing[:, 0] + n.tau[:, None] * zmp_forcing[:, 1]
 
 
 def _unreachable() -> UnreachableError:
