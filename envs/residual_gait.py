@@ -523,9 +523,9 @@ class ResidualGaitEnv(gym.Env):
         self.planner_model = model
         self.plan_correction = plan_correction
         self.correction_solver = correction_solver
-        self._corrector = (
-            compiled_corrector(self.robot, self.gait, solver=correction_solver) if plan_correction == "multibody" else None
-        )
+        self._corrector = None
+        if plan_correction == "multibody":
+            self._corrector = compiled_corrector(self.robot, self.gait, solver=correction_solver)
         self.stabilizer = stabilizer
         self.stabilizer_gains = gains_used
         self.stepping = stepping

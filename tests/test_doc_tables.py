@@ -55,7 +55,8 @@ def test_speed_cells_table_marks_newly_tracked_cells_and_falls():
                  "zmp_rmse_cm": 2.5, "fall_rate": 0.0},
                 {"step_length": 0.6, "single_support": 0.3, "commanded_speed": 1.5, "reachable": True,
                  "zmp_rmse_cm": 20.0, "fall_rate": 1.0}]  # fmt: skip
-        return {"settings": {"episodes": 10}, "controllers": {"v4": {"speed_grid": grid, "speed_tracked_below": tracked}}}
+        controller = {"speed_grid": grid, "speed_tracked_below": tracked}
+        return {"settings": {"episodes": 10}, "controllers": {"v4": controller}}
 
     table = speed_cells_table(envelope(7.28, 0.1, 0.67), envelope(5.79, 0.0, 0.8), ("v4",))
     lines = table.splitlines()

@@ -22,8 +22,8 @@ PASSES = (1, 2, 3, 4)
 
 def _steady(length: float, single_support: float) -> Scenario:
     steps = (StepCommand(length, single_support, 0.1),) * 10
-    return Scenario(f"steady-{round(length * 100)}-{single_support}", steps, length, 3 * steps[0].period,
-                    f"10 steps of {length} m, T_ss {single_support} s ({steps[0].speed:.2f} m/s), from step 4")  # fmt: skip
+    description = f"10 steps of {length} m, T_ss {single_support} s ({steps[0].speed:.2f} m/s), from step 4"
+    return Scenario(f"steady-{round(length * 100)}-{single_support}", steps, length, 3 * steps[0].period, description)
 
 
 STEADY_WALKS: dict[str, Scenario] = {s.name: s for s in (_steady(0.4, 0.6), _steady(0.55, 0.6), _steady(0.5, 0.5),
