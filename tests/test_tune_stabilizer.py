@@ -39,3 +39,15 @@ def test_bad_arguments():
         main(["kajita2003"], rounds=1, workers=1, json_path=None, write=False)
     with pytest.raises(ValueError, match="rounds"):
         main(None, rounds=0, workers=1, json_path=None, write=False)
+
+
+def test_env_options_reach_the_walks_and_refuse_write():
+    """With env options the walks run with them (the score changes) and the JSON records them; ``--write`` is refused
+    then, before any simulation, since the gains file holds the gains without options."""
+    seeds = range(1000, 1001)
+    plain = score("multibody", {}, seeds=seeds)
+    options = {"servo_feedforward": True, "correction_solver": "newton"}
+    with_options = score("multibody", {}, seeds=seeds, options=options)
+    assert with_options["zmp_rmse_cm"] != plain["zmp_rmse_cm"]
+    with pytest.raises(ValueError, match="--write"):
+        main(["multibody"], rounds=1, workers=1, json_path=None, write=True, servo_feedforward=True)

@@ -99,8 +99,10 @@ def build_parser() -> argparse.ArgumentParser:
     se.add_argument("--json", dest="json_path", help="write the report as JSON to this file")
     se.add_argument("--out", help="folder for the learning-curve plot")
 
-    _tuning_arguments(sub.add_parser("tune-stabilizer", help="sweep the ZMP stabilizer's gains on random walks "
-                                                              "(zero residual)"), "stabilizer_kajita.yaml")  # fmt: skip
+    tz = sub.add_parser("tune-stabilizer", help="sweep the ZMP stabilizer's gains on random walks (zero residual)")
+    _tuning_arguments(tz, "stabilizer_kajita.yaml")
+    tz.add_argument("--servo-feedforward", action="store_true", help=SERVO_FEEDFORWARD_HELP + "; not with --write")
+    tz.add_argument("--newton-correction", action="store_true", help=NEWTON_CORRECTION_HELP + "; not with --write")
     ts = sub.add_parser("tune-stepping", help="sweep the capture-point stepper's gains on pushed random walks")
     _tuning_arguments(ts, "stepping.yaml")
     ts.add_argument("--gains", nargs="+", metavar="GAIN",
@@ -221,7 +223,8 @@ def _run(args: argparse.Namespace) -> int:
     if args.command == "tune-stabilizer":
         from residual_gait.training.tune_stabilizer import main as tune_stabilizer
 
-        return tune_stabilizer(args.plan_corrections, args.rounds, args.workers, args.json_path, args.write)
+        return tune_stabilizer(args.plan_corrections, args.rounds, args.workers, args.json_path, args.write,
+                               args.servo_feedforward, args.newton_correction)  # fmt: skip
     if args.command == "tune-stepping":
         from residual_gait.training.tune_stepping import main as tune_stepping
 

@@ -10,6 +10,10 @@ Search: coordinate descent from the current gains. Each round sweeps one gain
 at a time over its grid (:data:`GRID`), the others held, and keeps the best
 value: fewest falls first, then the lowest ZMP RMSE. Two rounds by default. The
 JSON holds every evaluated point; the last round's sweeps are the README table.
+
+With env options (``--servo-feedforward``, ``--newton-correction``) the same sweep runs on walks with them on, to
+measure how far the committed gains are from the best ones there; the gains file holds the gains without options,
+so ``--write`` is refused then.
 """
 
 from __future__ import annotations
@@ -43,12 +47,14 @@ GRID: dict[str, tuple[float, ...]] = {
 """Values tried per gain (units as in :class:`residual_gait.envs.stabilizer.StabilizerGains`)."""
 
 
-def score(plan_correction: str, gains: dict[str, float], seeds: range | None = None) -> dict[str, float]:
+def score(plan_correction: str, gains: dict[str, float], seeds: range | None = None,
+          options: dict[str, Any] | None = None) -> dict[str, float]:  # fmt: skip
     """Zero-residual walks of the stabilized nominal: pooled ZMP RMSE [cm], fall rate and foot tipping.
 
     The walks are random walks under way (``start="walking"``, one per seed) and, for every fifth seed, a random
     walk from rest after :data:`STANDING` seconds of quiet standing: gains that only work while walking, and
-    oscillate standing still, count as falls there. ``seeds`` defaults to :data:`TUNING_SEEDS`.
+    oscillate standing still, count as falls there. ``seeds`` defaults to :data:`TUNING_SEEDS`; ``options``: env
+    keywords on every walk (``residual_gait.training.evaluate.option_overrides``).
     """
     seeds = TUNING_SEEDS if seeds is None else seeds
     from residual_gait.training.metrics import summarize
@@ -56,7 +62,7 @@ def score(plan_correction: str, gains: dict[str, float], seeds: range | None = N
     from residual_gait.training.rollout import make_eval_env, run_episode
 
     kwargs = {"model": "proposed", "plan_correction": plan_correction, "stabilizer": "kajita",
-              "stabilizer_gains": gains}  # fmt: skip
+              "stabilizer_gains": gains, **(options or {})}  # fmt: skip
     policy = Policy(stabilized_comparator(plan_correction), kwargs)
     walking = make_eval_env(policy, "random")
     standing = make_eval_env(policy, "random", overrides={"start": "rest", "rest_duration": STANDING})
@@ -109,16 +115,20 @@ def _key(result: dict[str, float]) -> tuple[float, float]:
     return result["fall_rate"], result["zmp_rmse_cm"]
 
 
-def tune(plan_correction: str, start: StabilizerGains, rounds: int, workers: int) -> dict[str, Any]:
-    """Coordinate descent for one nominal. Returns the chosen gains, the points tried and the last round's sweeps."""
-    search = coordinate_descent(partial(_score_tuning_walks, plan_correction), asdict(start), GRID, rounds, workers,
-                                _key, plan_correction)  # fmt: skip
+def tune(plan_correction: str, start: StabilizerGains, rounds: int, workers: int,
+         options: dict[str, Any] | None = None) -> dict[str, Any]:  # fmt: skip
+    """Coordinate descent for one nominal (``options``: env keywords on every walk). Returns the chosen gains, the
+    points tried, the last round's sweeps, and the start's and the chosen gains' scores."""
+    search = coordinate_descent(partial(_score_tuning_walks, plan_correction, options), asdict(start), GRID, rounds,
+                                workers, _key, plan_correction)  # fmt: skip
     chosen = StabilizerGains(**search["gains"])
-    return {**search, "gains": asdict(chosen), "result": score(plan_correction, asdict(chosen))}
+    return {**search, "gains": asdict(chosen), "result": score(plan_correction, asdict(chosen), options=options),
+            "start_result": score(plan_correction, asdict(start), options=options)}  # fmt: skip
 
 
-def _score_tuning_walks(plan_correction: str, gains: dict[str, float]) -> dict[str, float]:
-    return score(plan_correction, gains, TUNING_SEEDS)
+def _score_tuning_walks(plan_correction: str, options: dict[str, Any] | None,
+                        gains: dict[str, float]) -> dict[str, float]:  # fmt: skip
+    return score(plan_correction, gains, TUNING_SEEDS, options)
 
 
 def format_sweeps(results: dict[str, Any]) -> str:
@@ -127,16 +137,31 @@ def format_sweeps(results: dict[str, Any]) -> str:
     for correction, entry in results["nominals"].items():
         lines.append(f"plan_correction={correction}: chosen {entry['gains']}")
         lines.append(f"  result on the tuning walks: {entry['result']}")
+        if "start_result" in entry:
+            lines.append(f"  the committed gains there: {entry['start_result']}")
         for name, rows in entry["sweeps"].items():
             cells = ", ".join(f"{r['value']:g}: {r['zmp_rmse_cm']:.2f} cm / {r['fall_rate']:.0%}" for r in rows)
             lines.append(f"  {name:<20} {cells}")
     return "\n".join(lines)
 
 
-def main(corrections: list[str] | None, rounds: int, workers: int, json_path: str | None, write: bool) -> int:
-    """The CLI: sweep, print, and optionally write the JSON and the gains file."""
-    settings = {"seeds": [TUNING_SEEDS.start, TUNING_SEEDS.stop - 1], "grid": GRID}
-    results = tune_nominals(corrections, rounds, lambda c, r: tune(c, committed_gains(c), r, workers), settings)
+def main(corrections: list[str] | None, rounds: int, workers: int, json_path: str | None, write: bool,
+         servo_feedforward: bool = False, newton_correction: bool = False) -> int:  # fmt: skip
+    """The CLI: sweep, print, and optionally write the JSON and the gains file (``servo_feedforward``,
+    ``newton_correction``: those env options on every walk; then not the gains file).
+
+    Raises:
+        ValueError: ``write`` with an env option.
+    """
+    from residual_gait.training.evaluate import option_overrides
+
+    options = option_overrides(servo_feedforward=servo_feedforward, newton_correction=newton_correction)
+    if write and options:
+        raise ValueError(f"--write with {', '.join(options)}: the gains file holds the gains without env options; "
+                         "sweep with --json only")  # fmt: skip
+    settings = {"seeds": [TUNING_SEEDS.start, TUNING_SEEDS.stop - 1], "grid": GRID, "options": options}
+    results = tune_nominals(corrections, rounds, lambda c, r: tune(c, committed_gains(c), r, workers, options),
+                            settings)  # fmt: skip
     print(format_sweeps(results))
     if json_path:
         write_json(results, json_path)
