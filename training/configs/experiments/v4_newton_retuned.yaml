@@ -2,8 +2,9 @@
 # stabilizer gains re-tuned under both (training/results/newton_correction/tune_stabilizer_options.json)
 # The v4 config (ppo_residual_v4.yaml: warm start from v1, v1's observation statistics kept, a KL anchor on the six
 # task actions, the step residual gated by the DCM) with three changes: env_kwargs.servo_feedforward true (the
-# servos get each leg's inverse dynamics and the targets' rate) and correction_solver newton (docs/comparators.md,
-# "Solving the correction by Newton passes"). Everything else is v4's.
+# servos get each leg's inverse dynamics and the targets' rate), correction_solver newton (docs/comparators.md,
+# "Solving the correction by Newton passes") and stabilizer_gains, the sweep's best with both. Everything else is
+# v4's.
 # Plain YAML; `resgait train --config FILE` reads it and flags override it.
 init_from: ppo_residual_v1     # a shipped policy's name, or a run directory
 anchor:
