@@ -19,7 +19,7 @@ env_kwargs:
   servo_feedforward: true       # change 1 from v4: the legs' inverse dynamics and the targets' rate
   correction_solver: newton     # change 2: the multibody correction solved by Newton passes
 seed: 0
-total_timesteps: 1000000   # about 10 min per seed on 2 cores here (one training at a time)
+total_timesteps: 1000000   # 10-11 min per seed on 2 cores here (one training at a time)
 n_envs: 16                 # one forward pass serves 16 envs (README, "Training speed")
 vec_env: batch            # one mujoco.batch on all cores; the same run, bitwise, as dummy (docs/training.md)
 batch_threads: null       # the batch's threads (null: all cores)
