@@ -377,10 +377,7 @@ class PlanCorrector:
         Raises:
             UnreachableError: the plan puts an ankle out of the leg's reach.
         """
-        n = self._nodes(gains, swing)
-        com = gains.com @ inputs + gains.com_forcing @ forcing
-        zmp = gains.zmp @ inputs + gains.zmp_forcing @ forcing
-        return self._errors(n, com, zmp, inputs, NO_SHIFT)
+        return self._errors(self._nodes(gains, swing), *_plan(gains, inputs, forcing), inputs, NO_SHIFT)
 
     def __call__(self, gains: HorizonGains, inputs: np.ndarray, forcing: np.ndarray | None = None,
                  swing: np.ndarray | None = None) -> Correction:  # fmt: skip
@@ -429,8 +426,7 @@ class PlanCorrector:
                  swing: np.ndarray | None = None) -> np.ndarray:  # fmt: skip
         """d :meth:`errors` / d forcing at ``forcing``, as the Newton solver computes it: (7 * NODES, 42) [m/m]."""
         n = self._nodes(gains, swing)
-        com = gains.com @ inputs + gains.com_forcing @ forcing
-        zmp = gains.zmp @ inputs + gains.zmp_forcing @ forcing
+        com, zmp = _plan(gains, inputs, forcing)
         error = self._errors(n, com, zmp, inputs, NO_SHIFT)
         return self._jacobian(n, forcing_maps(n, gains), com, zmp, inputs, error)
 
@@ -483,6 +479,11 @@ def forcing_maps(n: Nodes, gains: HorizonGains) -> tuple[np.ndarray, np.ndarray]
     state_maps = np.matmul(n.basis, gains.com_forcing[n.interval])  # (n, 3, 8) @ (n, 8, 42)
     zmp_forcing = gains.zmp_forcing[n.interval]  # (n, 2, 42)
     return state_maps.transpose(1, 0, 2), zmp_forcing[:, 0] + n.tau[:, None] * zmp_forcing[:, 1]
+
+
+def _plan(gains: HorizonGains, inputs: np.ndarray, forcing: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The horizon's body coefficients (7, 8) and designed ZMP (7, 2) with ``forcing``."""
+    return gains.com @ inputs + gains.com_forcing @ forcing, gains.zmp @ inputs + gains.zmp_forcing @ forcing
 
 
 def _unreachable() -> UnreachableError:

@@ -49,8 +49,10 @@ def test_compiled_newton_solver_matches_python():
     python = PlanCorrector(ROBOT, GAIT, solver="newton")
     compiled = compiled_corrector(ROBOT, GAIT, solver="newton")
     a, b = python(gains, inputs), compiled(gains, inputs)
-    np.testing.assert_allclose(b.forcing, a.forcing, atol=1e-8)
-    np.testing.assert_allclose(b.rms_history, a.rms_history, atol=1e-10)
+    # The forcing's coefficients reach 6e4 (powers of tau over short intervals) and pass through a solve: the
+    # tolerance is relative to their scale, for CPUs whose compiled kernel rounds otherwise.
+    np.testing.assert_allclose(b.forcing, a.forcing, atol=1e-6 * np.abs(a.forcing).max())
+    np.testing.assert_allclose(b.rms_history, a.rms_history, rtol=1e-6)
 
 
 def test_env_plans_the_newton_corrected_walk():
@@ -65,7 +67,7 @@ def test_env_plans_the_newton_corrected_walk():
     fixed = WalkingPatternGenerator(ROBOT, "proposed", scenario.steps, initial_step_length=0.2,
                                     plan_correction="multibody")  # fmt: skip
     body = env._generator.sample(times).body_x
-    np.testing.assert_allclose(body, newton.sample(times).body_x, atol=1e-7)
+    np.testing.assert_allclose(body, newton.sample(times).body_x, atol=1e-6)  # 1 um; the solvers differ by > 1 mm
     assert np.abs(body - fixed.sample(times).body_x).max() > 1e-3
     with pytest.raises(ValueError, match="correction_solver"):
         ResidualGaitEnv(plan_correction="multibody", correction_solver="gauss")

@@ -336,6 +336,11 @@ def speed_cells_table(without: dict[str, Any], with_: dict[str, Any], names: tup
         falls = round(g["fall_rate"] * without["settings"]["episodes"])
         return f"{g['zmp_rmse_cm']:.2f}" + (f" ({falls})" if falls else "")
 
+    def below(result: dict[str, Any], name: str) -> str:
+        value = result["controllers"][name]["speed_tracked_below"]
+        return "none" if value is None else f"{value:.2f}"
+
+    grids = {name: (grid(without, name), grid(with_, name)) for name in names}
     lines = ["| step [m] / T_ss [s] | speed [m/s] | " + " | ".join(names) + " |", "|---|---|" + "---|" * len(names)]
     cells = sorted((g for g in without["controllers"][names[0]]["speed_grid"]
                     if g["reachable"] and g["commanded_speed"] <= top_speed),
@@ -344,14 +349,10 @@ def speed_cells_table(without: dict[str, Any], with_: dict[str, Any], names: tup
         key = (g["step_length"], g["single_support"])
         parts = []
         for name in names:
-            a, b = grid(without, name)[key], grid(with_, name)[key]
+            a, b = grids[name][0][key], grids[name][1][key]
             tracked = a["zmp_rmse_cm"] <= TRACKING_RMSE_CM, b["zmp_rmse_cm"] <= TRACKING_RMSE_CM
             parts.append(f"{cell(a)} -> " + (f"**{cell(b)}**" if tracked == (False, True) else cell(b)))
         lines.append(f"| {key[0]} / {key[1]} | {g['commanded_speed']:.2f} | " + " | ".join(parts) + " |")
-    def below(result: dict[str, Any], name: str) -> str:
-        value = result["controllers"][name]["speed_tracked_below"]
-        return "none" if value is None else f"{value:.2f}"
-
     tracked = [f"{below(without, n)} -> {below(with_, n)}" for n in names]
     lines.append("| tracked below [m/s] | | " + " | ".join(tracked) + " |")
     return "\n".join(lines)
