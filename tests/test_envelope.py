@@ -76,6 +76,13 @@ def test_bad_video_impulse_is_named_before_the_sweep(impulse):
         en.main([], False, None, None, None, quick=True, video=True, video_phase="late")
 
 
+def test_bad_gains_file_is_named_before_the_sweep(tmp_path):
+    path = tmp_path / "gains.yaml"
+    path.write_text("multibody:\n  ankle_share: 2.0\n")
+    with pytest.raises(ValueError, match="ankle_share"):
+        en.main([], True, None, None, None, quick=True, stepping_gains=str(path))
+
+
 def test_tiny_envelope_end_to_end(tmp_path):
     """--quick with a one-cell grid: the summary, the JSON schema and both heat maps."""
     out, path = tmp_path / "plots", tmp_path / "envelope.json"

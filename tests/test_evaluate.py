@@ -51,3 +51,51 @@ def test_option_overrides_give_only_the_options_asked_for():
     assert option_overrides(touchdown_adaptation=True) == {"touchdown_adaptation": True}
     assert option_overrides(True, True) == {"servo_feedforward": True, "touchdown_adaptation": True}
     assert option_overrides(newton_correction=True) == {"correction_solver": "newton"}
+
+
+def test_gains_files_reach_only_the_envs_whose_controller_runs_on_their_nominal(tmp_path):
+    """``--stabilizer-gains FILE``: an env with the stabilizer on the file's nominal gets its gains over its own (the
+    id's pinned ones included); the open-loop baseline and the plain plan's stabilizer keep theirs."""
+    from residual_gait.training.comparators import COMPARATORS
+    from residual_gait.training.evaluate import gain_file_overrides
+    from residual_gait.training.policy import Policy, baseline
+    from residual_gait.training.rollout import eval_env_kwargs
+
+    path = tmp_path / "gains.yaml"
+    path.write_text("multibody:\n  dcm_gain: {value: 4.0, unit: 1/s}\n")
+    overrides = gain_file_overrides(str(path))
+    assert eval_env_kwargs(baseline(), "random", overrides).get("stabilizer_gains") is None
+    plain = Policy("stabilized", {"model": "proposed", **COMPARATORS["stabilized"]})
+    assert eval_env_kwargs(plain, "random", overrides).get("stabilizer_gains") is None
+    corrected = Policy("corrected+stabilized", {"model": "proposed", **COMPARATORS["corrected+stabilized"],
+                                                "stabilizer_gains": {"cop_margin": 0.0}})  # fmt: skip
+    assert eval_env_kwargs(corrected, "random", overrides)["stabilizer_gains"] == {"cop_margin": 0.0, "dcm_gain": 4.0}
+    v1 = Policy("v1", {}, env_id="ResidualGait-v1")  # the id's defaults: corrected+stabilized
+    assert eval_env_kwargs(v1, "random", overrides)["stabilizer_gains"] == {"dcm_gain": 4.0}
+
+
+BAD_GAIN_FILES = [("multibody:\n  dcm_gain: -1\n", "dcm_gain"), ("multibody:\n  gain: 1\n", "stabilizer_gains"),
+                  ("flat:\n  dcm_gain: 1\n", "stabilizer_gains")]  # fmt: skip
+
+
+@pytest.mark.parametrize("text, name", BAD_GAIN_FILES)
+def test_bad_gains_files_are_named_before_simulating(tmp_path, text, name):
+    path = tmp_path / "gains.yaml"
+    path.write_text(text)
+    with pytest.raises(ValueError, match=name):
+        evaluate_main(["none"], None, ["paper-40-0.6"], 1, None, None, False, stabilizer_gains=str(path))
+
+
+def test_a_gains_file_is_recorded_and_changes_the_stabilized_row(tmp_path):
+    """The re-tuned gains of a file change corrected+stabilized's walk and the JSON records the file."""
+    path, plain, tuned = tmp_path / "gains.yaml", tmp_path / "plain.json", tmp_path / "tuned.json"
+    path.write_text("multibody:\n  dcm_gain: 4.0\n")
+    evaluate_main(["none"], None, ["paper-40-0.8"], 1, str(plain), None, False, comparators=True)
+    evaluate_main(["none"], None, ["paper-40-0.8"], 1, str(tuned), None, False, comparators=True,
+                  stabilizer_gains=str(path))  # fmt: skip
+    a, b = json.loads(plain.read_text()), json.loads(tuned.read_text())
+    assert a["gain_files"] == {}
+    assert b["gain_files"] == {"stabilizer_gains": {"path": str(path), "gains": {"multibody": {"dcm_gain": 4.0}}}}
+    rows = [r["scenarios"]["paper-40-0.8"] for r in (a, b)]
+    assert rows[0]["corrected+stabilized"]["zmp_rmse_cm"] != rows[1]["corrected+stabilized"]["zmp_rmse_cm"]
+    assert rows[0]["stabilized"]["zmp_rmse_cm"] == rows[1]["stabilized"]["zmp_rmse_cm"]

@@ -51,3 +51,23 @@ def test_env_options_reach_the_walks_and_refuse_write():
     assert with_options["zmp_rmse_cm"] != plain["zmp_rmse_cm"]
     with pytest.raises(ValueError, match="--write"):
         main(["multibody"], rounds=1, workers=1, json_path=None, write=True, servo_feedforward=True)
+
+
+def test_gains_out_writes_a_gains_file_the_evaluation_reads(monkeypatch, tmp_path):
+    """``--gains-out FILE`` with env options writes the chosen gains in the committed form, the options in its header;
+    ``resgait evaluate --stabilizer-gains FILE`` reads it back as those gains. The committed file is not touched."""
+    from residual_gait.envs.gains import read_gain_file
+    from residual_gait.envs.stabilizer import GAINS_FILE
+
+    committed = GAINS_FILE.read_text()
+    monkeypatch.setattr(tune_stabilizer, "GRID", {"force_gain": (0.0, 3e-4)})
+    monkeypatch.setattr(tune_stabilizer, "TUNING_SEEDS", range(1000, 1001))
+    out, json_path = tmp_path / "gains.yaml", tmp_path / "tune.json"
+    main(["multibody"], rounds=1, workers=1, json_path=str(json_path), write=False, servo_feedforward=True,
+         gains_out=str(out))  # fmt: skip
+    chosen = json.loads(json_path.read_text())["nominals"]["multibody"]["gains"]
+    assert read_gain_file(out, "stabilizer_gains") == {"multibody": chosen}
+    assert "servo_feedforward" in out.read_text().splitlines()[1]
+    assert GAINS_FILE.read_text() == committed
+    with pytest.raises(ValueError, match="--gains-out"):
+        main(["multibody"], rounds=1, workers=1, json_path=None, write=True, newton_correction=True)

@@ -56,6 +56,33 @@ def test_the_cli_passes_the_gains_on(monkeypatch):
     from residual_gait.training import cli
 
     seen = {}
-    monkeypatch.setattr(tune_stepping, "main", lambda *args: seen.setdefault("args", args) and 0)
+    monkeypatch.setattr(tune_stepping, "main", lambda *args: seen.update(args=args) or 0)
     cli.main(["tune-stepping", "--plan-corrections", "multibody", "--gains", "dcm_bias_time", "ankle_share"])
-    assert seen["args"][0] == ["multibody"] and seen["args"][-1] == ["dcm_bias_time", "ankle_share"]
+    assert seen["args"][0] == ["multibody"] and seen["args"][5] == ["dcm_bias_time", "ankle_share"]
+    cli.main(["tune-stepping", "--newton-correction", "--stabilizer-gains", "s.yaml", "--gains-out", "o.yaml"])
+    assert seen["args"][6:] == (False, True, "s.yaml", "o.yaml")
+
+
+def test_options_and_a_stabilizer_gains_file_reach_the_walks(monkeypatch, tmp_path):
+    """With env options and ``--stabilizer-gains FILE`` the walks run with them: the JSON records both, and the
+    committed gains' score there (``start_result``) differs from the one without them; ``--gains-out`` writes the
+    chosen gains; ``--write`` is refused with either, before any simulation."""
+    from residual_gait.envs.gains import read_gain_file
+
+    monkeypatch.setattr(tune_stepping, "GRID", {"ankle_share": (0.5,)})
+    monkeypatch.setattr(tune_stepping, "TUNING_SEEDS", range(1000, 1001))
+    monkeypatch.setattr(tune_stepping, "PUSHED_SEEDS", range(1000, 1001))
+    stabilizer_file, out, json_path = tmp_path / "stabilizer.yaml", tmp_path / "stepping.yaml", tmp_path / "t.json"
+    stabilizer_file.write_text("multibody:\n  dcm_gain: 4.0\n")
+    main(["multibody"], rounds=1, workers=1, json_path=str(json_path), write=False, servo_feedforward=True,
+         stabilizer_gains=str(stabilizer_file), gains_out=str(out))  # fmt: skip
+    result = json.loads(json_path.read_text())
+    assert result["options"] == {"servo_feedforward": True}
+    assert result["stabilizer_gains"] == {"multibody": {"dcm_gain": 4.0}}
+    entry = result["nominals"]["multibody"]
+    plain = tune_stepping.score("multibody", entry["gains"], range(1000, 1001))
+    assert entry["start_result"]["zmp_rmse_cm_unpushed"] != plain["zmp_rmse_cm_unpushed"]
+    assert read_gain_file(out, "stepping_gains") == {"multibody": entry["gains"]}
+    for kwargs in ({"newton_correction": True}, {"stabilizer_gains": str(stabilizer_file)}):
+        with pytest.raises(ValueError, match="--write with"):
+            main(["multibody"], rounds=1, workers=1, json_path=None, write=True, **kwargs)

@@ -28,6 +28,8 @@ TOUCHDOWN_ADAPTATION_HELP = ("every env adapts each foot's target to the ground 
 NEWTON_CORRECTION_HELP = ("every env with the multibody-corrected plan solves the correction by Newton passes (env "
                           "keyword correction_solver=\"newton\"; the fixed-point passes stall on short single "
                           "supports)")
+GAINS_FILE_HELP = ("every env whose {what} runs on a nominal plan this YAML file names gets its gains (the form of "
+                   "envs/assets/{asset}, as `resgait {tuner} --gains-out` writes it; the others keep theirs)")
 USER_ERRORS = (ValueError, FileNotFoundError)
 """What a user's mistake raises: bad parameters (the project's ``InvalidParameterError`` is a ``ValueError``) and
 missing files or run folders."""
@@ -46,6 +48,18 @@ def _tuning_arguments(parser: argparse.ArgumentParser, gains_file: str) -> None:
     parser.add_argument("--workers", type=int, default=2, help="parallel processes (default: 2)")
     parser.add_argument("--json", dest="json_path", help="write every evaluated point as JSON to this file")
     parser.add_argument("--write", action="store_true", help=f"write the chosen gains to envs/assets/{gains_file}")
+    parser.add_argument("--gains-out", metavar="FILE",
+                        help=f"write the chosen gains to FILE, in the form of envs/assets/{gains_file} (also with "
+                             "env options)")  # fmt: skip
+
+
+def _gains_file_arguments(parser: argparse.ArgumentParser, stepping: bool = True) -> None:
+    """``--stabilizer-gains FILE`` (and ``--stepping-gains FILE``): gains files applied to every env."""
+    parser.add_argument("--stabilizer-gains", metavar="FILE", help=GAINS_FILE_HELP.format(
+        what="ZMP stabilizer", asset="stabilizer_kajita.yaml", tuner="tune-stabilizer"))  # fmt: skip
+    if stepping:
+        parser.add_argument("--stepping-gains", metavar="FILE", help=GAINS_FILE_HELP.format(
+            what="capture-point stepper", asset="stepping.yaml", tuner="tune-stepping"))  # fmt: skip
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -87,6 +101,7 @@ def build_parser() -> argparse.ArgumentParser:
     ev.add_argument("--servo-feedforward", action="store_true", help=SERVO_FEEDFORWARD_HELP)
     ev.add_argument("--touchdown-adaptation", action="store_true", help=TOUCHDOWN_ADAPTATION_HELP)
     ev.add_argument("--newton-correction", action="store_true", help=NEWTON_CORRECTION_HELP)
+    _gains_file_arguments(ev)
     ev.add_argument("--episodes", type=int, default=10, help="episodes per scenario and policy (default: 10)")
     ev.add_argument("--json", dest="json_path", help="write the results as JSON to this file")
     ev.add_argument("--out", help="folder for the PNG plots (and videos)")
@@ -105,6 +120,9 @@ def build_parser() -> argparse.ArgumentParser:
     tz.add_argument("--newton-correction", action="store_true", help=NEWTON_CORRECTION_HELP + "; not with --write")
     ts = sub.add_parser("tune-stepping", help="sweep the capture-point stepper's gains on pushed random walks")
     _tuning_arguments(ts, "stepping.yaml")
+    ts.add_argument("--servo-feedforward", action="store_true", help=SERVO_FEEDFORWARD_HELP + "; not with --write")
+    ts.add_argument("--newton-correction", action="store_true", help=NEWTON_CORRECTION_HELP + "; not with --write")
+    _gains_file_arguments(ts, stepping=False)
     ts.add_argument("--gains", nargs="+", metavar="GAIN",
                     help="sweep only these gains, in this order, the others held at their committed values "
                          "(default: all)")  # fmt: skip
@@ -124,6 +142,7 @@ def build_parser() -> argparse.ArgumentParser:
     en.add_argument("--servo-feedforward", action="store_true", help=SERVO_FEEDFORWARD_HELP)
     en.add_argument("--touchdown-adaptation", action="store_true", help=TOUCHDOWN_ADAPTATION_HELP)
     en.add_argument("--newton-correction", action="store_true", help=NEWTON_CORRECTION_HELP)
+    _gains_file_arguments(en)
     en.add_argument("--json", dest="json_path", help="write the envelope as JSON to this file")
     en.add_argument("--out", help="folder for the heat maps")
     en.add_argument("--video", action="store_true",
@@ -215,7 +234,7 @@ def _run(args: argparse.Namespace) -> int:
         return evaluate(args.policy, args.models, args.scenarios, args.episodes, args.json_path, args.out, args.video,
                         args.domain_randomization, args.comparators, args.realism, args.push_impulse,
                         args.push_probability, args.servo_feedforward, args.touchdown_adaptation,
-                        args.newton_correction)  # fmt: skip
+                        args.newton_correction, args.stabilizer_gains, args.stepping_gains)  # fmt: skip
     if args.command == "seeds":
         from residual_gait.training.seeds import main as seeds
 
@@ -224,11 +243,13 @@ def _run(args: argparse.Namespace) -> int:
         from residual_gait.training.tune_stabilizer import main as tune_stabilizer
 
         return tune_stabilizer(args.plan_corrections, args.rounds, args.workers, args.json_path, args.write,
-                               args.servo_feedforward, args.newton_correction)  # fmt: skip
+                               args.servo_feedforward, args.newton_correction, args.gains_out)  # fmt: skip
     if args.command == "tune-stepping":
         from residual_gait.training.tune_stepping import main as tune_stepping
 
-        return tune_stepping(args.plan_corrections, args.rounds, args.workers, args.json_path, args.write, args.gains)
+        return tune_stepping(args.plan_corrections, args.rounds, args.workers, args.json_path, args.write, args.gains,
+                             args.servo_feedforward, args.newton_correction, args.stabilizer_gains,
+                             args.gains_out)  # fmt: skip
     if args.command == "envelope":
         from residual_gait.training.envelope import main as envelope
 
@@ -236,7 +257,8 @@ def _run(args: argparse.Namespace) -> int:
                         args.step_lengths, args.single_supports, args.impulses, args.workers,
                         not args.no_domain_randomization, args.video, args.realism,
                         args.video_impulse, args.video_phase, args.servo_feedforward,
-                        args.touchdown_adaptation, args.newton_correction)  # fmt: skip
+                        args.touchdown_adaptation, args.newton_correction, args.stabilizer_gains,
+                        args.stepping_gains)  # fmt: skip
     if args.command == "sweep":
         from residual_gait.training.sweep import main as sweep
 

@@ -318,16 +318,25 @@ def capture_bounds(robot: RobotParams | None = None, model: str = "proposed") ->
 def envelope(
     controllers: list[Controller], grid: Grid, workers: int = 2, domain_randomization: bool = True,
     progress: bool = True, realism: str | None = None, servo_feedforward: bool = False,
-    touchdown_adaptation: bool = False, newton_correction: bool = False,
+    touchdown_adaptation: bool = False, newton_correction: bool = False, stabilizer_gains: str | None = None,
+    stepping_gains: str | None = None,
 ) -> dict[str, Any]:  # fmt: skip
     """Run both sweeps for every controller (``realism``: a preset of ``residual_gait.envs.realism`` on every env;
     ``servo_feedforward``, ``touchdown_adaptation``, ``newton_correction``: those env options on every env,
-    ``residual_gait.training.evaluate.option_overrides``). Returns the JSON-ready result (see the module
+    ``residual_gait.training.evaluate.option_overrides``; ``stabilizer_gains``, ``stepping_gains``: gains files,
+    ``residual_gait.training.evaluate.gain_file_overrides``). Returns the JSON-ready result (see the module
     docstring)."""
-    from residual_gait.training.evaluate import option_overrides, realism_overrides
+    from residual_gait.training.evaluate import (
+        gain_file_overrides,
+        gain_files_record,
+        option_overrides,
+        realism_overrides,
+    )
 
+    gain_files = gain_file_overrides(stabilizer_gains, stepping_gains)
     overrides = {"domain_randomization": domain_randomization, **realism_overrides(False, realism),
-                 **option_overrides(servo_feedforward, touchdown_adaptation, newton_correction)}  # fmt: skip
+                 **option_overrides(servo_feedforward, touchdown_adaptation, newton_correction),
+                 **gain_files}  # fmt: skip
     tasks: list[tuple] = []
     for c in controllers:
         tasks += [("speed", c, length, single, grid.episodes, overrides) for single in grid.single_supports
@@ -357,6 +366,7 @@ def envelope(
             "servo_feedforward": servo_feedforward,
             "touchdown_adaptation": touchdown_adaptation,
             "newton_correction": newton_correction,
+            "gain_files": gain_files_record(gain_files, stabilizer_gains, stepping_gains),
         },  # fmt: skip
         "controllers": {
             name: {
@@ -398,7 +408,7 @@ def main(
     impulses: list[float] | None = None, workers: int | None = None, domain_randomization: bool = True,
     video: bool = False, realism: str | None = None, video_impulse: float | None = None,
     video_phase: str | None = None, servo_feedforward: bool = False, touchdown_adaptation: bool = False,
-    newton_correction: bool = False,
+    newton_correction: bool = False, stabilizer_gains: str | None = None, stepping_gains: str | None = None,
 ) -> int:  # fmt: skip
     """The CLI: validate everything, run the sweeps, print the summary, write JSON and heat maps (and, with
     ``video``, a GIF of each controller under a push of ``video_impulse`` [N s] at ``video_phase``; None:
@@ -419,7 +429,8 @@ def main(
     workers = worker_count(workers)
     result = envelope(controllers, grid, workers, domain_randomization, realism=realism,
                       servo_feedforward=servo_feedforward, touchdown_adaptation=touchdown_adaptation,
-                      newton_correction=newton_correction)  # fmt: skip
+                      newton_correction=newton_correction, stabilizer_gains=stabilizer_gains,
+                      stepping_gains=stepping_gains)  # fmt: skip
     print(format_summary(result))
     if json_path:
         write_json(result, json_path)

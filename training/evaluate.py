@@ -129,6 +129,41 @@ def option_overrides(servo_feedforward: bool = False, touchdown_adaptation: bool
     return overrides
 
 
+def gain_file_overrides(stabilizer_gains: str | None = None, stepping_gains: str | None = None) -> dict[str, Any]:
+    """The env overrides of ``--stabilizer-gains FILE`` and ``--stepping-gains FILE``: gains files of the committed
+    form (for example what ``resgait tune-stabilizer --gains-out`` wrote), applied to every env whose stabilizer
+    (stepper) runs on a nominal plan the file names (``residual_gait.training.rollout.eval_env_kwargs``).
+
+    Raises:
+        FileNotFoundError: no such file.
+        ValueError: an unknown nominal or gain, or a value out of its range (before any simulation).
+    """
+    from residual_gait.envs import stabilizer, stepping
+    from residual_gait.envs.gains import read_gain_file
+    from residual_gait.training.rollout import GAIN_FILES
+
+    files: dict[str, dict[str, dict[str, float]]] = {}
+    for keyword, path, module, gain_class in (
+        ("stabilizer_gains", stabilizer_gains, stabilizer, stabilizer.StabilizerGains),
+        ("stepping_gains", stepping_gains, stepping, stepping.SteppingGains),
+    ):
+        if path is None:
+            continue
+        files[keyword] = read_gain_file(path, keyword)
+        for nominal, gains in files[keyword].items():
+            gain_class.from_mapping(gains, module.committed_gains(nominal))  # names and ranges, named
+    return {GAIN_FILES: files} if files else {}
+
+
+def gain_files_record(overrides: dict[str, Any], stabilizer_gains: str | None,
+                      stepping_gains: str | None) -> dict[str, Any]:  # fmt: skip
+    """What a result JSON records of the gains files: per keyword the file's path and its gains (empty: none)."""
+    from residual_gait.training.rollout import GAIN_FILES
+
+    paths = {"stabilizer_gains": stabilizer_gains, "stepping_gains": stepping_gains}
+    return {k: {"path": str(paths[k]), "gains": v} for k, v in overrides.get(GAIN_FILES, {}).items()}
+
+
 def push_overrides(push_impulse: Sequence[float] | None, push_probability: float) -> dict[str, Any]:
     """The env keywords of ``--push-impulse LOW,HIGH`` and ``--push-probability P`` (none without an impulse range).
 
@@ -197,15 +232,20 @@ def main(
     servo_feedforward: bool = False,
     touchdown_adaptation: bool = False,
     newton_correction: bool = False,
+    stabilizer_gains: str | None = None,
+    stepping_gains: str | None = None,
 ) -> int:
     """The CLI: evaluate, print the table, write JSON, plots and videos (``realism``: a preset of
     ``residual_gait.envs.realism`` on every env; ``push_impulse``: random pushes in that range [N s], starting with
     ``push_probability`` per control step; ``servo_feedforward``, ``touchdown_adaptation``, ``newton_correction``:
-    those env options on every env, :func:`option_overrides`)."""
+    those env options on every env, :func:`option_overrides`; ``stabilizer_gains``, ``stepping_gains``: gains
+    files, :func:`gain_file_overrides`)."""
     scenarios = scenarios or list(PAPER_SCENARIOS)
     push_probability = DEFAULT_PUSH_PROBABILITY if push_probability is None else push_probability
+    gain_files = gain_file_overrides(stabilizer_gains, stepping_gains)
     overrides = {**realism_overrides(domain_randomization, realism), **push_overrides(push_impulse, push_probability),
-                 **option_overrides(servo_feedforward, touchdown_adaptation, newton_correction)}  # fmt: skip
+                 **option_overrides(servo_feedforward, touchdown_adaptation, newton_correction),
+                 **gain_files}  # fmt: skip
     policies = build_policies(policy_args, models, comparators)
     results, recorded = evaluate(policies, scenarios, episodes, overrides or None)
     results["domain_randomization"] = domain_randomization
@@ -213,6 +253,7 @@ def main(
     results["servo_feedforward"] = servo_feedforward
     results["touchdown_adaptation"] = touchdown_adaptation
     results["newton_correction"] = newton_correction
+    results["gain_files"] = gain_files_record(gain_files, stabilizer_gains, stepping_gains)
     results["random_pushes"] = None if push_impulse is None else {"impulse": list(push_impulse),
                                                                   "probability": push_probability}  # fmt: skip
     print(format_table(results))

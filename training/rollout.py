@@ -15,9 +15,34 @@ RECORDED = ("zmp_error", "zmp_measured", "zmp_desired", "support_min", "support_
             "commanded_speed")  # fmt: skip
 
 
+GAIN_FILES = "gain_files"
+"""The key of ``overrides`` (:func:`make_eval_env`) that holds gains files' contents: ``{"stabilizer_gains" or
+"stepping_gains": {nominal plan: {gain: value}}}`` (``residual_gait.training.evaluate.gain_file_overrides``)."""
+GAIN_SWITCHES = {"stabilizer_gains": "stabilizer", "stepping_gains": "stepping"}
+"""Each gains keyword and the env keyword that turns its controller on (off: ``"none"``)."""
+
+
+def eval_env_kwargs(policy: Policy, scenario: Any, overrides: dict | None = None) -> dict[str, Any]:
+    """The keywords of the policy's env on ``scenario`` with ``overrides`` over its own.
+
+    ``overrides[GAIN_FILES]`` is not a keyword: an env whose stabilizer (stepper) is on, on a nominal plan the file
+    names, gets that file's gains over its own; the others keep theirs.
+    """
+    overrides = dict(overrides or {})
+    gain_files: dict[str, dict[str, dict[str, float]]] = overrides.pop(GAIN_FILES, {})
+    kwargs = {**policy.env_kwargs, **overrides, "scenario": scenario}
+    effective = {**gym.spec(policy.env_id).kwargs, **kwargs}
+    for keyword, by_nominal in gain_files.items():
+        gains = by_nominal.get(effective.get("plan_correction", "none"))
+        if gains and effective.get(GAIN_SWITCHES[keyword], "none") != "none":
+            kwargs[keyword] = {**(effective.get(keyword) or {}), **gains}
+    return kwargs
+
+
 def make_eval_env(policy: Policy, scenario: Any, render: bool = False, overrides: dict | None = None) -> gym.Env:
-    """The env the policy was trained in, on ``scenario`` (a name or steps), with ``overrides`` applied."""
-    kwargs = {**policy.env_kwargs, **(overrides or {}), "scenario": scenario}
+    """The env the policy was trained in, on ``scenario`` (a name or steps), with ``overrides`` applied
+    (:func:`eval_env_kwargs`)."""
+    kwargs = eval_env_kwargs(policy, scenario, overrides)
     if render:
         kwargs.update(render_mode="rgb_array", width=320, height=240)
     return gym.make(policy.env_id, **kwargs)

@@ -27,7 +27,13 @@ import numpy as np
 from residual_gait.envs.stabilizer import GAINS_FILE, StabilizerGains, committed_gains, gains_document
 from residual_gait.training.comparators import stabilized_comparator
 from residual_gait.training.output import write_json
-from residual_gait.training.tuning import coordinate_descent, tune_nominals, write_gains
+from residual_gait.training.tuning import (
+    coordinate_descent,
+    options_header,
+    refuse_options_with_write,
+    tune_nominals,
+    write_gains,
+)
 
 TUNING_SEEDS = range(1000, 1020)
 """Episode seeds of the tuning walks (the evaluation uses 0-19)."""
@@ -146,9 +152,11 @@ def format_sweeps(results: dict[str, Any]) -> str:
 
 
 def main(corrections: list[str] | None, rounds: int, workers: int, json_path: str | None, write: bool,
-         servo_feedforward: bool = False, newton_correction: bool = False) -> int:  # fmt: skip
-    """The CLI: sweep, print, and optionally write the JSON and the gains file (``servo_feedforward``,
-    ``newton_correction``: those env options on every walk; then not the gains file).
+         servo_feedforward: bool = False, newton_correction: bool = False,
+         gains_out: str | None = None) -> int:  # fmt: skip
+    """The CLI: sweep, print, and optionally write the JSON, the committed gains file (``write``) and a gains file of
+    its own (``gains_out``) (``servo_feedforward``, ``newton_correction``: those env options on every walk; then not
+    the committed file).
 
     Raises:
         ValueError: ``write`` with an env option.
@@ -156,18 +164,18 @@ def main(corrections: list[str] | None, rounds: int, workers: int, json_path: st
     from residual_gait.training.evaluate import option_overrides
 
     options = option_overrides(servo_feedforward=servo_feedforward, newton_correction=newton_correction)
-    if write and options:
-        raise ValueError(f"--write with {', '.join(options)}: the gains file holds the gains without env options; "
-                         "sweep with --json only")  # fmt: skip
+    refuse_options_with_write(write, options, GAINS_FILE.name)
     settings = {"seeds": [TUNING_SEEDS.start, TUNING_SEEDS.stop - 1], "grid": GRID, "options": options}
     results = tune_nominals(corrections, rounds, lambda c, r: tune(c, committed_gains(c), r, workers, options),
                             settings)  # fmt: skip
     print(format_sweeps(results))
     if json_path:
         write_json(results, json_path)
+    entries = {c: gains_document(StabilizerGains(**e["gains"]))["gains"] for c, e in results["nominals"].items()}
     if write:
-        entries = {c: gains_document(StabilizerGains(**e["gains"]))["gains"] for c, e in results["nominals"].items()}
         write_gains(GAINS_FILE, _HEADER, entries)
+    if gains_out:
+        write_gains(gains_out, options_header(_HEADER, options, "tune-stabilizer"), entries)
     return 0
 
 

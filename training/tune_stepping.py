@@ -19,7 +19,13 @@ from typing import Any
 
 from residual_gait.envs.stepping import GAINS_FILE, SteppingGains, committed_gains, gains_document
 from residual_gait.training.output import write_json
-from residual_gait.training.tuning import coordinate_descent, tune_nominals, write_gains
+from residual_gait.training.tuning import (
+    coordinate_descent,
+    options_header,
+    refuse_options_with_write,
+    tune_nominals,
+    write_gains,
+)
 
 TUNING_SEEDS = range(1000, 1060)
 """Episode seeds of the unpushed tuning walks: the stabilizer's tuning walks and more (the evaluation uses 0-19, the
@@ -63,16 +69,18 @@ def grid_for(gains: list[str] | None) -> dict[str, tuple[float, ...]]:
     return {g: GRID[g] for g in gains}
 
 
-def score(plan_correction: str, gains: dict[str, float] | None, seeds: range | None = None) -> dict[str, float]:
+def score(plan_correction: str, gains: dict[str, float] | None, seeds: range | None = None,
+          options: dict[str, Any] | None = None) -> dict[str, float]:  # fmt: skip
     """Zero-residual random walks of the stepping nominal (``gains=None``: the stabilized nominal without the stepper,
     the reference), pushed and unpushed: fall rates and ZMP RMSE [cm]. ``seeds`` (both kinds) defaults to
-    :data:`PUSHED_SEEDS` pushed and :data:`TUNING_SEEDS` unpushed."""
+    :data:`PUSHED_SEEDS` pushed and :data:`TUNING_SEEDS` unpushed; ``options``: env keywords on every walk (env
+    options, and the stabilizer's gains under them)."""
     from residual_gait.training.metrics import summarize
     from residual_gait.training.policy import Policy
     from residual_gait.training.rollout import make_eval_env, run_episode
 
     kwargs: dict[str, Any] = {"model": "proposed", "plan_correction": plan_correction, "stabilizer": "kajita",
-                              "domain_randomization": True}  # fmt: skip
+                              "domain_randomization": True, **(options or {})}  # fmt: skip
     if gains is not None:
         kwargs.update(stepping="capture_point", stepping_gains=gains)
     policy = Policy("stepping", kwargs)
@@ -93,14 +101,21 @@ def _key(result: dict[str, float]) -> tuple[float, float]:
 
 
 def tune(plan_correction: str, start: SteppingGains, rounds: int, workers: int,
-         grid: dict[str, tuple[float, ...]] | None = None) -> dict[str, Any]:  # fmt: skip
-    """Coordinate descent for one nominal over ``grid`` (default :data:`GRID`): the chosen gains, their result, the
-    last round's sweeps, every point."""
-    search = coordinate_descent(partial(score, plan_correction), asdict(start), grid or GRID, rounds, workers, _key,
-                                plan_correction)  # fmt: skip
+         grid: dict[str, tuple[float, ...]] | None = None, options: dict[str, Any] | None = None) -> dict[str, Any]:
+    """Coordinate descent for one nominal over ``grid`` (default :data:`GRID`; ``options``: env keywords on every
+    walk): the chosen gains, their result, the start's (with ``options``), the reference's, the last round's sweeps,
+    every point."""
+    search = coordinate_descent(partial(_score_tuning_walks, plan_correction, options), asdict(start), grid or GRID,
+                                rounds, workers, _key, plan_correction)  # fmt: skip
     chosen = SteppingGains(**search["gains"])
-    return {**search, "gains": asdict(chosen), "result": score(plan_correction, asdict(chosen)),
-            "reference": score(plan_correction, None)}  # fmt: skip
+    extra = {"start_result": score(plan_correction, asdict(start), options=options)} if options else {}
+    return {**search, "gains": asdict(chosen), "result": score(plan_correction, asdict(chosen), options=options),
+            **extra, "reference": score(plan_correction, None, options=options)}  # fmt: skip
+
+
+def _score_tuning_walks(plan_correction: str, options: dict[str, Any] | None,
+                        gains: dict[str, float]) -> dict[str, float]:  # fmt: skip
+    return score(plan_correction, gains, options=options)
 
 
 def format_sweeps(results: dict[str, Any]) -> str:
@@ -109,6 +124,8 @@ def format_sweeps(results: dict[str, Any]) -> str:
     for correction, entry in results["nominals"].items():
         lines.append(f"plan_correction={correction}: chosen {entry['gains']}")
         lines.append(f"  result on the tuning walks: {entry['result']}")
+        if "start_result" in entry:
+            lines.append(f"  the committed gains there: {entry['start_result']}")
         if "reference" in entry:
             lines.append(f"  without the stepper: {entry['reference']}")
         for name, rows in entry["sweeps"].items():
@@ -119,18 +136,43 @@ def format_sweeps(results: dict[str, Any]) -> str:
 
 
 def main(corrections: list[str] | None, rounds: int, workers: int, json_path: str | None, write: bool,
-         gains: list[str] | None = None) -> int:  # fmt: skip
-    """The CLI: sweep (``gains`` only, if given), print, and optionally write the JSON and the gains file."""
+         gains: list[str] | None = None, servo_feedforward: bool = False, newton_correction: bool = False,
+         stabilizer_gains: str | None = None, gains_out: str | None = None) -> int:  # fmt: skip
+    """The CLI: sweep (``gains`` only, if given), print, and optionally write the JSON, the committed gains file
+    (``write``) and a gains file of its own (``gains_out``). ``servo_feedforward``, ``newton_correction``: those env
+    options on every walk; ``stabilizer_gains``: a gains file for the stabilizer under the stepper (then not the
+    committed file either).
+
+    Raises:
+        ValueError: ``write`` with an env option or a stabilizer gains file, or a bad gains file.
+    """
+    from residual_gait.training.evaluate import gain_file_overrides, option_overrides
+    from residual_gait.training.rollout import GAIN_FILES
+
     grid = grid_for(gains)
+    options = option_overrides(servo_feedforward=servo_feedforward, newton_correction=newton_correction)
+    stabilizer_files = gain_file_overrides(stabilizer_gains).get(GAIN_FILES, {}).get("stabilizer_gains", {})
+    refuse_options_with_write(write, [*options, *(["stabilizer_gains"] if stabilizer_gains else [])], GAINS_FILE.name)
     settings = {"seeds": [TUNING_SEEDS.start, TUNING_SEEDS.stop - 1],
-                "pushed_seeds": [PUSHED_SEEDS.start, PUSHED_SEEDS.stop - 1], "pushes": PUSHES, "grid": grid}
-    results = tune_nominals(corrections, rounds, lambda c, r: tune(c, committed_gains(c), r, workers, grid), settings)
+                "pushed_seeds": [PUSHED_SEEDS.start, PUSHED_SEEDS.stop - 1], "pushes": PUSHES, "grid": grid,
+                "options": options, "stabilizer_gains": stabilizer_files}  # fmt: skip
+
+    def tune_one(correction: str, rounds: int) -> dict[str, Any]:
+        walk_options = dict(options)
+        if correction in stabilizer_files:
+            walk_options["stabilizer_gains"] = stabilizer_files[correction]
+        return tune(correction, committed_gains(correction), rounds, workers, grid, walk_options or None)
+
+    results = tune_nominals(corrections, rounds, tune_one, settings)
     print(format_sweeps(results))
     if json_path:
         write_json(results, json_path)
+    entries = {c: gains_document(SteppingGains(**e["gains"])) for c, e in results["nominals"].items()}
     if write:
-        entries = {c: gains_document(SteppingGains(**e["gains"])) for c, e in results["nominals"].items()}
         write_gains(GAINS_FILE, _HEADER, entries)
+    if gains_out:
+        header_options = {**options, **({"stabilizer_gains": stabilizer_gains} if stabilizer_gains else {})}
+        write_gains(gains_out, options_header(_HEADER, header_options, "tune-stepping"), entries)
     return 0
 
 

@@ -6,7 +6,7 @@ is better). Every evaluated point is kept; the last round's sweep of each gain i
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 from typing import Any
@@ -73,9 +73,31 @@ def tune_nominals(corrections: list[str] | None, rounds: int, tune: Callable[[st
     return {**settings, "nominals": {correction: tune(correction, rounds) for correction in corrections}}
 
 
-def write_gains(path: Path, header: str, entries: dict[str, dict[str, Any]]) -> None:
-    """Replace the entries of these nominals in the YAML gains file ``path`` (keeping the others), under ``header``."""
-    document = yaml.safe_load(path.read_text())
+def write_gains(path: str | Path, header: str, entries: dict[str, dict[str, Any]]) -> None:
+    """Replace the entries of these nominals in the YAML gains file ``path`` (keeping the others; a new file holds
+    only these), under ``header``."""
+    path = Path(path)
+    document = yaml.safe_load(path.read_text()) if path.exists() else {}
     document.update(entries)
+    path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(header + yaml.safe_dump(document, sort_keys=False))
     print(f"wrote {path}")
+
+
+def refuse_options_with_write(write: bool, options: Iterable[str], gains_file: str) -> None:
+    """``--write`` replaces the committed gains, which every id runs without env options: refused with them.
+
+    Raises:
+        ValueError: ``write`` with any of ``options`` (the names of the env options or gains files given).
+    """
+    names = list(options)
+    if write and names:
+        raise ValueError(f"--write with {', '.join(names)}: envs/assets/{gains_file} holds the gains without env "
+                         "options; write them with --gains-out FILE")  # fmt: skip
+
+
+def options_header(header: str, options: dict[str, Any], command: str) -> str:
+    """The header of a ``--gains-out`` file: the first line of the committed file's ``header``, then the command and
+    its env options."""
+    written = f"# Written by `resgait {command} --gains-out`, env options: {options or 'none'}."
+    return f"{header.splitlines()[0]}\n{written}\n"
