@@ -71,6 +71,8 @@ feed-forward envelope of :data:`FEEDFORWARD_DIR` is the same run without the New
 REPLICATE_JSON = ROOT / "training/results/replicate/replicate.json"
 NEWTON_ROWS = ("corrected+stabilized", "stepping", "v4_residual")
 NEWTON_EVALUATE_ROWS = ("corrected", "corrected+stabilized", "stepping", "residual")
+RETUNED_EVALUATE_ROWS = ("corrected+stabilized", "stepping", "residual")
+"""The rows that the re-tuned gains files change (the corrected plan alone has no stabilizer)."""
 V2_REALISM_DIR = ROOT / "training/results/v2_realism"
 COMPARISON_JSON = ROOT / "training/results/algorithms/comparison.json"
 MODELS = ("one_mass", "three_mass", "proposed")
@@ -327,8 +329,9 @@ def solver_table(replicate: dict[str, Any]) -> str:
 
 def speed_cells_table(without: dict[str, Any], with_: dict[str, Any], names: tuple[str, ...],
                       top_speed: float = 0.85) -> str:  # fmt: skip
-    """Two envelopes on the same grid, the second with an env option: per reachable speed cell up to ``top_speed``
-    [m/s], each controller's ZMP RMSE [cm] without -> with (falls in 10, when any), then ``speed_tracked_below``."""
+    """Two envelopes on the same grid, the second with a change (an env option, gains files): per reachable speed
+    cell up to ``top_speed`` [m/s], each controller's ZMP RMSE [cm] without -> with (falls in 10, when any), then
+    ``speed_tracked_below``."""
     def grid(result: dict[str, Any], name: str) -> dict[tuple[float, float], dict]:
         return {(g["step_length"], g["single_support"]): g for g in result["controllers"][name]["speed_grid"]}
 
@@ -422,6 +425,8 @@ def stepping_sweep_table(tune: dict[str, Any], bold_label: str = "the chosen gai
             f"Nominal `plan_correction={correction}`: falls {result['fall_rate_pushed']:.0%} pushed and "
             f"{result['fall_rate_unpushed']:.0%} unpushed, {result['zmp_rmse_cm_unpushed']:.2f} cm unpushed, on the "
             f"tuning walks with {bold_label} (**bold**)" + (
+                f"; the committed gains {entry['start_result']['fall_rate_pushed']:.0%} and "
+                f"{entry['start_result']['fall_rate_unpushed']:.0%} there" if "start_result" in entry else "") + (
                 f"; without the stepper {entry['reference']['fall_rate_pushed']:.0%} and "
                 f"{entry['reference']['fall_rate_unpushed']:.0%}, {entry['reference']['zmp_rmse_cm_unpushed']:.2f} cm."
                 if "reference" in entry else "."
@@ -682,6 +687,15 @@ def tables() -> dict[Path, dict[str, str]]:
             "newton-speed-cells-plain": speed_cells_table(envelope, _load(NEWTON_DIR / "envelope.json"),
                                                           ("corrected", *NEWTON_ROWS)),
             "newton-pushes-plain": stepping_headline(_load(NEWTON_DIR / "envelope.json")),
+            "retuned-stepping-sweep": stepping_sweep_table(_load(NEWTON_DIR / "tune_stepping_options.json")),
+            "retuned-speed-cells": speed_cells_table(_load(NEWTON_DIR / "envelope_servo_feedforward.json"),
+                                                     _load(NEWTON_DIR / "envelope_retuned_servo_feedforward.json"),
+                                                     NEWTON_ROWS),  # fmt: skip
+            "retuned-pushes": stepping_headline(_load(NEWTON_DIR / "envelope_retuned_servo_feedforward.json")),
+            **{f"retuned-{run.replace('_', '-')}": before_after_table(
+                _load(NEWTON_DIR / f"{run}_servo_feedforward.json"),
+                _load(NEWTON_DIR / f"{run}_retuned_servo_feedforward.json"), RETUNED_EVALUATE_ROWS)
+               for run in ("paper", "held_out", "random_dr")},
             **{f"newton-{run.replace('_', '-')}": before_after_table(
                 _load(FEEDFORWARD_DIR / f"{run}.json"), _load(NEWTON_DIR / f"{run}_servo_feedforward.json"),
                 NEWTON_EVALUATE_ROWS) for run in ("paper", "held_out", "random_dr")},
