@@ -148,6 +148,29 @@ def feedforward_held_out() -> dict[str, Any]:
     return {**shared, "scenarios": scenarios}
 
 
+RETUNED_BASE_DIR = ROOT / "training/results/retuned_base"
+"""v4 trained on the fully re-tuned base (``training/configs/experiments/v4_retuned_both.yaml``, three seeds)."""
+RETUNED_BASE_SEEDS = tuple(f"residual_rtb_seed{seed}" for seed in range(3))
+"""The experiment's rows in ``resgait evaluate``'s results (run directories ``rtb_seed0..2``)."""
+
+
+def retuned_base_envelope() -> dict[str, Any]:
+    """The re-tuned comparators' and v4's weights' rows of the re-tuned envelope with the experiment's seeds added
+    (the two runs' settings and shared baseline row must agree, :func:`merged_rows`)."""
+    shared = _load(NEWTON_DIR / "envelope_retuned_servo_feedforward.json")
+    kept = {name: shared["controllers"][name] for name in (BASELINE, *NEWTON_ROWS)}
+    return merged_rows({**shared, "controllers": kept}, _load(RETUNED_BASE_DIR / "envelope.json"), "controllers", 1)
+
+
+def retuned_base_held_out() -> dict[str, Any]:
+    """The held-out walks on the re-tuned base: the re-tuned comparators from their run, v4's weights and the
+    experiment's seeds from another (their shared rows must agree, :func:`merged_rows`)."""
+    shared = _load(NEWTON_DIR / "held_out_retuned_servo_feedforward.json")
+    kept = {scenario: {name: rows[name] for name in (BASELINE, "corrected+stabilized", "stepping")}
+            for scenario, rows in shared["scenarios"].items()}  # fmt: skip
+    return merged_rows({**shared, "scenarios": kept}, _load(RETUNED_BASE_DIR / "held_out.json"), "scenarios", 2)
+
+
 def _rmse_cell(r: dict[str, float]) -> str:
     return f"{r['zmp_rmse_cm']:.1f} ({r['zmp_rmse_ss_cm']:.1f} / {r['zmp_rmse_ds_cm']:.1f})"
 
@@ -720,6 +743,17 @@ def tables() -> dict[Path, dict[str, str]]:
                                "v4-ff-held-out": held_out_table(feedforward_held_out()),
                                "v4-ff-envelope": envelope_table(feedforward_envelope),
                                "v4-ff-pushes": stepping_headline(feedforward_envelope),
+                               "retuned-base-seeds": seeds_comparison_table(
+                                   seeds, _load(RETUNED_BASE_DIR / "seeds.json"), "v4 trained on the re-tuned base",
+                                   (RANDOM_DR,)),
+                               "retuned-base-held-out": held_out_table(retuned_base_held_out()),
+                               "retuned-base-envelope": envelope_table(retuned_base_envelope()),
+                               "retuned-base-pushes": stepping_headline(retuned_base_envelope()),
+                               "retuned-base-realism": before_after_table(
+                                   _load(RETUNED_BASE_DIR / "realism_clean.json"),
+                                   _load(RETUNED_BASE_DIR / "realism_preset.json"),
+                                   ("corrected+stabilized", "stepping", "residual_ppo_residual_v4",
+                                    *RETUNED_BASE_SEEDS)),
                                "v2-pilot-table": pilot_table(_load(PILOT_DIR / "pilot_pushed60.json"),
                                                              _load(PILOT_DIR / "pilot_unpushed.json"))},
         DOCS / "realism.md": {"realism-keywords": realism_keywords_table(),
