@@ -10,10 +10,15 @@ from residual_gait.training.evaluate import main as evaluate_main
 from residual_gait.training.realism_study import Axis, format_table, study
 
 
-def test_study_runs_clean_every_axis_level_and_the_preset(monkeypatch, tmp_path):
-    """One controller, one short axis: the clean cell, the axis's levels and the preset, each with its metrics."""
+def _one_axis(monkeypatch) -> None:
+    """The study on one short axis: the clean cell, 40 ms of latency and the preset."""
     monkeypatch.setattr(realism_study, "axes", lambda preset: {
         "latency": Axis((40.0,), "ms", lambda ms: {"observation_delay": ms / 2000, "action_delay": ms / 2000})})
+
+
+def test_study_runs_clean_every_axis_level_and_the_preset(monkeypatch, tmp_path):
+    """One controller, one short axis: the clean cell, the axis's levels and the preset, each with its metrics."""
+    _one_axis(monkeypatch)
     result = study(controllers_for([], False), "default", episodes=1, workers=1, progress=False)
     cells = result["controllers"]["baseline"]
     assert [(c["axis"], c["level"]) for c in cells] == [("clean", 0.0), ("latency", 40.0), ("preset", 1.0)]
@@ -43,3 +48,30 @@ def test_evaluate_under_the_preset_records_it_and_changes_the_result(tmp_path):
     assert a["realism"] is None and b["realism"] == "default"
     rmse = [r["scenarios"]["paper-40-0.6"]["baseline"]["zmp_rmse_cm"] for r in (a, b)]
     assert rmse[0] != rmse[1]
+
+
+def test_study_takes_env_options_and_gains_files_and_records_them(monkeypatch, tmp_path):
+    """``resgait realism --servo-feedforward --newton-correction --stabilizer-gains FILE``: the settings record them,
+    and the file's gains change the stabilized nominal's walks."""
+    _one_axis(monkeypatch)
+    path = tmp_path / "gains.yaml"
+    path.write_text("multibody:\n  dcm_gain: 4.0\n")
+    nominal = [c for c in controllers_for([], True) if c.name == "corrected+stabilized"]
+    plain = study(nominal, "default", episodes=1, workers=1, progress=False, servo_feedforward=True,
+                  newton_correction=True)  # fmt: skip
+    tuned = study(nominal, "default", episodes=1, workers=1, progress=False, servo_feedforward=True,
+                  newton_correction=True, stabilizer_gains=str(path))  # fmt: skip
+    assert plain["settings"]["servo_feedforward"] and plain["settings"]["newton_correction"]
+    assert plain["settings"]["gain_files"] == {}
+    assert tuned["settings"]["gain_files"] == {
+        "stabilizer_gains": {"path": str(path), "gains": {"multibody": {"dcm_gain": 4.0}}}}
+    rmse = [[c["zmp_rmse_cm"] for c in r["controllers"]["corrected+stabilized"]] for r in (plain, tuned)]
+    assert all(a != b for a, b in zip(*rmse, strict=True))
+
+
+def test_study_names_a_bad_gains_file_before_simulating(monkeypatch, tmp_path):
+    path = tmp_path / "gains.yaml"
+    path.write_text("multibody:\n  ankle_share: 2.0\n")
+    monkeypatch.setattr(realism_study, "run_tasks", lambda *a, **k: pytest.fail("simulated before the check"))
+    with pytest.raises(ValueError, match="ankle_share"):
+        study(controllers_for([], False), "default", episodes=1, workers=1, stepping_gains=str(path))

@@ -62,6 +62,14 @@ def _gains_file_arguments(parser: argparse.ArgumentParser, stepping: bool = True
             what="capture-point stepper", asset="stepping.yaml", tuner="tune-stepping"))  # fmt: skip
 
 
+def _env_option_arguments(parser: argparse.ArgumentParser) -> None:
+    """The env options and gains files of the evaluation commands (evaluate, envelope, realism): on every env."""
+    parser.add_argument("--servo-feedforward", action="store_true", help=SERVO_FEEDFORWARD_HELP)
+    parser.add_argument("--touchdown-adaptation", action="store_true", help=TOUCHDOWN_ADAPTATION_HELP)
+    parser.add_argument("--newton-correction", action="store_true", help=NEWTON_CORRECTION_HELP)
+    _gains_file_arguments(parser)
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser with every subcommand."""
     parser = argparse.ArgumentParser(prog="resgait", description=__doc__.splitlines()[0])
@@ -98,10 +106,7 @@ def build_parser() -> argparse.ArgumentParser:
     ev.add_argument("--push-probability", type=float, metavar="P",
                     help="with --push-impulse: chance per control step that a push starts (default: 0.00125, "
                          "about one per 8 s)")  # fmt: skip
-    ev.add_argument("--servo-feedforward", action="store_true", help=SERVO_FEEDFORWARD_HELP)
-    ev.add_argument("--touchdown-adaptation", action="store_true", help=TOUCHDOWN_ADAPTATION_HELP)
-    ev.add_argument("--newton-correction", action="store_true", help=NEWTON_CORRECTION_HELP)
-    _gains_file_arguments(ev)
+    _env_option_arguments(ev)
     ev.add_argument("--episodes", type=int, default=10, help="episodes per scenario and policy (default: 10)")
     ev.add_argument("--json", dest="json_path", help="write the results as JSON to this file")
     ev.add_argument("--out", help="folder for the PNG plots (and videos)")
@@ -139,10 +144,7 @@ def build_parser() -> argparse.ArgumentParser:
     en.add_argument("--workers", type=int, help="parallel processes (default: the machine's cores)")
     en.add_argument("--no-domain-randomization", action="store_true", help="nominal physics in every episode")
     en.add_argument("--realism", metavar="PRESET", help="sensor noise, latency and unknown ground (preset: default)")
-    en.add_argument("--servo-feedforward", action="store_true", help=SERVO_FEEDFORWARD_HELP)
-    en.add_argument("--touchdown-adaptation", action="store_true", help=TOUCHDOWN_ADAPTATION_HELP)
-    en.add_argument("--newton-correction", action="store_true", help=NEWTON_CORRECTION_HELP)
-    _gains_file_arguments(en)
+    _env_option_arguments(en)
     en.add_argument("--json", dest="json_path", help="write the envelope as JSON to this file")
     en.add_argument("--out", help="folder for the heat maps")
     en.add_argument("--video", action="store_true",
@@ -189,7 +191,7 @@ def build_parser() -> argparse.ArgumentParser:
     re_.add_argument("--preset", default="default", help="the realism preset of the last row (default: default)")
     re_.add_argument("--episodes", type=int, default=10, help="random walks per cell (default: 10)")
     re_.add_argument("--workers", type=int, help="worker processes (default: the machine's cores)")
-    re_.add_argument("--touchdown-adaptation", action="store_true", help=TOUCHDOWN_ADAPTATION_HELP)
+    _env_option_arguments(re_)
     re_.add_argument("--json", dest="json_path", help="write the results as JSON to this file")
     re_.add_argument("--out", help="folder for realism.png")
 
@@ -268,7 +270,8 @@ def _run(args: argparse.Namespace) -> int:
         from residual_gait.training.realism_study import main as realism
 
         return realism(args.policy, args.comparators, args.preset, args.episodes, args.json_path, args.out,
-                       args.workers, args.touchdown_adaptation)  # fmt: skip
+                       args.workers, args.touchdown_adaptation, args.servo_feedforward, args.newton_correction,
+                       args.stabilizer_gains, args.stepping_gains)  # fmt: skip
     if args.command == "compare-sweeps":
         from residual_gait.training.compare_sweeps import main as compare_sweeps
 

@@ -89,21 +89,30 @@ def _run(task: tuple) -> tuple[str, dict]:
 
 
 def study(controllers: list[Controller], preset: str = "default", episodes: int = 10, workers: int = 2,
-          progress: bool = True, touchdown_adaptation: bool = False) -> dict[str, Any]:  # fmt: skip
-    """Every controller on the clean env, along every axis and under ``preset`` (``touchdown_adaptation``: that env
-    keyword on every env). Returns the JSON-ready result."""
-    from residual_gait.training.evaluate import option_overrides
+          progress: bool = True, touchdown_adaptation: bool = False, servo_feedforward: bool = False,
+          newton_correction: bool = False, stabilizer_gains: str | None = None,
+          stepping_gains: str | None = None) -> dict[str, Any]:  # fmt: skip
+    """Every controller on the clean env, along every axis and under ``preset``. ``touchdown_adaptation``,
+    ``servo_feedforward``, ``newton_correction``: those env options on every env
+    (``residual_gait.training.evaluate.option_overrides``); ``stabilizer_gains``, ``stepping_gains``: gains files
+    (``residual_gait.training.evaluate.gain_file_overrides``). Returns the JSON-ready result.
+
+    Raises:
+        ValueError: an unknown preset, fewer than one episode, or a bad gains file (before any simulation).
+    """
+    from residual_gait.training.evaluate import gain_file_overrides, gain_files_record, option_overrides
 
     if preset not in PRESETS or preset == "none":
         valid = ", ".join(p for p in PRESETS if p != "none")
         raise ValueError(f"realism={preset!r} is unknown; valid presets are {valid}")
     if episodes < 1:
         raise ValueError(f"episodes={episodes}; valid range is integers >= 1")
+    gain_files = gain_file_overrides(stabilizer_gains, stepping_gains)
     sweeps = axes(PRESETS[preset])
     settings = [("clean", 0.0, {})]
     settings += [(name, level, axis.keywords(level)) for name, axis in sweeps.items() for level in axis.levels]
     settings.append(("preset", 1.0, {"realism": preset}))
-    options = option_overrides(touchdown_adaptation=touchdown_adaptation)
+    options = {**option_overrides(servo_feedforward, touchdown_adaptation, newton_correction), **gain_files}
     tasks = [(c, name, level, keywords, episodes, options) for c in controllers for name, level, keywords in
              settings]  # fmt: skip
     cells: dict[str, list[dict]] = {c.name: [] for c in controllers}
@@ -112,7 +121,9 @@ def study(controllers: list[Controller], preset: str = "default", episodes: int 
     return {
         "settings": {"preset": preset, "preset_values": PRESETS[preset].as_dict(), "episodes": episodes,
                      "first_seed": FIRST_SEED, "scenario": "random", "domain_randomization": False,
-                     "touchdown_adaptation": touchdown_adaptation,
+                     "touchdown_adaptation": touchdown_adaptation, "servo_feedforward": servo_feedforward,
+                     "newton_correction": newton_correction,
+                     "gain_files": gain_files_record(gain_files, stabilizer_gains, stepping_gains),
                      "axes": {name: {"levels": list(a.levels), "unit": a.unit} for name, a in sweeps.items()}},
         "controllers": cells,
     }  # fmt: skip
@@ -144,10 +155,14 @@ def level_text(row: dict[str, Any], settings: dict[str, Any]) -> str:
 
 
 def main(policy_args: list[str], comparators: bool, preset: str, episodes: int, json_path: str | None,
-         out: str | None, workers: int | None = None, touchdown_adaptation: bool = False) -> int:  # fmt: skip
+         out: str | None, workers: int | None = None, touchdown_adaptation: bool = False,
+         servo_feedforward: bool = False, newton_correction: bool = False, stabilizer_gains: str | None = None,
+         stepping_gains: str | None = None) -> int:  # fmt: skip
     """The CLI: run the study, print the table, write JSON and the degradation plot."""
     controllers = controllers_for(policy_args, comparators)
-    result = study(controllers, preset, episodes, worker_count(workers), touchdown_adaptation=touchdown_adaptation)
+    result = study(controllers, preset, episodes, worker_count(workers), touchdown_adaptation=touchdown_adaptation,
+                   servo_feedforward=servo_feedforward, newton_correction=newton_correction,
+                   stabilizer_gains=stabilizer_gains, stepping_gains=stepping_gains)  # fmt: skip
     print(format_table(result))
     if json_path:
         write_json(result, json_path)
