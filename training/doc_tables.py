@@ -749,6 +749,9 @@ def tables() -> dict[Path, dict[str, str]]:
                                "retuned-base-held-out": held_out_table(retuned_base_held_out()),
                                "retuned-base-envelope": envelope_table(retuned_base_envelope()),
                                "retuned-base-pushes": stepping_headline(retuned_base_envelope()),
+                               "retuned-base-realism-study": realism_change_table(
+                                   _load(TOUCHDOWN_DIR / "realism.json"),
+                                   _load(RETUNED_BASE_DIR / "realism_study.json"), TOUCHDOWN_ROWS),
                                "retuned-base-realism": before_after_table(
                                    _load(RETUNED_BASE_DIR / "realism_clean.json"),
                                    _load(RETUNED_BASE_DIR / "realism_preset.json"),
