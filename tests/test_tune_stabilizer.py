@@ -71,3 +71,20 @@ def test_gains_out_writes_a_gains_file_the_evaluation_reads(monkeypatch, tmp_pat
     assert GAINS_FILE.read_text() == committed
     with pytest.raises(ValueError, match="--gains-out"):
         main(["multibody"], rounds=1, workers=1, json_path=None, write=True, newton_correction=True)
+
+
+def test_a_realism_preset_reaches_the_walks_as_training_draws_it():
+    """``--realism PRESET``: the walks under the preset, drawn per walk as the policies train on it (the score
+    changes); an unknown preset and ``--write`` are refused before any simulation."""
+    from residual_gait.training.tuning import TRAINING_REALISM_DRAW, realism_tuning_options
+
+    assert realism_tuning_options(None) == {}
+    options = realism_tuning_options("default")
+    assert options == {"realism": "default", **TRAINING_REALISM_DRAW}
+    seeds = range(1000, 1002)
+    assert score("multibody", {}, seeds=seeds, options=options)["zmp_rmse_cm"] != score(
+        "multibody", {}, seeds=seeds)["zmp_rmse_cm"]
+    with pytest.raises(ValueError, match="realism"):
+        main(["multibody"], rounds=1, workers=1, json_path=None, write=False, realism="harsh")
+    with pytest.raises(ValueError, match="--write"):
+        main(["multibody"], rounds=1, workers=1, json_path=None, write=True, realism="default")

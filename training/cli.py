@@ -123,6 +123,9 @@ def build_parser() -> argparse.ArgumentParser:
     _tuning_arguments(tz, "stabilizer_kajita.yaml")
     tz.add_argument("--servo-feedforward", action="store_true", help=SERVO_FEEDFORWARD_HELP + "; not with --write")
     tz.add_argument("--newton-correction", action="store_true", help=NEWTON_CORRECTION_HELP + "; not with --write")
+    tz.add_argument("--realism", metavar="PRESET",
+                    help="tuning walks under this realism preset, drawn as the policies train on it (each magnitude "
+                         "in [0, the preset's], half the walks clean); not with --write")  # fmt: skip
     ts = sub.add_parser("tune-stepping", help="sweep the capture-point stepper's gains on pushed random walks")
     _tuning_arguments(ts, "stepping.yaml")
     ts.add_argument("--servo-feedforward", action="store_true", help=SERVO_FEEDFORWARD_HELP + "; not with --write")
@@ -245,7 +248,8 @@ def _run(args: argparse.Namespace) -> int:
         from residual_gait.training.tune_stabilizer import main as tune_stabilizer
 
         return tune_stabilizer(args.plan_corrections, args.rounds, args.workers, args.json_path, args.write,
-                               args.servo_feedforward, args.newton_correction, args.gains_out)  # fmt: skip
+                               args.servo_feedforward, args.newton_correction, args.gains_out,
+                               args.realism)  # fmt: skip
     if args.command == "tune-stepping":
         from residual_gait.training.tune_stepping import main as tune_stepping
 

@@ -13,7 +13,8 @@ JSON holds every evaluated point; the last round's sweeps are the README table.
 
 With env options (``--servo-feedforward``, ``--newton-correction``) the same sweep runs on walks with them on, to
 measure how far the committed gains are from the best ones there; the gains file holds the gains without options,
-so ``--write`` is refused then.
+so ``--write`` is refused then (``--gains-out FILE`` writes a file of its own). ``--realism PRESET`` runs the walks
+under a realism preset, drawn per walk as the v2-v5 policies meet it in training (half the walks clean).
 """
 
 from __future__ import annotations
@@ -30,6 +31,7 @@ from residual_gait.training.output import write_json
 from residual_gait.training.tuning import (
     coordinate_descent,
     options_header,
+    realism_tuning_options,
     refuse_options_with_write,
     tune_nominals,
     write_gains,
@@ -153,17 +155,19 @@ def format_sweeps(results: dict[str, Any]) -> str:
 
 def main(corrections: list[str] | None, rounds: int, workers: int, json_path: str | None, write: bool,
          servo_feedforward: bool = False, newton_correction: bool = False,
-         gains_out: str | None = None) -> int:  # fmt: skip
+         gains_out: str | None = None, realism: str | None = None) -> int:  # fmt: skip
     """The CLI: sweep, print, and optionally write the JSON, the committed gains file (``write``) and a gains file of
-    its own (``gains_out``) (``servo_feedforward``, ``newton_correction``: those env options on every walk; then not
-    the committed file).
+    its own (``gains_out``) (``servo_feedforward``, ``newton_correction``: those env options on every walk;
+    ``realism``: the walks under that preset, drawn as in the policies' training,
+    ``residual_gait.training.tuning.realism_tuning_options``; with any of them, not the committed file).
 
     Raises:
-        ValueError: ``write`` with an env option.
+        ValueError: ``write`` with an env option or a realism preset, or an unknown preset.
     """
     from residual_gait.training.evaluate import option_overrides
 
-    options = option_overrides(servo_feedforward=servo_feedforward, newton_correction=newton_correction)
+    options = {**option_overrides(servo_feedforward=servo_feedforward, newton_correction=newton_correction),
+               **realism_tuning_options(realism)}  # fmt: skip
     refuse_options_with_write(write, options, GAINS_FILE.name)
     settings = {"seeds": [TUNING_SEEDS.start, TUNING_SEEDS.stop - 1], "grid": GRID, "options": options}
     results = tune_nominals(corrections, rounds, lambda c, r: tune(c, committed_gains(c), r, workers, options),

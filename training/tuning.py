@@ -84,6 +84,26 @@ def write_gains(path: str | Path, header: str, entries: dict[str, dict[str, Any]
     print(f"wrote {path}")
 
 
+TRAINING_REALISM_DRAW = {"realism_randomization": True, "realism_probability": 0.5}
+"""How the v2-v5 policies meet the realism preset in training (their configs): every magnitude drawn per episode in
+[0, the preset's], and half the episodes clean."""
+
+
+def realism_tuning_options(preset: str | None) -> dict[str, Any]:
+    """The env keywords of a tuner's ``--realism PRESET``: the tuning walks under the preset, drawn as the policies
+    train on it (:data:`TRAINING_REALISM_DRAW`); none without a preset.
+
+    Raises:
+        ValueError: an unknown preset (before any simulation).
+    """
+    if preset is None:
+        return {}
+    from residual_gait.envs.realism import resolve_realism
+
+    resolve_realism(preset, {})
+    return {"realism": preset, **TRAINING_REALISM_DRAW}
+
+
 def refuse_options_with_write(write: bool, options: Iterable[str], gains_file: str) -> None:
     """``--write`` replaces the committed gains, which every id runs without env options: refused with them.
 
