@@ -764,6 +764,15 @@ def tables() -> dict[Path, dict[str, str]]:
                               "touchdown-realism": realism_change_table(_load(TOUCHDOWN_DIR / "realism.json"),
                                                                         _load(TOUCHDOWN_DIR / "realism_touchdown.json"),
                                                                         TOUCHDOWN_ROWS),
+                              "robust-stabilizer-sweep": sweep_table(
+                                  _load(RETUNED_BASE_DIR / "tune_stabilizer_realism.json")),
+                              "robust-realism-study": realism_change_table(
+                                  _load(RETUNED_BASE_DIR / "realism_study.json"),
+                                  _load(RETUNED_BASE_DIR / "robust_realism_study.json"), TOUCHDOWN_ROWS),
+                              "robust-preset": before_after_table(
+                                  _load(RETUNED_BASE_DIR / "robust_clean.json"),
+                                  _load(RETUNED_BASE_DIR / "robust_preset.json"),
+                                  ("corrected+stabilized", "stepping", "residual")),
                               **{f"touchdown-{run}": before_after_table(_load(TOUCHDOWN_DIR / f"{run}.json"),
                                                                         _load(TOUCHDOWN_DIR / f"{run}_touchdown.json"),
                                                                         TOUCHDOWN_EVALUATE_ROWS)
