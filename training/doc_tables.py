@@ -391,6 +391,25 @@ def _survival(cells: list[dict], impulse: float, direction: str, phase: str | No
     return sum(c["survival_rate"] * c["trials"] for c in chosen) / sum(c["trials"] for c in chosen)
 
 
+def push_phase_table(result: dict[str, Any], names: tuple[str, ...], impulses: tuple[float, ...]) -> str:
+    """Per controller of ``names`` and push direction: the 90 % figure [N s], then the pushes survived of those tried
+    per impulse of ``impulses`` [N s] and push phase."""
+    phases = list(result["settings"]["push_phases"])
+    lines = ["| controller | direction | at 90 % [N s] | " + " | ".join(f"{i:g} N s: {', '.join(phases)}"
+                                                                   for i in impulses) + " |",
+             "|---|---|---|" + "---|" * len(impulses)]  # fmt: skip
+    for name in names:
+        c = result["controllers"][name]
+        for direction in ("forward", "backward"):
+            cells = {(x["impulse"], x["phase"]): x for x in c["push_grid"] if x["direction"] == direction}
+            counts = [" / ".join(f"{cells[i, p]['survival_rate'] * cells[i, p]['trials']:.0f}" for p in phases)
+                      for i in impulses]  # fmt: skip
+            trials = cells[impulses[0], phases[0]]["trials"]
+            lines.append(f"| {name} | {direction} | {c['push_survived_ns'][direction]:g} | "
+                         + " | ".join(f"{n} of {trials}" for n in counts) + " |")  # fmt: skip
+    return "\n".join(lines)
+
+
 def stepping_headline(result: dict[str, Any]) -> str:
     """The stabilized nominal, the stepping comparator and the policies: pushes survived at 90 %, their fraction of
     the capturability bound, the survival rate of larger pushes (phases pooled, and mid single support alone), and
@@ -715,6 +734,8 @@ def tables() -> dict[Path, dict[str, str]]:
                                                      _load(NEWTON_DIR / "envelope_retuned_servo_feedforward.json"),
                                                      NEWTON_ROWS),  # fmt: skip
             "retuned-pushes": stepping_headline(_load(NEWTON_DIR / "envelope_retuned_servo_feedforward.json")),
+            "retuned-pushes-30": push_phase_table(_load(RETUNED_BASE_DIR / "pushes_30_trials.json"), NEWTON_ROWS,
+                                                  (60.0, 70.0, 80.0)),
             **{f"retuned-{run.replace('_', '-')}": before_after_table(
                 _load(NEWTON_DIR / f"{run}_servo_feedforward.json"),
                 _load(NEWTON_DIR / f"{run}_retuned_servo_feedforward.json"), RETUNED_EVALUATE_ROWS)
