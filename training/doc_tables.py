@@ -154,10 +154,9 @@ RETUNED_BASE_SEEDS = tuple(f"residual_rtb_seed{seed}" for seed in range(3))
 """The experiment's rows in ``resgait evaluate``'s results (run directories ``rtb_seed0..2``)."""
 
 
-def retuned_base_envelope() -> dict[str, Any]:
-    """The re-tuned comparators' and v4's weights' rows of the re-tuned envelope with the experiment's seeds added
-    (the two runs' settings and shared baseline row must agree, :func:`merged_rows`)."""
-    shared = _load(NEWTON_DIR / "envelope_retuned_servo_feedforward.json")
+def retuned_base_envelope(shared: dict[str, Any]) -> dict[str, Any]:
+    """The re-tuned comparators' and v4's weights' rows of the re-tuned envelope ``shared`` with the experiment's
+    seeds added (the two runs' settings and shared baseline row must agree, :func:`merged_rows`)."""
     kept = {name: shared["controllers"][name] for name in (BASELINE, *NEWTON_ROWS)}
     return merged_rows({**shared, "controllers": kept}, _load(RETUNED_BASE_DIR / "envelope.json"), "controllers", 1)
 
@@ -686,6 +685,8 @@ def tables() -> dict[Path, dict[str, str]]:
     v1_rows, seeds = _with_random_dr(v1, v1_dr), _load(SEEDS_JSON)
     envelope, held_out = _load(ENVELOPE_JSON), _held_out()
     feedforward_envelope = _load(FEEDFORWARD_DIR / "envelope.json")
+    retuned_envelope = _load(NEWTON_DIR / "envelope_retuned_servo_feedforward.json")
+    retuned_base = retuned_base_envelope(retuned_envelope)
     targets = stepping_targets_table(envelope, held_out, seeds,
                                         {"v5 residual": _load(V5_SEEDS_JSON), "v4 residual": _load(V4_SEEDS_JSON),
                                          "v3 residual": _load(V3_SEEDS_JSON),
@@ -731,9 +732,8 @@ def tables() -> dict[Path, dict[str, str]]:
             "newton-pushes-plain": stepping_headline(_load(NEWTON_DIR / "envelope.json")),
             "retuned-stepping-sweep": stepping_sweep_table(_load(NEWTON_DIR / "tune_stepping_options.json")),
             "retuned-speed-cells": speed_cells_table(_load(NEWTON_DIR / "envelope_servo_feedforward.json"),
-                                                     _load(NEWTON_DIR / "envelope_retuned_servo_feedforward.json"),
-                                                     NEWTON_ROWS),  # fmt: skip
-            "retuned-pushes": stepping_headline(_load(NEWTON_DIR / "envelope_retuned_servo_feedforward.json")),
+                                                     retuned_envelope, NEWTON_ROWS),  # fmt: skip
+            "retuned-pushes": stepping_headline(retuned_envelope),
             "retuned-pushes-30": push_phase_table(_load(RETUNED_BASE_DIR / "pushes_30_trials.json"), NEWTON_ROWS,
                                                   (60.0, 70.0, 80.0)),
             **{f"retuned-{run.replace('_', '-')}": before_after_table(
@@ -768,8 +768,8 @@ def tables() -> dict[Path, dict[str, str]]:
                                    seeds, _load(RETUNED_BASE_DIR / "seeds.json"), "v4 trained on the re-tuned base",
                                    (RANDOM_DR,)),
                                "retuned-base-held-out": held_out_table(retuned_base_held_out()),
-                               "retuned-base-envelope": envelope_table(retuned_base_envelope()),
-                               "retuned-base-pushes": stepping_headline(retuned_base_envelope()),
+                               "retuned-base-envelope": envelope_table(retuned_base),
+                               "retuned-base-pushes": stepping_headline(retuned_base),
                                "retuned-base-realism-study": realism_change_table(
                                    _load(TOUCHDOWN_DIR / "realism.json"),
                                    _load(RETUNED_BASE_DIR / "realism_study.json"), TOUCHDOWN_ROWS),
