@@ -22,7 +22,7 @@ from residual_gait.pattern.errors import UnreachableError
 from residual_gait.pattern.generator import GaitSample, WalkingPatternGenerator
 from residual_gait.pattern.joints import joint_targets
 from residual_gait.pattern.kinematics import leg_ik_rates, planar_leg_ik
-from residual_gait.pattern.leg_dynamics import leg_torques
+from residual_gait.pattern.leg_dynamics import leg_torques, torso_hip_torque
 from residual_gait.pattern.multibody_zmp import static_com_x
 from residual_gait.pattern.params import RobotParams
 
@@ -131,6 +131,9 @@ class NominalTrajectory:
         leg_compliance: (6,) 1 / kp of the servos [rad/(N m)] to feed each leg's own inverse dynamics and the
             targets' rate forward (the SERVO_OFFSET and RATE_OFFSET columns: :meth:`_servo_feedforward`), or None
             (the columns stay 0).
+        stance_hip: with ``leg_compliance``, the stance hip's torque in single support is the one that holds the
+            torso on its plan against the swing leg (:func:`~residual_gait.pattern.leg_dynamics.torso_hip_torque`
+            less the swing hip's), instead of its own leg's.
     """
 
     def __init__(
@@ -141,10 +144,12 @@ class NominalTrajectory:
         feedforward: np.ndarray,
         com_reference: str = "none",
         leg_compliance: np.ndarray | None = None,
+        stance_hip: bool = False,
     ) -> None:
         self.generator = generator
         self.com_reference = com_reference
         self.leg_compliance = leg_compliance
+        self.stance_hip = stance_hip
         self.robot = robot
         self.control_dt = control_dt
         self.feedforward = feedforward
@@ -201,7 +206,9 @@ class NominalTrajectory:
 
         SERVO_OFFSET is ``tau / kp`` [rad] of each leg's own inverse dynamics along the plan
         (:func:`~residual_gait.pattern.leg_dynamics.leg_torques`; its second differences run over the sample, one
-        walking step or its rest after a step change, one-sided at its ends). RATE_OFFSET [rad/s] makes the servo
+        walking step or its rest after a step change, one-sided at its ends); with ``stance_hip``, the stance hip's
+        ``tau`` in single support is the torso's need less the swing hip's
+        (:func:`~residual_gait.pattern.leg_dynamics.torso_hip_torque`). RATE_OFFSET [rad/s] makes the servo
         target's rate over each control step the step's difference of the nominal targets
         ``q + feedforward qd + tau / kp`` over ``control_dt``, less the ``qd`` the servo command uses anyway: the
         target then moves from each tick's to the next tick's instead of along ``qd`` held for the step (the last
@@ -215,6 +222,11 @@ class NominalTrajectory:
         hip = np.stack([sample.body_x, sample.body_z], axis=-1)
         torques = np.concatenate([leg_torques(hip, q[:, 3 * foot : 3 * foot + 3], self.control_dt, self.robot)
                                   for foot in (0, 1)], axis=-1)  # fmt: skip
+        if self.stance_hip:
+            single = np.flatnonzero(~sample.double_support & (sample.step >= 0))
+            stance = sample.stance[single].astype(int)
+            torso = torso_hip_torque(hip, self.control_dt, self.robot)
+            torques[single, 3 * stance] = torso[single] - torques[single, 3 * (1 - stance)]
         offsets = torques * self.leg_compliance
         targets = q + self.feedforward * qd + offsets
         rates = np.diff(targets, axis=0) / self.control_dt

@@ -42,6 +42,8 @@ __all__ = [
 ]  # fmt: skip
 
 ACTION_MODES = ("joint", "task", "task+step")
+SERVO_FEEDFORWARD = {False: "none", "none": "none", True: "legs", "legs": "legs", "stance_hip": "stance_hip"}
+"""``servo_feedforward`` keyword -> its mode."""
 ENV_STARTS = (*STARTS, "random")
 """``start``: the planner's starts, or either drawn per episode."""
 STEP_OBSERVATIONS = 4
@@ -255,7 +257,7 @@ class ResidualGaitEnv(gym.Env):
     | stabilizer_gains | None | overrides of the committed gains by name (``envs/stabilizer.py``, ``StabilizerGains``) |
     | stepping | "none" | "none", or "capture_point": the stepper of ``residual_gait.envs.stepping`` (see below) |
     | stepping_gains | None | overrides of the stepper's committed gains by name (``SteppingGains``) |
-    | servo_feedforward | False | True: the servos get each leg's inverse dynamics and the targets' rate (see below) |
+    | servo_feedforward | False | True ("legs"): the servos get the legs' inverse dynamics; "stance_hip" (see below) |
     | touchdown_adaptation | False | True: each foot's target follows the ground its touchdowns find (see below) |
     | start | "walking" | "walking", "rest" or "random" (either, per episode) |
     | rest_duration | 0.5 | standing time before a rest start [s] |
@@ -351,6 +353,13 @@ class ResidualGaitEnv(gym.Env):
     Each part alone removes part of a free leg's lag; both remove most of it (``tests/test_leg_dynamics.py``). It acts
     on any plan, controller and action mode; the residual and the stabilizer's corrections act as without it.
 
+    ``servo_feedforward="stance_hip"`` is True and one more torque: in single support the stance hip gets the one that
+    holds the torso on its plan against the swing leg (the swing hip's torque reversed, plus the torso's own need:
+    ``residual_gait.pattern.leg_dynamics.torso_hip_torque``) instead of its own leg's. Without it the swing leg's
+    reaction pitches the torso back before each touchdown, most on long steps (on 0.6 m steps at T_ss 0.7 s, by
+    10-14 mrad, which raises the landing foot by about 5 mm; docs/stepping.md). Double support keeps each leg's own
+    torques: how the hips share the torso's hold there depends on the contact forces.
+
     ``touchdown_adaptation=True`` lets the flat plan meet ground it does not know (``residual_gait.envs.stabilizer``,
     item 6): at each touchdown it reads the foot's ground height from the sensed joints and torso pitch (where the
     sole touches, under its centre of pressure, relative to the stance sole), early (a load in the second half of
@@ -410,7 +419,7 @@ class ResidualGaitEnv(gym.Env):
         stabilizer_gains: dict[str, float] | None = None,
         stepping: str = "none",
         stepping_gains: dict[str, float] | None = None,
-        servo_feedforward: bool = False,
+        servo_feedforward: bool | str = False,
         touchdown_adaptation: bool = False,
         start: str = "walking",
         rest_duration: float = 0.5,
@@ -465,9 +474,11 @@ class ResidualGaitEnv(gym.Env):
         stepping_used = None
         if stepping == "capture_point":
             stepping_used = SteppingGains.from_mapping(stepping_gains, committed_stepping_gains(plan_correction))
-        if not isinstance(servo_feedforward, (bool, np.bool_)):
-            raise InvalidParameterError(f"servo_feedforward={servo_feedforward!r} is invalid; valid values are True "
-                                        "and False")  # fmt: skip
+        feedforward_mode = SERVO_FEEDFORWARD.get(servo_feedforward) if isinstance(
+            servo_feedforward, (bool, np.bool_, str)) else None  # fmt: skip
+        if feedforward_mode is None:
+            raise InvalidParameterError(f"servo_feedforward={servo_feedforward!r} is invalid; valid values are False "
+                                        "(or 'none'), True (or 'legs') and 'stance_hip'")  # fmt: skip
         if not isinstance(touchdown_adaptation, (bool, np.bool_)):
             raise InvalidParameterError(f"touchdown_adaptation={touchdown_adaptation!r} is invalid; valid values are "
                                         "True and False")  # fmt: skip
@@ -576,8 +587,9 @@ class ResidualGaitEnv(gym.Env):
         gains = ActuatorGains()
         self._feedforward = np.array([gains.kv[i] / gains.kp[i] for i in range(3)] * 2)
         self._feedforward.setflags(write=False)  # typed as the kernels' slice of params: one compiled variant
-        self.servo_feedforward = bool(servo_feedforward)
-        self._leg_compliance = gains.compliance() if servo_feedforward else None
+        self.servo_feedforward = feedforward_mode
+        """The servo feed-forward: "none", "legs" or "stance_hip" (the keyword's True is "legs")."""
+        self._leg_compliance = gains.compliance() if feedforward_mode != "none" else None
         self.touchdown_adaptation = bool(touchdown_adaptation)
         self._params = self._kernel_params()
         self._reward_params = parameter_array(self.reward_parameters)
@@ -786,7 +798,7 @@ class ResidualGaitEnv(gym.Env):
         self._generator = self._walk_generator()
         self._nominal = NominalTrajectory(
             self._generator, self.robot, self.control_dt, self._feedforward, com_reference=self._com_reference,
-            leg_compliance=self._leg_compliance,
+            leg_compliance=self._leg_compliance, stance_hip=self.servo_feedforward == "stance_hip",
         )
         self._tick = self._step_tick = 0
         self._randomize_physics()

@@ -53,3 +53,23 @@ def leg_torques(hip: np.ndarray, angles: np.ndarray, dt: float, robot: RobotPara
             arm = com - joints[j]
             torques[:, j] += arm[:, 1] * force[:, 0] - arm[:, 0] * force[:, 1] + spin
     return torques
+
+
+def torso_hip_torque(hip: np.ndarray, dt: float, robot: RobotParams) -> np.ndarray:
+    """The sum of the two hips' torques [N m] (about +y, on the legs) that moves the upright torso along sampled hip
+    positions: ``-[(r_t - p) x m_t (a_t + g z)]_y = -c m_t xddot_hip``, with the torso's CoM ``r_t`` at ``c =
+    robot.torso_com_above_hip`` above the hip ``p`` (the torso does not pitch, so its inertia needs no torque).
+
+    In single support the stance hip must make this less the swing hip's torque: a stance servo that gets only its
+    own leg's torque lets the swing leg's reaction pitch the torso (``servo_feedforward="stance_hip"`` of the env).
+
+    Args:
+        hip: (n, 2) hip positions (x, z) [m], sampled every ``dt``; n >= 3.
+        dt: the sample spacing [s], > 0.
+        robot: the torso's mass and CoM height.
+
+    Returns:
+        (n,) torques [N m].
+    """
+    hip = np.asarray(hip, dtype=float)
+    return -robot.torso_com_above_hip * robot.body_mass * second_derivative(hip, dt)[:, 0]

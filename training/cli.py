@@ -22,7 +22,9 @@ if "DISPLAY" not in os.environ and "WAYLAND_DISPLAY" not in os.environ:
 
 DEBUG_VARIABLE = "RESGAIT_DEBUG"
 SERVO_FEEDFORWARD_HELP = ("every env feeds its servos each leg's inverse dynamics and the targets' rate (env keyword "
-                          "servo_feedforward=True; a policy trained without it meets servos it did not learn on)")
+                          "servo_feedforward=True; a policy trained without it meets servos it did not learn on); "
+                          "'--servo-feedforward stance_hip' also gives the stance hip the torque that holds the torso "
+                          "in single support")
 TOUCHDOWN_ADAPTATION_HELP = ("every env adapts each foot's target to the ground its touchdowns find (env keyword "
                              "touchdown_adaptation=True)")
 NEWTON_CORRECTION_HELP = ("every env with the multibody-corrected plan solves the correction by Newton passes (env "
@@ -62,9 +64,15 @@ def _gains_file_arguments(parser: argparse.ArgumentParser, stepping: bool = True
             what="capture-point stepper", asset="stepping.yaml", tuner="tune-stepping"))  # fmt: skip
 
 
+def _servo_feedforward_argument(parser: argparse.ArgumentParser, help_suffix: str = "") -> None:
+    """``--servo-feedforward [MODE]``: False without it, True (the env's "legs") alone, or the mode given."""
+    parser.add_argument("--servo-feedforward", nargs="?", const=True, default=False, choices=("legs", "stance_hip"),
+                        metavar="MODE", help=SERVO_FEEDFORWARD_HELP + help_suffix)  # fmt: skip
+
+
 def _env_option_arguments(parser: argparse.ArgumentParser) -> None:
     """The env options and gains files of the evaluation commands (evaluate, envelope, realism): on every env."""
-    parser.add_argument("--servo-feedforward", action="store_true", help=SERVO_FEEDFORWARD_HELP)
+    _servo_feedforward_argument(parser)
     parser.add_argument("--touchdown-adaptation", action="store_true", help=TOUCHDOWN_ADAPTATION_HELP)
     parser.add_argument("--newton-correction", action="store_true", help=NEWTON_CORRECTION_HELP)
     _gains_file_arguments(parser)
@@ -121,14 +129,14 @@ def build_parser() -> argparse.ArgumentParser:
 
     tz = sub.add_parser("tune-stabilizer", help="sweep the ZMP stabilizer's gains on random walks (zero residual)")
     _tuning_arguments(tz, "stabilizer_kajita.yaml")
-    tz.add_argument("--servo-feedforward", action="store_true", help=SERVO_FEEDFORWARD_HELP + "; not with --write")
+    _servo_feedforward_argument(tz, "; not with --write")
     tz.add_argument("--newton-correction", action="store_true", help=NEWTON_CORRECTION_HELP + "; not with --write")
     tz.add_argument("--realism", metavar="PRESET",
                     help="tuning walks under this realism preset, drawn as the policies train on it (each magnitude "
                          "in [0, the preset's], half the walks clean); not with --write")  # fmt: skip
     ts = sub.add_parser("tune-stepping", help="sweep the capture-point stepper's gains on pushed random walks")
     _tuning_arguments(ts, "stepping.yaml")
-    ts.add_argument("--servo-feedforward", action="store_true", help=SERVO_FEEDFORWARD_HELP + "; not with --write")
+    _servo_feedforward_argument(ts, "; not with --write")
     ts.add_argument("--newton-correction", action="store_true", help=NEWTON_CORRECTION_HELP + "; not with --write")
     _gains_file_arguments(ts, stepping=False)
     ts.add_argument("--gains", nargs="+", metavar="GAIN",

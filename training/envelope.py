@@ -317,7 +317,7 @@ def capture_bounds(robot: RobotParams | None = None, model: str = "proposed") ->
 
 def envelope(
     controllers: list[Controller], grid: Grid, workers: int = 2, domain_randomization: bool = True,
-    progress: bool = True, realism: str | None = None, servo_feedforward: bool = False,
+    progress: bool = True, realism: str | None = None, servo_feedforward: bool | str = False,
     touchdown_adaptation: bool = False, newton_correction: bool = False, stabilizer_gains: str | None = None,
     stepping_gains: str | None = None,
 ) -> dict[str, Any]:  # fmt: skip
@@ -407,7 +407,7 @@ def main(
     quick: bool = False, step_lengths: list[float] | None = None, single_supports: list[float] | None = None,
     impulses: list[float] | None = None, workers: int | None = None, domain_randomization: bool = True,
     video: bool = False, realism: str | None = None, video_impulse: float | None = None,
-    video_phase: str | None = None, servo_feedforward: bool = False, touchdown_adaptation: bool = False,
+    video_phase: str | None = None, servo_feedforward: bool | str = False, touchdown_adaptation: bool = False,
     newton_correction: bool = False, stabilizer_gains: str | None = None, stepping_gains: str | None = None,
 ) -> int:  # fmt: skip
     """The CLI: validate everything, run the sweeps, print the summary, write JSON and heat maps (and, with

@@ -118,12 +118,13 @@ def realism_overrides(domain_randomization: bool, realism: str | None) -> dict[s
     return overrides
 
 
-def option_overrides(servo_feedforward: bool = False, touchdown_adaptation: bool = False,
+def option_overrides(servo_feedforward: bool | str = False, touchdown_adaptation: bool = False,
                      newton_correction: bool = False) -> dict[str, Any]:  # fmt: skip
-    """The env keywords of ``--servo-feedforward``, ``--touchdown-adaptation`` and ``--newton-correction``
-    (``correction_solver="newton"``): only those given, so every env keeps its own default of the others."""
+    """The env keywords of ``--servo-feedforward [MODE]`` (True or a mode of the env's keyword),
+    ``--touchdown-adaptation`` and ``--newton-correction`` (``correction_solver="newton"``): only those given, so
+    every env keeps its own default of the others."""
     options = {"servo_feedforward": servo_feedforward, "touchdown_adaptation": touchdown_adaptation}
-    overrides: dict[str, Any] = {name: True for name, on in options.items() if on}
+    overrides: dict[str, Any] = {name: value for name, value in options.items() if value}
     if newton_correction:
         overrides["correction_solver"] = "newton"
     return overrides
@@ -229,7 +230,7 @@ def main(
     realism: str | None = None,
     push_impulse: Sequence[float] | None = None,
     push_probability: float | None = None,
-    servo_feedforward: bool = False,
+    servo_feedforward: bool | str = False,
     touchdown_adaptation: bool = False,
     newton_correction: bool = False,
     stabilizer_gains: str | None = None,

@@ -89,7 +89,7 @@ def _run(task: tuple) -> tuple[str, dict]:
 
 
 def study(controllers: list[Controller], preset: str = "default", episodes: int = 10, workers: int = 2,
-          progress: bool = True, touchdown_adaptation: bool = False, servo_feedforward: bool = False,
+          progress: bool = True, touchdown_adaptation: bool = False, servo_feedforward: bool | str = False,
           newton_correction: bool = False, stabilizer_gains: str | None = None,
           stepping_gains: str | None = None) -> dict[str, Any]:  # fmt: skip
     """Every controller on the clean env, along every axis and under ``preset``. ``touchdown_adaptation``,
@@ -156,7 +156,7 @@ def level_text(row: dict[str, Any], settings: dict[str, Any]) -> str:
 
 def main(policy_args: list[str], comparators: bool, preset: str, episodes: int, json_path: str | None,
          out: str | None, workers: int | None = None, touchdown_adaptation: bool = False,
-         servo_feedforward: bool = False, newton_correction: bool = False, stabilizer_gains: str | None = None,
+         servo_feedforward: bool | str = False, newton_correction: bool = False, stabilizer_gains: str | None = None,
          stepping_gains: str | None = None) -> int:  # fmt: skip
     """The CLI: run the study, print the table, write JSON and the degradation plot."""
     controllers = controllers_for(policy_args, comparators)

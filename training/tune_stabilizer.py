@@ -154,7 +154,7 @@ def format_sweeps(results: dict[str, Any]) -> str:
 
 
 def main(corrections: list[str] | None, rounds: int, workers: int, json_path: str | None, write: bool,
-         servo_feedforward: bool = False, newton_correction: bool = False,
+         servo_feedforward: bool | str = False, newton_correction: bool = False,
          gains_out: str | None = None, realism: str | None = None) -> int:  # fmt: skip
     """The CLI: sweep, print, and optionally write the JSON, the committed gains file (``write``) and a gains file of
     its own (``gains_out``) (``servo_feedforward``, ``newton_correction``: those env options on every walk;

@@ -136,7 +136,7 @@ def format_sweeps(results: dict[str, Any]) -> str:
 
 
 def main(corrections: list[str] | None, rounds: int, workers: int, json_path: str | None, write: bool,
-         gains: list[str] | None = None, servo_feedforward: bool = False, newton_correction: bool = False,
+         gains: list[str] | None = None, servo_feedforward: bool | str = False, newton_correction: bool = False,
          stabilizer_gains: str | None = None, gains_out: str | None = None) -> int:  # fmt: skip
     """The CLI: sweep (``gains`` only, if given), print, and optionally write the JSON, the committed gains file
     (``write``) and a gains file of its own (``gains_out``). ``servo_feedforward``, ``newton_correction``: those env
