@@ -51,6 +51,21 @@ def test_option_overrides_give_only_the_options_asked_for():
     assert option_overrides(touchdown_adaptation=True) == {"touchdown_adaptation": True}
     assert option_overrides(True, True) == {"servo_feedforward": True, "touchdown_adaptation": True}
     assert option_overrides(newton_correction=True) == {"correction_solver": "newton"}
+    assert option_overrides("stance_hip") == {"servo_feedforward": "stance_hip"}
+
+
+@pytest.mark.parametrize("command", ["evaluate", "envelope", "realism", "tune-stabilizer", "tune-stepping"])
+def test_servo_feedforward_flag_takes_an_optional_mode(command):
+    """``--servo-feedforward`` alone is True (the env's "legs"), ``--servo-feedforward stance_hip`` that mode, and an
+    unknown mode is refused by name before anything runs."""
+    from residual_gait.training.cli import build_parser
+
+    parser = build_parser()
+    assert parser.parse_args([command]).servo_feedforward is False
+    assert parser.parse_args([command, "--servo-feedforward"]).servo_feedforward is True
+    assert parser.parse_args([command, "--servo-feedforward", "stance_hip"]).servo_feedforward == "stance_hip"
+    with pytest.raises(SystemExit):
+        parser.parse_args([command, "--servo-feedforward", "torso"])
 
 
 def test_gains_files_reach_only_the_envs_whose_controller_runs_on_their_nominal(tmp_path):

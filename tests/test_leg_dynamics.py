@@ -6,7 +6,8 @@ import pytest
 
 from residual_gait.envs.mjcf import load_model
 from residual_gait.pattern.kinematics import leg_fk
-from residual_gait.pattern.leg_dynamics import leg_torques
+from residual_gait.pattern.leg_dynamics import leg_torques, torso_hip_torque
+from residual_gait.pattern.multibody_zmp import multibody_zmp, second_derivative
 from residual_gait.pattern.params import GRAVITY, RobotParams
 
 ROBOT = RobotParams()
@@ -61,6 +62,42 @@ def test_a_leg_held_still_carries_its_weight_moments():
     for j, point in enumerate((hip[0], pose.knee, pose.ankle)):
         held = sum(m * GRAVITY * (point[0] - c[0]) for m, c in zip(masses[j:], coms[j:]))  # -[r x (-m g z)]_y
         assert torques[:, j] == pytest.approx(np.full(5, held), abs=1e-9)
+
+
+def test_the_stance_hip_that_holds_the_torso_is_the_whole_bodys_balance():
+    """Newton-Euler of the whole robot: in single support the stance hip's torque that holds the torso (the torso's
+    need less the swing hip's) equals the stance leg's own hip torque less the moment about the hip of the ground
+    reaction, ``sum m_k (a_k + g z)`` at the multibody ZMP; with a torso CoM above the hip, to 1e-6 of its scale."""
+    robot = RobotParams(torso_com_above_hip=0.1)
+    t = 0.2 + DT * np.arange(5)
+    hip, _, _, swing, _, _ = _trajectory(t)
+    stance = np.tile([0.2, 0.5, -0.3], (5, 1)) + 0.1 * np.sin(4 * t)[:, None]
+    held = torso_hip_torque(hip, DT, robot) - leg_torques(hip, swing, DT, robot)[:, 0]
+    joints = np.concatenate([stance, swing], axis=1)
+    zmp = multibody_zmp(t, hip, joints, robot)
+    total = robot.body_mass * (second_derivative(hip, DT) + [0.0, GRAVITY])  # the torso: at the hip, not pitching
+    for leg in (stance, swing):
+        pose = leg_fk(hip, leg, robot)
+        for mass, com in ((robot.thigh_mass, pose.thigh_com), (robot.shank_mass, pose.shank_com),
+                          (robot.foot_mass, pose.foot_com)):  # fmt: skip
+            total = total + mass * (second_derivative(com, DT) + [0.0, GRAVITY])
+    arm = np.stack([zmp, np.zeros_like(zmp)], axis=-1) - hip
+    reaction = arm[:, 1] * total[:, 0] - arm[:, 0] * total[:, 1]  # [(c - p) x F]_y
+    expected = leg_torques(hip, stance, DT, robot)[:, 0] - reaction
+    scale = np.abs(expected).max()
+    assert scale > 10.0  # N m
+    assert held == pytest.approx(expected, abs=1e-6 * scale)
+
+
+def test_an_upright_torso_centred_on_the_hip_needs_no_torque():
+    """The default torso has its CoM at the hip: it needs no hip torque however the hip accelerates; one above the
+    hip needs ``-c m xddot``."""
+    t = 0.1 + 0.01 * np.arange(20)
+    hip, _, hip_dd, _, _, _ = _trajectory(t)
+    assert not np.any(torso_hip_torque(hip, 0.01, ROBOT))
+    robot = RobotParams(torso_com_above_hip=0.1)
+    expected = -0.1 * robot.body_mass * hip_dd[5:-5, 0]
+    assert torso_hip_torque(hip, 0.01, robot)[5:-5] == pytest.approx(expected, rel=2e-3, abs=1e-3)
 
 
 def test_massless_legs_need_no_torque():

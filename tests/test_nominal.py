@@ -98,3 +98,32 @@ def test_servo_feedforward_adds_each_legs_torques_and_the_targets_rate():
                                                                       for k in ticks[:-1]])  # fmt: skip
     np.testing.assert_allclose(rates, np.diff(servo, axis=0) / 0.01, rtol=1e-9, atol=1e-9)
     assert not np.any([plain.row(k)[SERVO_OFFSET : RATE_OFFSET + 6] for k in ticks])
+
+
+def test_stance_hip_holds_the_torso_in_single_support_only():
+    """With ``stance_hip`` the stance hip's offset in single support is (the torso's need less the swing hip's torque)
+    / kp; every other joint and every double-support tick keep each leg's own torques."""
+    from residual_gait.pattern.leg_dynamics import torso_hip_torque
+
+    gen, _ = _trajectory()
+    compliance = np.array([1 / 20000, 1 / 20000, 1 / 10000] * 2)
+    legs = NominalTrajectory(gen, ROBOT, 0.01, np.full(6, 0.02), leg_compliance=compliance)
+    held = NominalTrajectory(gen, ROBOT, 0.01, np.full(6, 0.02), leg_compliance=compliance, stance_hip=True)
+    start, end = (round(gen.plan(1).start_time / 0.01), round(gen.plan(1).end_time / 0.01))  # one whole step
+    ticks = np.arange(start, end)
+    sample = gen.sample(0.01 * ticks)
+    q, _ = joint_targets(sample, ROBOT)
+    hip = np.stack([sample.body_x, sample.body_z], axis=-1)
+    own = np.concatenate([leg_torques(hip, q[:, :3], 0.01, ROBOT), leg_torques(hip, q[:, 3:], 0.01, ROBOT)], axis=1)
+    expected = own.copy()
+    single = ~sample.double_support
+    stance, swing = 3 * sample.stance[single].astype(int), 3 * (1 - sample.stance[single].astype(int))
+    expected[single, stance] = torso_hip_torque(hip, 0.01, ROBOT)[single] - own[single, swing]
+    offsets = np.array([held.row(k)[SERVO_OFFSET : SERVO_OFFSET + 6] for k in ticks])
+    np.testing.assert_allclose(offsets, expected * compliance, rtol=1e-9, atol=1e-12)
+    before = np.array([legs.row(k)[SERVO_OFFSET : SERVO_OFFSET + 6] for k in ticks])
+    changed = np.abs(offsets - before) > 1e-12
+    assert single.any() and sample.double_support.any()
+    assert not changed[sample.double_support].any()
+    assert set(np.flatnonzero(changed[single].any(axis=0))) == set(stance)  # this step's stance hip alone
+    assert np.abs(offsets - before).max() > 1e-3  # rad: the swing leg's reaction is not negligible

@@ -495,3 +495,24 @@ def test_unreachable_nominal_row_raises_not_nan():
     env._row = row
     with pytest.raises(UnreachableError, match="out of the leg's reach"):
         env._measure(failed=False)
+
+
+
+def _feedforward_rollout(servo_feedforward) -> tuple[gym.Env, list[np.ndarray]]:
+    """The observations of 60 zero-residual ticks of v1 on 0.6 m steps at T_ss 0.7 s, and the env."""
+    env = gym.make("ResidualGait-v1", scenario=[StepCommand(0.6, 0.7, 0.1)] * 3, servo_feedforward=servo_feedforward)
+    observations = [env.reset(seed=0)[0]]
+    observations += [env.step(np.zeros(6))[0] for _ in range(60)]
+    return env, observations
+
+
+def test_servo_feedforward_true_is_legs_and_stance_hip_reaches_the_nominal():
+    """``servo_feedforward=True`` is "legs", bitwise; "stance_hip" feeds the nominal's stance hips and changes the
+    walk (what it feeds: tests/test_nominal.py)."""
+    legs, legs_obs = _feedforward_rollout(True)
+    named, named_obs = _feedforward_rollout("legs")
+    held, held_obs = _feedforward_rollout("stance_hip")
+    assert legs.unwrapped.servo_feedforward == named.unwrapped.servo_feedforward == "legs"
+    assert all(np.array_equal(a, b) for a, b in zip(legs_obs, named_obs, strict=True))
+    assert held.unwrapped._nominal.stance_hip and not legs.unwrapped._nominal.stance_hip
+    assert not np.array_equal(legs_obs[-1], held_obs[-1])
