@@ -73,6 +73,9 @@ NEWTON_ROWS = ("corrected+stabilized", "stepping", "v4_residual")
 NEWTON_EVALUATE_ROWS = ("corrected", "corrected+stabilized", "stepping", "residual")
 RETUNED_EVALUATE_ROWS = ("corrected+stabilized", "stepping", "residual")
 """The rows that the re-tuned gains files change (the corrected plan alone has no stabilizer)."""
+STANCE_HIP_DIR = ROOT / "training/results/stance_hip"
+"""``docs/comparators.md``'s "The stance hip's hold of the torso": the stabilizer tuned under
+``--servo-feedforward stance_hip --newton-correction``, the comparators and v4's weights with it and its gains file."""
 V2_REALISM_DIR = ROOT / "training/results/v2_realism"
 COMPARISON_JSON = ROOT / "training/results/algorithms/comparison.json"
 MODELS = ("one_mass", "three_mass", "proposed")
@@ -740,6 +743,13 @@ def tables() -> dict[Path, dict[str, str]]:
                 _load(NEWTON_DIR / f"{run}_servo_feedforward.json"),
                 _load(NEWTON_DIR / f"{run}_retuned_servo_feedforward.json"), RETUNED_EVALUATE_ROWS)
                for run in ("paper", "held_out", "random_dr")},
+            "stance-hip-stabilizer-sweep": sweep_table(_load(STANCE_HIP_DIR / "tune_stabilizer.json")),
+            "stance-hip-speed-cells": speed_cells_table(retuned_envelope, _load(STANCE_HIP_DIR / "envelope.json"),
+                                                        NEWTON_ROWS),  # fmt: skip
+            "stance-hip-pushes": stepping_headline(_load(STANCE_HIP_DIR / "envelope.json")),
+            **{f"stance-hip-{run.replace('_', '-')}": before_after_table(
+                _load(NEWTON_DIR / f"{run}_retuned_servo_feedforward.json"), _load(STANCE_HIP_DIR / f"{run}.json"),
+                NEWTON_EVALUATE_ROWS) for run in ("paper", "held_out", "random_dr")},
             **{f"newton-{run.replace('_', '-')}": before_after_table(
                 _load(FEEDFORWARD_DIR / f"{run}.json"), _load(NEWTON_DIR / f"{run}_servo_feedforward.json"),
                 NEWTON_EVALUATE_ROWS) for run in ("paper", "held_out", "random_dr")},
