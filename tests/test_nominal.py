@@ -77,22 +77,31 @@ def test_joints_of_an_unreachable_row_raise():
         nominal.joints(row, np.empty(layout.N_JOINT_VALUES))
 
 
-def test_servo_feedforward_adds_each_legs_torques_and_the_targets_rate():
-    """With ``leg_compliance`` the servo targets carry tau / kp of each leg's own inverse dynamics along the plan
-    (the step's second differences), and qd plus the rate offset is the targets' difference over the tick; without
-    it the targets are q + feedforward * qd and the rate offset 0, as before."""
-    gen, plain = _trajectory()
-    compliance = np.array([1 / 20000, 1 / 20000, 1 / 10000] * 2)
-    fed = NominalTrajectory(gen, ROBOT, 0.01, np.full(6, 0.02), leg_compliance=compliance)
-    start, end = (round(gen.plan(1).start_time / 0.01), round(gen.plan(1).end_time / 0.01))  # one whole step
+COMPLIANCE = np.array([1 / 20000, 1 / 20000, 1 / 10000] * 2)
+"""1 / kp of the env's servos [rad/(N m)]."""
+
+
+def _one_step_torques(gen):
+    """The ticks of walking step 1, the plan sampled at them, its hip positions and each leg's own torques."""
+    start, end = (round(gen.plan(1).start_time / 0.01), round(gen.plan(1).end_time / 0.01))
     ticks = np.arange(start, end)
     sample = gen.sample(0.01 * ticks)
     q, _ = joint_targets(sample, ROBOT)
     hip = np.stack([sample.body_x, sample.body_z], axis=-1)
     torques = np.concatenate([leg_torques(hip, q[:, :3], 0.01, ROBOT), leg_torques(hip, q[:, 3:], 0.01, ROBOT)], axis=1)
+    return ticks, sample, hip, torques
+
+
+def test_servo_feedforward_adds_each_legs_torques_and_the_targets_rate():
+    """With ``leg_compliance`` the servo targets carry tau / kp of each leg's own inverse dynamics along the plan
+    (the step's second differences), and qd plus the rate offset is the targets' difference over the tick; without
+    it the targets are q + feedforward * qd and the rate offset 0, as before."""
+    gen, plain = _trajectory()
+    fed = NominalTrajectory(gen, ROBOT, 0.01, np.full(6, 0.02), leg_compliance=COMPLIANCE)
+    ticks, _, _, torques = _one_step_torques(gen)
     servo = np.array([fed.at(k).servo for k in ticks])
     offsets = servo - np.array([plain.at(k).servo for k in ticks])
-    np.testing.assert_allclose(offsets, torques * compliance, rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(offsets, torques * COMPLIANCE, rtol=1e-9, atol=1e-12)
     assert np.abs(offsets).max() > 1e-3  # rad: the legs' torques are not negligible
     rates = np.array([fed.at(k).qd for k in ticks[:-1]]) + np.array([fed.row(k)[RATE_OFFSET : RATE_OFFSET + 6]
                                                                       for k in ticks[:-1]])  # fmt: skip
@@ -106,21 +115,15 @@ def test_stance_hip_holds_the_torso_in_single_support_only():
     from residual_gait.pattern.leg_dynamics import torso_hip_torque
 
     gen, _ = _trajectory()
-    compliance = np.array([1 / 20000, 1 / 20000, 1 / 10000] * 2)
-    legs = NominalTrajectory(gen, ROBOT, 0.01, np.full(6, 0.02), leg_compliance=compliance)
-    held = NominalTrajectory(gen, ROBOT, 0.01, np.full(6, 0.02), leg_compliance=compliance, stance_hip=True)
-    start, end = (round(gen.plan(1).start_time / 0.01), round(gen.plan(1).end_time / 0.01))  # one whole step
-    ticks = np.arange(start, end)
-    sample = gen.sample(0.01 * ticks)
-    q, _ = joint_targets(sample, ROBOT)
-    hip = np.stack([sample.body_x, sample.body_z], axis=-1)
-    own = np.concatenate([leg_torques(hip, q[:, :3], 0.01, ROBOT), leg_torques(hip, q[:, 3:], 0.01, ROBOT)], axis=1)
+    legs = NominalTrajectory(gen, ROBOT, 0.01, np.full(6, 0.02), leg_compliance=COMPLIANCE)
+    held = NominalTrajectory(gen, ROBOT, 0.01, np.full(6, 0.02), leg_compliance=COMPLIANCE, stance_hip=True)
+    ticks, sample, hip, own = _one_step_torques(gen)
     expected = own.copy()
     single = ~sample.double_support
     stance, swing = 3 * sample.stance[single].astype(int), 3 * (1 - sample.stance[single].astype(int))
     expected[single, stance] = torso_hip_torque(hip, 0.01, ROBOT)[single] - own[single, swing]
     offsets = np.array([held.row(k)[SERVO_OFFSET : SERVO_OFFSET + 6] for k in ticks])
-    np.testing.assert_allclose(offsets, expected * compliance, rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(offsets, expected * COMPLIANCE, rtol=1e-9, atol=1e-12)
     before = np.array([legs.row(k)[SERVO_OFFSET : SERVO_OFFSET + 6] for k in ticks])
     changed = np.abs(offsets - before) > 1e-12
     assert single.any() and sample.double_support.any()
