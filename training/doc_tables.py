@@ -155,13 +155,49 @@ RETUNED_BASE_DIR = ROOT / "training/results/retuned_base"
 """v4 trained on the fully re-tuned base (``training/configs/experiments/v4_retuned_both.yaml``, three seeds)."""
 RETUNED_BASE_SEEDS = tuple(f"residual_rtb_seed{seed}" for seed in range(3))
 """The experiment's rows in ``resgait evaluate``'s results (run directories ``rtb_seed0..2``)."""
+STANCE_HIP_SEEDS = tuple(f"residual_sh_seed{seed}" for seed in range(3))
+"""The stance-hip experiment's rows in ``resgait evaluate``'s results (run directories ``sh_seed0..2``)."""
+
+
+def base_envelope(shared: dict[str, Any], seeds: dict[str, Any]) -> dict[str, Any]:
+    """The comparators' and v4's weights' rows of an envelope on a base (``shared``) with the rows of the seeds
+    trained on it (``seeds``) added (the two runs' settings and shared baseline row must agree, :func:`merged_rows`)."""
+    kept = {name: shared["controllers"][name] for name in (BASELINE, *NEWTON_ROWS)}
+    return merged_rows({**shared, "controllers": kept}, seeds, "controllers", 1)
 
 
 def retuned_base_envelope(shared: dict[str, Any]) -> dict[str, Any]:
-    """The re-tuned comparators' and v4's weights' rows of the re-tuned envelope ``shared`` with the experiment's
-    seeds added (the two runs' settings and shared baseline row must agree, :func:`merged_rows`)."""
-    kept = {name: shared["controllers"][name] for name in (BASELINE, *NEWTON_ROWS)}
-    return merged_rows({**shared, "controllers": kept}, _load(RETUNED_BASE_DIR / "envelope.json"), "controllers", 1)
+    """:func:`base_envelope` of the re-tuned base and the seeds trained on it."""
+    return base_envelope(shared, _load(RETUNED_BASE_DIR / "envelope.json"))
+
+
+def stance_hip_seed_tables(seeds: dict[str, Any]) -> dict[str, str]:
+    """``docs/stepping.md``'s tables of v4 trained on the stance-hip base, against v1's ``seeds`` report."""
+    stance_hip_base = base_envelope(_load(STANCE_HIP_DIR / "envelope.json"),
+                                    _load(STANCE_HIP_DIR / "envelope_seeds.json"))
+    return {
+        "stance-hip-seeds": seeds_comparison_table(seeds, _load(STANCE_HIP_DIR / "seeds.json"),
+                                                   "v4 trained on the stance-hip base", (RANDOM_DR,)),
+        "stance-hip-seeds-held-out": held_out_table(stance_hip_held_out()),
+        "stance-hip-seeds-envelope": envelope_table(stance_hip_base),
+        "stance-hip-seeds-pushes": stepping_headline(stance_hip_base),
+        "stance-hip-realism-study": realism_change_table(_load(RETUNED_BASE_DIR / "realism_study.json"),
+                                                         _load(STANCE_HIP_DIR / "realism_study.json"), TOUCHDOWN_ROWS),
+        "stance-hip-seeds-realism": before_after_table(
+            _load(STANCE_HIP_DIR / "realism_clean.json"), _load(STANCE_HIP_DIR / "realism_preset.json"),
+            ("corrected+stabilized", "stepping", "residual_ppo_residual_v4", *STANCE_HIP_SEEDS)),
+    }
+
+
+def stance_hip_held_out() -> dict[str, Any]:
+    """The held-out walks on the stance-hip base: the comparators and v4's weights (as ``residual_ppo_residual_v4``)
+    from their run, the seeds trained on it from another (their shared rows must agree, :func:`merged_rows`)."""
+    shared = _load(STANCE_HIP_DIR / "held_out.json")
+    renamed = {"residual": "residual_ppo_residual_v4"}
+    kept = {scenario: {renamed.get(name, name): rows[name]
+                       for name in (BASELINE, "corrected+stabilized", "stepping", "residual")}
+            for scenario, rows in shared["scenarios"].items()}  # fmt: skip
+    return merged_rows({**shared, "scenarios": kept}, _load(STANCE_HIP_DIR / "held_out_seeds.json"), "scenarios", 2)
 
 
 def retuned_base_held_out() -> dict[str, Any]:
@@ -788,6 +824,7 @@ def tables() -> dict[Path, dict[str, str]]:
                                    _load(RETUNED_BASE_DIR / "realism_preset.json"),
                                    ("corrected+stabilized", "stepping", "residual_ppo_residual_v4",
                                     *RETUNED_BASE_SEEDS)),
+                               **stance_hip_seed_tables(seeds),
                                "v2-pilot-table": pilot_table(_load(PILOT_DIR / "pilot_pushed60.json"),
                                                              _load(PILOT_DIR / "pilot_unpushed.json"))},
         DOCS / "realism.md": {"realism-keywords": realism_keywords_table(),
