@@ -355,10 +355,11 @@ class ResidualGaitEnv(gym.Env):
 
     ``servo_feedforward="stance_hip"`` is True and one more torque: in single support the stance hip gets the one that
     holds the torso on its plan against the swing leg (the swing hip's torque reversed, plus the torso's own need:
-    ``residual_gait.pattern.leg_dynamics.torso_hip_torque``) instead of its own leg's. Without it the swing leg's
-    reaction pitches the torso back before each touchdown, most on long steps (on 0.6 m steps at T_ss 0.7 s, by
-    10-14 mrad, which raises the landing foot by about 5 mm; docs/stepping.md). Double support keeps each leg's own
-    torques: how the hips share the torso's hold there depends on the contact forces.
+    ``residual_gait.pattern.leg_dynamics.torso_hip_torque``) instead of its own leg's. Double support keeps each leg's
+    own torques: how the hips share the torso's hold there depends on the contact forces. Measured on 0.6 m steps at
+    T_ss 0.7 s (docs/comparators.md): without it the torso is pitched back by 10-14 mrad at touchdown, which lifts
+    the landing foot by about 5 mm; with it about half as much, and the foot lands on time, though the torso leans
+    back more in single support.
 
     ``touchdown_adaptation=True`` lets the flat plan meet ground it does not know (``residual_gait.envs.stabilizer``,
     item 6): at each touchdown it reads the foot's ground height from the sensed joints and torso pitch (where the
