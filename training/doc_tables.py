@@ -166,47 +166,59 @@ def base_envelope(shared: dict[str, Any], seeds: dict[str, Any]) -> dict[str, An
     return merged_rows({**shared, "controllers": kept}, seeds, "controllers", 1)
 
 
-def retuned_base_envelope(shared: dict[str, Any]) -> dict[str, Any]:
-    """:func:`base_envelope` of the re-tuned base and the seeds trained on it."""
-    return base_envelope(shared, _load(RETUNED_BASE_DIR / "envelope.json"))
+def held_out_with_seeds(shared: dict[str, Any], names: tuple[str, ...], seeds: dict[str, Any],
+                        renamed: dict[str, str] | None = None) -> dict[str, Any]:  # fmt: skip
+    """The held-out walks on a base: the rows ``names`` of one run (``shared``; ``renamed`` gives some a new name)
+    and every row of the seeds' run (``seeds``) added (their settings and shared rows must agree,
+    :func:`merged_rows`)."""
+    renamed = renamed or {}
+    kept = {scenario: {renamed.get(name, name): rows[name] for name in names}
+            for scenario, rows in shared["scenarios"].items()}  # fmt: skip
+    return merged_rows({**shared, "scenarios": kept}, seeds, "scenarios", 2)
 
 
-def stance_hip_seed_tables(seeds: dict[str, Any]) -> dict[str, str]:
-    """``docs/stepping.md``'s tables of v4 trained on the stance-hip base, against v1's ``seeds`` report."""
-    stance_hip_base = base_envelope(_load(STANCE_HIP_DIR / "envelope.json"),
-                                    _load(STANCE_HIP_DIR / "envelope_seeds.json"))
+def trained_base_tables(prefix: str, label: str, v1_seeds: dict[str, Any], report: dict[str, Any],
+                        envelope: dict[str, Any], held_out: dict[str, Any], realism_study: tuple[dict, dict],
+                        realism: tuple[dict, dict], seed_rows: tuple[str, ...]) -> dict[str, str]:  # fmt: skip
+    """``docs/stepping.md``'s tables of v4 trained on a base (``label``), named ``{prefix}-...``: the seeds' report
+    against v1's, the held-out walks and the envelope with the seeds' rows (:func:`held_out_with_seeds`,
+    :func:`base_envelope`), the realism study before -> on the base, and 20 random walks clean -> under the preset
+    (``seed_rows``: the seeds' rows there)."""
     return {
-        "stance-hip-seeds": seeds_comparison_table(seeds, _load(STANCE_HIP_DIR / "seeds.json"),
-                                                   "v4 trained on the stance-hip base", (RANDOM_DR,)),
-        "stance-hip-seeds-held-out": held_out_table(stance_hip_held_out()),
-        "stance-hip-seeds-envelope": envelope_table(stance_hip_base),
-        "stance-hip-seeds-pushes": stepping_headline(stance_hip_base),
-        "stance-hip-realism-study": realism_change_table(_load(RETUNED_BASE_DIR / "realism_study.json"),
-                                                         _load(STANCE_HIP_DIR / "realism_study.json"), TOUCHDOWN_ROWS),
-        "stance-hip-seeds-realism": before_after_table(
-            _load(STANCE_HIP_DIR / "realism_clean.json"), _load(STANCE_HIP_DIR / "realism_preset.json"),
-            ("corrected+stabilized", "stepping", "residual_ppo_residual_v4", *STANCE_HIP_SEEDS)),
+        f"{prefix}-seeds": seeds_comparison_table(v1_seeds, report, label, (RANDOM_DR,)),
+        f"{prefix}-held-out": held_out_table(held_out),
+        f"{prefix}-envelope": envelope_table(envelope),
+        f"{prefix}-pushes": stepping_headline(envelope),
+        f"{prefix}-realism-study": realism_change_table(*realism_study, TOUCHDOWN_ROWS),
+        f"{prefix}-realism": before_after_table(
+            *realism, ("corrected+stabilized", "stepping", "residual_ppo_residual_v4", *seed_rows)),
     }
 
 
-def stance_hip_held_out() -> dict[str, Any]:
-    """The held-out walks on the stance-hip base: the comparators and v4's weights (as ``residual_ppo_residual_v4``)
-    from their run, the seeds trained on it from another (their shared rows must agree, :func:`merged_rows`)."""
-    shared = _load(STANCE_HIP_DIR / "held_out.json")
-    renamed = {"residual": "residual_ppo_residual_v4"}
-    kept = {scenario: {renamed.get(name, name): rows[name]
-                       for name in (BASELINE, "corrected+stabilized", "stepping", "residual")}
-            for scenario, rows in shared["scenarios"].items()}  # fmt: skip
-    return merged_rows({**shared, "scenarios": kept}, _load(STANCE_HIP_DIR / "held_out_seeds.json"), "scenarios", 2)
+def retuned_base_tables(v1_seeds: dict[str, Any], retuned_envelope: dict[str, Any]) -> dict[str, str]:
+    """:func:`trained_base_tables` of v4 trained on the fully re-tuned base."""
+    return trained_base_tables(
+        "retuned-base", "v4 trained on the re-tuned base", v1_seeds, _load(RETUNED_BASE_DIR / "seeds.json"),
+        base_envelope(retuned_envelope, _load(RETUNED_BASE_DIR / "envelope.json")),
+        held_out_with_seeds(_load(NEWTON_DIR / "held_out_retuned_servo_feedforward.json"),
+                            (BASELINE, "corrected+stabilized", "stepping"), _load(RETUNED_BASE_DIR / "held_out.json")),
+        (_load(TOUCHDOWN_DIR / "realism.json"), _load(RETUNED_BASE_DIR / "realism_study.json")),
+        (_load(RETUNED_BASE_DIR / "realism_clean.json"), _load(RETUNED_BASE_DIR / "realism_preset.json")),
+        RETUNED_BASE_SEEDS)
 
 
-def retuned_base_held_out() -> dict[str, Any]:
-    """The held-out walks on the re-tuned base: the re-tuned comparators from their run, v4's weights and the
-    experiment's seeds from another (their shared rows must agree, :func:`merged_rows`)."""
-    shared = _load(NEWTON_DIR / "held_out_retuned_servo_feedforward.json")
-    kept = {scenario: {name: rows[name] for name in (BASELINE, "corrected+stabilized", "stepping")}
-            for scenario, rows in shared["scenarios"].items()}  # fmt: skip
-    return merged_rows({**shared, "scenarios": kept}, _load(RETUNED_BASE_DIR / "held_out.json"), "scenarios", 2)
+def stance_hip_base_tables(v1_seeds: dict[str, Any]) -> dict[str, str]:
+    """:func:`trained_base_tables` of v4 trained on the stance-hip base (v4's weights' row of its held-out run
+    renamed as in the seeds' runs, ``residual_ppo_residual_v4``)."""
+    return trained_base_tables(
+        "stance-hip-base", "v4 trained on the stance-hip base", v1_seeds, _load(STANCE_HIP_DIR / "seeds.json"),
+        base_envelope(_load(STANCE_HIP_DIR / "envelope.json"), _load(STANCE_HIP_DIR / "envelope_seeds.json")),
+        held_out_with_seeds(_load(STANCE_HIP_DIR / "held_out.json"),
+                            (BASELINE, "corrected+stabilized", "stepping", "residual"),
+                            _load(STANCE_HIP_DIR / "held_out_seeds.json"), {"residual": "residual_ppo_residual_v4"}),
+        (_load(RETUNED_BASE_DIR / "realism_study.json"), _load(STANCE_HIP_DIR / "realism_study.json")),
+        (_load(STANCE_HIP_DIR / "realism_clean.json"), _load(STANCE_HIP_DIR / "realism_preset.json")),
+        STANCE_HIP_SEEDS)
 
 
 def _rmse_cell(r: dict[str, float]) -> str:
@@ -725,7 +737,6 @@ def tables() -> dict[Path, dict[str, str]]:
     envelope, held_out = _load(ENVELOPE_JSON), _held_out()
     feedforward_envelope = _load(FEEDFORWARD_DIR / "envelope.json")
     retuned_envelope = _load(NEWTON_DIR / "envelope_retuned_servo_feedforward.json")
-    retuned_base = retuned_base_envelope(retuned_envelope)
     targets = stepping_targets_table(envelope, held_out, seeds,
                                         {"v5 residual": _load(V5_SEEDS_JSON), "v4 residual": _load(V4_SEEDS_JSON),
                                          "v3 residual": _load(V3_SEEDS_JSON),
@@ -810,21 +821,8 @@ def tables() -> dict[Path, dict[str, str]]:
                                "v4-ff-held-out": held_out_table(feedforward_held_out()),
                                "v4-ff-envelope": envelope_table(feedforward_envelope),
                                "v4-ff-pushes": stepping_headline(feedforward_envelope),
-                               "retuned-base-seeds": seeds_comparison_table(
-                                   seeds, _load(RETUNED_BASE_DIR / "seeds.json"), "v4 trained on the re-tuned base",
-                                   (RANDOM_DR,)),
-                               "retuned-base-held-out": held_out_table(retuned_base_held_out()),
-                               "retuned-base-envelope": envelope_table(retuned_base),
-                               "retuned-base-pushes": stepping_headline(retuned_base),
-                               "retuned-base-realism-study": realism_change_table(
-                                   _load(TOUCHDOWN_DIR / "realism.json"),
-                                   _load(RETUNED_BASE_DIR / "realism_study.json"), TOUCHDOWN_ROWS),
-                               "retuned-base-realism": before_after_table(
-                                   _load(RETUNED_BASE_DIR / "realism_clean.json"),
-                                   _load(RETUNED_BASE_DIR / "realism_preset.json"),
-                                   ("corrected+stabilized", "stepping", "residual_ppo_residual_v4",
-                                    *RETUNED_BASE_SEEDS)),
-                               **stance_hip_seed_tables(seeds),
+                               **retuned_base_tables(seeds, retuned_envelope),
+                               **stance_hip_base_tables(seeds),
                                "v2-pilot-table": pilot_table(_load(PILOT_DIR / "pilot_pushed60.json"),
                                                              _load(PILOT_DIR / "pilot_unpushed.json"))},
         DOCS / "realism.md": {"realism-keywords": realism_keywords_table(),
