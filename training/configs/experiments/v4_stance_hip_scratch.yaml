@@ -1,0 +1,67 @@
+# Experiment (pilot): v4 on the stance-hip base trained from scratch: no warm start from v1, no KL anchor, its own
+# VecNormalize statistics, and no realism preset (clean walks; pushes as v4's). The question:
+# does a residual learned on this base, whose model-based nominal is now the strongest row, gain on it? Everything
+# else is v4_stance_hip.yaml's.
+# Plain YAML; `resgait train --config FILE` reads it and flags override it.
+env_id: ResidualGait-v4          # v3 with the step residual gated by the DCM (envs.V4_DEFAULTS: step_residual_gate 0.04)
+env_kwargs:
+  scenario: random-v2
+  start: random                 # half the episodes start from rest, half already walking
+  push_impulse: [20.0, 120.0]   # N s, forward or backward with equal odds
+  push_probability: 0.0005      # per control step while none acts: a push every 20 s on average
+  servo_feedforward: stance_hip # change 1 from v4: the legs' inverse dynamics, the targets' rate and the stance hip's hold
+  correction_solver: newton     # change 2: the multibody correction solved by Newton passes
+  stabilizer_gains:             # change 3: the sweep's best under these options (training/results/stance_hip/)
+    dcm_gain: 1.0
+    foot_damping: 30000.0
+    foot_time_constant: 0.2
+    com_admittance: 1.0
+    com_time_constant: 0.3
+    force_gain: 0.0003
+    force_time_constant: 0.3
+    max_ankle_correction: 0.1
+    max_body_correction: 0.1
+    max_height_correction: 0.01
+    cop_margin: 0.0
+    loaded_force: 50.0
+  stepping_gains:               # change 4: the stepper's re-tuned with servo_feedforward: true (not again)
+    ankle_share: 0.25
+    dcm_deadband: 0.02
+    offset_weight: 0.0
+    timing_weight: 1.0
+    replan_fraction: 0.0
+    max_backward_step: 0.3
+    dcm_bias_time: 0.0
+    dcm_bias_window: 0.0
+seed: 0
+total_timesteps: 2000000   # from scratch: v1 took 2M steps to settle (training/results/v1_seeds)
+n_envs: 16                 # one forward pass serves 16 envs (README, "Training speed")
+vec_env: batch            # one mujoco.batch on all cores; the same run, bitwise, as dummy (docs/training.md)
+batch_threads: null       # the batch's threads (null: all cores)
+torch_threads: 1           # a 64-unit MLP on 2 cores: one thread beats two
+normalize:
+  norm_obs: true
+  norm_reward: true
+  clip_obs: 10.0
+  gamma: 0.99
+ppo:
+  learning_rate: 0.0003
+  n_steps: 256             # per env: 4096 samples per update
+  batch_size: 1024
+  n_epochs: 5
+  gamma: 0.99
+  gae_lambda: 0.95
+  clip_range: 0.2
+  ent_coef: 0.0
+  vf_coef: 0.5
+  max_grad_norm: 0.5
+policy:
+  net_arch: [64, 64]
+  activation: tanh
+  log_std_init: -2.3       # initial std 0.1: 3 mm task-space noise, 2.5 cm and 20 ms on the step
+  last_layer_gain: 0.01    # the mean action starts near zero: the nominal
+eval:
+  freq: 100000             # timesteps between evaluations on the paper scenarios (the learning curve)
+  episodes: 1
+  scenarios: [paper-40-0.8, paper-40-0.6, paper-50-0.8, paper-50-0.6]
+checkpoint_freq: 500000
