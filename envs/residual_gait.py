@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from typing import Any
 
@@ -245,6 +246,12 @@ class ResidualGaitEnv(gym.Env):
       onset [s], -1 if none.
     * ``zmp_sensed``: the ZMP that the controllers see [m]: ``zmp_measured`` without realism, else the sensed sole
       forces' centre of pressure, delayed (see Realism).
+    * With ``zmp_tick_mean=True``: ``zmp_tick_mean``, the centre of pressure of the control step's contact
+      impulse (the sole forces of its ``frame_skip`` physics steps, summed) [m], NaN at a reset or without contact,
+      and ``zmp_tick_mean_error``, it less the desired ZMP at the step's mean physics time. ``zmp_measured`` is
+      the last physics step's sample; the feet's contacts change within a control step (they rock between heel
+      and toe), so the two differ (``docs/physics.md``). Only the single env has it: the physics then steps one
+      physics step at a time.
 
     ## Arguments
     | argument | default | meaning |
@@ -270,6 +277,7 @@ class ResidualGaitEnv(gym.Env):
     | step_residual_gate | 0.0 | ``task+step``, stepper: DCM deviation [m] that opens the step residual, in [0, 0.5] |
     | action_filter | 0.0 | low-pass factor in [0, 0.95]: applied = f * applied_prev + (1 - f) * action |
     | frame_skip | 10 | physics steps (1 ms) per control step: 100 Hz control |
+    | zmp_tick_mean | False | True: also measure each control step's mean centre of pressure (see Info) |
     | zmp_weight, zmp_sigma | 1.0, 0.05 | ZMP term weight and kernel width [m] |
     | tracking_weight, tracking_joint_sigma, tracking_body_sigma | 0.5, 0.15, 0.05 | tracking term [rad], [m] |
     | pitch_weight, pitch_sigma | 0.3, 0.1 | torso pitch term [rad] |
@@ -433,6 +441,7 @@ class ResidualGaitEnv(gym.Env):
         step_residual_gate: float = 0.0,
         action_filter: float = 0.0,
         frame_skip: int = 10,
+        zmp_tick_mean: bool = False,
         reset_noise_scale: float = 5e-3,
         domain_randomization: bool = False,
         push_impulse: Sequence[float] = (0.0, 0.0),
@@ -487,6 +496,8 @@ class ResidualGaitEnv(gym.Env):
             raise InvalidParameterError(f"render_mode={render_mode!r} is unknown; valid modes are human, rgb_array")
         if not isinstance(frame_skip, (int, np.integer)) or not 1 <= frame_skip <= 100:
             raise InvalidParameterError(f"frame_skip={frame_skip!r} is out of range; valid range is integers [1, 100]")
+        if not isinstance(zmp_tick_mean, (bool, np.bool_)):
+            raise InvalidParameterError(f"zmp_tick_mean={zmp_tick_mean!r} is invalid; valid values are True and False")
         if action_mode not in ACTION_MODES:
             raise InvalidParameterError(
                 f"action_mode={action_mode!r} is unknown; valid modes are {', '.join(ACTION_MODES)}"
@@ -560,6 +571,10 @@ class ResidualGaitEnv(gym.Env):
         self._steps_by_action = action_mode == "task+step"
         self.action_filter = float(action_filter)
         self.frame_skip = int(frame_skip)
+        self.zmp_tick_mean = bool(zmp_tick_mean)
+        """Also measure the centre of pressure of each control step's contact impulse (``info["zmp_tick_mean"]``)."""
+        self._contact_impulse = np.zeros(2)  # this control step's sum of sole normal forces [N] and their moment
+        self._zmp_desired_before = math.nan  # the previous tick's desired ZMP [m]
         self.reset_noise_scale = float(reset_noise_scale)
         self.domain_randomization = bool(domain_randomization)
         self.render_mode = render_mode
@@ -830,6 +845,8 @@ class ResidualGaitEnv(gym.Env):
             self._latency.reset(self._act, self._ctrl, self._qpos, self._qvel, self._sensordata)
         self._warnings = self._warning_counts.tolist()
         self._measure(failed=False)
+        self._contact_impulse[:] = 0.0  # no physics step yet: the reset's tick mean is NaN
+        self._zmp_desired_before = math.nan
         info = self._info("none", self.data.time)
         for term in REWARD_TERMS:
             info[f"reward_{term}"] = 0.0
@@ -952,11 +969,22 @@ class ResidualGaitEnv(gym.Env):
         """``frame_skip`` physics steps, split where a delayed command arrives or the state is recorded for a
         delayed observation (``residual_gait.envs.latency``)."""
         self._step_tick = self._tick
+        self._contact_impulse[:] = 0.0
         if not self._split_points:
-            mujoco.mj_step(self.model, self.data, self.frame_skip)
+            self._physics_steps(self.frame_skip)
             return
-        step_split(self.frame_skip, self._split_points, lambda n: mujoco.mj_step(self.model, self.data, n),
+        step_split(self.frame_skip, self._split_points, self._physics_steps,
                    lambda _, event: self._latency_event(event))  # fmt: skip
+
+    def _physics_steps(self, n: int) -> None:
+        """``n`` physics steps; with :attr:`zmp_tick_mean` one at a time, adding each one's sole contact forces to
+        the control step's impulse."""
+        if not self.zmp_tick_mean:
+            mujoco.mj_step(self.model, self.data, n)
+            return
+        for _ in range(n):
+            mujoco.mj_step(self.model, self.data, 1)
+            step_kernels.add_contact_impulse(self._sensordata, self._addresses, self._contact_impulse)
 
     def _latency_event(self, event: int) -> None:
         """A delayed command reaches the servos (``APPLY``), or the state is recorded (``SNAPSHOT``)."""
@@ -1104,6 +1132,8 @@ class ResidualGaitEnv(gym.Env):
         }
         if self._stepper is not None:
             info.update(self._stepper.info())
+        if self.zmp_tick_mean:
+            info.update(self._tick_mean_info(info["zmp_desired"]))
         keys = self._state_info_keys()
         if keys:
             st = self._stabilizer_state.tolist()
@@ -1111,6 +1141,17 @@ class ResidualGaitEnv(gym.Env):
                 info.update({key: st[index] for key, index in scalars})
                 info.update({key: (st[index], st[index + 1]) for key, index in pairs})
         return info
+
+    def _tick_mean_info(self, desired: float) -> dict[str, float]:
+        """``zmp_tick_mean``, the centre of pressure of the last control step's contact impulse [m] (NaN at a reset
+        or without contact), and ``zmp_tick_mean_error``: it less the desired ZMP at the step's mean physics time,
+        interpolated between the previous tick's desired ZMP and this one's (a sole's sensors read each physics
+        step's start, so the mean is ``(frame_skip - 1) / 2`` physics steps after the control step's start)."""
+        force, moment = self._contact_impulse
+        zmp = moment / force if force > 1e-6 else math.nan
+        late = (self.frame_skip - 1) / (2 * self.frame_skip)
+        before, self._zmp_desired_before = self._zmp_desired_before, desired
+        return {"zmp_tick_mean": zmp, "zmp_tick_mean_error": zmp - ((1.0 - late) * before + late * desired)}
 
     def _state_info_keys(self) -> list[tuple[tuple, tuple]]:
         """(scalars, pairs) of the ``info`` keys read from the stabilizer's state: its own with it on, the touchdown

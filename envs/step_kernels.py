@@ -288,6 +288,19 @@ def contact_reading(sensordata: np.ndarray, addresses: np.ndarray) -> tuple[bool
 
 
 @numba.njit
+def add_contact_impulse(sensordata: np.ndarray, addresses: np.ndarray, impulse: np.ndarray) -> None:
+    """Add one physics step's sole contacts to ``impulse``: [0] += their normal force [N], [1] += its moment
+    sum f_n x [N m] (over a control step, :func:`contact_reading`'s centre of pressure of the step's mean forces)."""
+    base = addresses[SOLES]
+    for foot in range(2):
+        start = base + foot * MAX_CONTACTS * FIELDS
+        for slot in range(min(int(sensordata[start]), MAX_CONTACTS)):
+            normal = sensordata[start + slot * FIELDS + NORMAL]
+            impulse[0] += normal
+            impulse[1] += normal * sensordata[start + slot * FIELDS + POS_X]
+
+
+@numba.njit
 def desired_zmp(sensordata: np.ndarray, addresses: np.ndarray, row: np.ndarray) -> tuple[float, float]:
     """The plan's ZMP mapped onto the actual feet, and the actual stance ankle's x [m].
 

@@ -85,6 +85,10 @@ class ResidualGaitVectorEnv(VectorEnv):
         self.threads = int(threads)
         self.max_episode_steps = max_episode_steps
         self.render_env = int(render_env)
+        if kwargs.get("zmp_tick_mean"):
+            raise InvalidParameterError("zmp_tick_mean=True is invalid in the vector env; valid value here is False "
+                                        "(the tick mean needs the single env, gym.make: the batch steps a whole "
+                                        "control step at once)")  # fmt: skip
         self.envs = [ResidualGaitEnv(**kwargs) for _ in range(self.num_envs)]
         first = self.envs[0]
         self.render_mode = first.render_mode

@@ -44,6 +44,18 @@ def test_speed_tracked_below_needs_rmse_speed_and_no_falls_in_every_slower_cell(
     assert en.speed_tracked_below([cell(0.3, rmse=7.0), cell(0.5)]) is None
 
 
+def test_speed_tracked_below_on_the_tick_mean_when_every_cell_measured_it():
+    """With the cells' tick-mean RMSE the envelope also reports ``speed_tracked_below_tick_mean``, on that RMSE."""
+
+    def cell(speed, rmse, tick_mean=None):
+        out = {**_cell(speed, 0.0), "zmp_rmse_cm": rmse, "achieved_speed": speed}
+        return out if tick_mean is None else {**out, en.TICK_MEAN_RMSE: tick_mean}
+
+    grid = [cell(0.3, 3.0, 2.0), cell(0.5, 6.5, 4.5), cell(0.7, 7.0, 6.2), _cell(1.2, None, reachable=False)]
+    assert en.tracked_below_entries(grid) == {"speed_tracked_below": 0.3, "speed_tracked_below_tick_mean": 0.5}
+    assert en.tracked_below_entries([cell(0.3, 3.0, 2.0), cell(0.5, 6.5)]) == {"speed_tracked_below": 0.3}
+
+
 def test_push_survived_needs_every_smaller_impulse():
     """A push size counts if it and every smaller one are survived in >= 90 % of the trials, phases pooled."""
 

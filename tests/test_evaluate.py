@@ -52,6 +52,28 @@ def test_option_overrides_give_only_the_options_asked_for():
     assert option_overrides(True, True) == {"servo_feedforward": True, "touchdown_adaptation": True}
     assert option_overrides(newton_correction=True) == {"correction_solver": "newton"}
     assert option_overrides("stance_hip") == {"servo_feedforward": "stance_hip"}
+    assert option_overrides(zmp_tick_mean=True) == {"zmp_tick_mean": True}
+
+
+@pytest.mark.parametrize("command", ["evaluate", "envelope"])
+def test_zmp_tick_mean_flag(command):
+    """``--zmp-tick-mean`` on evaluate and envelope."""
+    from residual_gait.training.cli import build_parser
+
+    parser = build_parser()
+    assert parser.parse_args([command]).zmp_tick_mean is False
+    assert parser.parse_args([command, "--zmp-tick-mean"]).zmp_tick_mean is True
+
+
+def test_evaluate_reports_the_tick_mean_beside_the_sample(tmp_path, capsys):
+    """With ``zmp_tick_mean`` every row has its tick-mean RMSE, printed beside the sampled one's and recorded."""
+    out = tmp_path / "tick.json"
+    evaluate_main(["none"], None, ["paper-40-0.8"], 1, str(out), None, False, zmp_tick_mean=True)
+    result = json.loads(out.read_text())
+    assert result["zmp_tick_mean"] is True
+    row = result["scenarios"]["paper-40-0.8"]["baseline"]
+    assert 0.0 < row["zmp_rmse_tick_mean_cm"] < 100.0 and row["zmp_rmse_cm"] > 0.0
+    assert "mean centre of pressure" in capsys.readouterr().out
 
 
 @pytest.mark.parametrize("command", ["evaluate", "envelope", "realism", "tune-stabilizer", "tune-stepping"])

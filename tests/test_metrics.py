@@ -74,6 +74,22 @@ def test_phase_profile_locates_a_mid_ss_peak():
     assert len(profile) == PHASE_BINS
 
 
+def test_tick_mean_rmse_only_when_every_episode_measured_it():
+    """The tick-mean RMSE keys pool every episode's ``zmp_tick_mean_error``, split by phase; an episode without it
+    leaves them out."""
+    ds = np.array([False, False, True, True])
+    a = _episode([0.02, 0.02, 0.04, 0.04], ds=ds)
+    assert "zmp_rmse_tick_mean_cm" not in summarize([a])
+    a.zmp_tick_mean_error = np.array([0.01, 0.01, 0.03, np.nan])
+    b = _episode([0.02, 0.02, 0.04, 0.04], ds=ds)
+    m = summarize([a])
+    assert m["zmp_rmse_tick_mean_cm"] == pytest.approx(np.sqrt((1 + 1 + 9) / 3))
+    assert m["zmp_rmse_tick_mean_ss_cm"] == pytest.approx(1.0)
+    assert m["zmp_rmse_tick_mean_ds_cm"] == pytest.approx(3.0)
+    assert m["zmp_rmse_cm"] == pytest.approx(np.sqrt(10))
+    assert "zmp_rmse_tick_mean_cm" not in summarize([a, b])
+
+
 def test_summarize_pools_episodes():
     """Pooled metrics: RMSE over all samples, SS/DS split, fall rate, speeds, mean |action|."""
     ds = np.array([False, False, True, True])

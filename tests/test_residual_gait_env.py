@@ -295,6 +295,7 @@ def test_observation_contents():
         ({"scenario": [(0.4, 0.5, 0.1)] * 3 + [(0.8, 0.5, 0.1)] * 2}, "step 3 .length 0.8 m"),
         ({"scenario": [(1.1, 0.5, 0.1)] * 3}, "length"),
         ({"servo_feedforward": "yes"}, "servo_feedforward"),
+        ({"zmp_tick_mean": "yes"}, "zmp_tick_mean"),
     ],
 )
 def test_invalid_kwargs_name_themselves(kwargs, name):

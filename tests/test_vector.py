@@ -137,7 +137,8 @@ def test_render_draws_the_chosen_sub_env():
 
 @pytest.mark.parametrize(("kwargs", "name"), [({"num_envs": 0}, "num_envs"), ({"num_envs": 2, "threads": 0}, "threads"),
                                               ({"num_envs": 2, "render_env": 2}, "render_env"),
-                                              ({"num_envs": 2, "zmp_wieght": 1.0}, "zmp_wieght")])  # fmt: skip
+                                              ({"num_envs": 2, "zmp_wieght": 1.0}, "zmp_wieght"),
+                                              ({"num_envs": 2, "zmp_tick_mean": True}, "zmp_tick_mean")])  # fmt: skip
 def test_bad_keywords_name_themselves(kwargs, name):
     with pytest.raises(ValueError, match=name):
         ResidualGaitVectorEnv(**kwargs)

@@ -20,7 +20,8 @@ Summary figures per controller:
 * ``speed_tracked_below`` [m/s]: the fastest commanded speed such that every reachable cell at or below it is
   walked without falls, with a ZMP RMSE of at most :data:`TRACKING_RMSE_CM` and an achieved speed within
   :data:`SPEED_TOLERANCE` of the commanded one (surviving is not tracking: a controller may walk fast cells with a
-  large ZMP error, or faster than asked);
+  large ZMP error, or faster than asked); with ``--zmp-tick-mean`` also ``speed_tracked_below_tick_mean``, the same
+  on the RMSE of each control step's mean centre of pressure (``zmp_rmse_tick_mean_cm`` in the cells);
 * ``push_survived_ns`` [N s], forward and backward: the largest impulse such that it and every smaller impulse of the
   sweep were survived in at least :data:`SURVIVAL_THRESHOLD` of the trials (all three phases pooled); 0 if the
   smallest fails;
@@ -74,6 +75,8 @@ TRACKING_RMSE_CM = 6.0
 """``speed_tracked_below``: the largest ZMP RMSE of a tracked cell [cm]."""
 SPEED_TOLERANCE = 0.05
 """``speed_tracked_below``: the largest relative error of a tracked cell's achieved speed against its command."""
+TICK_MEAN_RMSE = "zmp_rmse_tick_mean_cm"
+"""A speed cell's RMSE of the control steps' mean centre of pressure [cm] (``--zmp-tick-mean``)."""
 VIDEO_PUSH = ("mid-ss", 40.0)
 """The push of ``--video`` by default: 40 N s forward at mid single support."""
 
@@ -177,8 +180,9 @@ def speed_cell(controller: Controller, length: float, single_support: float, epi
         summary = summarize([run_episode(env, policy, seed) for seed in range(episodes)])
     finally:
         env.close()
+    tick_mean = {TICK_MEAN_RMSE: summary[TICK_MEAN_RMSE]} if TICK_MEAN_RMSE in summary else {}
     return {**cell, "reachable": True, "fall_rate": summary["fall_rate"], "zmp_rmse_cm": summary["zmp_rmse_cm"],
-            "achieved_speed": summary["mean_speed"]}  # fmt: skip
+            "achieved_speed": summary["mean_speed"], **tick_mean}  # fmt: skip
 
 
 def push_onset(phase: str) -> float:
@@ -216,17 +220,27 @@ def speed_no_falls_below(speed_grid: list[dict]) -> float | None:
     return _speed_below(speed_grid, lambda cell: cell["fall_rate"] == 0.0)
 
 
-def tracks(cell: dict, rmse_limit_cm: float = TRACKING_RMSE_CM, speed_tolerance: float = SPEED_TOLERANCE) -> bool:
-    """A reachable cell is walked without falls, with a ZMP RMSE of at most ``rmse_limit_cm`` [cm] and an achieved
-    speed within ``speed_tolerance`` (a fraction) of the commanded one."""
-    return (cell["fall_rate"] == 0.0 and cell["zmp_rmse_cm"] <= rmse_limit_cm
+def tracks(cell: dict, rmse_limit_cm: float = TRACKING_RMSE_CM, speed_tolerance: float = SPEED_TOLERANCE,
+           rmse_key: str = "zmp_rmse_cm") -> bool:  # fmt: skip
+    """A reachable cell is walked without falls, with a ZMP RMSE (``rmse_key``) of at most ``rmse_limit_cm`` [cm] and
+    an achieved speed within ``speed_tolerance`` (a fraction) of the commanded one."""
+    return (cell["fall_rate"] == 0.0 and cell[rmse_key] <= rmse_limit_cm
             and abs(cell["achieved_speed"] / cell["commanded_speed"] - 1.0) <= speed_tolerance)  # fmt: skip
 
 
-def speed_tracked_below(speed_grid: list[dict]) -> float | None:
-    """The fastest commanded speed [m/s] at or below which every reachable cell :func:`tracks`; None if the slowest
-    does not."""
-    return _speed_below(speed_grid, tracks)
+def speed_tracked_below(speed_grid: list[dict], rmse_key: str = "zmp_rmse_cm") -> float | None:
+    """The fastest commanded speed [m/s] at or below which every reachable cell :func:`tracks` on the ZMP RMSE
+    ``rmse_key``; None if the slowest does not."""
+    return _speed_below(speed_grid, lambda cell: tracks(cell, rmse_key=rmse_key))
+
+
+def tracked_below_entries(speed_grid: list[dict]) -> dict[str, float | None]:
+    """``speed_tracked_below``, and with the tick-mean ZMP measured (``--zmp-tick-mean``) the same on its RMSE:
+    ``speed_tracked_below_tick_mean``."""
+    entries = {"speed_tracked_below": speed_tracked_below(speed_grid)}
+    if speed_grid and all(TICK_MEAN_RMSE in c for c in speed_grid if c["reachable"]):
+        entries["speed_tracked_below_tick_mean"] = speed_tracked_below(speed_grid, TICK_MEAN_RMSE)
+    return entries
 
 
 SAME_SPEED = 1e-9
@@ -319,10 +333,11 @@ def envelope(
     controllers: list[Controller], grid: Grid, workers: int = 2, domain_randomization: bool = True,
     progress: bool = True, realism: str | None = None, servo_feedforward: bool | str = False,
     touchdown_adaptation: bool = False, newton_correction: bool = False, stabilizer_gains: str | None = None,
-    stepping_gains: str | None = None,
+    stepping_gains: str | None = None, zmp_tick_mean: bool = False,
 ) -> dict[str, Any]:  # fmt: skip
     """Run both sweeps for every controller (``realism``: a preset of ``residual_gait.envs.realism`` on every env;
-    ``servo_feedforward``, ``touchdown_adaptation``, ``newton_correction``: those env options on every env,
+    ``servo_feedforward``, ``touchdown_adaptation``, ``newton_correction``, ``zmp_tick_mean``: those env options on
+    every env,
     ``residual_gait.training.evaluate.option_overrides``; ``stabilizer_gains``, ``stepping_gains``: gains files,
     ``residual_gait.training.evaluate.gain_file_overrides``). Returns the JSON-ready result (see the module
     docstring)."""
@@ -335,7 +350,7 @@ def envelope(
 
     gain_files = gain_file_overrides(stabilizer_gains, stepping_gains)
     overrides = {"domain_randomization": domain_randomization, **realism_overrides(False, realism),
-                 **option_overrides(servo_feedforward, touchdown_adaptation, newton_correction),
+                 **option_overrides(servo_feedforward, touchdown_adaptation, newton_correction, zmp_tick_mean),
                  **gain_files}  # fmt: skip
     tasks: list[tuple] = []
     for c in controllers:
@@ -366,13 +381,14 @@ def envelope(
             "servo_feedforward": servo_feedforward,
             "touchdown_adaptation": touchdown_adaptation,
             "newton_correction": newton_correction,
+            "zmp_tick_mean": zmp_tick_mean,
             "gain_files": gain_files_record(gain_files, stabilizer_gains, stepping_gains),
         },  # fmt: skip
         "controllers": {
             name: {
                 "max_speed_no_falls": max_speed_no_falls(g["speed"]),
                 "speed_no_falls_below": speed_no_falls_below(g["speed"]),
-                "speed_tracked_below": speed_tracked_below(g["speed"]),
+                **tracked_below_entries(g["speed"]),
                 "push_survived_ns": {d: push_survived_ns(g["push"], d) for d in DIRECTIONS},
                 "push_half_survived_ns": {d: push_survived_ns(g["push"], d, HALF_SURVIVAL) for d in DIRECTIONS},
                 "push_fraction_of_bound": {d: push_survived_ns(g["push"], d) / bounds["bound"][d] for d in DIRECTIONS},
@@ -399,6 +415,11 @@ def format_summary(result: dict[str, Any]) -> str:
                  f"{bound['backward']:>15.0f}")  # fmt: skip
     lines.append("(push figures: survived at 90 %, phases pooled; in brackets the fraction of the limit: the LIPM's "
                  "bound with any number of steps, weakest phase)")
+    tick_mean = {n: c["speed_tracked_below_tick_mean"] for n, c in result["controllers"].items()
+                 if "speed_tracked_below_tick_mean" in c}  # fmt: skip
+    if tick_mean:
+        lines.append("tracked below on each control step's mean centre of pressure: " + ", ".join(
+            f"{n} {'none' if v is None else f'{v:.2f} m/s'}" for n, v in tick_mean.items()))  # fmt: skip
     return "\n".join(lines)
 
 
@@ -409,6 +430,7 @@ def main(
     video: bool = False, realism: str | None = None, video_impulse: float | None = None,
     video_phase: str | None = None, servo_feedforward: bool | str = False, touchdown_adaptation: bool = False,
     newton_correction: bool = False, stabilizer_gains: str | None = None, stepping_gains: str | None = None,
+    zmp_tick_mean: bool = False,
 ) -> int:  # fmt: skip
     """The CLI: validate everything, run the sweeps, print the summary, write JSON and heat maps (and, with
     ``video``, a GIF of each controller under a push of ``video_impulse`` [N s] at ``video_phase``; None:
@@ -430,7 +452,7 @@ def main(
     result = envelope(controllers, grid, workers, domain_randomization, realism=realism,
                       servo_feedforward=servo_feedforward, touchdown_adaptation=touchdown_adaptation,
                       newton_correction=newton_correction, stabilizer_gains=stabilizer_gains,
-                      stepping_gains=stepping_gains)  # fmt: skip
+                      stepping_gains=stepping_gains, zmp_tick_mean=zmp_tick_mean)  # fmt: skip
     print(format_summary(result))
     if json_path:
         write_json(result, json_path)

@@ -119,11 +119,12 @@ def realism_overrides(domain_randomization: bool, realism: str | None) -> dict[s
 
 
 def option_overrides(servo_feedforward: bool | str = False, touchdown_adaptation: bool = False,
-                     newton_correction: bool = False) -> dict[str, Any]:  # fmt: skip
+                     newton_correction: bool = False, zmp_tick_mean: bool = False) -> dict[str, Any]:  # fmt: skip
     """The env keywords of ``--servo-feedforward [MODE]`` (True or a mode of the env's keyword),
-    ``--touchdown-adaptation`` and ``--newton-correction`` (``correction_solver="newton"``): only those given, so
-    every env keeps its own default of the others."""
-    options = {"servo_feedforward": servo_feedforward, "touchdown_adaptation": touchdown_adaptation}
+    ``--touchdown-adaptation``, ``--newton-correction`` (``correction_solver="newton"``) and ``--zmp-tick-mean``:
+    only those given, so every env keeps its own default of the others."""
+    options = {"servo_feedforward": servo_feedforward, "touchdown_adaptation": touchdown_adaptation,
+               "zmp_tick_mean": zmp_tick_mean}  # fmt: skip
     overrides: dict[str, Any] = {name: value for name, value in options.items() if value}
     if newton_correction:
         overrides["correction_solver"] = "newton"
@@ -194,6 +195,15 @@ def format_table(results: dict[str, Any]) -> str:
         for name, metrics in by_policy.items():
             cells = " ".join(f"{fmt.format(metrics[key]):>6}" for key, _, fmt in TABLE_KEYS)
             lines.append(f"{scenario:<14} {name:<22} {cells}")
+    tick_mean = [(scenario, name, metrics) for scenario, by_policy in results["scenarios"].items()
+                 for name, metrics in by_policy.items() if "zmp_rmse_tick_mean_cm" in metrics]  # fmt: skip
+    if tick_mean:
+        lines.append("ZMP error of each control step's mean centre of pressure in cm (RMSE whole / SS / DS), "
+                     "against the sampled one's")  # fmt: skip
+        for scenario, name, m in tick_mean:
+            lines.append(f"{scenario:<14} {name:<22} {m['zmp_rmse_tick_mean_cm']:6.2f} "
+                         f"{m['zmp_rmse_tick_mean_ss_cm']:6.2f} {m['zmp_rmse_tick_mean_ds_cm']:6.2f}   sampled "
+                         f"{m['zmp_rmse_cm']:6.2f}")  # fmt: skip
     return "\n".join(lines)
 
 
@@ -235,17 +245,18 @@ def main(
     newton_correction: bool = False,
     stabilizer_gains: str | None = None,
     stepping_gains: str | None = None,
+    zmp_tick_mean: bool = False,
 ) -> int:
     """The CLI: evaluate, print the table, write JSON, plots and videos (``realism``: a preset of
     ``residual_gait.envs.realism`` on every env; ``push_impulse``: random pushes in that range [N s], starting with
-    ``push_probability`` per control step; ``servo_feedforward``, ``touchdown_adaptation``, ``newton_correction``:
-    those env options on every env, :func:`option_overrides`; ``stabilizer_gains``, ``stepping_gains``: gains
-    files, :func:`gain_file_overrides`)."""
+    ``push_probability`` per control step; ``servo_feedforward``, ``touchdown_adaptation``, ``newton_correction``,
+    ``zmp_tick_mean``: those env options on every env, :func:`option_overrides`; ``stabilizer_gains``,
+    ``stepping_gains``: gains files, :func:`gain_file_overrides`)."""
     scenarios = scenarios or list(PAPER_SCENARIOS)
     push_probability = DEFAULT_PUSH_PROBABILITY if push_probability is None else push_probability
     gain_files = gain_file_overrides(stabilizer_gains, stepping_gains)
     overrides = {**realism_overrides(domain_randomization, realism), **push_overrides(push_impulse, push_probability),
-                 **option_overrides(servo_feedforward, touchdown_adaptation, newton_correction),
+                 **option_overrides(servo_feedforward, touchdown_adaptation, newton_correction, zmp_tick_mean),
                  **gain_files}  # fmt: skip
     policies = build_policies(policy_args, models, comparators)
     results, recorded = evaluate(policies, scenarios, episodes, overrides or None)
@@ -254,6 +265,7 @@ def main(
     results["servo_feedforward"] = servo_feedforward
     results["touchdown_adaptation"] = touchdown_adaptation
     results["newton_correction"] = newton_correction
+    results["zmp_tick_mean"] = zmp_tick_mean
     results["gain_files"] = gain_files_record(gain_files, stabilizer_gains, stepping_gains)
     results["random_pushes"] = None if push_impulse is None else {"impulse": list(push_impulse),
                                                                   "probability": push_probability}  # fmt: skip

@@ -29,6 +29,8 @@ class Episode:
         distance: hip x travelled [m].
         fell: the episode terminated (any termination counts as a fall).
         termination_reason: the env's reason.
+        zmp_tick_mean_error: the env's ``zmp_tick_mean_error`` [m] (the centre of pressure of each control step's
+            contact impulse against the desired ZMP), None unless the env measured it (``zmp_tick_mean=True``).
     """
 
     zmp_error: np.ndarray
@@ -44,6 +46,7 @@ class Episode:
     distance: float
     fell: bool
     termination_reason: str
+    zmp_tick_mean_error: np.ndarray | None = None
 
 
 def rms_cm(error_m: np.ndarray) -> float:
@@ -114,4 +117,17 @@ def summarize(episodes: Sequence[Episode]) -> dict[str, object]:
         "flight_fraction": float(np.mean(~finite)),
         "phase_rmse_cm": phase_profile_cm(err, ds, cat["support_progress"]),
         "termination_reasons": sorted({e.termination_reason for e in episodes if e.fell}),
+        **tick_mean_summary(episodes),
     }
+
+
+def tick_mean_summary(episodes: Sequence[Episode]) -> dict[str, float]:
+    """The RMSE of the control steps' mean centre of pressure [cm], whole, single and double support
+    (``zmp_rmse_tick_mean_cm``, ``..._ss_cm``, ``..._ds_cm``); empty unless every episode measured it."""
+    if not episodes or any(e.zmp_tick_mean_error is None for e in episodes):
+        return {}
+    err = np.concatenate([e.zmp_tick_mean_error for e in episodes if e.zmp_tick_mean_error is not None])
+    ds = np.concatenate([e.double_support for e in episodes]).astype(bool)
+    return {"zmp_rmse_tick_mean_cm": rms_cm(err), "zmp_rmse_tick_mean_ss_cm": rms_cm(err[~ds]),
+            "zmp_rmse_tick_mean_ds_cm": rms_cm(err[ds])}  # fmt: skip
+

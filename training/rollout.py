@@ -13,6 +13,8 @@ from residual_gait.training.policy import Policy
 
 RECORDED = ("zmp_error", "zmp_measured", "zmp_desired", "support_min", "support_max", "support_progress", "time",
             "commanded_speed")  # fmt: skip
+TICK_MEAN = "zmp_tick_mean_error"
+"""The ``info`` entry recorded too when the env measures it (``zmp_tick_mean=True``)."""
 
 
 GAIN_FILES = "gain_files"
@@ -60,7 +62,7 @@ def run_episode(
     obs, _ = env.reset(seed=seed, options=options)
     start_x = float(env.unwrapped.data.qpos[0])
     rows: dict[str, list[float]] = {name: [] for name in RECORDED}
-    double, action_abs = [], []
+    double, action_abs, tick_mean = [], [], []
     info: dict[str, Any] = {}
     terminated = truncated = False
     k = 0
@@ -70,6 +72,8 @@ def run_episode(
         for name in RECORDED:
             rows[name].append(info[name])
         double.append(info["support_phase"] == "double")
+        if TICK_MEAN in info:
+            tick_mean.append(info[TICK_MEAN])
         action_abs.append(float(np.mean(np.abs(action))))
         if frames is not None and k % frame_every == 0:
             frames.append(env.render())
@@ -82,6 +86,7 @@ def run_episode(
         distance=float(env.unwrapped.data.qpos[0]) - start_x,
         fell=bool(terminated),
         termination_reason=str(info.get("termination_reason", "none")),
+        zmp_tick_mean_error=np.asarray(tick_mean, dtype=float) if TICK_MEAN in info else None,
     )
 
 
