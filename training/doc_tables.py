@@ -74,6 +74,7 @@ NEWTON_EVALUATE_ROWS = ("corrected", "corrected+stabilized", "stepping", "residu
 RETUNED_EVALUATE_ROWS = ("corrected+stabilized", "stepping", "residual")
 """The rows that the re-tuned gains files change (the corrected plan alone has no stabilizer)."""
 STANCE_HIP_DIR = ROOT / "training/results/stance_hip"
+TICK_MEAN_DIR = ROOT / "training/results/zmp_tick_mean"
 """``docs/comparators.md``'s "The stance hip's hold of the torso": the stabilizer tuned under
 ``--servo-feedforward stance_hip --newton-correction``, the comparators and v4's weights with it and its gains file."""
 V2_REALISM_DIR = ROOT / "training/results/v2_realism"
@@ -434,6 +435,37 @@ def speed_cells_table(without: dict[str, Any], with_: dict[str, Any], names: tup
     return "\n".join(lines)
 
 
+def tick_mean_table(result: dict[str, Any], names: tuple[str, ...], labels: tuple[str, ...] | None = None) -> str:
+    """``resgait evaluate --zmp-tick-mean``: per scenario, each row of ``names`` (headed ``labels``) as its sampled
+    ZMP RMSE / its tick-mean RMSE [cm], and the ratio."""
+    labels = labels or names
+    lines = ["| scenario | " + " | ".join(f"{label}: sampled / tick mean [cm]" for label in labels) + " |",
+             "|---|" + "---|" * len(names)]  # fmt: skip
+    for scenario, rows in result["scenarios"].items():
+        cells = [f"{rows[n]['zmp_rmse_cm']:.2f} / {rows[n]['zmp_rmse_tick_mean_cm']:.2f} "
+                 f"({rows[n]['zmp_rmse_tick_mean_cm'] / rows[n]['zmp_rmse_cm']:.2f})" for n in names]  # fmt: skip
+        lines.append(f"| {scenario} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def tick_mean_speed_table(result: dict[str, Any], name: str, top_speed: float = 0.85) -> str:
+    """``resgait envelope --zmp-tick-mean``: per reachable speed cell up to ``top_speed`` [m/s], controller
+    ``name``'s sampled / tick-mean ZMP RMSE [cm] (bold where only the tick mean is within the tracking limit), then
+    both ``speed_tracked_below`` figures."""
+    controller = result["controllers"][name]
+    lines = ["| step [m] / T_ss [s] | speed [m/s] | sampled [cm] | tick mean [cm] |", "|---|---|---|---|"]
+    cells = sorted((g for g in controller["speed_grid"] if g["reachable"] and g["commanded_speed"] <= top_speed),
+                   key=lambda g: (g["commanded_speed"], g["step_length"]))  # fmt: skip
+    for g in cells:
+        sampled, mean = g["zmp_rmse_cm"], g["zmp_rmse_tick_mean_cm"]
+        only_mean = sampled > TRACKING_RMSE_CM >= mean
+        lines.append(f"| {g['step_length']} / {g['single_support']} | {g['commanded_speed']:.2f} | {sampled:.2f} | "
+                     + (f"**{mean:.2f}**" if only_mean else f"{mean:.2f}") + " |")  # fmt: skip
+    below = [controller[k] for k in ("speed_tracked_below", "speed_tracked_below_tick_mean")]
+    lines.append("| tracked below [m/s] | | " + " | ".join("none" if v is None else f"{v:.2f}" for v in below) + " |")
+    return "\n".join(lines)
+
+
 def _survival(cells: list[dict], impulse: float, direction: str, phase: str | None = None) -> float:
     """The survival rate of one impulse and direction, phases pooled (or one phase)."""
     chosen = [c for c in cells if c["impulse"] == impulse and c["direction"] == direction
@@ -757,6 +789,17 @@ def tables() -> dict[Path, dict[str, str]]:
                                                       NOMINAL_ROWS),
             "feedforward-random-dr": before_after_table(_load(RANDOM_DR_FIXED_JSON),
                                                        _load(FEEDFORWARD_DIR / "random_dr.json"), NOMINAL_ROWS),
+            "tick-mean-committed": tick_mean_table(_load(TICK_MEAN_DIR / "paper_committed.json"),
+                                                   ("stabilized", "corrected+stabilized", "residual_ppo_residual_v1",
+                                                    "residual_ppo_residual_v4"),
+                                                   ("stabilized", "corrected+stabilized", "v1 residual",
+                                                    "v4 residual")),
+            "tick-mean-stance-hip": tick_mean_table(_load(TICK_MEAN_DIR / "stance_hip.json"),
+                                                    ("corrected+stabilized", "residual_ppo_residual_v4",
+                                                     "residual_v4scratch_seed0"),
+                                                    ("corrected+stabilized", "v4's weights", "v4 from scratch")),
+            "tick-mean-speed": tick_mean_speed_table(_load(TICK_MEAN_DIR / "envelope_stance_hip.json"),
+                                                     "corrected+stabilized"),
         },
         DOCS / "policies.md": {
             "v1-table": comparators_table(v1, v1_dr),
