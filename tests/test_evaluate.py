@@ -53,16 +53,21 @@ def test_option_overrides_give_only_the_options_asked_for():
     assert option_overrides(newton_correction=True) == {"correction_solver": "newton"}
     assert option_overrides("stance_hip") == {"servo_feedforward": "stance_hip"}
     assert option_overrides(zmp_tick_mean=True) == {"zmp_tick_mean": True}
+    assert option_overrides(frame_skip=2) == {"frame_skip": 2}
+    with pytest.raises(ValueError, match="frame_skip"):
+        option_overrides(frame_skip=0)
 
 
 @pytest.mark.parametrize("command", ["evaluate", "envelope"])
-def test_zmp_tick_mean_flag(command):
-    """``--zmp-tick-mean`` on evaluate and envelope."""
+def test_measurement_flags(command):
+    """``--zmp-tick-mean`` and ``--frame-skip N`` on evaluate and envelope."""
     from residual_gait.training.cli import build_parser
 
     parser = build_parser()
     assert parser.parse_args([command]).zmp_tick_mean is False
     assert parser.parse_args([command, "--zmp-tick-mean"]).zmp_tick_mean is True
+    assert parser.parse_args([command]).frame_skip is None
+    assert parser.parse_args([command, "--frame-skip", "2"]).frame_skip == 2
 
 
 def test_evaluate_reports_the_tick_mean_beside_the_sample(tmp_path, capsys):

@@ -70,11 +70,15 @@ def _servo_feedforward_argument(parser: argparse.ArgumentParser, help_suffix: st
                         metavar="MODE", help=SERVO_FEEDFORWARD_HELP + help_suffix)  # fmt: skip
 
 
-def _zmp_tick_mean_argument(parser: argparse.ArgumentParser) -> None:
-    """``--zmp-tick-mean``: the env's ``zmp_tick_mean=True`` on every env, and its RMSE beside the sampled one."""
+def _measurement_arguments(parser: argparse.ArgumentParser) -> None:
+    """``--zmp-tick-mean`` (the env's ``zmp_tick_mean=True`` on every env, and its RMSE beside the sampled one) and
+    ``--frame-skip N`` (the control rate of every env)."""
     parser.add_argument("--zmp-tick-mean", action="store_true",
                         help="also measure the ZMP as each control step's mean centre of pressure (zmp_tick_mean=True "
                              "on every env; slower): its RMSE is reported beside the sampled one's")  # fmt: skip
+    parser.add_argument("--frame-skip", type=int, metavar="N",
+                        help="physics steps (1 ms) per control step on every env, integers [1, 100] (default: each "
+                             "env's, 10: 100 Hz; a policy trained at 100 Hz meets another control rate)")  # fmt: skip
 
 
 def _env_option_arguments(parser: argparse.ArgumentParser) -> None:
@@ -122,7 +126,7 @@ def build_parser() -> argparse.ArgumentParser:
                     help="with --push-impulse: chance per control step that a push starts (default: 0.00125, "
                          "about one per 8 s)")  # fmt: skip
     _env_option_arguments(ev)
-    _zmp_tick_mean_argument(ev)
+    _measurement_arguments(ev)
     ev.add_argument("--episodes", type=int, default=10, help="episodes per scenario and policy (default: 10)")
     ev.add_argument("--json", dest="json_path", help="write the results as JSON to this file")
     ev.add_argument("--out", help="folder for the PNG plots (and videos)")
@@ -164,7 +168,7 @@ def build_parser() -> argparse.ArgumentParser:
     en.add_argument("--no-domain-randomization", action="store_true", help="nominal physics in every episode")
     en.add_argument("--realism", metavar="PRESET", help="sensor noise, latency and unknown ground (preset: default)")
     _env_option_arguments(en)
-    _zmp_tick_mean_argument(en)
+    _measurement_arguments(en)
     en.add_argument("--json", dest="json_path", help="write the envelope as JSON to this file")
     en.add_argument("--out", help="folder for the heat maps")
     en.add_argument("--video", action="store_true",
@@ -257,7 +261,7 @@ def _run(args: argparse.Namespace) -> int:
                         args.domain_randomization, args.comparators, args.realism, args.push_impulse,
                         args.push_probability, args.servo_feedforward, args.touchdown_adaptation,
                         args.newton_correction, args.stabilizer_gains, args.stepping_gains,
-                        args.zmp_tick_mean)  # fmt: skip
+                        args.zmp_tick_mean, args.frame_skip)  # fmt: skip
     if args.command == "seeds":
         from residual_gait.training.seeds import main as seeds
 
@@ -282,7 +286,7 @@ def _run(args: argparse.Namespace) -> int:
                         not args.no_domain_randomization, args.video, args.realism,
                         args.video_impulse, args.video_phase, args.servo_feedforward,
                         args.touchdown_adaptation, args.newton_correction, args.stabilizer_gains,
-                        args.stepping_gains, args.zmp_tick_mean)  # fmt: skip
+                        args.stepping_gains, args.zmp_tick_mean, args.frame_skip)  # fmt: skip
     if args.command == "sweep":
         from residual_gait.training.sweep import main as sweep
 

@@ -9,6 +9,7 @@ from typing import Any
 from tqdm import tqdm
 
 from residual_gait.envs.random_walk import WALKS
+from residual_gait.pattern.errors import InvalidParameterError
 from residual_gait.pattern.models import MODEL_NAMES
 from residual_gait.pattern.scenarios import PAPER_SCENARIOS, SCENARIOS
 from residual_gait.training.comparators import COMPARATORS
@@ -119,15 +120,24 @@ def realism_overrides(domain_randomization: bool, realism: str | None) -> dict[s
 
 
 def option_overrides(servo_feedforward: bool | str = False, touchdown_adaptation: bool = False,
-                     newton_correction: bool = False, zmp_tick_mean: bool = False) -> dict[str, Any]:  # fmt: skip
+                     newton_correction: bool = False, zmp_tick_mean: bool = False,
+                     frame_skip: int | None = None) -> dict[str, Any]:  # fmt: skip
     """The env keywords of ``--servo-feedforward [MODE]`` (True or a mode of the env's keyword),
-    ``--touchdown-adaptation``, ``--newton-correction`` (``correction_solver="newton"``) and ``--zmp-tick-mean``:
-    only those given, so every env keeps its own default of the others."""
+    ``--touchdown-adaptation``, ``--newton-correction`` (``correction_solver="newton"``), ``--zmp-tick-mean`` and
+    ``--frame-skip N``: only those given, so every env keeps its own default of the others.
+
+    Raises:
+        ValueError: a frame skip out of the env's range (before any simulation).
+    """
     options = {"servo_feedforward": servo_feedforward, "touchdown_adaptation": touchdown_adaptation,
                "zmp_tick_mean": zmp_tick_mean}  # fmt: skip
     overrides: dict[str, Any] = {name: value for name, value in options.items() if value}
     if newton_correction:
         overrides["correction_solver"] = "newton"
+    if frame_skip is not None:
+        if not isinstance(frame_skip, int) or not 1 <= frame_skip <= 100:
+            raise InvalidParameterError(f"frame_skip={frame_skip!r} is out of range; valid range is integers [1, 100]")
+        overrides["frame_skip"] = frame_skip
     return overrides
 
 
@@ -246,17 +256,19 @@ def main(
     stabilizer_gains: str | None = None,
     stepping_gains: str | None = None,
     zmp_tick_mean: bool = False,
+    frame_skip: int | None = None,
 ) -> int:
     """The CLI: evaluate, print the table, write JSON, plots and videos (``realism``: a preset of
     ``residual_gait.envs.realism`` on every env; ``push_impulse``: random pushes in that range [N s], starting with
     ``push_probability`` per control step; ``servo_feedforward``, ``touchdown_adaptation``, ``newton_correction``,
-    ``zmp_tick_mean``: those env options on every env, :func:`option_overrides`; ``stabilizer_gains``,
+    ``zmp_tick_mean``, ``frame_skip``: those env options on every env, :func:`option_overrides`; ``stabilizer_gains``,
     ``stepping_gains``: gains files, :func:`gain_file_overrides`)."""
     scenarios = scenarios or list(PAPER_SCENARIOS)
     push_probability = DEFAULT_PUSH_PROBABILITY if push_probability is None else push_probability
     gain_files = gain_file_overrides(stabilizer_gains, stepping_gains)
     overrides = {**realism_overrides(domain_randomization, realism), **push_overrides(push_impulse, push_probability),
-                 **option_overrides(servo_feedforward, touchdown_adaptation, newton_correction, zmp_tick_mean),
+                 **option_overrides(servo_feedforward, touchdown_adaptation, newton_correction, zmp_tick_mean,
+                                    frame_skip),
                  **gain_files}  # fmt: skip
     policies = build_policies(policy_args, models, comparators)
     results, recorded = evaluate(policies, scenarios, episodes, overrides or None)
@@ -266,6 +278,7 @@ def main(
     results["touchdown_adaptation"] = touchdown_adaptation
     results["newton_correction"] = newton_correction
     results["zmp_tick_mean"] = zmp_tick_mean
+    results["frame_skip"] = frame_skip
     results["gain_files"] = gain_files_record(gain_files, stabilizer_gains, stepping_gains)
     results["random_pushes"] = None if push_impulse is None else {"impulse": list(push_impulse),
                                                                   "probability": push_probability}  # fmt: skip
