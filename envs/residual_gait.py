@@ -224,7 +224,9 @@ class ResidualGaitEnv(gym.Env):
     ``non_finite_state`` or ``mujoco_warning`` (the physics diverged; MuJoCo
     would otherwise reset silently; ``info["mujoco_warning"]`` names it).
     Truncation: the scenario's walk is complete (``info["walk_complete"]``), or
-    the ``TimeLimit`` of ``max_episode_steps=1500`` (15 s) ends it.
+    the ``TimeLimit`` of ``max_episode_steps=1500`` (15 s) ends it. The limit counts control steps: with another
+    ``frame_skip``, pass ``max_episode_steps`` to ``gym.make`` (``resgait evaluate`` and ``envelope --frame-skip``
+    scale it to keep 15 s).
 
     ## Info
     * ``zmp_measured``: centre of pressure of the foot-floor contact normal

@@ -141,3 +141,15 @@ def test_a_gains_file_is_recorded_and_changes_the_stabilized_row(tmp_path):
     rows = [r["scenarios"]["paper-40-0.8"] for r in (a, b)]
     assert rows[0]["corrected+stabilized"]["zmp_rmse_cm"] != rows[1]["corrected+stabilized"]["zmp_rmse_cm"]
     assert rows[0]["stabilized"]["zmp_rmse_cm"] == rows[1]["stabilized"]["zmp_rmse_cm"]
+
+
+def test_another_frame_skip_keeps_the_time_limit_in_seconds():
+    """An evaluation env at ``frame_skip`` 2 gets 5 times the id's control steps: 15 s of walking, as at 100 Hz."""
+    from residual_gait.training.policy import baseline
+    from residual_gait.training.rollout import make_eval_env
+
+    policy = baseline()
+    for overrides, steps in ((None, 1500), ({"frame_skip": 2}, 7500), ({"frame_skip": 10}, 1500)):
+        env = make_eval_env(policy, "paper-40-0.8", overrides=overrides)
+        assert env.spec.max_episode_steps == steps
+        env.close()

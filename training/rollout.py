@@ -41,12 +41,21 @@ def eval_env_kwargs(policy: Policy, scenario: Any, overrides: dict | None = None
     return kwargs
 
 
+DEFAULT_FRAME_SKIP = 10
+"""The env's physics steps per control step by default (``ResidualGaitEnv``'s ``frame_skip``)."""
+
+
 def make_eval_env(policy: Policy, scenario: Any, render: bool = False, overrides: dict | None = None) -> gym.Env:
     """The env the policy was trained in, on ``scenario`` (a name or steps), with ``overrides`` applied
-    (:func:`eval_env_kwargs`)."""
+    (:func:`eval_env_kwargs`). Its time limit is the id's in seconds: another ``frame_skip`` scales the id's
+    ``max_episode_steps`` (control steps), so that a walk is not cut short."""
     kwargs = eval_env_kwargs(policy, scenario, overrides)
     if render:
         kwargs.update(render_mode="rgb_array", width=320, height=240)
+    spec = gym.spec(policy.env_id)
+    frame_skip = {**spec.kwargs, **kwargs}.get("frame_skip", DEFAULT_FRAME_SKIP)
+    if spec.max_episode_steps is not None and frame_skip != DEFAULT_FRAME_SKIP:
+        kwargs["max_episode_steps"] = round(spec.max_episode_steps * DEFAULT_FRAME_SKIP / frame_skip)
     return gym.make(policy.env_id, **kwargs)
 
 
