@@ -75,6 +75,7 @@ RETUNED_EVALUATE_ROWS = ("corrected+stabilized", "stepping", "residual")
 """The rows that the re-tuned gains files change (the corrected plan alone has no stabilizer)."""
 STANCE_HIP_DIR = ROOT / "training/results/stance_hip"
 TICK_MEAN_DIR = ROOT / "training/results/zmp_tick_mean"
+CONTROL_RATE_DIR = ROOT / "training/results/control_rate"
 """``docs/comparators.md``'s "The stance hip's hold of the torso": the stabilizer tuned under
 ``--servo-feedforward stance_hip --newton-correction``, the comparators and v4's weights with it and its gains file."""
 V2_REALISM_DIR = ROOT / "training/results/v2_realism"
@@ -800,6 +801,12 @@ def tables() -> dict[Path, dict[str, str]]:
                                                     ("corrected+stabilized", "v4's weights", "v4 from scratch")),
             "tick-mean-speed": tick_mean_speed_table(_load(TICK_MEAN_DIR / "envelope_stance_hip.json"),
                                                      "corrected+stabilized"),
+            "rate-speed-cells": speed_cells_table(_load(STANCE_HIP_DIR / "envelope.json"),
+                                                  _load(CONTROL_RATE_DIR / "envelope_500hz.json"),
+                                                  ("corrected+stabilized", "stepping")),
+            "rate-walks": before_after_table(_load(TICK_MEAN_DIR / "stance_hip.json"),
+                                             _load(CONTROL_RATE_DIR / "paper_held_out_500hz.json"),
+                                             ("corrected", "stabilized", "corrected+stabilized")),
         },
         DOCS / "policies.md": {
             "v1-table": comparators_table(v1, v1_dr),
