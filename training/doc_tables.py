@@ -804,6 +804,10 @@ def tables() -> dict[Path, dict[str, str]]:
             "rate-speed-cells": speed_cells_table(_load(STANCE_HIP_DIR / "envelope.json"),
                                                   _load(CONTROL_RATE_DIR / "envelope_500hz.json"),
                                                   ("corrected+stabilized", "stepping")),
+            **{f"rate-pushes-{rate}": push_phase_table(_load(path), ("corrected+stabilized", "stepping"),
+                                                       (50.0, 60.0, 70.0, 80.0))
+               for rate, path in (("100hz", STANCE_HIP_DIR / "envelope.json"),
+                                  ("500hz", CONTROL_RATE_DIR / "envelope_pushes_500hz.json"))},
             "rate-walks": before_after_table(_load(TICK_MEAN_DIR / "stance_hip.json"),
                                              _load(CONTROL_RATE_DIR / "paper_held_out_500hz.json"),
                                              ("corrected", "stabilized", "corrected+stabilized")),
