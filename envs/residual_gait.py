@@ -43,6 +43,8 @@ __all__ = [
 ]  # fmt: skip
 
 ACTION_MODES = ("joint", "task", "task+step")
+DEFAULT_FRAME_SKIP = 10
+"""Physics steps (1 ms) per control step by default: 100 Hz control; the ids' ``max_episode_steps`` count these."""
 SERVO_FEEDFORWARD = {False: "none", "none": "none", True: "legs", "legs": "legs", "stance_hip": "stance_hip"}
 """``servo_feedforward`` keyword -> its mode."""
 ENV_STARTS = (*STARTS, "random")
@@ -442,7 +444,7 @@ class ResidualGaitEnv(gym.Env):
         step_decision_period: int = 1,
         step_residual_gate: float = 0.0,
         action_filter: float = 0.0,
-        frame_skip: int = 10,
+        frame_skip: int = DEFAULT_FRAME_SKIP,
         zmp_tick_mean: bool = False,
         reset_noise_scale: float = 5e-3,
         domain_randomization: bool = False,

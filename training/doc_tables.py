@@ -74,10 +74,12 @@ NEWTON_EVALUATE_ROWS = ("corrected", "corrected+stabilized", "stepping", "residu
 RETUNED_EVALUATE_ROWS = ("corrected+stabilized", "stepping", "residual")
 """The rows that the re-tuned gains files change (the corrected plan alone has no stabilizer)."""
 STANCE_HIP_DIR = ROOT / "training/results/stance_hip"
-TICK_MEAN_DIR = ROOT / "training/results/zmp_tick_mean"
-CONTROL_RATE_DIR = ROOT / "training/results/control_rate"
 """``docs/comparators.md``'s "The stance hip's hold of the torso": the stabilizer tuned under
 ``--servo-feedforward stance_hip --newton-correction``, the comparators and v4's weights with it and its gains file."""
+TICK_MEAN_DIR = ROOT / "training/results/zmp_tick_mean"
+"""``docs/physics.md``'s "The measured ZMP within a control step": the ``--zmp-tick-mean`` runs."""
+CONTROL_RATE_DIR = ROOT / "training/results/control_rate"
+"""``docs/physics.md``'s "The control rate": the ``--frame-skip 2`` (500 Hz) runs."""
 V2_REALISM_DIR = ROOT / "training/results/v2_realism"
 COMPARISON_JSON = ROOT / "training/results/algorithms/comparison.json"
 MODELS = ("one_mass", "three_mass", "proposed")

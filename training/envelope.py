@@ -54,7 +54,7 @@ from residual_gait.pattern.generator import MIN_REMAINING_SWING, WalkingPatternG
 from residual_gait.pattern.models import make_model
 from residual_gait.pattern.params import MAX_STEP_LENGTH, RobotParams, StepCommand
 from residual_gait.training.evaluate import build_policies, policy_name
-from residual_gait.training.metrics import summarize
+from residual_gait.training.metrics import TICK_MEAN_RMSE, summarize
 from residual_gait.training.output import write_json
 from residual_gait.training.policy import Policy, load_policy
 from residual_gait.training.rollout import make_eval_env, run_episode
@@ -75,8 +75,6 @@ TRACKING_RMSE_CM = 6.0
 """``speed_tracked_below``: the largest ZMP RMSE of a tracked cell [cm]."""
 SPEED_TOLERANCE = 0.05
 """``speed_tracked_below``: the largest relative error of a tracked cell's achieved speed against its command."""
-TICK_MEAN_RMSE = "zmp_rmse_tick_mean_cm"
-"""A speed cell's RMSE of the control steps' mean centre of pressure [cm] (``--zmp-tick-mean``)."""
 VIDEO_PUSH = ("mid-ss", 40.0)
 """The push of ``--video`` by default: 40 N s forward at mid single support."""
 

@@ -13,7 +13,7 @@ from residual_gait.pattern.errors import InvalidParameterError
 from residual_gait.pattern.models import MODEL_NAMES
 from residual_gait.pattern.scenarios import PAPER_SCENARIOS, SCENARIOS
 from residual_gait.training.comparators import COMPARATORS
-from residual_gait.training.metrics import Episode, summarize
+from residual_gait.training.metrics import TICK_MEAN_RMSE, Episode, summarize
 from residual_gait.training.output import write_json
 from residual_gait.training.policy import Policy, baseline, load_policy
 from residual_gait.training.rollout import make_eval_env, run_episode
@@ -206,12 +206,12 @@ def format_table(results: dict[str, Any]) -> str:
             cells = " ".join(f"{fmt.format(metrics[key]):>6}" for key, _, fmt in TABLE_KEYS)
             lines.append(f"{scenario:<14} {name:<22} {cells}")
     tick_mean = [(scenario, name, metrics) for scenario, by_policy in results["scenarios"].items()
-                 for name, metrics in by_policy.items() if "zmp_rmse_tick_mean_cm" in metrics]  # fmt: skip
+                 for name, metrics in by_policy.items() if TICK_MEAN_RMSE in metrics]  # fmt: skip
     if tick_mean:
         lines.append("ZMP error of each control step's mean centre of pressure in cm (RMSE whole / SS / DS), "
                      "against the sampled one's")  # fmt: skip
         for scenario, name, m in tick_mean:
-            lines.append(f"{scenario:<14} {name:<22} {m['zmp_rmse_tick_mean_cm']:6.2f} "
+            lines.append(f"{scenario:<14} {name:<22} {m[TICK_MEAN_RMSE]:6.2f} "
                          f"{m['zmp_rmse_tick_mean_ss_cm']:6.2f} {m['zmp_rmse_tick_mean_ds_cm']:6.2f}   sampled "
                          f"{m['zmp_rmse_cm']:6.2f}")  # fmt: skip
     return "\n".join(lines)

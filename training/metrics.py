@@ -121,6 +121,10 @@ def summarize(episodes: Sequence[Episode]) -> dict[str, object]:
     }
 
 
+TICK_MEAN_RMSE = "zmp_rmse_tick_mean_cm"
+"""The summary key of the RMSE of the control steps' mean centre of pressure [cm] (:func:`tick_mean_summary`)."""
+
+
 def tick_mean_summary(episodes: Sequence[Episode]) -> dict[str, float]:
     """The RMSE of the control steps' mean centre of pressure [cm], whole, single and double support
     (``zmp_rmse_tick_mean_cm``, ``..._ss_cm``, ``..._ds_cm``); empty unless every episode measured it."""
@@ -128,6 +132,6 @@ def tick_mean_summary(episodes: Sequence[Episode]) -> dict[str, float]:
         return {}
     err = np.concatenate([e.zmp_tick_mean_error for e in episodes if e.zmp_tick_mean_error is not None])
     ds = np.concatenate([e.double_support for e in episodes]).astype(bool)
-    return {"zmp_rmse_tick_mean_cm": rms_cm(err), "zmp_rmse_tick_mean_ss_cm": rms_cm(err[~ds]),
+    return {TICK_MEAN_RMSE: rms_cm(err), "zmp_rmse_tick_mean_ss_cm": rms_cm(err[~ds]),
             "zmp_rmse_tick_mean_ds_cm": rms_cm(err[ds])}  # fmt: skip
 

@@ -8,6 +8,7 @@ import gymnasium as gym
 import numpy as np
 
 from residual_gait import envs  # noqa: F401  (registers the envs)
+from residual_gait.envs.residual_gait import DEFAULT_FRAME_SKIP
 from residual_gait.training.metrics import Episode
 from residual_gait.training.policy import Policy
 
@@ -39,10 +40,6 @@ def eval_env_kwargs(policy: Policy, scenario: Any, overrides: dict | None = None
         if gains and effective.get(GAIN_SWITCHES[keyword], "none") != "none":
             kwargs[keyword] = {**(effective.get(keyword) or {}), **gains}
     return kwargs
-
-
-DEFAULT_FRAME_SKIP = 10
-"""The env's physics steps per control step by default (``ResidualGaitEnv``'s ``frame_skip``)."""
 
 
 def make_eval_env(policy: Policy, scenario: Any, render: bool = False, overrides: dict | None = None) -> gym.Env:
