@@ -86,3 +86,14 @@ def test_options_and_a_stabilizer_gains_file_reach_the_walks(monkeypatch, tmp_pa
     for kwargs in ({"newton_correction": True}, {"stabilizer_gains": str(stabilizer_file)}):
         with pytest.raises(ValueError, match="--write with"):
             main(["multibody"], rounds=1, workers=1, json_path=None, write=True, **kwargs)
+
+
+def test_ties_on_falls_and_unpushed_rmse_go_to_the_lower_pushed_rmse() -> None:
+    from residual_gait.training.tune_stepping import _key
+
+    rows = [{"fall_rate_pushed": 0.2, "fall_rate_unpushed": 0.0, "zmp_rmse_cm_unpushed": 3.5, "zmp_rmse_cm_pushed": p}
+            for p in (9.0, 7.0, 8.0)]
+    assert min(rows, key=_key)["zmp_rmse_cm_pushed"] == 7.0
+    rows.append({"fall_rate_pushed": 0.1, "fall_rate_unpushed": 0.0, "zmp_rmse_cm_unpushed": 3.6,
+                 "zmp_rmse_cm_pushed": 12.0})
+    assert min(rows, key=_key)["fall_rate_pushed"] == 0.1  # falls first

@@ -5,7 +5,9 @@ trained: on random walks (``random-envelope``, up to 1.22 m/s), never on the env
 walks, on seeds of their own (:data:`PUSHED_SEEDS` and :data:`TUNING_SEEDS`, disjoint from the evaluation's 0-19
 and the realism study's 2000+), with domain randomisation. Each point is scored on 180 walks with random pushes
 (:data:`PUSHES`: uniform 40-100 N s, forward or backward, about one per walk) and on 60 without. Best: fewest falls
-(pushed and unpushed pooled), then the lowest ZMP RMSE of the unpushed walks. The result records the chosen gains'
+(pushed and unpushed pooled), then the lowest ZMP RMSE of the unpushed walks, then of the pushed ones (since
+2026-12-23: gains that differ only in how the stepper steps tie on the first two, and the first value in the grid
+won). The result records the chosen gains'
 score and, as the reference, the same walks without the stepper. Coordinate descent
 (``residual_gait.training.tuning``) from the committed gains over :data:`GRID`, two rounds by default, for each
 nominal; the stepper runs on top of the nominal with its committed stabilizer.
@@ -96,8 +98,11 @@ def score(plan_correction: str, gains: dict[str, float] | None, seeds: range | N
     return results
 
 
-def _key(result: dict[str, float]) -> tuple[float, float]:
-    return result["fall_rate_pushed"] + result["fall_rate_unpushed"], result["zmp_rmse_cm_unpushed"]
+def _key(result: dict[str, float]) -> tuple[float, float, float]:
+    """Fewest falls (pushed and unpushed pooled), then the lowest unpushed RMSE, then the lowest pushed RMSE: the
+    stepper is idle on most unpushed walks, so gains that differ only in how they step tie on the first two."""
+    return (result["fall_rate_pushed"] + result["fall_rate_unpushed"], result["zmp_rmse_cm_unpushed"],
+            result["zmp_rmse_cm_pushed"])
 
 
 def tune(plan_correction: str, start: SteppingGains, rounds: int, workers: int,
