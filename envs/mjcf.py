@@ -28,6 +28,7 @@ import mujoco
 import numpy as np
 
 from residual_gait.envs import names
+from residual_gait.pattern.errors import InvalidParameterError
 from residual_gait.pattern.kinematics import leg_ik
 from residual_gait.pattern.params import RobotParams
 
@@ -225,6 +226,39 @@ def scene_xml(terrain: bool = False) -> str:
     scene = scene.replace(floor, floor.replace('size=', f'pos="0 0 {SAFETY_FLOOR:g}" size='))
     return scene.replace('friction="1.0 0.02 0.001"/>\n  </worldbody>',
                          'friction="1.0 0.02 0.001"/>\n' + bodies_xml() + "\n  </worldbody>")  # fmt: skip
+
+
+SOLES: dict[str, tuple[float, float, float, float, float] | None] = {
+    "rigid": None,
+    "compliant": (0.5, 0.95, 0.005, 0.5, 2.0),
+}
+"""The env's ``sole`` keyword -> the soles' contact impedance, MuJoCo's ``solimp`` (dmin, dmax, width [m], midpoint,
+power). None keeps MuJoCo's default, (0.9, 0.95, 0.001, 0.5, 2): "rigid", every id's. "compliant": the impedance
+rises from 0.5 to 0.95 over the first 5 mm of penetration, so the standing robot's soles give 2.0 mm instead of
+0.25 mm, as a rubber pad or the ankle compliance of HRP-type robots would (``docs/physics.md``)."""
+
+
+def require_sole(sole: str) -> None:
+    """Raise ``ValueError`` naming ``sole`` and the valid values unless it is a key of :data:`SOLES`."""
+    if sole not in SOLES:
+        raise InvalidParameterError(f"sole={sole!r} is unknown; valid values are {', '.join(map(repr, SOLES))}")
+
+
+def set_sole(model: mujoco.MjModel, sole: str) -> None:
+    """Give both soles the contact impedance of :data:`SOLES` ``[sole]``, with priority over the geoms they touch (the
+    floor, the terrain's boxes), so that their contacts use it. "rigid" leaves the model as compiled.
+
+    Raises:
+        ValueError: an unknown ``sole``.
+    """
+    require_sole(sole)
+    impedance = SOLES[sole]
+    if impedance is None:
+        return
+    for name in names.FOOT_GEOMS:
+        geom = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, name)
+        model.geom_solimp[geom] = impedance
+        model.geom_priority[geom] = 1
 
 
 def load_model(robot: RobotParams | None = None, gains: ActuatorGains | None = None,

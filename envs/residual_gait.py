@@ -15,7 +15,7 @@ from residual_gait.envs import layout, names, sensing, step_kernels, terrain
 from residual_gait.envs import stabilizer as stab
 from residual_gait.envs.contact import MAX_CONTACTS, ContactSensorLayout
 from residual_gait.envs.latency import APPLY, Latency, schedule, step_split
-from residual_gait.envs.mjcf import ActuatorGains, load_model
+from residual_gait.envs.mjcf import ActuatorGains, load_model, require_sole, set_sole
 from residual_gait.envs.nominal import N_JOINT_VALUES, STEP, NominalTick, NominalTrajectory
 from residual_gait.envs.observation import OBS_LAYOUT, OBS_SIZE, OBS_SLICES
 from residual_gait.envs.plan_kernels import compiled_corrector
@@ -282,6 +282,7 @@ class ResidualGaitEnv(gym.Env):
     | action_filter | 0.0 | low-pass factor in [0, 0.95]: applied = f * applied_prev + (1 - f) * action |
     | frame_skip | 10 | physics steps (1 ms) per control step: 100 Hz control |
     | zmp_tick_mean | False | True: also measure each control step's mean centre of pressure (see Info) |
+    | sole | "rigid" | "rigid", or "compliant": soles that give about 2 mm under the standing robot (see below) |
     | zmp_weight, zmp_sigma | 1.0, 0.05 | ZMP term weight and kernel width [m] |
     | tracking_weight, tracking_joint_sigma, tracking_body_sigma | 0.5, 0.15, 0.05 | tracking term [rad], [m] |
     | pitch_weight, pitch_sigma | 0.3, 0.1 | torso pitch term [rad] |
@@ -373,6 +374,12 @@ class ResidualGaitEnv(gym.Env):
     the landing foot by about 5 mm; with it about half as much, and the foot lands on time, though the torso leans
     back more in single support.
 
+    ``sole="compliant"`` softens the soles' contact with the floor and the terrain (MuJoCo's ``solimp`` of
+    ``residual_gait.envs.mjcf.SOLES``): standing, they give 2.0 mm instead of 0.25 mm. On the rigid sole the centre of
+    pressure rocks between heel and toe within a control step, which is about half or more of every good
+    controller's sampled ZMP error (``zmp_tick_mean``); the compliant sole damps much of it (``docs/physics.md``). The
+    plan, the spaces, rewards and termination do not change.
+
     ``touchdown_adaptation=True`` lets the flat plan meet ground it does not know (``residual_gait.envs.stabilizer``,
     item 6): at each touchdown it reads the foot's ground height from the sensed joints and torso pitch (where the
     sole touches, under its centre of pressure, relative to the stance sole), early (a load in the second half of
@@ -388,7 +395,7 @@ class ResidualGaitEnv(gym.Env):
       realism keywords (``info["zmp_sensed"]``), contact sensors of 32 contacts per sole, the ``stepping``
       keywords, ``action_mode="task+step"`` and its ``step_*`` keywords, the ``schedule`` reward term (weight 0
       by default), ``servo_feedforward`` and ``touchdown_adaptation`` (False in every id), ``correction_solver``
-      ("fixed_point" in every id).
+      ("fixed_point" in every id), ``sole`` ("rigid" in every id).
       ``info["commanded_speed"]`` is the step's commanded speed (it used to follow a changed step's).
       A rest start begins in the plan's standing pose, not the ``home`` keyframe: the same pose on the plain plan up
       to the keyframe's 6-decimal rounding, and on the corrected plan the hip behind the ankles. No id moved for
@@ -446,6 +453,7 @@ class ResidualGaitEnv(gym.Env):
         action_filter: float = 0.0,
         frame_skip: int = DEFAULT_FRAME_SKIP,
         zmp_tick_mean: bool = False,
+        sole: str = "rigid",
         reset_noise_scale: float = 5e-3,
         domain_randomization: bool = False,
         push_impulse: Sequence[float] = (0.0, 0.0),
@@ -461,6 +469,7 @@ class ResidualGaitEnv(gym.Env):
     ) -> None:
         if model not in MODEL_NAMES:
             raise InvalidParameterError(f"model={model!r} is unknown; valid models are {', '.join(MODEL_NAMES)}")
+        require_sole(sole)
         if start not in ENV_STARTS:
             raise InvalidParameterError(f"start={start!r} is unknown; valid starts are {', '.join(ENV_STARTS)}")
         if plan_correction not in CORRECTIONS:
@@ -589,6 +598,9 @@ class ResidualGaitEnv(gym.Env):
             self._check_reachable(self._fixed_steps)
 
         self.model = load_model(self.robot, terrain=self.realism.ground)
+        self.sole = sole
+        """The soles' contact: "rigid" (MuJoCo's default impedance, every id's) or "compliant" (``envs.mjcf.SOLES``)."""
+        set_sole(self.model, sole)
         self.data = mujoco.MjData(self.model)
         self.control_dt = self.model.opt.timestep * self.frame_skip
         self.ground = terrain.Ground()

@@ -56,6 +56,19 @@ def test_option_overrides_give_only_the_options_asked_for():
     assert option_overrides(frame_skip=2) == {"frame_skip": 2}
     with pytest.raises(ValueError, match="frame_skip"):
         option_overrides(frame_skip=0)
+    assert option_overrides(sole="compliant") == {"sole": "compliant"}
+    with pytest.raises(ValueError, match="sole='soft' is unknown"):
+        option_overrides(sole="soft")
+
+
+@pytest.mark.parametrize("command", ["evaluate", "envelope", "realism", "tune-stabilizer", "tune-stepping"])
+def test_sole_flag(command):
+    """``--sole NAME`` on the evaluation and tuning commands: absent by default (each env's own, rigid)."""
+    from residual_gait.training.cli import build_parser
+
+    parser = build_parser()
+    assert parser.parse_args([command]).sole is None
+    assert parser.parse_args([command, "--sole", "compliant"]).sole == "compliant"
 
 
 @pytest.mark.parametrize("command", ["evaluate", "envelope"])

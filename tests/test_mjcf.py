@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from residual_gait.envs import names
-from residual_gait.envs.mjcf import BIPED_XML, biped_xml, load_model
+from residual_gait.envs.mjcf import BIPED_XML, SOLES, biped_xml, load_model, set_sole
 from residual_gait.pattern.params import RobotParams
 
 ROBOT = RobotParams()
@@ -50,3 +50,31 @@ def test_home_keyframe_stands_on_flat_feet():
     mujoco.mj_step(model, data, nstep=1000)
     assert data.qpos[1] == pytest.approx(ROBOT.hip_height, abs=0.01)
     assert all(w.number == 0 for w in data.warning)
+
+
+def _standing_penetration(sole: str) -> float:
+    """The soles' deepest penetration [m] after 2 s standing in the home pose."""
+    model = load_model()
+    set_sole(model, sole)
+    data = mujoco.MjData(model)
+    mujoco.mj_resetDataKeyframe(model, data, mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_KEY, names.HOME_KEYFRAME))
+    mujoco.mj_step(model, data, nstep=2000)
+    assert all(w.number == 0 for w in data.warning)
+    return -float(data.contact.dist[: data.ncon].min())
+
+
+def test_compliant_sole_gives_millimetres_where_the_rigid_one_gives_a_fraction():
+    """The soles' impedance (SOLES) is what the contacts use: the standing robot sinks about 2 mm on the compliant
+    sole, under 0.5 mm on the rigid one; "rigid" leaves the compiled model as it is."""
+    rigid, compliant = _standing_penetration("rigid"), _standing_penetration("compliant")
+    assert rigid < 0.5e-3
+    assert 1.5e-3 < compliant < 3e-3
+    model = load_model()
+    before = model.geom_solimp.copy(), model.geom_priority.copy()
+    set_sole(model, "rigid")
+    assert np.array_equal(model.geom_solimp, before[0]) and np.array_equal(model.geom_priority, before[1])
+    set_sole(model, "compliant")
+    soles = [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, g) for g in names.FOOT_GEOMS]
+    assert np.allclose(model.geom_solimp[soles], SOLES["compliant"])
+    with pytest.raises(ValueError, match="sole='soft' is unknown; valid values are 'rigid', 'compliant'"):
+        set_sole(model, "soft")

@@ -81,9 +81,17 @@ def _measurement_arguments(parser: argparse.ArgumentParser) -> None:
                              "env's, 10: 100 Hz; a policy trained at 100 Hz meets another control rate)")  # fmt: skip
 
 
+def _sole_argument(parser: argparse.ArgumentParser, help_suffix: str = "") -> None:
+    """``--sole NAME``: the env's ``sole`` keyword on every env (None without it: each env's own, "rigid")."""
+    parser.add_argument("--sole", choices=("rigid", "compliant"),
+                        help="the soles' contact on every env: rigid (every id's) or compliant (about 2 mm under the "
+                             "standing robot; docs/physics.md)" + help_suffix)  # fmt: skip
+
+
 def _env_option_arguments(parser: argparse.ArgumentParser) -> None:
     """The env options and gains files of the evaluation commands (evaluate, envelope, realism): on every env."""
     _servo_feedforward_argument(parser)
+    _sole_argument(parser)
     parser.add_argument("--touchdown-adaptation", action="store_true", help=TOUCHDOWN_ADAPTATION_HELP)
     parser.add_argument("--newton-correction", action="store_true", help=NEWTON_CORRECTION_HELP)
     _gains_file_arguments(parser)
@@ -143,6 +151,7 @@ def build_parser() -> argparse.ArgumentParser:
     _tuning_arguments(tz, "stabilizer_kajita.yaml")
     _servo_feedforward_argument(tz, "; not with --write")
     tz.add_argument("--newton-correction", action="store_true", help=NEWTON_CORRECTION_HELP + "; not with --write")
+    _sole_argument(tz, "; not with --write")
     tz.add_argument("--realism", metavar="PRESET",
                     help="tuning walks under this realism preset, drawn as the policies train on it (each magnitude "
                          "in [0, the preset's], half the walks clean); not with --write")  # fmt: skip
@@ -150,6 +159,7 @@ def build_parser() -> argparse.ArgumentParser:
     _tuning_arguments(ts, "stepping.yaml")
     _servo_feedforward_argument(ts, "; not with --write")
     ts.add_argument("--newton-correction", action="store_true", help=NEWTON_CORRECTION_HELP + "; not with --write")
+    _sole_argument(ts, "; not with --write")
     _gains_file_arguments(ts, stepping=False)
     ts.add_argument("--gains", nargs="+", metavar="GAIN",
                     help="sweep only these gains, in this order, the others held at their committed values "
@@ -261,7 +271,7 @@ def _run(args: argparse.Namespace) -> int:
                         args.domain_randomization, args.comparators, args.realism, args.push_impulse,
                         args.push_probability, args.servo_feedforward, args.touchdown_adaptation,
                         args.newton_correction, args.stabilizer_gains, args.stepping_gains,
-                        args.zmp_tick_mean, args.frame_skip)  # fmt: skip
+                        args.zmp_tick_mean, args.frame_skip, args.sole)  # fmt: skip
     if args.command == "seeds":
         from residual_gait.training.seeds import main as seeds
 
@@ -271,13 +281,13 @@ def _run(args: argparse.Namespace) -> int:
 
         return tune_stabilizer(args.plan_corrections, args.rounds, args.workers, args.json_path, args.write,
                                args.servo_feedforward, args.newton_correction, args.gains_out,
-                               args.realism)  # fmt: skip
+                               args.realism, args.sole)  # fmt: skip
     if args.command == "tune-stepping":
         from residual_gait.training.tune_stepping import main as tune_stepping
 
         return tune_stepping(args.plan_corrections, args.rounds, args.workers, args.json_path, args.write, args.gains,
                              args.servo_feedforward, args.newton_correction, args.stabilizer_gains,
-                             args.gains_out)  # fmt: skip
+                             args.gains_out, args.sole)  # fmt: skip
     if args.command == "envelope":
         from residual_gait.training.envelope import main as envelope
 
@@ -286,7 +296,7 @@ def _run(args: argparse.Namespace) -> int:
                         not args.no_domain_randomization, args.video, args.realism,
                         args.video_impulse, args.video_phase, args.servo_feedforward,
                         args.touchdown_adaptation, args.newton_correction, args.stabilizer_gains,
-                        args.stepping_gains, args.zmp_tick_mean, args.frame_skip)  # fmt: skip
+                        args.stepping_gains, args.zmp_tick_mean, args.frame_skip, args.sole)  # fmt: skip
     if args.command == "sweep":
         from residual_gait.training.sweep import main as sweep
 
@@ -297,7 +307,7 @@ def _run(args: argparse.Namespace) -> int:
 
         return realism(args.policy, args.comparators, args.preset, args.episodes, args.json_path, args.out,
                        args.workers, args.touchdown_adaptation, args.servo_feedforward, args.newton_correction,
-                       args.stabilizer_gains, args.stepping_gains)  # fmt: skip
+                       args.stabilizer_gains, args.stepping_gains, args.sole)  # fmt: skip
     if args.command == "compare-sweeps":
         from residual_gait.training.compare_sweeps import main as compare_sweeps
 

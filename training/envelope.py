@@ -332,10 +332,11 @@ def envelope(
     progress: bool = True, realism: str | None = None, servo_feedforward: bool | str = False,
     touchdown_adaptation: bool = False, newton_correction: bool = False, stabilizer_gains: str | None = None,
     stepping_gains: str | None = None, zmp_tick_mean: bool = False, frame_skip: int | None = None,
+    sole: str | None = None,
 ) -> dict[str, Any]:  # fmt: skip
     """Run both sweeps for every controller (``realism``: a preset of ``residual_gait.envs.realism`` on every env;
-    ``servo_feedforward``, ``touchdown_adaptation``, ``newton_correction``, ``zmp_tick_mean``, ``frame_skip``: those
-    env options on every env,
+    ``servo_feedforward``, ``touchdown_adaptation``, ``newton_correction``, ``zmp_tick_mean``, ``frame_skip``, ``sole``:
+    those env options on every env,
     ``residual_gait.training.evaluate.option_overrides``; ``stabilizer_gains``, ``stepping_gains``: gains files,
     ``residual_gait.training.evaluate.gain_file_overrides``). Returns the JSON-ready result (see the module
     docstring)."""
@@ -349,7 +350,7 @@ def envelope(
     gain_files = gain_file_overrides(stabilizer_gains, stepping_gains)
     overrides = {"domain_randomization": domain_randomization, **realism_overrides(False, realism),
                  **option_overrides(servo_feedforward, touchdown_adaptation, newton_correction, zmp_tick_mean,
-                                    frame_skip),
+                                    frame_skip, sole),
                  **gain_files}  # fmt: skip
     tasks: list[tuple] = []
     for c in controllers:
@@ -382,6 +383,7 @@ def envelope(
             "newton_correction": newton_correction,
             "zmp_tick_mean": zmp_tick_mean,
             "frame_skip": frame_skip,
+            "sole": sole,
             "gain_files": gain_files_record(gain_files, stabilizer_gains, stepping_gains),
         },  # fmt: skip
         "controllers": {
@@ -430,7 +432,7 @@ def main(
     video: bool = False, realism: str | None = None, video_impulse: float | None = None,
     video_phase: str | None = None, servo_feedforward: bool | str = False, touchdown_adaptation: bool = False,
     newton_correction: bool = False, stabilizer_gains: str | None = None, stepping_gains: str | None = None,
-    zmp_tick_mean: bool = False, frame_skip: int | None = None,
+    zmp_tick_mean: bool = False, frame_skip: int | None = None, sole: str | None = None,
 ) -> int:  # fmt: skip
     """The CLI: validate everything, run the sweeps, print the summary, write JSON and heat maps (and, with
     ``video``, a GIF of each controller under a push of ``video_impulse`` [N s] at ``video_phase``; None:
@@ -453,7 +455,7 @@ def main(
                       servo_feedforward=servo_feedforward, touchdown_adaptation=touchdown_adaptation,
                       newton_correction=newton_correction, stabilizer_gains=stabilizer_gains,
                       stepping_gains=stepping_gains, zmp_tick_mean=zmp_tick_mean,
-                      frame_skip=frame_skip)  # fmt: skip
+                      frame_skip=frame_skip, sole=sole)  # fmt: skip
     print(format_summary(result))
     if json_path:
         write_json(result, json_path)

@@ -121,14 +121,16 @@ def realism_overrides(domain_randomization: bool, realism: str | None) -> dict[s
 
 def option_overrides(servo_feedforward: bool | str = False, touchdown_adaptation: bool = False,
                      newton_correction: bool = False, zmp_tick_mean: bool = False,
-                     frame_skip: int | None = None) -> dict[str, Any]:  # fmt: skip
+                     frame_skip: int | None = None, sole: str | None = None) -> dict[str, Any]:  # fmt: skip
     """The env keywords of ``--servo-feedforward [MODE]`` (True or a mode of the env's keyword),
-    ``--touchdown-adaptation``, ``--newton-correction`` (``correction_solver="newton"``), ``--zmp-tick-mean`` and
-    ``--frame-skip N``: only those given, so every env keeps its own default of the others.
+    ``--touchdown-adaptation``, ``--newton-correction`` (``correction_solver="newton"``), ``--zmp-tick-mean``,
+    ``--frame-skip N`` and ``--sole NAME``: only those given, so every env keeps its own default of the others.
 
     Raises:
-        ValueError: a frame skip out of the env's range (before any simulation).
+        ValueError: a frame skip out of the env's range, or an unknown sole (before any simulation).
     """
+    from residual_gait.envs.mjcf import require_sole
+
     options = {"servo_feedforward": servo_feedforward, "touchdown_adaptation": touchdown_adaptation,
                "zmp_tick_mean": zmp_tick_mean}  # fmt: skip
     overrides: dict[str, Any] = {name: value for name, value in options.items() if value}
@@ -138,6 +140,9 @@ def option_overrides(servo_feedforward: bool | str = False, touchdown_adaptation
         if not isinstance(frame_skip, int) or not 1 <= frame_skip <= 100:
             raise InvalidParameterError(f"frame_skip={frame_skip!r} is out of range; valid range is integers [1, 100]")
         overrides["frame_skip"] = frame_skip
+    if sole is not None:
+        require_sole(sole)
+        overrides["sole"] = sole
     return overrides
 
 
@@ -257,18 +262,19 @@ def main(
     stepping_gains: str | None = None,
     zmp_tick_mean: bool = False,
     frame_skip: int | None = None,
+    sole: str | None = None,
 ) -> int:
     """The CLI: evaluate, print the table, write JSON, plots and videos (``realism``: a preset of
     ``residual_gait.envs.realism`` on every env; ``push_impulse``: random pushes in that range [N s], starting with
     ``push_probability`` per control step; ``servo_feedforward``, ``touchdown_adaptation``, ``newton_correction``,
-    ``zmp_tick_mean``, ``frame_skip``: those env options on every env, :func:`option_overrides`; ``stabilizer_gains``,
-    ``stepping_gains``: gains files, :func:`gain_file_overrides`)."""
+    ``zmp_tick_mean``, ``frame_skip``, ``sole``: those env options on every env, :func:`option_overrides`;
+    ``stabilizer_gains``, ``stepping_gains``: gains files, :func:`gain_file_overrides`)."""
     scenarios = scenarios or list(PAPER_SCENARIOS)
     push_probability = DEFAULT_PUSH_PROBABILITY if push_probability is None else push_probability
     gain_files = gain_file_overrides(stabilizer_gains, stepping_gains)
     overrides = {**realism_overrides(domain_randomization, realism), **push_overrides(push_impulse, push_probability),
                  **option_overrides(servo_feedforward, touchdown_adaptation, newton_correction, zmp_tick_mean,
-                                    frame_skip),
+                                    frame_skip, sole),
                  **gain_files}  # fmt: skip
     policies = build_policies(policy_args, models, comparators)
     results, recorded = evaluate(policies, scenarios, episodes, overrides or None)
@@ -279,6 +285,7 @@ def main(
     results["newton_correction"] = newton_correction
     results["zmp_tick_mean"] = zmp_tick_mean
     results["frame_skip"] = frame_skip
+    results["sole"] = sole
     results["gain_files"] = gain_files_record(gain_files, stabilizer_gains, stepping_gains)
     results["random_pushes"] = None if push_impulse is None else {"impulse": list(push_impulse),
                                                                   "probability": push_probability}  # fmt: skip

@@ -91,9 +91,9 @@ def _run(task: tuple) -> tuple[str, dict]:
 def study(controllers: list[Controller], preset: str = "default", episodes: int = 10, workers: int = 2,
           progress: bool = True, touchdown_adaptation: bool = False, servo_feedforward: bool | str = False,
           newton_correction: bool = False, stabilizer_gains: str | None = None,
-          stepping_gains: str | None = None) -> dict[str, Any]:  # fmt: skip
+          stepping_gains: str | None = None, sole: str | None = None) -> dict[str, Any]:  # fmt: skip
     """Every controller on the clean env, along every axis and under ``preset``. ``touchdown_adaptation``,
-    ``servo_feedforward``, ``newton_correction``: those env options on every env
+    ``servo_feedforward``, ``newton_correction``, ``sole``: those env options on every env
     (``residual_gait.training.evaluate.option_overrides``); ``stabilizer_gains``, ``stepping_gains``: gains files
     (``residual_gait.training.evaluate.gain_file_overrides``). Returns the JSON-ready result.
 
@@ -112,7 +112,8 @@ def study(controllers: list[Controller], preset: str = "default", episodes: int 
     settings = [("clean", 0.0, {})]
     settings += [(name, level, axis.keywords(level)) for name, axis in sweeps.items() for level in axis.levels]
     settings.append(("preset", 1.0, {"realism": preset}))
-    options = {**option_overrides(servo_feedforward, touchdown_adaptation, newton_correction), **gain_files}
+    options = {**option_overrides(servo_feedforward, touchdown_adaptation, newton_correction, sole=sole),
+               **gain_files}  # fmt: skip
     tasks = [(c, name, level, keywords, episodes, options) for c in controllers for name, level, keywords in
              settings]  # fmt: skip
     cells: dict[str, list[dict]] = {c.name: [] for c in controllers}
@@ -122,7 +123,7 @@ def study(controllers: list[Controller], preset: str = "default", episodes: int 
         "settings": {"preset": preset, "preset_values": PRESETS[preset].as_dict(), "episodes": episodes,
                      "first_seed": FIRST_SEED, "scenario": "random", "domain_randomization": False,
                      "touchdown_adaptation": touchdown_adaptation, "servo_feedforward": servo_feedforward,
-                     "newton_correction": newton_correction,
+                     "newton_correction": newton_correction, "sole": sole,
                      "gain_files": gain_files_record(gain_files, stabilizer_gains, stepping_gains),
                      "axes": {name: {"levels": list(a.levels), "unit": a.unit} for name, a in sweeps.items()}},
         "controllers": cells,
@@ -157,12 +158,12 @@ def level_text(row: dict[str, Any], settings: dict[str, Any]) -> str:
 def main(policy_args: list[str], comparators: bool, preset: str, episodes: int, json_path: str | None,
          out: str | None, workers: int | None = None, touchdown_adaptation: bool = False,
          servo_feedforward: bool | str = False, newton_correction: bool = False, stabilizer_gains: str | None = None,
-         stepping_gains: str | None = None) -> int:  # fmt: skip
+         stepping_gains: str | None = None, sole: str | None = None) -> int:  # fmt: skip
     """The CLI: run the study, print the table, write JSON and the degradation plot."""
     controllers = controllers_for(policy_args, comparators)
     result = study(controllers, preset, episodes, worker_count(workers), touchdown_adaptation=touchdown_adaptation,
                    servo_feedforward=servo_feedforward, newton_correction=newton_correction,
-                   stabilizer_gains=stabilizer_gains, stepping_gains=stepping_gains)  # fmt: skip
+                   stabilizer_gains=stabilizer_gains, stepping_gains=stepping_gains, sole=sole)  # fmt: skip
     print(format_table(result))
     if json_path:
         write_json(result, json_path)

@@ -155,9 +155,9 @@ def format_sweeps(results: dict[str, Any]) -> str:
 
 def main(corrections: list[str] | None, rounds: int, workers: int, json_path: str | None, write: bool,
          servo_feedforward: bool | str = False, newton_correction: bool = False,
-         gains_out: str | None = None, realism: str | None = None) -> int:  # fmt: skip
+         gains_out: str | None = None, realism: str | None = None, sole: str | None = None) -> int:  # fmt: skip
     """The CLI: sweep, print, and optionally write the JSON, the committed gains file (``write``) and a gains file of
-    its own (``gains_out``) (``servo_feedforward``, ``newton_correction``: those env options on every walk;
+    its own (``gains_out``) (``servo_feedforward``, ``newton_correction``, ``sole``: those env options on every walk;
     ``realism``: the walks under that preset, drawn as in the policies' training,
     ``residual_gait.training.tuning.realism_tuning_options``; with any of them, not the committed file).
 
@@ -166,7 +166,8 @@ def main(corrections: list[str] | None, rounds: int, workers: int, json_path: st
     """
     from residual_gait.training.evaluate import option_overrides
 
-    options = {**option_overrides(servo_feedforward=servo_feedforward, newton_correction=newton_correction),
+    options = {**option_overrides(servo_feedforward=servo_feedforward, newton_correction=newton_correction,
+                                  sole=sole),
                **realism_tuning_options(realism)}  # fmt: skip
     refuse_options_with_write(write, options, GAINS_FILE.name)
     settings = {"seeds": [TUNING_SEEDS.start, TUNING_SEEDS.stop - 1], "grid": GRID, "options": options}

@@ -142,11 +142,12 @@ def format_sweeps(results: dict[str, Any]) -> str:
 
 def main(corrections: list[str] | None, rounds: int, workers: int, json_path: str | None, write: bool,
          gains: list[str] | None = None, servo_feedforward: bool | str = False, newton_correction: bool = False,
-         stabilizer_gains: str | None = None, gains_out: str | None = None) -> int:  # fmt: skip
+         stabilizer_gains: str | None = None, gains_out: str | None = None,
+         sole: str | None = None) -> int:  # fmt: skip
     """The CLI: sweep (``gains`` only, if given), print, and optionally write the JSON, the committed gains file
-    (``write``) and a gains file of its own (``gains_out``). ``servo_feedforward``, ``newton_correction``: those env
-    options on every walk; ``stabilizer_gains``: a gains file for the stabilizer under the stepper (then not the
-    committed file either).
+    (``write``) and a gains file of its own (``gains_out``). ``servo_feedforward``, ``newton_correction``, ``sole``:
+    those env options on every walk; ``stabilizer_gains``: a gains file for the stabilizer under the stepper (then not
+    the committed file either).
 
     Raises:
         ValueError: ``write`` with an env option or a stabilizer gains file, or a bad gains file.
@@ -155,7 +156,7 @@ def main(corrections: list[str] | None, rounds: int, workers: int, json_path: st
     from residual_gait.training.rollout import GAIN_FILES
 
     grid = grid_for(gains)
-    options = option_overrides(servo_feedforward=servo_feedforward, newton_correction=newton_correction)
+    options = option_overrides(servo_feedforward=servo_feedforward, newton_correction=newton_correction, sole=sole)
     stabilizer_files = gain_file_overrides(stabilizer_gains).get(GAIN_FILES, {}).get("stabilizer_gains", {})
     refuse_options_with_write(write, [*options, *(["stabilizer_gains"] if stabilizer_gains else [])], GAINS_FILE.name)
     settings = {"seeds": [TUNING_SEEDS.start, TUNING_SEEDS.stop - 1],
