@@ -80,6 +80,8 @@ TICK_MEAN_DIR = ROOT / "training/results/zmp_tick_mean"
 """``docs/physics.md``'s "The measured ZMP within a control step": the ``--zmp-tick-mean`` runs."""
 CONTROL_RATE_DIR = ROOT / "training/results/control_rate"
 """``docs/physics.md``'s "The control rate": the ``--frame-skip 2`` (500 Hz) runs."""
+COMPLIANT_SOLE_DIR = ROOT / "training/results/compliant_sole"
+"""``docs/physics.md``'s "A compliant sole": the ``--sole compliant`` runs on the stance-hip base."""
 V2_REALISM_DIR = ROOT / "training/results/v2_realism"
 COMPARISON_JSON = ROOT / "training/results/algorithms/comparison.json"
 MODELS = ("one_mass", "three_mass", "proposed")
@@ -813,6 +815,15 @@ def tables() -> dict[Path, dict[str, str]]:
             "rate-walks": before_after_table(_load(TICK_MEAN_DIR / "stance_hip.json"),
                                              _load(CONTROL_RATE_DIR / "paper_held_out_500hz.json"),
                                              ("corrected", "stabilized", "corrected+stabilized")),
+            "compliant-stabilizer-sweep": sweep_table(_load(COMPLIANT_SOLE_DIR / "tune_stabilizer.json")),
+            "compliant-walks": before_after_table(_load(TICK_MEAN_DIR / "stance_hip.json"),
+                                                  _load(COMPLIANT_SOLE_DIR / "paper_held_out.json"),
+                                                  ("corrected", "corrected+stabilized", "stepping")),
+            "compliant-tick-mean": tick_mean_table(_load(COMPLIANT_SOLE_DIR / "paper_held_out.json"),
+                                                   ("corrected+stabilized", "stepping")),
+            "compliant-speed-cells": speed_cells_table(_load(STANCE_HIP_DIR / "envelope.json"),
+                                                       _load(COMPLIANT_SOLE_DIR / "envelope_speed.json"),
+                                                       ("corrected+stabilized", "stepping")),
         },
         DOCS / "policies.md": {
             "v1-table": comparators_table(v1, v1_dr),
@@ -879,6 +890,15 @@ def tables() -> dict[Path, dict[str, str]]:
                                "v4-ff-pushes": stepping_headline(feedforward_envelope),
                                **retuned_base_tables(seeds, retuned_envelope),
                                **stance_hip_base_tables(seeds),
+                               "stance-hip-stepping-sweep": stepping_sweep_table(
+                                   _load(STANCE_HIP_DIR / "tune_stepping.json"), "the gains chosen, not committed"),
+                               **{f"stance-hip-stepper-pushes-{label}": push_phase_table(
+                                   _load(STANCE_HIP_DIR / name), ("stepping",), (60.0, 70.0, 80.0))
+                                  for label, name in (("before", "envelope.json"),
+                                                      ("retuned", "envelope_pushes_retuned_stepper.json"))},
+                               "stance-hip-retuned-stepper-walks": before_after_table(
+                                   _load(TICK_MEAN_DIR / "stance_hip.json"),
+                                   _load(STANCE_HIP_DIR / "retuned_stepper_walks.json"), ("stepping",)),
                                "v2-pilot-table": pilot_table(_load(PILOT_DIR / "pilot_pushed60.json"),
                                                              _load(PILOT_DIR / "pilot_unpushed.json"))},
         DOCS / "realism.md": {"realism-keywords": realism_keywords_table(),
