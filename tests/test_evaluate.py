@@ -69,6 +69,12 @@ def test_sole_flag(command):
     parser = build_parser()
     assert parser.parse_args([command]).sole is None
     assert parser.parse_args([command, "--sole", "compliant"]).sole == "compliant"
+    from residual_gait.envs.mjcf import SOLES
+
+    for sole in SOLES:  # the flag's choices are the env's soles
+        assert parser.parse_args([command, "--sole", sole]).sole == sole
+    with pytest.raises(SystemExit):
+        parser.parse_args([command, "--sole", "soft"])
 
 
 @pytest.mark.parametrize("command", ["evaluate", "envelope"])
