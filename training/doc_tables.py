@@ -896,6 +896,9 @@ def tables() -> dict[Path, dict[str, str]]:
                                    _load(STANCE_HIP_DIR / name), ("stepping",), (60.0, 70.0, 80.0))
                                   for label, name in (("before", "envelope.json"),
                                                       ("retuned", "envelope_pushes_retuned_stepper.json"))},
+                               "stance-hip-retuned-stepper-speed": speed_cells_table(
+                                   _load(STANCE_HIP_DIR / "envelope.json"),
+                                   _load(STANCE_HIP_DIR / "envelope_speed_retuned_stepper.json"), ("stepping",)),
                                "stance-hip-retuned-stepper-walks": before_after_table(
                                    _load(TICK_MEAN_DIR / "stance_hip.json"),
                                    _load(STANCE_HIP_DIR / "retuned_stepper_walks.json"), ("stepping",)),
