@@ -60,7 +60,9 @@ def test_the_cli_passes_the_gains_on(monkeypatch):
     cli.main(["tune-stepping", "--plan-corrections", "multibody", "--gains", "dcm_bias_time", "ankle_share"])
     assert seen["args"][0] == ["multibody"] and seen["args"][5] == ["dcm_bias_time", "ankle_share"]
     cli.main(["tune-stepping", "--newton-correction", "--stabilizer-gains", "s.yaml", "--gains-out", "o.yaml"])
-    assert seen["args"][6:] == (False, True, "s.yaml", "o.yaml")
+    assert seen["args"][6:] == (False, True, "s.yaml", "o.yaml", None)
+    cli.main(["tune-stepping", "--sole", "compliant"])
+    assert seen["args"][-1] == "compliant"
 
 
 def test_options_and_a_stabilizer_gains_file_reach_the_walks(monkeypatch, tmp_path):
