@@ -821,6 +821,8 @@ def tables() -> dict[Path, dict[str, str]]:
                                                   ("corrected", "corrected+stabilized", "stepping")),
             "compliant-tick-mean": tick_mean_table(_load(COMPLIANT_SOLE_DIR / "paper_held_out.json"),
                                                    ("corrected+stabilized", "stepping")),
+            "compliant-pushes": push_phase_table(_load(COMPLIANT_SOLE_DIR / "envelope_pushes.json"),
+                                                 ("corrected+stabilized", "stepping"), (50.0, 60.0, 70.0, 80.0)),
             "compliant-speed-cells": speed_cells_table(_load(STANCE_HIP_DIR / "envelope.json"),
                                                        _load(COMPLIANT_SOLE_DIR / "envelope_speed.json"),
                                                        ("corrected+stabilized", "stepping")),
