@@ -45,6 +45,14 @@ __all__ = [
 ACTION_MODES = ("joint", "task", "task+step")
 DEFAULT_FRAME_SKIP = 10
 """Physics steps (1 ms) per control step by default: 100 Hz control; the ids' ``max_episode_steps`` count these."""
+
+
+def require_frame_skip(frame_skip: int) -> None:
+    """Raise ``ValueError`` naming ``frame_skip`` and its range unless it is an integer in [1, 100]."""
+    if not isinstance(frame_skip, (int, np.integer)) or not 1 <= frame_skip <= 100:
+        raise InvalidParameterError(f"frame_skip={frame_skip!r} is out of range; valid range is integers [1, 100]")
+
+
 SERVO_FEEDFORWARD = {False: "none", "none": "none", True: "legs", "legs": "legs", "stance_hip": "stance_hip"}
 """``servo_feedforward`` keyword -> its mode."""
 ENV_STARTS = (*STARTS, "random")
@@ -507,8 +515,7 @@ class ResidualGaitEnv(gym.Env):
                                         "True and False")  # fmt: skip
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise InvalidParameterError(f"render_mode={render_mode!r} is unknown; valid modes are human, rgb_array")
-        if not isinstance(frame_skip, (int, np.integer)) or not 1 <= frame_skip <= 100:
-            raise InvalidParameterError(f"frame_skip={frame_skip!r} is out of range; valid range is integers [1, 100]")
+        require_frame_skip(frame_skip)
         if not isinstance(zmp_tick_mean, (bool, np.bool_)):
             raise InvalidParameterError(f"zmp_tick_mean={zmp_tick_mean!r} is invalid; valid values are True and False")
         if action_mode not in ACTION_MODES:

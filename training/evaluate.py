@@ -9,7 +9,6 @@ from typing import Any
 from tqdm import tqdm
 
 from residual_gait.envs.random_walk import WALKS
-from residual_gait.pattern.errors import InvalidParameterError
 from residual_gait.pattern.models import MODEL_NAMES
 from residual_gait.pattern.scenarios import PAPER_SCENARIOS, SCENARIOS
 from residual_gait.training.comparators import COMPARATORS
@@ -130,6 +129,7 @@ def option_overrides(servo_feedforward: bool | str = False, touchdown_adaptation
         ValueError: a frame skip out of the env's range, or an unknown sole (before any simulation).
     """
     from residual_gait.envs.mjcf import require_sole
+    from residual_gait.envs.residual_gait import require_frame_skip
 
     options = {"servo_feedforward": servo_feedforward, "touchdown_adaptation": touchdown_adaptation,
                "zmp_tick_mean": zmp_tick_mean}  # fmt: skip
@@ -137,8 +137,7 @@ def option_overrides(servo_feedforward: bool | str = False, touchdown_adaptation
     if newton_correction:
         overrides["correction_solver"] = "newton"
     if frame_skip is not None:
-        if not isinstance(frame_skip, int) or not 1 <= frame_skip <= 100:
-            raise InvalidParameterError(f"frame_skip={frame_skip!r} is out of range; valid range is integers [1, 100]")
+        require_frame_skip(frame_skip)
         overrides["frame_skip"] = frame_skip
     if sole is not None:
         require_sole(sole)
