@@ -234,8 +234,8 @@ SOLES: dict[str, tuple[float, float, float, float, float] | None] = {
 }
 """The env's ``sole`` keyword -> the soles' contact impedance, MuJoCo's ``solimp`` (dmin, dmax, width [m], midpoint,
 power). None keeps MuJoCo's default, (0.9, 0.95, 0.001, 0.5, 2): "rigid", every id's. "compliant": the impedance
-rises from 0.5 to 0.95 over the first 5 mm of penetration, so the standing robot's soles give 2.0 mm instead of
-0.25 mm, as a soft sole pad or a compliant ankle mount would (``docs/physics.md``)."""
+rises from 0.5 to 0.95 over the first 5 mm of penetration, so the standing robot's soles give about 2 mm instead
+of under 0.5 mm (``tests/test_mjcf.py``), as a soft sole pad or a compliant ankle mount would (``docs/physics.md``)."""
 
 
 def require_sole(sole: str) -> None:

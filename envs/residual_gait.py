@@ -383,10 +383,10 @@ class ResidualGaitEnv(gym.Env):
     back more in single support.
 
     ``sole="compliant"`` softens the soles' contact with the floor and the terrain (MuJoCo's ``solimp`` of
-    ``residual_gait.envs.mjcf.SOLES``): standing, they give 2.0 mm instead of 0.25 mm. On the rigid sole the centre of
-    pressure rocks between heel and toe within a control step, which is about half or more of every good
-    controller's sampled ZMP error (``zmp_tick_mean``); the compliant sole damps much of it (``docs/physics.md``). The
-    plan, the spaces, rewards and termination do not change.
+    ``residual_gait.envs.mjcf.SOLES``): standing, they give about 2 mm instead of under 0.5 mm. On the rigid sole the
+    centre of pressure rocks between heel and toe within a control step, which is about half or more of every good
+    controller's sampled ZMP error (``zmp_tick_mean``); the compliant sole damps much of it (``docs/physics.md``).
+    The plan, the spaces, rewards and termination do not change.
 
     ``touchdown_adaptation=True`` lets the flat plan meet ground it does not know (``residual_gait.envs.stabilizer``,
     item 6): at each touchdown it reads the foot's ground height from the sensed joints and torso pitch (where the
