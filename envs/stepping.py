@@ -37,7 +37,9 @@ forward, 50 and 70 N s backward, three phases, four seeds: 60 trials), re-planni
 DCM 10 and all of it 6 (corrected+stabilized without the stepper: 16): a plan that takes the push in asks the
 stabilizer for a centre of pressure past the toe to slow the body for the farther foothold. A change the legs cannot
 reach is refused by the planner (``info["step_rejected"]``) and tried again with half the change, three tries in
-all; then the plan stays.
+all; then the plan stays. With ``refused_replan_fraction`` > 0 each refused try is first tried once more from the
+body's velocity plus that share of the same velocity change, before the smaller one: after a push the planned body
+lags the pushed one, and a long step that the pushed body can take puts the planned one out of reach.
 
 **The DCM's bias.** With ``dcm_bias_time`` > 0 the stepper keeps an exponential moving average of the deviation
 over its single-support ticks, with that time constant, and the law (and the step residual's gate) read the
@@ -69,6 +71,7 @@ from residual_gait.pattern.generator import (
     MAX_BACKWARD_STEP,
     MIN_REMAINING_SWING,
     GaitSample,
+    StepAdjustment,
     StepPlan,
     WalkingPatternGenerator,
 )
@@ -93,6 +96,10 @@ class SteppingGains:
             0: landing point only.
         replan_fraction: the share of the DCM's deviation from the current plan that a re-plan takes into the
             body's velocity [-], in [0, 1] (1: the re-planned DCM is the measured one).
+        refused_replan_fraction: a request the planner refuses as out of the legs' reach is tried again at once,
+            before a smaller one, re-planned with this share of the DCM's deviation in the body's velocity (as
+            ``replan_fraction``) [-], in [0, 1]; 0: not (a smaller request next). After a push the planned body lags
+            the pushed one, so a long step that the pushed body could take puts the planned one out of reach.
         max_backward_step: how far behind the stance ankle a step may land [m], in [0, 0.5] (the planner's
             ``max_backward_step``; 0: no farther back than beside it). A DCM pushed behind the heel can only be
             caught by a foot behind it.
@@ -110,6 +117,7 @@ class SteppingGains:
     timing_weight: float = 5.0
     replan_fraction: float = 0.0
     max_backward_step: float = 0.0
+    refused_replan_fraction: float = 0.0
     dcm_bias_time: float = 0.0
     dcm_bias_window: float = 0.0
 
@@ -119,6 +127,7 @@ class SteppingGains:
         require_range("offset_weight", self.offset_weight, 0.0, 100.0)
         require_range("timing_weight", self.timing_weight, 0.0, 1000.0)
         require_range("replan_fraction", self.replan_fraction, 0.0, 1.0)
+        require_range("refused_replan_fraction", self.refused_replan_fraction, 0.0, 1.0)
         require_range("max_backward_step", self.max_backward_step, 0.0, MAX_BACKWARD_STEP)
         require_range("dcm_bias_time", self.dcm_bias_time, 0.0, 30.0)
         if 0.0 < self.dcm_bias_time < MIN_BIAS_TIME:
@@ -139,7 +148,8 @@ class SteppingGains:
 MIN_BIAS_TIME = 0.05
 """The shortest ``dcm_bias_time`` [s] other than 0 (5 control ticks)."""
 UNITS = {"ankle_share": "-", "dcm_deadband": "m", "offset_weight": "-", "timing_weight": "1/m^2",
-         "replan_fraction": "-", "max_backward_step": "m", "dcm_bias_time": "s", "dcm_bias_window": "m"}  # fmt: skip
+         "replan_fraction": "-", "max_backward_step": "m", "dcm_bias_time": "s", "dcm_bias_window": "m",
+         "refused_replan_fraction": "-"}  # fmt: skip
 MAX_TRIES = 3
 """A request the legs cannot follow is tried again with half the change, at most this many tries in all."""
 LANDING_RESOLUTION = 0.01
@@ -344,19 +354,17 @@ class Stepper:
         if (abs(landing - plan.footprints[2]) < LANDING_RESOLUTION
                 and abs(touchdown - plan.touchdown_time) < 0.5 * self.control_dt):
             return False  # fmt: skip
-        velocity_change = 0.0
-        if self.gains is not None and self.gains.replan_fraction:
-            xi_row = row[nom.COM_X] + row[nom.COM_XD] / self.omega
-            velocity_change = self.gains.replan_fraction * self.omega * (xi - xi_row)  # xi: less the bias estimate
-            velocity_change = max(-3.0, min(3.0, velocity_change / self.body_share))
+        starts = [0.0]  # the body's velocity changes a re-plan starts from: the first, then a refused one's
+        if self.gains is not None:
+            starts[0] = self._velocity_change(row, xi, self.gains.replan_fraction)
+            if self.gains.refused_replan_fraction:
+                starts.append(self._velocity_change(row, xi, self.gains.refused_replan_fraction))
         for _ in range(MAX_TRIES):
-            try:
-                result = generator.adjust_step(time, landing, touchdown, clip=True, velocity_change=velocity_change)
-                break
-            except UnreachableError:  # the legs cannot follow: try half the change
-                self.rejected = True
-                landing = 0.5 * (landing + plan.footprints[2])
-                touchdown = time + on_ticks(0.5 * (touchdown + plan.touchdown_time) - time, self.control_dt)
+            result = self._replan(generator, time, landing, touchdown, starts)
+            if result is not None:
+                break  # the legs cannot follow: try half the change
+            landing = 0.5 * (landing + plan.footprints[2])
+            touchdown = time + on_ticks(0.5 * (touchdown + plan.touchdown_time) - time, self.control_dt)
         else:
             return False
         self.clipped = result.clipped or clipped
@@ -364,6 +372,26 @@ class Stepper:
         self.adjustments += result.changed
         self._shifts(generator.plan(k))
         return result.changed
+
+    def _velocity_change(self, row: np.ndarray, xi: float, fraction: float) -> float:
+        """The change of the plan's body velocity [m/s] that takes ``fraction`` of the measured DCM ``xi``'s deviation
+        from the plan's (``row``) into a re-plan, within ``adjust_step``'s +-3 m/s."""
+        if not fraction:
+            return 0.0
+        xi_row = row[nom.COM_X] + row[nom.COM_XD] / self.omega
+        return max(-3.0, min(3.0, fraction * self.omega * (xi - xi_row) / self.body_share))
+
+    def _replan(self, generator: WalkingPatternGenerator, time: float, landing: float, touchdown: float,
+                starts: list[float]) -> StepAdjustment | None:  # fmt: skip
+        """``adjust_step`` to ``landing`` and ``touchdown`` from the first of the body velocity changes ``starts``
+        [m/s] that the planner accepts, in order; None if it refuses them all as out of the legs' reach. A refusal
+        sets ``rejected``."""
+        for velocity_change in starts:
+            try:
+                return generator.adjust_step(time, landing, touchdown, clip=True, velocity_change=velocity_change)
+            except UnreachableError:
+                self.rejected = True
+        return None
 
     def _shifts(self, plan: StepPlan) -> None:
         """The running step's :meth:`step_shifts`, kept for ``info``."""

@@ -2,6 +2,7 @@
 
 import json
 import shutil
+from dataclasses import asdict
 
 import pytest
 
@@ -60,9 +61,9 @@ def test_the_cli_passes_the_gains_on(monkeypatch):
     cli.main(["tune-stepping", "--plan-corrections", "multibody", "--gains", "dcm_bias_time", "ankle_share"])
     assert seen["args"][0] == ["multibody"] and seen["args"][5] == ["dcm_bias_time", "ankle_share"]
     cli.main(["tune-stepping", "--newton-correction", "--stabilizer-gains", "s.yaml", "--gains-out", "o.yaml"])
-    assert seen["args"][6:] == (False, True, "s.yaml", "o.yaml", None)
-    cli.main(["tune-stepping", "--sole", "compliant"])
-    assert seen["args"][-1] == "compliant"
+    assert seen["args"][6:] == (False, True, "s.yaml", "o.yaml", None, None)
+    cli.main(["tune-stepping", "--sole", "compliant", "--start-gains", "start.yaml"])
+    assert seen["args"][-2:] == ("compliant", "start.yaml")
 
 
 def test_options_and_a_stabilizer_gains_file_reach_the_walks(monkeypatch, tmp_path):
@@ -85,9 +86,28 @@ def test_options_and_a_stabilizer_gains_file_reach_the_walks(monkeypatch, tmp_pa
     plain = tune_stepping.score("multibody", entry["gains"], range(1000, 1001))
     assert entry["start_result"]["zmp_rmse_cm_unpushed"] != plain["zmp_rmse_cm_unpushed"]
     assert read_gain_file(out, "stepping_gains") == {"multibody": entry["gains"]}
-    for kwargs in ({"newton_correction": True}, {"stabilizer_gains": str(stabilizer_file)}):
+    for kwargs in ({"newton_correction": True}, {"stabilizer_gains": str(stabilizer_file)}, {"start_gains": str(out)}):
         with pytest.raises(ValueError, match="--write with"):
             main(["multibody"], rounds=1, workers=1, json_path=None, write=True, **kwargs)
+
+
+def test_the_sweep_starts_from_a_start_gains_file(monkeypatch, tmp_path):
+    """``--start-gains FILE``: the nominals it names start from its gains over the committed ones, the others from
+    the committed ones; a gain out of range is refused before any simulation."""
+    from residual_gait.envs.stepping import SteppingGains, committed_gains
+
+    starts = {}
+    monkeypatch.setattr(tune_stepping, "tune", lambda correction, start, *args: starts.update({correction: start})
+                        or {"gains": asdict(start), "sweeps": {}, "result": {}})  # fmt: skip
+    start_file = tmp_path / "start.yaml"
+    start_file.write_text("multibody:\n  refused_replan_fraction: 0.5\n  ankle_share: 0.0\n")
+    main(["none", "multibody"], rounds=1, workers=1, json_path=None, write=False, start_gains=str(start_file))
+    assert starts["multibody"] == SteppingGains.from_mapping({"refused_replan_fraction": 0.5, "ankle_share": 0.0},
+                                                             committed_gains("multibody"))  # fmt: skip
+    assert starts["none"] == committed_gains("none")
+    start_file.write_text("multibody:\n  refused_replan_fraction: 2.0\n")
+    with pytest.raises(ValueError, match="refused_replan_fraction"):
+        main(["multibody"], rounds=1, workers=1, json_path=None, write=False, start_gains=str(start_file))
 
 
 def test_ties_on_falls_and_unpushed_rmse_go_to_the_lower_pushed_rmse() -> None:

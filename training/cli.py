@@ -164,6 +164,10 @@ def build_parser() -> argparse.ArgumentParser:
     ts.add_argument("--gains", nargs="+", metavar="GAIN",
                     help="sweep only these gains, in this order, the others held at their committed values "
                          "(default: all)")  # fmt: skip
+    ts.add_argument("--start-gains", metavar="FILE",
+                    help="start the sweep from this YAML file's gains (the form of envs/assets/stepping.yaml, as "
+                         "--gains-out writes it) for the nominals it names, not from the committed ones; not with "
+                         "--write")  # fmt: skip
 
     en = sub.add_parser("envelope", help="speed grid and push recovery of the baseline, comparators and policies")
     en.add_argument("--policy", nargs="+", default=["none"], metavar="[NAME=]RUN",
@@ -287,7 +291,7 @@ def _run(args: argparse.Namespace) -> int:
 
         return tune_stepping(args.plan_corrections, args.rounds, args.workers, args.json_path, args.write, args.gains,
                              args.servo_feedforward, args.newton_correction, args.stabilizer_gains,
-                             args.gains_out, args.sole)  # fmt: skip
+                             args.gains_out, args.sole, args.start_gains)  # fmt: skip
     if args.command == "envelope":
         from residual_gait.training.envelope import main as envelope
 

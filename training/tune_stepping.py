@@ -48,6 +48,7 @@ GRID: dict[str, tuple[float, ...]] = {
     "timing_weight": (0.0, 1.0, 5.0, 20.0, 100.0),
     "ankle_share": (0.0, 0.25, 0.5, 0.75, 1.0),
     "replan_fraction": (0.0, 0.25, 0.5, 1.0),
+    "refused_replan_fraction": (0.0, 0.25, 0.5, 0.75, 1.0),
     "max_backward_step": (0.0, 0.1, 0.2, 0.3, 0.4, 0.5),  # the committed tune.json swept 0-0.3, 0.4-0.5 by hand
     "dcm_bias_time": (0.0, 0.5, 1.0, 2.0, 4.0),
     "dcm_bias_window": (0.0, 0.02, 0.04, 0.08),
@@ -130,7 +131,7 @@ def format_sweeps(results: dict[str, Any]) -> str:
         lines.append(f"plan_correction={correction}: chosen {entry['gains']}")
         lines.append(f"  result on the tuning walks: {entry['result']}")
         if "start_result" in entry:
-            lines.append(f"  the committed gains there: {entry['start_result']}")
+            lines.append(f"  the start's gains there: {entry['start_result']}")
         if "reference" in entry:
             lines.append(f"  without the stepper: {entry['reference']}")
         for name, rows in entry["sweeps"].items():
@@ -143,31 +144,35 @@ def format_sweeps(results: dict[str, Any]) -> str:
 def main(corrections: list[str] | None, rounds: int, workers: int, json_path: str | None, write: bool,
          gains: list[str] | None = None, servo_feedforward: bool | str = False, newton_correction: bool = False,
          stabilizer_gains: str | None = None, gains_out: str | None = None,
-         sole: str | None = None) -> int:  # fmt: skip
+         sole: str | None = None, start_gains: str | None = None) -> int:  # fmt: skip
     """The CLI: sweep (``gains`` only, if given), print, and optionally write the JSON, the committed gains file
     (``write``) and a gains file of its own (``gains_out``). ``servo_feedforward``, ``newton_correction``, ``sole``:
     those env options on every walk; ``stabilizer_gains``: a gains file for the stabilizer under the stepper (then not
-    the committed file either).
+    the committed file either); ``start_gains``: a stepper gains file to start from, for the nominals it names (the
+    others start from the committed gains).
 
     Raises:
-        ValueError: ``write`` with an env option or a stabilizer gains file, or a bad gains file.
+        ValueError: ``write`` with an env option or a gains file, or a bad gains file.
     """
     from residual_gait.training.evaluate import gain_file_overrides, option_overrides
     from residual_gait.training.rollout import GAIN_FILES
 
     grid = grid_for(gains)
     options = option_overrides(servo_feedforward=servo_feedforward, newton_correction=newton_correction, sole=sole)
-    stabilizer_files = gain_file_overrides(stabilizer_gains).get(GAIN_FILES, {}).get("stabilizer_gains", {})
-    refuse_options_with_write(write, [*options, *(["stabilizer_gains"] if stabilizer_gains else [])], GAINS_FILE.name)
+    files = gain_file_overrides(stabilizer_gains, start_gains).get(GAIN_FILES, {})
+    stabilizer_files, start_files = files.get("stabilizer_gains", {}), files.get("stepping_gains", {})
+    refuse_options_with_write(write, [*options, *(["stabilizer_gains"] if stabilizer_gains else []),
+                                      *(["start_gains"] if start_gains else [])], GAINS_FILE.name)  # fmt: skip
     settings = {"seeds": [TUNING_SEEDS.start, TUNING_SEEDS.stop - 1],
                 "pushed_seeds": [PUSHED_SEEDS.start, PUSHED_SEEDS.stop - 1], "pushes": PUSHES, "grid": grid,
-                "options": options, "stabilizer_gains": stabilizer_files}  # fmt: skip
+                "options": options, "stabilizer_gains": stabilizer_files, "start_gains": start_files}  # fmt: skip
 
     def tune_one(correction: str, rounds: int) -> dict[str, Any]:
         walk_options = dict(options)
         if correction in stabilizer_files:
             walk_options["stabilizer_gains"] = stabilizer_files[correction]
-        return tune(correction, committed_gains(correction), rounds, workers, grid, walk_options or None)
+        start = SteppingGains.from_mapping(start_files.get(correction), committed_gains(correction))
+        return tune(correction, start, rounds, workers, grid, walk_options or None)
 
     results = tune_nominals(corrections, rounds, tune_one, settings)
     print(format_sweeps(results))
@@ -177,7 +182,8 @@ def main(corrections: list[str] | None, rounds: int, workers: int, json_path: st
     if write:
         write_gains(GAINS_FILE, _HEADER, entries)
     if gains_out:
-        header_options = {**options, **({"stabilizer_gains": stabilizer_gains} if stabilizer_gains else {})}
+        header_options = {**options, **({"stabilizer_gains": stabilizer_gains} if stabilizer_gains else {}),
+                          **({"start_gains": start_gains} if start_gains else {})}  # fmt: skip
         write_gains(gains_out, options_header(_HEADER, header_options, "tune-stepping"), entries)
     return 0
 
