@@ -2,6 +2,7 @@
 
 import math
 from dataclasses import asdict
+from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
@@ -496,3 +497,69 @@ def test_stepper_stays_off_an_unpushed_randomised_walk():
 def test_bad_bias_gains_are_named(gains, name):
     with pytest.raises(ValueError, match=name):
         SteppingGains(**gains)
+
+
+class _ReachLimitedPlanner:
+    """A generator stand-in whose ``adjust_step`` refuses re-plans that start slower than ``needed`` [m/s] (as the
+    planner refuses a long step from a body that lags the pushed one); it records every call."""
+
+    def __init__(self, needed: float) -> None:
+        self.needed, self.calls = needed, []
+
+    def adjust_step(self, time, landing, touchdown, clip, velocity_change):
+        from residual_gait.pattern.errors import UnreachableError
+
+        self.calls.append((landing, velocity_change))
+        if velocity_change < self.needed:
+            raise UnreachableError("out of reach")
+        return "accepted"
+
+
+def test_a_refused_request_is_tried_again_from_the_measured_dcm_first():
+    """``refused_replan_fraction``: a refused try is tried once more from that share of the velocity change that puts
+    the plan's DCM on the measured one, omega (xi - xi_plan) / B; refused from both starts, the caller gets None (and
+    tries a smaller request). A refusal is reported either way."""
+    from residual_gait.envs import nominal as nom
+
+    model = make_model("proposed", RobotParams())
+    row = np.zeros(nom.WIDTH)
+    row[nom.COM_X], row[nom.COM_XD] = 1.0, 0.4
+    xi = 1.0 + 0.4 / model.time_constant + 0.05  # 5 cm ahead of the plan's DCM
+    full = model.time_constant * 0.05 / model.b
+    stepper = Stepper(SteppingGains(refused_replan_fraction=0.5), model, TICK, *ROOM)
+    assert stepper._velocity_change(row, xi, 0.5) == pytest.approx(0.5 * full, rel=1e-12)
+    assert stepper._velocity_change(row, xi, 0.0) == 0.0
+    planner = _ReachLimitedPlanner(needed=0.4 * full)
+    assert stepper._replan(planner, 0.2, 0.7, 0.6, [0.0, stepper._velocity_change(row, xi, 0.5)]) == "accepted"
+    assert planner.calls == [(0.7, 0.0), (0.7, pytest.approx(0.5 * full))] and stepper.rejected
+    stepper.rejected = False
+    planner = _ReachLimitedPlanner(needed=0.6 * full)  # refused from both: None, and the caller halves the step
+    assert stepper._replan(planner, 0.2, 0.7, 0.6, [0.0, 0.5 * full]) is None and len(planner.calls) == 2
+    assert stepper.rejected
+
+
+def test_refused_replan_fraction_is_named():
+    for value in (-0.1, 1.5):
+        with pytest.raises(ValueError, match="refused_replan_fraction"):
+            SteppingGains(refused_replan_fraction=value)
+
+
+def test_replanning_a_refused_step_from_the_measured_dcm_catches_a_forward_push():
+    """On the stance-hip base with its re-tuned stepper (``training/results/stance_hip``), 80 N s forward early in
+    single support: the long step the law asks for is refused from the plan's body, which lags the pushed one, and
+    the walk falls; tried again from half the measured DCM's lead (``refused_replan_fraction`` 0.5) the step is
+    taken and the walk completes. (Measured without domain randomisation: 75 N s goes the same way, 85 N s falls with
+    either, 70 N s survives with either.)"""
+    from residual_gait.envs.gains import read_gain_file
+
+    results = Path(__file__).parents[1] / "training" / "results" / "stance_hip"
+    stabilizer = read_gain_file(results / "stabilizer_gains.yaml", "stabilizer_gains")["multibody"]
+    gains = read_gain_file(results / "stepping_gains_refused.yaml", "stepping_gains")["multibody"]
+    options = {"servo_feedforward": "stance_hip", "correction_solver": "newton", "stabilizer_gains": stabilizer}
+    outcome = {}
+    for fraction in (0.0, 0.5):
+        walk_gains = {**gains, "refused_replan_fraction": fraction}
+        reason, infos = _push_walk("capture_point", 80.0, "early-ss", stepping_gains=walk_gains, **options)
+        outcome[fraction] = reason
+        assert any(i["step_rejected"] for i in infos)
+    assert outcome[0.0] != "none" and outcome[0.5] == "none"

@@ -544,9 +544,11 @@ def capture_bound_table(result: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
-def stepping_sweep_table(tune: dict[str, Any], bold_label: str = "the chosen gains") -> str:
+def stepping_sweep_table(tune: dict[str, Any], bold_label: str = "the chosen gains",
+                         start_label: str = "the committed gains") -> str:  # fmt: skip
     """The last round of the stepper's coordinate descent: falls pushed / unpushed and the unpushed RMSE [cm] per
-    gain value, per nominal; ``bold_label`` names the bold point (the sweep's best)."""
+    gain value, per nominal; ``bold_label`` names the bold point (the sweep's best), ``start_label`` the gains the
+    sweep started from (``start_result``, recorded with env options)."""
     lines = []
     for correction, entry in tune["nominals"].items():
         chosen, result = entry["gains"], entry["result"]
@@ -554,7 +556,7 @@ def stepping_sweep_table(tune: dict[str, Any], bold_label: str = "the chosen gai
             f"Nominal `plan_correction={correction}`: falls {result['fall_rate_pushed']:.0%} pushed and "
             f"{result['fall_rate_unpushed']:.0%} unpushed, {result['zmp_rmse_cm_unpushed']:.2f} cm unpushed, on the "
             f"tuning walks with {bold_label} (**bold**)" + (
-                f"; the committed gains {entry['start_result']['fall_rate_pushed']:.0%} and "
+                f"; {start_label} {entry['start_result']['fall_rate_pushed']:.0%} and "
                 f"{entry['start_result']['fall_rate_unpushed']:.0%} there" if "start_result" in entry else "") + (
                 f"; without the stepper {entry['reference']['fall_rate_pushed']:.0%} and "
                 f"{entry['reference']['fall_rate_unpushed']:.0%}, {entry['reference']['zmp_rmse_cm_unpushed']:.2f} cm."
@@ -897,13 +899,23 @@ def tables() -> dict[Path, dict[str, str]]:
                                **{f"stance-hip-stepper-pushes-{label}": push_phase_table(
                                    _load(STANCE_HIP_DIR / name), ("stepping",), (60.0, 70.0, 80.0))
                                   for label, name in (("before", "envelope.json"),
-                                                      ("retuned", "envelope_pushes_retuned_stepper.json"))},
+                                                      ("retuned", "envelope_pushes_retuned_stepper.json"),
+                                                      ("refused", "envelope_pushes_refused_stepper.json"))},
                                "stance-hip-retuned-stepper-speed": speed_cells_table(
                                    _load(STANCE_HIP_DIR / "envelope.json"),
                                    _load(STANCE_HIP_DIR / "envelope_speed_retuned_stepper.json"), ("stepping",)),
                                "stance-hip-retuned-stepper-walks": before_after_table(
                                    _load(TICK_MEAN_DIR / "stance_hip.json"),
                                    _load(STANCE_HIP_DIR / "retuned_stepper_walks.json"), ("stepping",)),
+                               "stance-hip-refused-sweep": stepping_sweep_table(
+                                   _load(STANCE_HIP_DIR / "tune_stepping_refused.json"),
+                                   "the gains chosen, not committed", "the start's (the re-tuned stepper's)"),
+                               "stance-hip-refused-stepper-speed": speed_cells_table(
+                                   _load(STANCE_HIP_DIR / "envelope.json"),
+                                   _load(STANCE_HIP_DIR / "envelope_speed_refused_stepper.json"), ("stepping",)),
+                               "stance-hip-refused-stepper-walks": before_after_table(
+                                   _load(TICK_MEAN_DIR / "stance_hip.json"),
+                                   _load(STANCE_HIP_DIR / "refused_stepper_walks.json"), ("stepping",)),
                                "v2-pilot-table": pilot_table(_load(PILOT_DIR / "pilot_pushed60.json"),
                                                              _load(PILOT_DIR / "pilot_unpushed.json"))},
         DOCS / "realism.md": {"realism-keywords": realism_keywords_table(),
