@@ -48,7 +48,8 @@ V4_PUSHES_DIR = ROOT / "training/results/v4_pushes"
 """The experiment of v4's training on 4x the pushes (``training/configs/experiments/v4_pushes.yaml``, not shipped): its
 seeds report, the median seed's envelope, held-out and realism runs."""
 ENVELOPE_SEEDS_JSON = ROOT / "training/results/envelope_seeds/seeds.json"
-STEPPING_TUNE_JSON = ROOT / "training/results/stepping/tune.json"
+STEPPING_DIR = ROOT / "training/results/stepping"
+STEPPING_TUNE_JSON = STEPPING_DIR / "tune.json"
 STEPPING_TUNE_FIXED_JSON = ROOT / "training/results/stepping/tune_fixed_com.json"
 PILOT_DIR = ROOT / "training/results/stepping/pilot"
 HELD_OUT_JSON = ROOT / "training/results/held_out/held_out.json"
@@ -907,6 +908,12 @@ def tables() -> dict[Path, dict[str, str]]:
                                "stance-hip-retuned-stepper-walks": before_after_table(
                                    _load(TICK_MEAN_DIR / "stance_hip.json"),
                                    _load(STANCE_HIP_DIR / "retuned_stepper_walks.json"), ("stepping",)),
+                               "committed-refused-sweep": stepping_sweep_table(
+                                   _load(STEPPING_DIR / "tune_refused.json"), "the gains chosen, not committed"),
+                               **{f"committed-stepper-pushes-{label}": push_phase_table(
+                                   _load(path), ("stepping",), (60.0, 70.0, 80.0, 90.0))
+                                  for label, path in (("before", ENVELOPE_JSON),
+                                                      ("refused", STEPPING_DIR / "envelope_pushes_refused.json"))},
                                "stance-hip-refused-sweep": stepping_sweep_table(
                                    _load(STANCE_HIP_DIR / "tune_stepping_refused.json"),
                                    "the gains chosen, not committed", "the start's (the re-tuned stepper's)"),
