@@ -357,12 +357,14 @@ class Stepper:
         starts = [0.0]  # the body's velocity changes a re-plan starts from: the first, then a refused one's
         if self.gains is not None:
             starts[0] = self._velocity_change(row, xi, self.gains.replan_fraction)
-            if self.gains.refused_replan_fraction:
-                starts.append(self._velocity_change(row, xi, self.gains.refused_replan_fraction))
+            refused_start = self._velocity_change(row, xi, self.gains.refused_replan_fraction)
+            if self.gains.refused_replan_fraction and refused_start != starts[0]:
+                starts.append(refused_start)
         for _ in range(MAX_TRIES):
             result = self._replan(generator, time, landing, touchdown, starts)
             if result is not None:
-                break  # the legs cannot follow: try half the change
+                break
+            # the legs cannot follow: try half the change
             landing = 0.5 * (landing + plan.footprints[2])
             touchdown = time + on_ticks(0.5 * (touchdown + plan.touchdown_time) - time, self.control_dt)
         else:

@@ -50,8 +50,8 @@ seeds report, the median seed's envelope, held-out and realism runs."""
 ENVELOPE_SEEDS_JSON = ROOT / "training/results/envelope_seeds/seeds.json"
 STEPPING_DIR = ROOT / "training/results/stepping"
 STEPPING_TUNE_JSON = STEPPING_DIR / "tune.json"
-STEPPING_TUNE_FIXED_JSON = ROOT / "training/results/stepping/tune_fixed_com.json"
-PILOT_DIR = ROOT / "training/results/stepping/pilot"
+STEPPING_TUNE_FIXED_JSON = STEPPING_DIR / "tune_fixed_com.json"
+PILOT_DIR = STEPPING_DIR / "pilot"
 HELD_OUT_JSON = ROOT / "training/results/held_out/held_out.json"
 HELD_OUT_V5_JSON = ROOT / "training/results/held_out/held_out_v5.json"
 """The held-out walks of the v5 policy (and the comparators), run after the others'."""
@@ -902,12 +902,14 @@ def tables() -> dict[Path, dict[str, str]]:
                                   for label, name in (("before", "envelope.json"),
                                                       ("retuned", "envelope_pushes_retuned_stepper.json"),
                                                       ("refused", "envelope_pushes_refused_stepper.json"))},
-                               "stance-hip-retuned-stepper-speed": speed_cells_table(
+                               **{f"stance-hip-{label}-stepper-speed": speed_cells_table(
                                    _load(STANCE_HIP_DIR / "envelope.json"),
-                                   _load(STANCE_HIP_DIR / "envelope_speed_retuned_stepper.json"), ("stepping",)),
-                               "stance-hip-retuned-stepper-walks": before_after_table(
+                                   _load(STANCE_HIP_DIR / f"envelope_speed_{label}_stepper.json"), ("stepping",))
+                                  for label in ("retuned", "refused")},
+                               **{f"stance-hip-{label}-stepper-walks": before_after_table(
                                    _load(TICK_MEAN_DIR / "stance_hip.json"),
-                                   _load(STANCE_HIP_DIR / "retuned_stepper_walks.json"), ("stepping",)),
+                                   _load(STANCE_HIP_DIR / f"{label}_stepper_walks.json"), ("stepping",))
+                                  for label in ("retuned", "refused")},
                                "committed-refused-sweep": stepping_sweep_table(
                                    _load(STEPPING_DIR / "tune_refused.json"), "the gains chosen, not committed"),
                                **{f"committed-stepper-pushes-{label}": push_phase_table(
@@ -917,12 +919,6 @@ def tables() -> dict[Path, dict[str, str]]:
                                "stance-hip-refused-sweep": stepping_sweep_table(
                                    _load(STANCE_HIP_DIR / "tune_stepping_refused.json"),
                                    "the gains chosen, not committed", "the start's (the re-tuned stepper's)"),
-                               "stance-hip-refused-stepper-speed": speed_cells_table(
-                                   _load(STANCE_HIP_DIR / "envelope.json"),
-                                   _load(STANCE_HIP_DIR / "envelope_speed_refused_stepper.json"), ("stepping",)),
-                               "stance-hip-refused-stepper-walks": before_after_table(
-                                   _load(TICK_MEAN_DIR / "stance_hip.json"),
-                                   _load(STANCE_HIP_DIR / "refused_stepper_walks.json"), ("stepping",)),
                                "v2-pilot-table": pilot_table(_load(PILOT_DIR / "pilot_pushed60.json"),
                                                              _load(PILOT_DIR / "pilot_unpushed.json"))},
         DOCS / "realism.md": {"realism-keywords": realism_keywords_table(),

@@ -161,8 +161,9 @@ def main(corrections: list[str] | None, rounds: int, workers: int, json_path: st
     options = option_overrides(servo_feedforward=servo_feedforward, newton_correction=newton_correction, sole=sole)
     files = gain_file_overrides(stabilizer_gains, start_gains).get(GAIN_FILES, {})
     stabilizer_files, start_files = files.get("stabilizer_gains", {}), files.get("stepping_gains", {})
-    refuse_options_with_write(write, [*options, *(["stabilizer_gains"] if stabilizer_gains else []),
-                                      *(["start_gains"] if start_gains else [])], GAINS_FILE.name)  # fmt: skip
+    given = {name: path for name, path in (("stabilizer_gains", stabilizer_gains), ("start_gains", start_gains))
+             if path}  # the gains files given, by option
+    refuse_options_with_write(write, [*options, *given], GAINS_FILE.name)
     settings = {"seeds": [TUNING_SEEDS.start, TUNING_SEEDS.stop - 1],
                 "pushed_seeds": [PUSHED_SEEDS.start, PUSHED_SEEDS.stop - 1], "pushes": PUSHES, "grid": grid,
                 "options": options, "stabilizer_gains": stabilizer_files, "start_gains": start_files}  # fmt: skip
@@ -182,9 +183,7 @@ def main(corrections: list[str] | None, rounds: int, workers: int, json_path: st
     if write:
         write_gains(GAINS_FILE, _HEADER, entries)
     if gains_out:
-        header_options = {**options, **({"stabilizer_gains": stabilizer_gains} if stabilizer_gains else {}),
-                          **({"start_gains": start_gains} if start_gains else {})}  # fmt: skip
-        write_gains(gains_out, options_header(_HEADER, header_options, "tune-stepping"), entries)
+        write_gains(gains_out, options_header(_HEADER, {**options, **given}, "tune-stepping"), entries)
     return 0
 
 
