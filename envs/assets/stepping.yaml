@@ -1,7 +1,9 @@
 # Gains of the capture-point stepper (envs/stepping.py, stepping="capture_point") per nominal plan.
 # Tuned on random walks with random pushes by `resgait tune-stepping --write` (docs/stepping.md). The multibody
 # entry (the stepping comparator's) on random-envelope walks; the none entry from a first tuning on random walks.
-# ResidualGait-v2 pins the multibody gains it was trained on (residual_gait.envs.V2_STEPPING_GAINS).
+# The multibody entry's refused_replan_fraction from `resgait tune-stepping --gains refused_replan_fraction` on the same
+# walks (2026-12-23, training/results/stepping/tune_refused.json). ResidualGait-v2 to -v5 pin the multibody gains they
+# were trained on (residual_gait.envs.V2_STEPPING_GAINS, V3_STEPPING_GAINS, V5_STEPPING_GAINS).
 none:
   ankle_share:
     value: 0.0
@@ -37,3 +39,6 @@ multibody:
   max_backward_step:
     value: 0.3
     unit: m
+  refused_replan_fraction:
+    value: 0.25
+    unit: '-'
