@@ -12,6 +12,7 @@ env_kwargs:
     timing_weight: 5.0
     replan_fraction: 0.0
     max_backward_step: 0.3
+    refused_replan_fraction: 0.0  # the run's: the committed 0.25 (2026-12-24) came later
   scenario: random-v2
   start: random                 # half the episodes start from rest, half already walking
   push_impulse: [20.0, 120.0]   # N s, forward or backward with equal odds

@@ -38,6 +38,7 @@ env_kwargs:
     timing_weight: 1.0
     replan_fraction: 0.0
     max_backward_step: 0.3
+    refused_replan_fraction: 0.0  # the run's: the committed 0.25 (2026-12-24) came later
     dcm_bias_time: 0.0
     dcm_bias_window: 0.0
 seed: 0

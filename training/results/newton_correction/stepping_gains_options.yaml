@@ -25,3 +25,6 @@ multibody:
   dcm_bias_window:
     value: 0.0
     unit: m
+  refused_replan_fraction:  # added on 2026-12-24: the gain came later, and this file's runs had 0
+    value: 0.0
+    unit: '-'
