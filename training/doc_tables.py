@@ -42,8 +42,18 @@ V3_UNANCHORED_SEEDS_JSON = ROOT / "training/results/v3_unanchored/seeds.json"
 V4_SEEDS_JSON = ROOT / "training/results/v4_seeds/seeds.json"
 V5_SEEDS_JSON = ROOT / "training/results/v5_seeds/seeds.json"
 ENVELOPE_JSON = ROOT / "training/results/envelope/envelope.json"
-"""Every controller's envelope, run on the fixed CoM sensors (2026-12-17; the run before is
-``envelope_before_com_fix.json``)."""
+"""Every controller's envelope, with the stepping comparator's committed gains of 2026-12-24
+(``refused_replan_fraction`` 0.25; the run before is :data:`ENVELOPE_BEFORE_REFUSED_JSON`)."""
+ENVELOPE_V2_V5_JSON = ROOT / "training/results/envelope/envelope_v2_v5.json"
+"""The v2-v5 policies' envelope rows of 2026-12-24, run after their pinned stepper gains were made whole: in
+:data:`ENVELOPE_JSON`'s own run they walked on the comparator's refused-step retry, which their pins then left out
+(kept there as a record; :func:`committed_envelope` takes these rows instead)."""
+PINNED_POLICY_ROWS = ("v2_residual", "v3_residual", "v4_residual", "v5_residual")
+"""The envelope rows of the policies whose ids pin their stepper gains."""
+ENVELOPE_BEFORE_REFUSED_JSON = ROOT / "training/results/envelope/envelope_before_refused.json"
+"""Every controller's envelope on the fixed CoM sensors (2026-12-17; the run before is
+``envelope_before_com_fix.json``), with the stepping comparator's gains before ``refused_replan_fraction``: the
+experiments of 2026-12-17 to 2026-12-23 compare against it."""
 V4_PUSHES_DIR = ROOT / "training/results/v4_pushes"
 """The experiment of v4's training on 4x the pushes (``training/configs/experiments/v4_pushes.yaml``, not shipped): its
 seeds report, the median seed's envelope, held-out and realism runs."""
@@ -137,10 +147,20 @@ def _held_out() -> dict[str, Any]:
     return merged_rows(_load(HELD_OUT_JSON), _load(HELD_OUT_V5_JSON), "scenarios", 2)
 
 
+def committed_envelope() -> dict[str, Any]:
+    """Every controller's committed envelope: :data:`ENVELOPE_JSON`'s comparators and v1 with the pinned policies'
+    rows of :data:`ENVELOPE_V2_V5_JSON` (the two runs' settings and shared baseline row must agree,
+    :func:`merged_rows`)."""
+    first = _load(ENVELOPE_JSON)
+    kept = {name: row for name, row in first["controllers"].items() if name not in PINNED_POLICY_ROWS}
+    return merged_rows({**first, "controllers": kept}, _load(ENVELOPE_V2_V5_JSON), "controllers", 1)
+
+
 def v4_pushes_envelope() -> dict[str, Any]:
-    """The stepping comparator's and v4's rows of the committed envelope with the experiment's policy added (the two
-    runs' settings and shared baseline row must agree, :func:`merged_rows`)."""
-    committed = _load(ENVELOPE_JSON)
+    """The stepping comparator's and v4's rows of the envelope it was measured against (before the refused-step
+    retry) with the experiment's policy added (the two runs' settings and shared baseline row must agree,
+    :func:`merged_rows`)."""
+    committed = _load(ENVELOPE_BEFORE_REFUSED_JSON)
     kept = {name: committed["controllers"][name] for name in (BASELINE, "stepping", "v4_residual")}
     return merged_rows({**committed, "controllers": kept}, _load(V4_PUSHES_DIR / "envelope.json"), "controllers", 1)
 
@@ -226,6 +246,40 @@ def stance_hip_base_tables(v1_seeds: dict[str, Any]) -> dict[str, str]:
         (_load(RETUNED_BASE_DIR / "realism_study.json"), _load(STANCE_HIP_DIR / "realism_study.json")),
         (_load(STANCE_HIP_DIR / "realism_clean.json"), _load(STANCE_HIP_DIR / "realism_preset.json")),
         STANCE_HIP_SEEDS)
+
+
+REFUSED_BASE_DIR = ROOT / "training/results/v4_refused"
+"""v4 trained on the stepper with the refused-step retry (``training/configs/experiments/v4_refused.yaml``, three
+seeds): the seeds' report, their envelope, and the held-out and random walks with the comparators and v4's weights."""
+REFUSED_BASE_SEEDS = tuple(f"residual_rf_seed{seed}" for seed in range(3))
+"""That experiment's rows in ``resgait evaluate``'s results (run directories ``rf_seed0..2``)."""
+
+
+def selected_rows(result: dict[str, Any], names: tuple[str, ...]) -> dict[str, Any]:
+    """A ``resgait evaluate`` result with only the rows ``names``, in that order."""
+    return {**result, "scenarios": {scenario: {name: rows[name] for name in names}
+                                    for scenario, rows in result["scenarios"].items()}}  # fmt: skip
+
+
+def refused_base_tables(v1_seeds: dict[str, Any], envelope: dict[str, Any]) -> dict[str, str]:
+    """``docs/stepping.md``'s tables of v4 trained on the stepper with the refused-step retry: the seeds' report
+    against v1's, the committed envelope's comparators and v4 with the seeds' rows (:func:`base_envelope`), the
+    pushes per phase, the held-out walks, and 20 random walks clean -> under the preset."""
+    seeds_envelope = base_envelope(envelope, _load(REFUSED_BASE_DIR / "envelope_seeds.json"))
+    rows = ("corrected+stabilized", "stepping", "residual_ppo_residual_v4", *REFUSED_BASE_SEEDS)
+    return {
+        "refused-base-seeds": seeds_comparison_table(v1_seeds, _load(REFUSED_BASE_DIR / "seeds.json"),
+                                                     "v4 trained on the stepper with the retry", (RANDOM_DR,)),
+        "refused-base-envelope": envelope_table(seeds_envelope),
+        "refused-base-pushes": stepping_headline(seeds_envelope),
+        "refused-base-push-phases": push_phase_table(
+            seeds_envelope, ("stepping", "v4_residual", *(f"rf_seed{seed}" for seed in range(3))),
+            (50.0, 60.0, 70.0, 80.0, 90.0)),
+        "refused-base-held-out": held_out_table(selected_rows(_load(REFUSED_BASE_DIR / "held_out.json"),
+                                                              (BASELINE, *rows))),
+        "refused-base-realism": before_after_table(_load(REFUSED_BASE_DIR / "realism_clean.json"),
+                                                   _load(REFUSED_BASE_DIR / "realism_preset.json"), rows),
+    }
 
 
 def _rmse_cell(r: dict[str, float]) -> str:
@@ -774,7 +828,7 @@ def tables() -> dict[Path, dict[str, str]]:
     """Each file's tables: {file: {section name: rendered table}}."""
     v1, v1_dr = _load(V1_JSON), _load(V1_DR_JSON)
     v1_rows, seeds = _with_random_dr(v1, v1_dr), _load(SEEDS_JSON)
-    envelope, held_out = _load(ENVELOPE_JSON), _held_out()
+    envelope, held_out = committed_envelope(), _held_out()
     feedforward_envelope = _load(FEEDFORWARD_DIR / "envelope.json")
     retuned_envelope = _load(NEWTON_DIR / "envelope_retuned_servo_feedforward.json")
     targets = stepping_targets_table(envelope, held_out, seeds,
@@ -849,7 +903,8 @@ def tables() -> dict[Path, dict[str, str]]:
                                                     _load(NEWTON_DIR / "envelope_servo_feedforward.json"),
                                                     ("corrected", *NEWTON_ROWS)),
             "newton-pushes": stepping_headline(_load(NEWTON_DIR / "envelope_servo_feedforward.json")),
-            "newton-speed-cells-plain": speed_cells_table(envelope, _load(NEWTON_DIR / "envelope.json"),
+            "newton-speed-cells-plain": speed_cells_table(_load(ENVELOPE_BEFORE_REFUSED_JSON),
+                                                          _load(NEWTON_DIR / "envelope.json"),
                                                           ("corrected", *NEWTON_ROWS)),
             "newton-pushes-plain": stepping_headline(_load(NEWTON_DIR / "envelope.json")),
             "retuned-stepping-sweep": stepping_sweep_table(_load(NEWTON_DIR / "tune_stepping_options.json")),
@@ -895,6 +950,7 @@ def tables() -> dict[Path, dict[str, str]]:
                                "v4-ff-pushes": stepping_headline(feedforward_envelope),
                                **retuned_base_tables(seeds, retuned_envelope),
                                **stance_hip_base_tables(seeds),
+                               **refused_base_tables(seeds, envelope),
                                "stance-hip-stepping-sweep": stepping_sweep_table(
                                    _load(STANCE_HIP_DIR / "tune_stepping.json"), "the gains chosen, not committed"),
                                **{f"stance-hip-stepper-pushes-{label}": push_phase_table(
@@ -911,10 +967,14 @@ def tables() -> dict[Path, dict[str, str]]:
                                    _load(STANCE_HIP_DIR / f"{label}_stepper_walks.json"), ("stepping",))
                                   for label in ("retuned", "refused")},
                                "committed-refused-sweep": stepping_sweep_table(
-                                   _load(STEPPING_DIR / "tune_refused.json"), "the gains chosen, not committed"),
+                                   _load(STEPPING_DIR / "tune_refused.json"),
+                                   "the gains chosen, committed on 2026-12-24"),
+                               "committed-refused-offset-sweep": stepping_sweep_table(
+                                   _load(STEPPING_DIR / "tune_offset_refused.json"),
+                                   "the sweep's best, not adopted"),
                                **{f"committed-stepper-pushes-{label}": push_phase_table(
                                    _load(path), ("stepping",), (60.0, 70.0, 80.0, 90.0))
-                                  for label, path in (("before", ENVELOPE_JSON),
+                                  for label, path in (("before", ENVELOPE_BEFORE_REFUSED_JSON),
                                                       ("refused", STEPPING_DIR / "envelope_pushes_refused.json"))},
                                "stance-hip-refused-sweep": stepping_sweep_table(
                                    _load(STANCE_HIP_DIR / "tune_stepping_refused.json"),
