@@ -98,6 +98,14 @@ def termination_reason(fall_code: float, failure: str) -> str:
     return failure if failure != "none" else TERMINATION_REASONS[int(fall_code)]
 
 
+def gated_task_action(action: np.ndarray, gain: float) -> np.ndarray:
+    """The six task (or joint) actions of ``action`` that the servo command takes: ``action[:6]`` itself at ``gain``
+    1, else a copy clipped to [-1, 1] and scaled by ``gain`` (``task_residual_gate``)."""
+    if gain == 1.0:
+        return action[:6]
+    return gain * np.clip(action[:6], -1.0, 1.0)
+
+
 def check_action_status(status: int) -> None:
     """Raise for an action the servo command refused (``residual_gait.envs.step_kernels.command_servos``)."""
     if status == step_kernels.NON_FINITE_ACTION:
@@ -149,6 +157,11 @@ class ResidualGaitEnv(gym.Env):
       ``step`` reward term): the step then follows the stepper's request alone, and while the stepper is quiet too
       it keeps its plan, with any shift that an open tick gave it. A held request that the
       legs could not reach (only part of it was taken, ``info["step_rejected"]``) is tried again on the next ticks.
+      With ``task_residual_gate = g > 0`` (``"task"`` or ``"task+step"``, with the stepper) the six task-space
+      offsets are gated the other way round: the clipped action is scaled by 1 while the measured DCM is within ``g``
+      of the plan, 0 beyond ``2 g`` and linearly between, before the low-pass (``info["task_residual_gain"]``). The
+      DCM is the stepper's, against the step's plan at its start in single support and the plan in force otherwise,
+      so that a push leaves the recovery to the stepper and the stabilizer.
       The observation then has :data:`STEP_OBSERVATIONS` more entries (55-58: landing shift [m], touchdown shift
       [s], time to touchdown [s], the walk's drift from its command [m], see the ``schedule`` reward).
 
@@ -287,6 +300,7 @@ class ResidualGaitEnv(gym.Env):
     | timing_residual_scale | 0.2 | ``task+step``: touchdown residual per unit action [s], in (0, 0.3] |
     | step_decision_period | 1 | ``task+step``: control steps between readings of the step residual, integers [1, 100] |
     | step_residual_gate | 0.0 | ``task+step``, stepper: DCM deviation [m] that opens the step residual, in [0, 0.5] |
+    | task_residual_gate | 0.0 | task modes, stepper: DCM deviation [m] where the task residual fades, in [0, 0.5] |
     | action_filter | 0.0 | low-pass factor in [0, 0.95]: applied = f * applied_prev + (1 - f) * action |
     | frame_skip | 10 | physics steps (1 ms) per control step: 100 Hz control |
     | zmp_tick_mean | False | True: also measure each control step's mean centre of pressure (see Info) |
@@ -458,6 +472,7 @@ class ResidualGaitEnv(gym.Env):
         timing_residual_scale: float = 0.2,
         step_decision_period: int = 1,
         step_residual_gate: float = 0.0,
+        task_residual_gate: float = 0.0,
         action_filter: float = 0.0,
         frame_skip: int = DEFAULT_FRAME_SKIP,
         zmp_tick_mean: bool = False,
@@ -536,6 +551,12 @@ class ResidualGaitEnv(gym.Env):
                 f"step_residual_gate={step_residual_gate!r} needs action_mode='task+step' and "
                 f"stepping='capture_point' (got {action_mode!r}, {stepping!r}): it gates on the stepper's DCM"
             )
+        require_range("task_residual_gate", task_residual_gate, 0.0, 0.5)
+        if task_residual_gate and (action_mode == "joint" or stepping != "capture_point"):
+            raise InvalidParameterError(
+                f"task_residual_gate={task_residual_gate!r} needs action_mode 'task' or 'task+step' and "
+                f"stepping='capture_point' (got {action_mode!r}, {stepping!r}): it gates on the stepper's DCM"
+            )
         require_range("action_filter", action_filter, 0.0, 0.95)
         require_range("rest_duration", rest_duration, 0.0, 10.0)
         require_range("reset_noise_scale", reset_noise_scale, 0.0, 0.1)
@@ -588,6 +609,7 @@ class ResidualGaitEnv(gym.Env):
         self.timing_residual_scale = float(timing_residual_scale)
         self.step_decision_period = int(step_decision_period)
         self.step_residual_gate = float(step_residual_gate)
+        self.task_residual_gate = float(task_residual_gate)
         self._steps_by_action = action_mode == "task+step"
         self.action_filter = float(action_filter)
         self.frame_skip = int(frame_skip)
@@ -639,7 +661,7 @@ class ResidualGaitEnv(gym.Env):
         )  # fmt: skip
         self._stepper = None if stepping_used is None and not self._steps_by_action else Stepper(
             stepping_used, planner_model, self.control_dt, self.robot.ankle_to_heel, self.robot.ankle_to_toe,
-            self.step_decision_period, self.step_residual_gate)
+            self.step_decision_period, self.step_residual_gate, self.task_residual_gate)
         self._bind_data_views()
         # What the controllers read (residual_gait.envs.sensing) and the delay lines (residual_gait.envs.latency), per
         # episode; with every perturbation off the controllers read the true arrays.
@@ -948,21 +970,22 @@ class ResidualGaitEnv(gym.Env):
                                         "values in [-1, 1]")  # fmt: skip
         if not np.isfinite(values).all():
             check_action_status(step_kernels.NON_FINITE_ACTION)  # before the step residual touches the plan
-        self._step_plan(values)
+        task = gated_task_action(values, self._step_plan(values))
         act, ctrl = self._command_targets()
         status = step_kernels.command_servos(
-            values[:6], self._row, self._joints, self._params, self._state, self._stabilizer_state, act, ctrl
+            task, self._row, self._joints, self._params, self._state, self._stabilizer_state, act, ctrl
         )
         check_action_status(status)
         self._apply_push()
         return status
 
-    def _step_plan(self, action: np.ndarray) -> None:
+    def _step_plan(self, action: np.ndarray) -> float:
         """The stepper's turn before this tick's servo command (``residual_gait.envs.stepping``): from the
         controllers' last reading of the whole-body CoM (and, in ``task+step`` mode, the action's step residual) it
-        may change the running step, and the tick's nominal row and joints are then the new plan's."""
+        may change the running step, and the tick's nominal row and joints are then the new plan's. Returns the
+        share of the task residual in force (``task_residual_gate``; 1 without it)."""
         if self._stepper is None:
-            return
+            return 1.0
         assert self._generator is not None and self._nominal is not None
         sd, a = self._controller_sensordata, self._addresses
         residual = (0.0, 0.0)
@@ -980,6 +1003,7 @@ class ResidualGaitEnv(gym.Env):
             self._nominal.invalidate(self._tick)
             self._row = self._nominal.row(self._tick)
             self._nominal.joints(self._row, self._joints)
+        return self._stepper.task_residual_gain
 
     def _command_targets(self) -> tuple[np.ndarray, np.ndarray]:
         """Where this tick's servo command goes: MuJoCo's ``act`` and ``ctrl``, or the delay line's rows when the

@@ -260,11 +260,16 @@ class CommandedSchedule:
         return float(plan.footprints[2] - self.landing[k] - self.speed[k] * delay)
 
 
-INFO_KEYS = ("step_adjusted", "step_clipped", "step_rejected", "landing_shift", "touchdown_shift", "schedule_drift")
+TASK_GATE_RELEASE = 0.2
+"""The task gate's release time [s]: its gain rises from 0 to 1 in no less than this (it falls at once)."""
+
+INFO_KEYS = ("step_adjusted", "step_clipped", "step_rejected", "landing_shift", "touchdown_shift", "schedule_drift",
+             "task_residual_gain")
 """``info`` keys of a stepping env: this control step's plan changed, its request was clipped to the planner's
 limits, the planner refused a request as out of the legs' reach (a smaller one may then have been taken), the
-running step's landing [m] and touchdown time [s] against the plan at the step's start, and the walk's drift from
-its command [m] (:class:`CommandedSchedule`)."""
+running step's landing [m] and touchdown time [s] against the plan at the step's start, the walk's drift from
+its command [m] (:class:`CommandedSchedule`), and the share of the task residual in force (1 without
+``task_gate``: :meth:`Stepper.task_gain`)."""
 
 
 class Stepper:
@@ -286,17 +291,23 @@ class Stepper:
             shift an open tick gave it), an acting one re-plans the step to its own request. 0: on every tick.
             Needs ``gains``: the deviation is the stepper's, against the reference CoM that the env rows carry
             only with a stabilizer or a stepper.
+        task_gate: the task residual's gate, the other way round [m]: :meth:`task_gain` is 1 while the measured
+            DCM is within ``task_gate`` of the plan, 0 beyond twice that, and linear between (released slowly:
+            :data:`TASK_GATE_RELEASE`); 0: always 1. Needs ``gains``, as ``residual_gate``.
     """
 
     def __init__(self, gains: SteppingGains | None, model: CoMModel, control_dt: float, heel: float,
-                 toe: float, decision_period: int = 1, residual_gate: float = 0.0) -> None:  # fmt: skip
-        if residual_gate and gains is None:
-            raise InvalidParameterError(f"residual_gate={residual_gate!r} needs the capture-point stepper (gains): "
-                                        "the gate reads the stepper's DCM deviation")
+                 toe: float, decision_period: int = 1, residual_gate: float = 0.0,
+                 task_gate: float = 0.0) -> None:  # fmt: skip
+        for name, gate in (("residual_gate", residual_gate), ("task_gate", task_gate)):
+            if gate and gains is None:
+                raise InvalidParameterError(f"{name}={gate!r} needs the capture-point stepper (gains): the gate "
+                                            "reads the stepper's DCM deviation")  # fmt: skip
         self.gains, self.control_dt, self.heel, self.toe = gains, control_dt, heel, toe
         self.omega, self.body_share, self.feet_share = model.time_constant, model.b, model.alpha
         self.decision_period = decision_period
         self.residual_gate = residual_gate
+        self.task_gate = task_gate
         self.reset()
 
     def reset(self, generator: WalkingPatternGenerator | None = None) -> None:
@@ -310,6 +321,9 @@ class Stepper:
         self._held_step, self._held = -1, (0.0, 0.0)
         self.residual_in_force = (0.0, 0.0)
         """The residual (landing [m], touchdown [s]) that this tick's request carries; 0 where none can act."""
+        self.task_residual_gain = 1.0
+        """This tick's :meth:`task_gain`."""
+        self._law_deviation: float | None = None
 
     def _residual(self, k: int, plan: StepPlan, tick: int, residual: tuple[float, float]) -> tuple[float, float]:
         """The residual in force on ``tick`` of step ``k``: ``residual`` on a decision tick, else the last one read
@@ -324,7 +338,37 @@ class Stepper:
                com_velocity: float, residual: tuple[float, float] = (0.0, 0.0)) -> bool:  # fmt: skip
         """One control tick at the nominal ``row``, with the measured whole-body CoM x [m] and velocity [m/s], and a
         residual (landing [m], touchdown [s]) on top of the law's request (or of the step's original plan, without a
-        law); True if the plan changed from ``tick`` on."""
+        law); True if the plan changed from ``tick`` on. Sets :attr:`task_residual_gain` for the tick."""
+        self._law_deviation = None
+        changed = self._update(generator, tick, row, com, com_velocity, residual)
+        if self.task_gate:  # fast attack, slow release: a touchdown's brief return near the plan keeps it shut
+            gain = self.task_gain(self._tick_deviation(generator, tick, row, com, com_velocity))
+            self.task_residual_gain = min(gain, self.task_residual_gain + self.control_dt / TASK_GATE_RELEASE)
+        return changed
+
+    def task_gain(self, deviation: float) -> float:
+        """The share of the task residual that a DCM ``deviation`` [m] from the plan allows: 1 within ``task_gate``,
+        0 beyond twice that, linear between (so that the servo targets do not jump when the gate moves). The tick's
+        :attr:`task_residual_gain` takes a fall of it at once and a rise at most at 1 per :data:`TASK_GATE_RELEASE`."""
+        return min(1.0, max(0.0, 2.0 - abs(deviation) / self.task_gate))
+
+    def _tick_deviation(self, generator: WalkingPatternGenerator, tick: int, row: np.ndarray, com: float,
+                        com_velocity: float) -> float:  # fmt: skip
+        """The measured DCM's deviation [m] that the task gate reads, less the bias estimate: in single support
+        against the step's plan at its start, as the law reads it (the law's own on a tick it ran), else against the
+        plan in force (``row``: double support, before the first step)."""
+        if self._law_deviation is not None:
+            return self._law_deviation
+        k = int(row[nom.STEP])
+        if k >= 0 and row[nom.DOUBLE_SUPPORT] == 0.0:
+            deviation = self._deviation(generator, generator.plan(k), tick * self.control_dt, row, com, com_velocity)[1]
+            return deviation - self.dcm_bias
+        xi = com + com_velocity / self.omega
+        return xi - (row[nom.COM_X] + row[nom.COM_XD] / self.omega) - self.dcm_bias
+
+    def _update(self, generator: WalkingPatternGenerator, tick: int, row: np.ndarray, com: float,
+                com_velocity: float, residual: tuple[float, float]) -> bool:  # fmt: skip
+        """:meth:`update` but the task gate."""
         self.adjusted = self.clipped = self.rejected = False
         self.residual_in_force = (0.0, 0.0)
         k = int(row[nom.STEP])
@@ -341,6 +385,7 @@ class Stepper:
         if self.gains is not None:  # the DCM's reference is the stepper's
             xi, deviation = self._deviation(generator, plan, time, row, com, com_velocity)
             xi, deviation = self._debiased(xi, deviation)
+            self._law_deviation = deviation
             request = self._law(generator, plan, time, row, xi, deviation)
         if self.residual_gate and abs(deviation) <= self.residual_gate:  # the gate is shut
             residual = (0.0, 0.0)
@@ -463,4 +508,5 @@ class Stepper:
     def info(self) -> dict[str, float | bool]:
         """This control step's :data:`INFO_KEYS`."""
         return dict(zip(INFO_KEYS, (self.adjusted, self.clipped, self.rejected, self.landing_shift,
-                                    self.touchdown_shift, self.schedule_drift), strict=True))  # fmt: skip
+                                    self.touchdown_shift, self.schedule_drift, self.task_residual_gain),
+                        strict=True))  # fmt: skip

@@ -37,6 +37,7 @@ from residual_gait.envs.push import NO_PUSH_TIME
 from residual_gait.envs.residual_gait import (
     ResidualGaitEnv,
     check_action_status,
+    gated_task_action,
     termination_reason,
 )
 from residual_gait.envs.rewards import REWARD_TERMS
@@ -165,10 +166,14 @@ class ResidualGaitVectorEnv(VectorEnv):
         if not np.isfinite(actions).all():
             check_action_status(step_kernels.NON_FINITE_ACTION)
         bound, rows = self._bound, self._rows
+        commanded = actions
         for i, env in enumerate(self.envs):
-            env._step_plan(actions[i])
+            gain = env._step_plan(actions[i])
             rows[i] = env._row
-        self._command(actions)
+            if gain != 1.0:  # task_residual_gate: on a copy, so that the caller's actions stay as they are
+                commanded = actions.copy() if commanded is actions else commanded
+                commanded[i, :6] = gated_task_action(actions[i], gain)
+        self._command(commanded)
         statuses = self._statuses.copy()
         for env in self.envs:
             env._apply_push()

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from residual_gait import envs
+from residual_gait.envs import layout
 from residual_gait.envs.residual_gait import REWARD_TERMS, ResidualGaitEnv
 from residual_gait.envs.stepping import (
     GAINS_FILE,
@@ -163,11 +164,13 @@ def test_the_stepper_gain_sets_the_planners_backward_limit():
     assert env._generator.max_backward_step == 0.0
 
 
-@pytest.mark.parametrize("gains", [None, {"dcm_bias_time": 1.0}])
-def test_vector_env_with_the_stepper_is_bitwise_the_single_env(gains):
-    """Also with the bias estimate, which each sub-env's stepper keeps and resets (autoreset included)."""
+@pytest.mark.parametrize("gains, task_gate", [(None, 0.0), ({"dcm_bias_time": 1.0}, 0.0), (None, 0.03)])
+def test_vector_env_with_the_stepper_is_bitwise_the_single_env(gains, task_gate):
+    """Also with the bias estimate, which each sub-env's stepper keeps and resets (autoreset included), and with the
+    task residual's gate, which scales each sub-env's own actions."""
     kwargs = {"stepping": "capture_point", "domain_randomization": True, "push_impulse": (40.0, 110.0),
-              "push_probability": 0.02, "schedule_weight": 0.5, "stepping_gains": gains}  # fmt: skip
+              "push_probability": 0.02, "schedule_weight": 0.5, "stepping_gains": gains,
+              "task_residual_gate": task_gate}  # fmt: skip
     n, steps = 2, 250
     venv = gym.make_vec(envs.ENV_ID_V1, num_envs=n, vectorization_mode="vector_entry_point", **kwargs)
     singles = [gym.make(envs.ENV_ID_V1, **kwargs) for _ in range(n)]
@@ -191,6 +194,69 @@ def test_vector_env_with_the_stepper_is_bitwise_the_single_env(gains):
             assert np.array_equal(obs[i], expected), (k, i)
     assert adjusted > 0  # the pushes made the stepper act
     venv.close()
+
+
+def test_task_gain_is_one_within_the_gate_and_zero_beyond_twice_it():
+    stepper = Stepper(GAINS, make_model("proposed", RobotParams()), TICK, *ROOM, task_gate=0.04)
+    gains = [stepper.task_gain(d) for d in (0.0, 0.04, -0.04, 0.06, -0.06, 0.08, -0.2)]
+    assert gains == pytest.approx([1.0, 1.0, 1.0, 0.5, 0.5, 0.0, 0.0], abs=1e-12)
+
+
+def _task_gated_walk(gate: float, pushes: list, noise: float = 0.0) -> list[dict]:
+    """The push walk in task mode on the stepper with ``gate`` and a constant task action (one entry past the clip)
+    plus uniform noise of ``noise`` (the same for every gate): every control step's info, with the clipped action
+    the servos took as ``"taken"``."""
+    env = _task_env("task", stepping="capture_point", task_residual_gate=gate)
+    env.reset(seed=0, options={"pushes": pushes})
+    rng = np.random.default_rng(0)
+    infos = []
+    for _ in range(400):
+        action = np.array([0.1, -1.2, 0.05, 0.05, -0.05, 0.05]) + rng.uniform(-noise, noise, 6)  # the hip 3 cm lower
+        _, reward, terminated, truncated, info = env.step(action)
+        assert reward == sum(info[f"reward_{name}"] for name in REWARD_TERMS)
+        taken = env._state[layout.ACTION : layout.ACTION + 6].copy()
+        infos.append({**info, "taken": taken, "expected": info["task_residual_gain"] * np.clip(action, -1, 1)})
+        if terminated or truncated:
+            break
+    return infos
+
+
+def test_a_task_gate_that_never_shuts_is_bitwise_no_gate():
+    """A 0.5 m gate on an unpushed walk: the DCM never strays that far, so the rollout is the ungated one."""
+    gated, plain = _task_gated_walk(0.5, [], noise=0.3), _task_gated_walk(0.0, [], noise=0.3)
+    assert len(gated) == len(plain) and all(i["task_residual_gain"] == 1.0 for i in gated + plain)
+    for a, b in zip(gated, plain, strict=True):
+        assert np.array_equal(a["taken"], b["taken"])
+        assert np.array_equal(a["zmp_measured"], b["zmp_measured"], equal_nan=True)
+
+
+def test_the_task_gate_shuts_the_task_residual_under_a_push():
+    """80 N s forward at mid single support: the gate (5 cm) stays open before the push and shuts after it, and
+    the servos take the clipped action times the gain on every tick."""
+    onset = push_onset("mid-ss")
+    infos = _task_gated_walk(0.05, [(onset, 80.0)])
+    before = [i for i in infos if i["time"] <= onset]
+    after = [i for i in infos if onset < i["time"] < onset + 0.3]
+    assert before and all(i["task_residual_gain"] == 1.0 for i in before)
+    assert any(i["task_residual_gain"] == 0.0 for i in after)
+    for i in infos:
+        np.testing.assert_allclose(i["taken"], i["expected"], rtol=0, atol=1e-15)
+
+
+def test_a_task_gate_needs_the_stepper():
+    with pytest.raises(ValueError, match="task_gate"):
+        Stepper(None, make_model("proposed", RobotParams()), TICK, *ROOM, task_gate=0.05)
+
+
+@pytest.mark.parametrize("kwargs", [
+    {"task_residual_gate": 0.1, "action_mode": "task"},  # no stepper
+    {"task_residual_gate": 0.1, "stepping": "capture_point"},  # joint mode
+    {"task_residual_gate": -0.1, "action_mode": "task", "stepping": "capture_point"},
+    {"task_residual_gate": 0.6, "action_mode": "task", "stepping": "capture_point"},
+])  # fmt: skip
+def test_bad_task_gate_is_named(kwargs):
+    with pytest.raises(ValueError, match="task_residual_gate"):
+        ResidualGaitEnv(plan_correction="multibody", stabilizer="kajita", **kwargs)
 
 
 def _task_env(mode: str, **kwargs) -> ResidualGaitEnv:
