@@ -54,8 +54,8 @@ V1_DEFAULTS = {
 """ResidualGait-v1's defaults, where they differ from the class's (see ``ResidualGaitEnv``'s Version History)."""
 
 V2_STEPPING_GAINS = {"ankle_share": 1.0, "dcm_deadband": 0.02, "offset_weight": 2.0, "timing_weight": 5.0,
-                     "replan_fraction": 0.0, "max_backward_step": 0.0, "refused_replan_fraction": 0.0,
-                     "dcm_bias_time": 0.0, "dcm_bias_window": 0.0}  # fmt: skip
+                     "backward_offset_share": 1.0, "replan_fraction": 0.0, "max_backward_step": 0.0,
+                     "refused_replan_fraction": 0.0, "dcm_bias_time": 0.0, "dcm_bias_window": 0.0}  # fmt: skip
 """The stepper's gains that the shipped v2 policy was trained on (``envs/assets/stepping.yaml`` of commit 2b83883, until
 2026-12-17): pinned, so that a re-tuning of the comparator leaves v2 as it is. Every gain is named: one left out
 would take the committed value. An explicit ``stepping_gains`` replaces the pin (the gains it omits are then the
@@ -82,8 +82,8 @@ if ENV_ID_V1 not in registry:
     register(id=ENV_ID_V1, entry_point=_ENTRY_POINT, vector_entry_point=_VECTOR_ENTRY_POINT,
              max_episode_steps=MAX_EPISODE_STEPS, kwargs=dict(V1_DEFAULTS))  # fmt: skip
 V3_STEPPING_GAINS = {"ankle_share": 0.5, "dcm_deadband": 0.02, "offset_weight": 0.25, "timing_weight": 5.0,
-                     "replan_fraction": 0.0, "max_backward_step": 0.3, "refused_replan_fraction": 0.0,
-                     "dcm_bias_time": 0.0, "dcm_bias_window": 0.0}  # fmt: skip
+                     "backward_offset_share": 1.0, "replan_fraction": 0.0, "max_backward_step": 0.3,
+                     "refused_replan_fraction": 0.0, "dcm_bias_time": 0.0, "dcm_bias_window": 0.0}  # fmt: skip
 """The stepper's gains that the shipped v3 policy was trained on: ``envs/assets/stepping.yaml``'s corrected-plan entry
 of 2026-12-17 (tuned on 180 pushed walks, with steps up to 0.3 m behind the stance ankle), pinned as v2's are."""
 

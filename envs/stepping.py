@@ -92,6 +92,10 @@ class SteppingGains:
             without a step [-], in [0, 1].
         dcm_deadband: the stepper acts when the DCM deviation exceeds that room by more than this [m], in [0, 0.5].
         offset_weight: w_b, how freely the DCM offset at touchdown moves against the landing point [-], in [0, 100].
+        backward_offset_share: the share of ``offset_weight`` that a backward error (``e < 0``) uses [-], in [0, 1];
+            1: the same weight both ways, 0: a backward error goes into the landing point alone. Measured by hand
+            (2026-12-24) a backward 70 N s push at mid single support lands 3-4 cm ahead of the stance ankle with
+            the committed weight and topples the robot; with w_b = 0 the foot lands behind the ankle.
         timing_weight: w_tau, how freely tau = exp(omega T) moves against the landing point [1/m^2], in [0, 1000];
             0: landing point only.
         replan_fraction: the share of the DCM's deviation from the current plan that a re-plan takes into the
@@ -114,6 +118,7 @@ class SteppingGains:
     ankle_share: float = 0.5
     dcm_deadband: float = 0.01
     offset_weight: float = 0.5
+    backward_offset_share: float = 1.0
     timing_weight: float = 5.0
     replan_fraction: float = 0.0
     max_backward_step: float = 0.0
@@ -125,6 +130,7 @@ class SteppingGains:
         require_range("ankle_share", self.ankle_share, 0.0, 1.0)
         require_range("dcm_deadband", self.dcm_deadband, 0.0, 0.5)
         require_range("offset_weight", self.offset_weight, 0.0, 100.0)
+        require_range("backward_offset_share", self.backward_offset_share, 0.0, 1.0)
         require_range("timing_weight", self.timing_weight, 0.0, 1000.0)
         require_range("replan_fraction", self.replan_fraction, 0.0, 1.0)
         require_range("refused_replan_fraction", self.refused_replan_fraction, 0.0, 1.0)
@@ -149,7 +155,7 @@ MIN_BIAS_TIME = 0.05
 """The shortest ``dcm_bias_time`` [s] other than 0 (5 control ticks)."""
 UNITS = {"ankle_share": "-", "dcm_deadband": "m", "offset_weight": "-", "timing_weight": "1/m^2",
          "replan_fraction": "-", "max_backward_step": "m", "dcm_bias_time": "s", "dcm_bias_window": "m",
-         "refused_replan_fraction": "-"}  # fmt: skip
+         "refused_replan_fraction": "-", "backward_offset_share": "-"}  # fmt: skip
 MAX_TRIES = 3
 """A request the legs cannot follow is tried again with half the change, at most this many tries in all."""
 LANDING_RESOLUTION = 0.01
@@ -210,13 +216,14 @@ def capture_point_step(gains: SteppingGains, time: float, stance: float, nominal
     tau_nominal = math.exp(omega * (nominal_touchdown - time))
     error = held + (deviation - held) * tau_nominal
     lever = xi - stance
-    lam = error / (1.0 + gains.offset_weight + lever * lever * gains.timing_weight)
+    offset_weight = gains.offset_weight * (gains.backward_offset_share if error < 0.0 else 1.0)
+    lam = error / (1.0 + offset_weight + lever * lever * gains.timing_weight)
     tau = tau_nominal - lever * gains.timing_weight * lam
     low, high = (math.exp(omega * (t - time)) for t in touchdown_range)
     clipped = not low <= tau <= high
     remaining = on_ticks(math.log(min(max(tau, low), high)) / omega, tick)
     tau = math.exp(omega * remaining)
-    wanted = nominal_landing + (error + lever * (tau - tau_nominal)) / (1.0 + gains.offset_weight)
+    wanted = nominal_landing + (error + lever * (tau - tau_nominal)) / (1.0 + offset_weight)
     landing = min(max(wanted, landing_range[0]), landing_range[1])
     return StepRequest(landing, time + remaining, clipped or landing != wanted)
 

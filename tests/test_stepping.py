@@ -61,6 +61,15 @@ def test_landing_only_law_matches_the_closed_form():
     assert request.landing == pytest.approx(0.4 + error / 1.5, rel=1e-12)
 
 
+def test_backward_offset_share_weighs_backward_errors_only():
+    """Share 0: a backward request is the one with w_b = 0 (lands farther back), a forward one is unchanged."""
+    share = SteppingGains(**{**asdict(GAINS), "backward_offset_share": 0.0})
+    no_offset = SteppingGains(**{**asdict(GAINS), "offset_weight": 0.0})
+    assert _request(-0.10, share) == _request(-0.10, no_offset)
+    assert _request(-0.10, share).landing < _request(-0.10).landing
+    assert _request(0.15, share) == _request(0.15)
+
+
 def test_requests_beyond_the_limits_are_clipped_and_say_so():
     request = _request(0.3, limits=((0.0, 0.6), (0.3, 0.7)))
     assert request.clipped
@@ -72,6 +81,7 @@ def test_requests_beyond_the_limits_are_clipped_and_say_so():
     ({"stepping_gains": {"ankle_share": 0.5}}, "stepping_gains"),
     ({"stepping": "capture_point", "stepping_gains": {"gain": 1.0}}, "stepping_gains"),
     ({"stepping": "capture_point", "stepping_gains": {"ankle_share": 2.0}}, "ankle_share"),
+    ({"stepping": "capture_point", "stepping_gains": {"backward_offset_share": 1.5}}, "backward_offset_share"),
 ])  # fmt: skip
 def test_bad_stepping_keywords_name_themselves(kwargs, name):
     with pytest.raises(ValueError, match=name):

@@ -251,8 +251,6 @@ def stance_hip_base_tables(v1_seeds: dict[str, Any]) -> dict[str, str]:
 REFUSED_BASE_DIR = ROOT / "training/results/v4_refused"
 """v4 trained on the stepper with the refused-step retry (``training/configs/experiments/v4_refused.yaml``, three
 seeds): the seeds' report, their envelope, and the held-out and random walks with the comparators and v4's weights."""
-REFUSED_BASE_SEEDS = tuple(f"residual_rf_seed{seed}" for seed in range(3))
-"""That experiment's rows in ``resgait evaluate``'s results (run directories ``rf_seed0..2``)."""
 
 
 def selected_rows(result: dict[str, Any], names: tuple[str, ...]) -> dict[str, Any]:
@@ -262,23 +260,41 @@ def selected_rows(result: dict[str, Any], names: tuple[str, ...]) -> dict[str, A
 
 
 def refused_base_tables(v1_seeds: dict[str, Any], envelope: dict[str, Any]) -> dict[str, str]:
-    """``docs/stepping.md``'s tables of v4 trained on the stepper with the refused-step retry: the seeds' report
-    against v1's, the committed envelope's comparators and v4 with the seeds' rows (:func:`base_envelope`), the
-    pushes per phase, the held-out walks, and 20 random walks clean -> under the preset."""
-    seeds_envelope = base_envelope(envelope, _load(REFUSED_BASE_DIR / "envelope_seeds.json"))
-    rows = ("corrected+stabilized", "stepping", "residual_ppo_residual_v4", *REFUSED_BASE_SEEDS)
+    """``docs/stepping.md``'s tables of v4 trained on the stepper with the refused-step retry
+    (:func:`stepper_experiment_tables`)."""
+    return stepper_experiment_tables("refused-base", "v4 trained on the stepper with the retry", REFUSED_BASE_DIR,
+                                     "rf_seed", v1_seeds, envelope)  # fmt: skip
+
+
+TASK_GATE_DIR = ROOT / "training/results/v4_task_gate"
+"""v4 on the refused-step stepper with the task residual's gate (``training/configs/experiments/v4_task_gate.yaml``,
+three seeds, run directories ``tg_seed0..2``): the files of :data:`REFUSED_BASE_DIR`'s form."""
+
+
+def task_gate_tables(v1_seeds: dict[str, Any], envelope: dict[str, Any]) -> dict[str, str]:
+    """``docs/stepping.md``'s tables of v4 with the task residual's gate (:func:`stepper_experiment_tables`)."""
+    return stepper_experiment_tables("task-gate", "v4 with the task gate", TASK_GATE_DIR, "tg_seed", v1_seeds,
+                                     envelope)  # fmt: skip
+
+
+def stepper_experiment_tables(prefix: str, label: str, directory: Path, run: str, v1_seeds: dict[str, Any],
+                              envelope: dict[str, Any]) -> dict[str, str]:  # fmt: skip
+    """The tables of a three-seed experiment on the stepper (run directories ``{run}0..2``, results in
+    ``directory``): the seeds' report against v1's, the committed envelope's comparators and v4 with the seeds' rows
+    (:func:`base_envelope`), the pushes per phase, the held-out walks, and 20 random walks clean -> under the
+    preset. Markers ``{prefix}-seeds``, ``-envelope``, ``-pushes``, ``-push-phases``, ``-held-out``, ``-realism``."""
+    seeds_envelope = base_envelope(envelope, _load(directory / "envelope_seeds.json"))
+    runs = tuple(f"{run}{seed}" for seed in range(3))
+    rows = ("corrected+stabilized", "stepping", "residual_ppo_residual_v4", *(f"residual_{r}" for r in runs))
     return {
-        "refused-base-seeds": seeds_comparison_table(v1_seeds, _load(REFUSED_BASE_DIR / "seeds.json"),
-                                                     "v4 trained on the stepper with the retry", (RANDOM_DR,)),
-        "refused-base-envelope": envelope_table(seeds_envelope),
-        "refused-base-pushes": stepping_headline(seeds_envelope),
-        "refused-base-push-phases": push_phase_table(
-            seeds_envelope, ("stepping", "v4_residual", *(f"rf_seed{seed}" for seed in range(3))),
-            (50.0, 60.0, 70.0, 80.0, 90.0)),
-        "refused-base-held-out": held_out_table(selected_rows(_load(REFUSED_BASE_DIR / "held_out.json"),
-                                                              (BASELINE, *rows))),
-        "refused-base-realism": before_after_table(_load(REFUSED_BASE_DIR / "realism_clean.json"),
-                                                   _load(REFUSED_BASE_DIR / "realism_preset.json"), rows),
+        f"{prefix}-seeds": seeds_comparison_table(v1_seeds, _load(directory / "seeds.json"), label, (RANDOM_DR,)),
+        f"{prefix}-envelope": envelope_table(seeds_envelope),
+        f"{prefix}-pushes": stepping_headline(seeds_envelope),
+        f"{prefix}-push-phases": push_phase_table(seeds_envelope, ("stepping", "v4_residual", *runs),
+                                                  (50.0, 60.0, 70.0, 80.0, 90.0)),  # fmt: skip
+        f"{prefix}-held-out": held_out_table(selected_rows(_load(directory / "held_out.json"), (BASELINE, *rows))),
+        f"{prefix}-realism": before_after_table(_load(directory / "realism_clean.json"),
+                                                _load(directory / "realism_preset.json"), rows),  # fmt: skip
     }
 
 

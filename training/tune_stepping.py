@@ -45,6 +45,7 @@ range where the ankle alone stops coping."""
 GRID: dict[str, tuple[float, ...]] = {
     "dcm_deadband": (0.0, 0.02, 0.04, 0.08, 0.15),
     "offset_weight": (0.0, 0.25, 0.5, 1.0, 2.0),
+    "backward_offset_share": (0.0, 0.25, 0.5, 0.75, 1.0),
     "timing_weight": (0.0, 1.0, 5.0, 20.0, 100.0),
     "ankle_share": (0.0, 0.25, 0.5, 0.75, 1.0),
     "replan_fraction": (0.0, 0.25, 0.5, 1.0),
