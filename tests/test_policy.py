@@ -49,3 +49,25 @@ def test_an_input_constant_in_training_warns_once_when_it_moves():
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         v1.act(obs)  # once per policy
+
+
+def test_an_ablated_policy_zeroes_its_part_of_the_action_only():
+    import numpy as np
+
+    from residual_gait.training.envelope import controllers_for
+
+    v4 = load_policy("ppo_residual_v4", "v4")
+    obs = np.random.default_rng(0).normal(size=v4.model.observation_space.shape).astype(np.float32)
+    full, no_task, no_step = v4.act(obs), v4.ablated("task").act(obs), v4.ablated("step").act(obs)
+    assert np.count_nonzero(full) == 8
+    assert np.array_equal(no_task, np.concatenate([np.zeros(6), full[6:]]))
+    assert np.array_equal(no_step, np.concatenate([full[:6], np.zeros(2)]))
+    assert v4.ablated("task").name == "v4-no-task" and np.array_equal(v4.act(obs), full)  # the original unchanged
+    names = [c.name for c in controllers_for(["v4=ppo_residual_v4"], False, ("task", "step"))]
+    assert names == ["baseline", "v4", "v4-no-task", "v4-no-step"]
+
+
+@pytest.mark.parametrize("policy, part", [("ppo_residual_v1", "step"), ("ppo_residual_v4", "joint")])
+def test_a_part_the_policy_lacks_is_named(policy, part):
+    with pytest.raises(ValueError, match="ablate"):
+        load_policy(policy).ablated(part)

@@ -185,6 +185,9 @@ def build_parser() -> argparse.ArgumentParser:
     _measurement_arguments(en)
     en.add_argument("--json", dest="json_path", help="write the envelope as JSON to this file")
     en.add_argument("--out", help="folder for the heat maps")
+    en.add_argument("--ablate", nargs="+", default=[], choices=["task", "step"], metavar="PART",
+                    help="also sweep each run with this part of its action at zero: task (the six task-space "
+                         "residuals) or step (the step residual, task+step runs); rows NAME-no-PART")  # fmt: skip
     en.add_argument("--video", action="store_true",
                     help="a GIF of each controller under a push at mid single support (needs --out)")  # fmt: skip
     en.add_argument("--video-impulse", type=float, metavar="J",
@@ -300,7 +303,8 @@ def _run(args: argparse.Namespace) -> int:
                         not args.no_domain_randomization, args.video, args.realism,
                         args.video_impulse, args.video_phase, args.servo_feedforward,
                         args.touchdown_adaptation, args.newton_correction, args.stabilizer_gains,
-                        args.stepping_gains, args.zmp_tick_mean, args.frame_skip, args.sole)  # fmt: skip
+                        args.stepping_gains, args.zmp_tick_mean, args.frame_skip, args.sole,
+                        tuple(args.ablate))  # fmt: skip
     if args.command == "sweep":
         from residual_gait.training.sweep import main as sweep
 

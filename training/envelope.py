@@ -41,7 +41,7 @@ import math
 import os
 from collections.abc import Callable, Iterator
 from concurrent.futures import ProcessPoolExecutor
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -116,6 +116,8 @@ class Controller:
     env_id: str
     env_kwargs: dict[str, Any]
     run: str | None = None
+    ablated: str | None = None
+    """A part of the run's action held at zero (``Policy.ablated``; the name then carries it)."""
 
 
 _POLICIES: dict[str, Policy] = {}  # per worker process
@@ -125,7 +127,10 @@ def controller_policy(controller: Controller) -> Policy:
     """The controller's policy, built once per worker process."""
     if controller.name not in _POLICIES:
         if controller.run is not None:
-            _POLICIES[controller.name] = load_policy(controller.run, controller.name)
+            policy = load_policy(controller.run, controller.name)
+            if controller.ablated is not None:
+                policy = replace(policy, zeroed=(controller.ablated,))
+            _POLICIES[controller.name] = policy
         else:
             _POLICIES[controller.name] = Policy(controller.name, controller.env_kwargs, controller.env_id)
     return _POLICIES[controller.name]
@@ -273,9 +278,10 @@ def push_survived_ns(push_grid: list[dict], direction: str, threshold: float = S
     return survived
 
 
-def controllers_for(policy_args: list[str], comparators: bool) -> list[Controller]:
+def controllers_for(policy_args: list[str], comparators: bool, ablate: tuple[str, ...] = ()) -> list[Controller]:
     """The baseline, the comparators if asked, then each run: ``RUN`` (named as ``resgait evaluate`` names it) or
-    ``NAME=RUN``."""
+    ``NAME=RUN``, each followed by its copies with a part of its action at zero, one per part in ``ablate``
+    (``Policy.ablated``: named ``NAME-no-PART``)."""
     runs = [p for p in policy_args if p != "none"]
     policies = build_policies([], None, comparators)
     out = [Controller(p.name, p.env_id, p.env_kwargs) for p in policies]
@@ -284,6 +290,8 @@ def controllers_for(policy_args: list[str], comparators: bool) -> list[Controlle
         name = name or policy_name(run, len(runs))
         policy = load_policy(run, name)  # fails here, before the sweep, on a bad run directory
         out.append(Controller(name, policy.env_id, policy.env_kwargs, str(run)))
+        for part in ablate:  # fails here on a part the policy does not have
+            out.append(Controller(policy.ablated(part).name, policy.env_id, policy.env_kwargs, str(run), part))
     return out
 
 
@@ -433,10 +441,11 @@ def main(
     video_phase: str | None = None, servo_feedforward: bool | str = False, touchdown_adaptation: bool = False,
     newton_correction: bool = False, stabilizer_gains: str | None = None, stepping_gains: str | None = None,
     zmp_tick_mean: bool = False, frame_skip: int | None = None, sole: str | None = None,
+    ablate: tuple[str, ...] = (),
 ) -> int:  # fmt: skip
     """The CLI: validate everything, run the sweeps, print the summary, write JSON and heat maps (and, with
     ``video``, a GIF of each controller under a push of ``video_impulse`` [N s] at ``video_phase``; None:
-    :data:`VIDEO_PUSH`'s)."""
+    :data:`VIDEO_PUSH`'s). ``ablate``: parts of each run's action to sweep at zero too (:func:`controllers_for`)."""
     video_phase = VIDEO_PUSH[0] if video_phase is None else video_phase
     video_impulse = VIDEO_PUSH[1] if video_impulse is None else video_impulse
     require_range("video_impulse", video_impulse, -MAX_IMPULSE, MAX_IMPULSE)
@@ -449,7 +458,7 @@ def main(
         impulses=tuple(impulses if impulses is not None else base.impulses),
         episodes=episodes if episodes is not None else base.episodes,
     )
-    controllers = controllers_for(policy_args, comparators)
+    controllers = controllers_for(policy_args, comparators, tuple(ablate))
     workers = worker_count(workers)
     result = envelope(controllers, grid, workers, domain_randomization, realism=realism,
                       servo_feedforward=servo_feedforward, touchdown_adaptation=touchdown_adaptation,

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import json
 import warnings
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -32,6 +32,11 @@ def evaluation_kwargs(env_kwargs: dict[str, Any]) -> dict[str, Any]:
     return {k: v for k, v in env_kwargs.items() if k not in TRAINING_ONLY_KWARGS}
 
 
+ACTION_PARTS = {"task": slice(0, 6), "step": slice(6, 8)}
+"""The parts of a policy's action: the six task-space (or joint) residuals, and the step residual (landing,
+touchdown) of ``action_mode="task+step"``."""
+
+
 @dataclass
 class Policy:
     """What acts in an evaluation episode.
@@ -44,6 +49,7 @@ class Policy:
         normalizer: the run's VecNormalize, in evaluation mode (no updates).
         constant_inputs: observation entries that never varied in the run's training: {index: value}. The first
             time one of them differs, :meth:`act` warns (the policy's weights for it never learned anything).
+        zeroed: parts of the action :meth:`act` sets to zero (:data:`ACTION_PARTS`), for an ablation.
     """
 
     name: str
@@ -52,6 +58,7 @@ class Policy:
     model: Any = None
     normalizer: Any = None
     constant_inputs: dict[int, float] = field(default_factory=dict)
+    zeroed: tuple[str, ...] = ()
     _warned: bool = field(default=False, repr=False)
 
     @property
@@ -67,7 +74,24 @@ class Policy:
             self._check_inputs(obs)
         norm = self.normalizer.normalize_obs(obs[None]) if self.normalizer is not None else obs[None]
         action, _ = self.model.predict(norm, deterministic=True)
-        return np.asarray(action[0], dtype=np.float32)
+        action = np.asarray(action[0], dtype=np.float32)
+        for part in self.zeroed:
+            action[ACTION_PARTS[part]] = 0.0
+        return action
+
+    def ablated(self, part: str) -> Policy:
+        """A copy of this policy with ``part`` of its action (:data:`ACTION_PARTS`) at zero, named ``NAME-no-PART``.
+
+        Raises:
+            ValueError: an unknown part, or ``step`` for a policy without a step residual (6 actions).
+        """
+        if part not in ACTION_PARTS:
+            raise ValueError(f"ablate={part!r} is unknown; valid parts are {', '.join(ACTION_PARTS)}")
+        size = 6 if self.model is None else int(self.model.action_space.shape[0])
+        if ACTION_PARTS[part].start >= size:
+            raise ValueError(f"ablate={part!r}: policy {self.name!r} has {size} actions, no {part} residual "
+                             "(that needs action_mode='task+step', 8 actions)")  # fmt: skip
+        return replace(self, name=f"{self.name}-no-{part}", zeroed=(*self.zeroed, part), _warned=False)
 
     def _check_inputs(self, obs: np.ndarray) -> None:
         """Warn once if an entry that was constant in training differs by more than :data:`CONSTANT_TOLERANCE`."""
