@@ -967,6 +967,7 @@ def tables() -> dict[Path, dict[str, str]]:
                                **retuned_base_tables(seeds, retuned_envelope),
                                **stance_hip_base_tables(seeds),
                                **refused_base_tables(seeds, envelope),
+                               **task_gate_tables(seeds, envelope),
                                "stance-hip-stepping-sweep": stepping_sweep_table(
                                    _load(STANCE_HIP_DIR / "tune_stepping.json"), "the gains chosen, not committed"),
                                **{f"stance-hip-stepper-pushes-{label}": push_phase_table(
