@@ -989,10 +989,15 @@ def tables() -> dict[Path, dict[str, str]]:
                                "committed-refused-offset-sweep": stepping_sweep_table(
                                    _load(STEPPING_DIR / "tune_offset_refused.json"),
                                    "the sweep's best, not adopted"),
+                               "committed-backward-sweep": stepping_sweep_table(
+                                   _load(STEPPING_DIR / "tune_backward.json"), "the sweep's best, not adopted"),
                                **{f"committed-stepper-pushes-{label}": push_phase_table(
                                    _load(path), ("stepping",), (60.0, 70.0, 80.0, 90.0))
                                   for label, path in (("before", ENVELOPE_BEFORE_REFUSED_JSON),
                                                       ("refused", STEPPING_DIR / "envelope_pushes_refused.json"))},
+                               "committed-stepper-pushes-backward": push_phase_table(
+                                   _load(STEPPING_DIR / "envelope_backward.json"), ("stepping",),
+                                   (50.0, 60.0, 70.0, 80.0, 90.0)),
                                "stance-hip-refused-sweep": stepping_sweep_table(
                                    _load(STANCE_HIP_DIR / "tune_stepping_refused.json"),
                                    "the gains chosen, not committed", "the start's (the re-tuned stepper's)"),
