@@ -298,6 +298,14 @@ def stepper_experiment_tables(prefix: str, label: str, directory: Path, run: str
     }
 
 
+def task_gate_ablation_tables() -> dict[str, str]:
+    """``docs/stepping.md``'s ablation of v4 and the task-gate median seed (``resgait envelope --ablate``): the
+    pushes per phase, with the 90 % figures."""
+    ablation = _load(TASK_GATE_DIR / "ablation.json")
+    names = tuple(name for name in ablation["controllers"] if name != BASELINE)
+    return {"task-gate-ablation": push_phase_table(ablation, names, (50.0, 60.0, 70.0, 80.0, 90.0))}
+
+
 def _rmse_cell(r: dict[str, float]) -> str:
     return f"{r['zmp_rmse_cm']:.1f} ({r['zmp_rmse_ss_cm']:.1f} / {r['zmp_rmse_ds_cm']:.1f})"
 
@@ -968,6 +976,7 @@ def tables() -> dict[Path, dict[str, str]]:
                                **stance_hip_base_tables(seeds),
                                **refused_base_tables(seeds, envelope),
                                **task_gate_tables(seeds, envelope),
+                               **task_gate_ablation_tables(),
                                "stance-hip-stepping-sweep": stepping_sweep_table(
                                    _load(STANCE_HIP_DIR / "tune_stepping.json"), "the gains chosen, not committed"),
                                **{f"stance-hip-stepper-pushes-{label}": push_phase_table(
