@@ -371,8 +371,10 @@ class ResidualGaitEnv(gym.Env):
     later. Its gains default to the committed ones for the chosen ``plan_correction`` (``envs/assets/stepping.yaml``).
     ``info`` then also has ``step_adjusted`` (the plan changed at this control step), ``step_clipped`` (the request
     was clipped to the planner's limits), ``step_rejected`` (the planner refused it as out of the legs' reach),
-    and ``landing_shift`` [m] and ``touchdown_shift`` [s] of the running step against its plan at the step's
-    start. The observation, built before the stepper acts, shows a change from the next control step on.
+    ``landing_shift`` [m] and ``touchdown_shift`` [s] of the running step against its plan at the step's
+    start, ``schedule_drift`` [m] and ``task_residual_gain`` (the share of the task residual in force,
+    ``task_residual_gate``; 1 without it). The observation, built before the stepper acts, shows a change from
+    the next control step on.
 
     ``servo_feedforward=True`` feeds the servos what the plan needs, in two parts (``residual_gait.envs.nominal``):
 
@@ -447,6 +449,9 @@ class ResidualGaitEnv(gym.Env):
       ``V5_STEPPING_GAINS``: ``dcm_bias_time=1`` s, ``residual_gait.envs.stepping``). Spaces, rewards and
       termination are v4's; the stepper's law and the gate read the DCM deviation less its moving average. The gain
       ``dcm_bias_time`` is new (0, no estimate, by default and in v0-v4).
+    * 2026-12-24, every id unchanged: the keyword ``task_residual_gate`` and the stepper gain
+      ``backward_offset_share`` are new (0 and 1, off, by default and in v0-v5); the stepping ``info`` has
+      ``task_residual_gain``.
     """
 
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 100}
