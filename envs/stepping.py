@@ -367,11 +367,8 @@ class Stepper:
         if self._law_deviation is not None:
             return self._law_deviation
         k = int(row[nom.STEP])
-        if k >= 0 and row[nom.DOUBLE_SUPPORT] == 0.0:
-            deviation = self._deviation(generator, generator.plan(k), tick * self.control_dt, row, com, com_velocity)[1]
-            return deviation - self.dcm_bias
-        xi = com + com_velocity / self.omega
-        return xi - (row[nom.COM_X] + row[nom.COM_XD] / self.omega) - self.dcm_bias
+        plan = generator.plan(k) if k >= 0 and row[nom.DOUBLE_SUPPORT] == 0.0 else None
+        return self._deviation(generator, plan, tick * self.control_dt, row, com, com_velocity)[1] - self.dcm_bias
 
     def _update(self, generator: WalkingPatternGenerator, tick: int, row: np.ndarray, com: float,
                 com_velocity: float, residual: tuple[float, float]) -> bool:  # fmt: skip
@@ -483,14 +480,14 @@ class Stepper:
         return capture_point_step(self.gains, time, stance, original.footprints[2], original.touchdown_time, xi,
                                   deviation, room, self.omega, *generator.step_limits(time), self.control_dt)
 
-    def _deviation(self, generator: WalkingPatternGenerator, plan: StepPlan, time: float, row: np.ndarray,
+    def _deviation(self, generator: WalkingPatternGenerator, plan: StepPlan | None, time: float, row: np.ndarray,
                    com: float, com_velocity: float) -> tuple[float, float]:  # fmt: skip
         """The measured DCM ``xi`` [m] and its deviation ``xi - xi_ref`` [m] from the step's plan as it was at the
-        step's start."""
+        step's start (``plan`` None: from the plan in force, ``row``'s)."""
         omega = self.omega
         xi = com + com_velocity / omega
         xi_ref = row[nom.COM_X] + row[nom.COM_XD] / omega
-        if plan.previous is not None:  # the row is the adjusted plan's: the original's reference differs by as much
+        if plan is not None and plan.previous is not None:  # the row is the adjusted plan's: the original's differs
             xi_ref -= self._model_dcm(generator.sample(time)) - self._model_dcm(generator.unadjusted_sample(time))
         return xi, xi - xi_ref
 
