@@ -199,7 +199,7 @@ class ResidualGaitEnv(gym.Env):
     | 49-54 | previous_action | - | the previous applied action (the previous action when action_filter = 0) |
 
     ## Rewards
-    ``reward = zmp + tracking + pitch + action + smoothness + alive + step + schedule`` with
+    ``reward = zmp + tracking + pitch + action + smoothness + alive + step + schedule + dcm`` with
 
     * ``zmp = zmp_weight * exp(-(e_zmp / zmp_sigma)^2)``, e_zmp the measured
       minus desired ZMP [m] (0 when no foot touches the floor);
@@ -220,6 +220,11 @@ class ResidualGaitEnv(gym.Env):
       with it, so this term is what asks a stepping policy to walk at the commanded speed: the ``zmp`` and
       ``tracking`` terms score against the changed plan. ``schedule_weight`` is 0 by default and in v0 and v1, 0.5
       in v2.
+    * ``dcm = dcm_weight * exp(-(e_dcm / dcm_sigma)^2)``, e_dcm the whole-body CoM's DCM ``c + c_dot / omega``
+      minus the plan's in force [m] (``info["dcm_error"]``, from the true state; the term is 0 where the plan has
+      no CoM reference, that is without a stabilizer or a stepper). It asks the task residual to keep the DCM on
+      the plan, where the stepper's capture-point law reads a push as it is. ``dcm_weight`` is 0 by default and in
+      every id; a weight above 0 without a stabilizer or stepper is a ``ValueError``.
 
     Every term is bounded and ``alive_weight > action_weight +
     smoothness_weight + step_weight`` is enforced, so a surviving step always earns more than
@@ -271,6 +276,8 @@ class ResidualGaitEnv(gym.Env):
       onset [s], -1 if none.
     * ``zmp_sensed``: the ZMP that the controllers see [m]: ``zmp_measured`` without realism, else the sensed sole
       forces' centre of pressure, delayed (see Realism).
+    * ``dcm_error``: the whole-body CoM's DCM minus the plan's in force [m], from the true state (the ``dcm``
+      reward's e_dcm); only with a stabilizer or stepper (without them the plan has no CoM reference).
     * With ``zmp_tick_mean=True``: ``zmp_tick_mean``, the centre of pressure of the control step's contact
       impulse (the sole forces of its ``frame_skip`` physics steps, summed) [m], NaN at a reset or without contact,
       and ``zmp_tick_mean_error``, it less the desired ZMP at the step's mean physics time. ``zmp_measured`` is
@@ -311,6 +318,7 @@ class ResidualGaitEnv(gym.Env):
     | action_weight, smoothness_weight | 0.05, 0.05 | action penalties |
     | step_weight | 0.0 | ``task+step``: weight of the step residual's cost (see Rewards) |
     | schedule_weight, schedule_sigma | 0.0, 0.1 | stepping: the walk's drift from its command [m] (see Rewards) |
+    | dcm_weight, dcm_sigma | 0.0, 0.02 | stabilizer or stepper: the DCM's deviation from the plan [m] (see Rewards) |
     | alive_weight | 0.5 | per-step survival reward |
     | reset_noise_scale | 0.005 | initial joint noise [rad], [rad/s] |
     | domain_randomization | False | per reset: masses x U(0.9, 1.1), friction x U(0.7, 1.3), gains x U(0.8, 1.2) |
@@ -451,7 +459,8 @@ class ResidualGaitEnv(gym.Env):
       ``dcm_bias_time`` is new (0, no estimate, by default and in v0-v4).
     * 2026-12-24, every id unchanged: the keyword ``task_residual_gate`` and the stepper gain
       ``backward_offset_share`` are new (0 and 1, off, by default and in v0-v5); the stepping ``info`` has
-      ``task_residual_gain``.
+      ``task_residual_gain``. The reward term ``dcm`` (weight 0 by default and in every id, so every reward is as
+      it was) and ``info["dcm_error"]`` are new.
     """
 
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 100}
@@ -603,6 +612,10 @@ class ResidualGaitEnv(gym.Env):
         # (residual_gait.envs.nominal.NominalTrajectory).
         uses_reference = stabilizer != "none" or stepping != "none"
         self._com_reference = "none" if not uses_reference else "multibody" if self._corrector else "model"
+        if self.reward_parameters["dcm_weight"] and not uses_reference:
+            raise InvalidParameterError(f"dcm_weight={self.reward_parameters['dcm_weight']!r} needs the plan's CoM "
+                                        "reference: a stabilizer or a stepper (stabilizer='kajita' or "
+                                        "stepping='capture_point'); valid without them is 0")  # fmt: skip
         self.start = start
         self.episode_start = "rest" if start == "rest" else "walking"
         """This episode's start: ``start``, or (``start="random"``) the one drawn."""
@@ -657,9 +670,11 @@ class ResidualGaitEnv(gym.Env):
         """The servo feed-forward: "none", "legs" or "stance_hip" (the keyword's True is "legs")."""
         self._leg_compliance = gains.compliance() if feedforward_mode != "none" else None
         self.touchdown_adaptation = bool(touchdown_adaptation)
-        self._params = self._kernel_params()
-        self._reward_params = parameter_array(self.reward_parameters)
         planner_model = make_model(model, self.robot)
+        self._params = self._kernel_params(planner_model.time_constant if uses_reference else 0.0)
+        self._info_values = INFO_VALUES if uses_reference else tuple(n for n in INFO_VALUES if n != "dcm_error")
+        """The ``out`` entries that ``info`` reports: without the plan's CoM reference no ``dcm_error``."""
+        self._reward_params = parameter_array(self.reward_parameters)
         self._stabilizer_params = stabilizer_params(
             gains_used, planner_model.time_constant, self.control_dt, self.robot.ankle_to_heel,
             self.robot.ankle_to_toe, self.touchdown_adaptation, self.robot.ankle_height,
@@ -814,8 +829,9 @@ class ResidualGaitEnv(gym.Env):
         addresses.setflags(write=False)
         self._addresses = addresses
 
-    def _kernel_params(self) -> np.ndarray:
-        """The env's constants in the layout of ``residual_gait.envs.step_kernels``."""
+    def _kernel_params(self, omega: float) -> np.ndarray:
+        """The env's constants in the layout of ``residual_gait.envs.step_kernels``; ``omega`` [1/s] the planner
+        model's, for the DCM error (0: the plan has no CoM reference)."""
         task = self.action_mode != "joint"
         values = {
             "action_filter": self.action_filter, "task_mode": float(task),
@@ -823,7 +839,7 @@ class ResidualGaitEnv(gym.Env):
             "thigh": self.robot.thigh_length, "shank": self.robot.shank_length,
             "height_min": TORSO_HEIGHT_RANGE[0], "height_max": TORSO_HEIGHT_RANGE[1], "pitch_limit": TORSO_PITCH_LIMIT,
             "contact_force_min": CONTACT_FORCE_MIN, "zmp_error_memory": ZMP_ERROR_MEMORY,
-            "feedforward": self._feedforward,
+            "feedforward": self._feedforward, "omega": omega,
         }  # fmt: skip
         params = np.zeros(step_kernels.PARAMS.size)
         for name, block in step_kernels.PARAMS.slices.items():
@@ -1176,7 +1192,7 @@ class ResidualGaitEnv(gym.Env):
             "time": time,
             "step_index": int(v[OUT_STEP]),
             "support_phase": "double" if v[OUT_DOUBLE_SUPPORT] else "single",
-            **{name: v[OUT[name]] for name in INFO_VALUES},
+            **{name: v[OUT[name]] for name in self._info_values},
             "termination_reason": reason,
             "push_impulse": self._push.impulse if self._push is not None else 0.0,
             "push_time": self._push.time if self._push is not None else NO_PUSH_TIME,

@@ -30,10 +30,11 @@ from residual_gait.envs.layout import (
 )
 from residual_gait.pattern.errors import InvalidParameterError, require_range
 
-REWARD_TERMS: tuple[str, ...] = ("zmp", "tracking", "pitch", "action", "smoothness", "alive", "step", "schedule")
+REWARD_TERMS: tuple[str, ...] = ("zmp", "tracking", "pitch", "action", "smoothness", "alive", "step", "schedule",
+                                 "dcm")
 """The reward's terms, in the order they are summed."""
 TERMS = scalars(REWARD_TERMS)
-ZMP, TRACKING, PITCH, ACTION_COST, SMOOTHNESS, ALIVE, STEP_COST, SCHEDULE = (TERMS[n] for n in REWARD_TERMS)
+ZMP, TRACKING, PITCH, ACTION_COST, SMOOTHNESS, ALIVE, STEP_COST, SCHEDULE, DCM = (TERMS[n] for n in REWARD_TERMS)
 
 REWARD_PARAMETERS: dict[str, tuple[float, float, float]] = {
     "zmp_weight": (1.0, 0.0, 100.0),
@@ -49,14 +50,16 @@ REWARD_PARAMETERS: dict[str, tuple[float, float, float]] = {
     "step_weight": (0.0, 0.0, 100.0),
     "schedule_weight": (0.0, 0.0, 100.0),
     "schedule_sigma": (0.1, 0.0, 10.0),
+    "dcm_weight": (0.0, 0.0, 100.0),
+    "dcm_sigma": (0.02, 0.0, 10.0),
 }
 """The env's reward keywords: name -> (default, low, high). Weights lie in [low, high], kernel widths ("sigma", in the
 unit of their error: m or rad) in (low, high]; ``alive_weight`` must exceed ``action_weight + smoothness_weight +
 step_weight``."""
 PARAMS = scalars(REWARD_PARAMETERS)
 (ZMP_WEIGHT, ZMP_SIGMA, TRACKING_WEIGHT, TRACKING_JOINT_SIGMA, TRACKING_BODY_SIGMA, PITCH_WEIGHT, PITCH_SIGMA,
- ACTION_WEIGHT, SMOOTHNESS_WEIGHT, ALIVE_WEIGHT, STEP_WEIGHT, SCHEDULE_WEIGHT,
- SCHEDULE_SIGMA) = (PARAMS[n] for n in REWARD_PARAMETERS)  # fmt: skip
+ ACTION_WEIGHT, SMOOTHNESS_WEIGHT, ALIVE_WEIGHT, STEP_WEIGHT, SCHEDULE_WEIGHT, SCHEDULE_SIGMA, DCM_WEIGHT,
+ DCM_SIGMA) = (PARAMS[n] for n in REWARD_PARAMETERS)  # fmt: skip
 
 
 def reward_parameters(values: Mapping[str, float]) -> dict[str, float]:
@@ -84,7 +87,7 @@ def parameter_array(values: Mapping[str, float]) -> np.ndarray:
 
 @numba.njit
 def reward_terms(qpos: np.ndarray, row: np.ndarray, joints: np.ndarray, addresses: np.ndarray, state: np.ndarray,
-                 zmp_error: float, params: np.ndarray, terms: np.ndarray) -> float:  # fmt: skip
+                 zmp_error: float, dcm_error: float, params: np.ndarray, terms: np.ndarray) -> float:  # fmt: skip
     """Each term of the reward into ``terms`` (:data:`TERMS`' layout), and their sum, added in order.
 
     Args:
@@ -92,6 +95,7 @@ def reward_terms(qpos: np.ndarray, row: np.ndarray, joints: np.ndarray, addresse
         row, joints: the tick's nominal row and joints (``residual_gait.envs.nominal``).
         addresses, state: the env's arrays (``residual_gait.envs.layout``).
         zmp_error: measured minus desired ZMP [m], NaN without contact.
+        dcm_error: the whole-body CoM's DCM minus the plan's [m], NaN where the plan has no CoM reference.
         params: :func:`parameter_array`.
         terms: (len(REWARD_TERMS),) written.
     """
@@ -117,6 +121,8 @@ def reward_terms(qpos: np.ndarray, row: np.ndarray, joints: np.ndarray, addresse
     landing, timing = state[STEP_RESIDUAL], state[STEP_RESIDUAL + 1]
     terms[STEP_COST] = -params[STEP_WEIGHT] * (landing * landing + timing * timing) / 2.0
     terms[SCHEDULE] = params[SCHEDULE_WEIGHT] * math.exp(-((state[SCHEDULE_DRIFT] / params[SCHEDULE_SIGMA]) ** 2))
+    dcm_scaled = dcm_error / params[DCM_SIGMA]
+    terms[DCM] = params[DCM_WEIGHT] * math.exp(-(dcm_scaled**2)) if math.isfinite(dcm_error) else 0.0
     total = terms[0]
     for k in range(1, terms.shape[0]):
         total += terms[k]

@@ -59,19 +59,21 @@ from residual_gait.envs.rewards import REWARD_TERMS, reward_terms
 PARAMS = Layout((
     ("action_filter", 1), ("residual_scale", 1), ("task_mode", 1), ("thigh", 1), ("shank", 1), ("height_min", 1),
     ("height_max", 1), ("pitch_limit", 1), ("contact_force_min", 1), ("zmp_error_memory", 1), ("feedforward", 6),
+    ("omega", 1),
 ))  # fmt: skip
 """The float64 ``params`` array of the env's constants, set at construction (the reward's are
 :mod:`residual_gait.envs.rewards`'): the action filter, the residual's scale and mode (1: task space), the thigh and
 shank lengths [m], the fall limits (hip height [m], pitch [rad]), the contact threshold [N], the recent-ZMP-error
-decay, and the servos' velocity feed-forward kv / kp [s]."""
+decay, the servos' velocity feed-forward kv / kp [s], and the planner model's omega [1/s] for the DCM (0 when the plan
+has no CoM reference: the DCM error is then NaN)."""
 (ACTION_FILTER, RESIDUAL_SCALE, TASK_MODE, THIGH, SHANK, HEIGHT_MIN, HEIGHT_MAX, PITCH_LIMIT, CONTACT_FORCE_MIN,
- ZMP_ERROR_MEMORY, FEEDFORWARD) = (PARAMS[n] for n in PARAMS.names)  # fmt: skip
+ ZMP_ERROR_MEMORY, FEEDFORWARD, OMEGA) = (PARAMS[n] for n in PARAMS.names)  # fmt: skip
 N_PARAMS = PARAMS.size
 N_ADDRESSES = ADDRESSES.size
 N_STATE = STATE.size
 
 INFO_VALUES = ("zmp_measured", "zmp_desired", "zmp_error", "zmp_sensed", "support_min", "support_max",
-               "base_velocity", "phase", "support_progress", "commanded_speed")  # fmt: skip
+               "base_velocity", "phase", "support_progress", "commanded_speed", "dcm_error")  # fmt: skip
 """Entries of ``out`` that the env's ``info`` reports as they are, under the same names."""
 OUT = scalars(("reward", *(f"reward_{t}" for t in REWARD_TERMS), *INFO_VALUES, "step", "double_support", "fall",
                "body_contact", "normal_force"))  # fmt: skip
@@ -80,7 +82,7 @@ OUT = scalars(("reward", *(f"reward_{t}" for t in REWARD_TERMS), *INFO_VALUES, "
 soles' total normal force [N]."""
 REWARD, REWARD_TERMS_START = OUT["reward"], OUT[f"reward_{REWARD_TERMS[0]}"]
 ZMP_MEASURED, ZMP_DESIRED, ZMP_ERROR = OUT["zmp_measured"], OUT["zmp_desired"], OUT["zmp_error"]
-ZMP_SENSED = OUT["zmp_sensed"]
+ZMP_SENSED, DCM_ERROR = OUT["zmp_sensed"], OUT["dcm_error"]
 SUPPORT_MIN, SUPPORT_MAX, BASE_VELOCITY = OUT["support_min"], OUT["support_max"], OUT["base_velocity"]
 OUT_STEP, OUT_PHASE, OUT_DOUBLE_SUPPORT = OUT["step"], OUT["phase"], OUT["double_support"]
 OUT_SUPPORT_PROGRESS, OUT_COMMANDED_SPEED = OUT["support_progress"], OUT["commanded_speed"]
@@ -220,13 +222,14 @@ def measure(qpos: np.ndarray, qvel: np.ndarray, sensordata: np.ndarray, sensed_q
         stab.update(sd, addresses[SOLES], ankles, legs, sd[addresses[COM_X]], sd[addresses[COM_XD]], row,
                     sensed_desired, zmp_sensed, stabilizer_params, stabilizer)  # fmt: skip
     zmp_error = zmp_measured - zmp_desired
+    dcm_error = dcm_deviation(sensordata, addresses, row, params[OMEGA])
     sensed_error = zmp_sensed - sensed_desired
     terms = out[REWARD_TERMS_START : REWARD_TERMS_START + len(REWARD_TERMS)]
     if failed:
         out[REWARD] = 0.0
         terms[:] = 0.0
     else:
-        out[REWARD] = reward_terms(qpos, row, joints, addresses, state, zmp_error, reward_params, terms)
+        out[REWARD] = reward_terms(qpos, row, joints, addresses, state, zmp_error, dcm_error, reward_params, terms)
         for i in range(6):
             state[PREVIOUS + i] = state[ACTION + i]
     if math.isfinite(sensed_error):
@@ -244,13 +247,23 @@ def measure(qpos: np.ndarray, qvel: np.ndarray, sensordata: np.ndarray, sensed_q
                 obs[i] = 0.0
 
     out[ZMP_MEASURED], out[ZMP_DESIRED], out[ZMP_ERROR] = zmp_measured, zmp_desired, zmp_error
-    out[ZMP_SENSED] = zmp_sensed
+    out[ZMP_SENSED], out[DCM_ERROR] = zmp_sensed, dcm_error
     out[SUPPORT_MIN], out[SUPPORT_MAX], out[BASE_VELOCITY] = low, high, qvel[addresses[ROOT_X]]
     out[OUT_STEP], out[OUT_PHASE], out[OUT_DOUBLE_SUPPORT] = row[nom.STEP], row[nom.PHASE], row[nom.DOUBLE_SUPPORT]
     out[OUT_SUPPORT_PROGRESS], out[OUT_COMMANDED_SPEED] = row[nom.SUPPORT_PROGRESS], row[nom.COMMANDED_SPEED]
     out[FALL] = fall_code(qpos, params, addresses, other_contact)
     out[BODY_CONTACT], out[NORMAL_FORCE] = other_contact, right + left
     return OK
+
+
+@numba.njit
+def dcm_deviation(sensordata: np.ndarray, addresses: np.ndarray, row: np.ndarray, omega: float) -> float:
+    """The whole-body CoM's DCM ``c + c_dot / omega`` (the CoM sensors of ``sensordata``) minus the plan's at ``row``
+    (its reference CoM, ``residual_gait.envs.nominal``) [m]; NaN for ``omega`` 0 (no reference)."""
+    if omega == 0.0:
+        return math.nan
+    xi = sensordata[addresses[COM_X]] + sensordata[addresses[COM_XD]] / omega
+    return xi - (row[nom.COM_X] + row[nom.COM_XD] / omega)
 
 
 @numba.njit

@@ -41,11 +41,10 @@ from residual_gait.envs.residual_gait import (
     termination_reason,
 )
 from residual_gait.envs.rewards import REWARD_TERMS
-from residual_gait.envs.step_kernels import INFO_VALUES, OUT
+from residual_gait.envs.step_kernels import OUT
 from residual_gait.envs.stepping import INFO_KEYS as STEPPING_INFO_KEYS
 from residual_gait.pattern.errors import InvalidParameterError
 
-INFO_COLUMNS = [OUT[name] for name in INFO_VALUES]
 REWARD_KEYS = [f"reward_{term}" for term in REWARD_TERMS]
 REWARD_COLUMNS = [OUT[key] for key in REWARD_KEYS]
 SUPPORT_PHASES = np.array(["single", "double"], dtype=object)
@@ -333,7 +332,8 @@ class ResidualGaitVectorEnv(VectorEnv):
         built by column from the stacked kernel buffers. ``reset`` marks sub-envs whose reward terms are a reset's
         (0)."""
         n = self.num_envs
-        values = self._out[:, INFO_COLUMNS].T.copy()  # one gather: a row per key
+        names = self.envs[0]._info_values
+        values = self._out[:, [OUT[name] for name in names]].T.copy()  # one gather: a row per key
         rewards = self._out[:, REWARD_COLUMNS].T.copy()
         rewards[:, reset] = 0.0
         pushes = [env._push for env in self.envs]
@@ -341,7 +341,7 @@ class ResidualGaitVectorEnv(VectorEnv):
             "time": times,
             "step_index": self._out[:, OUT["step"]].astype(np.int64),
             "support_phase": SUPPORT_PHASES[(self._out[:, OUT["double_support"]] != 0).astype(np.int64)],
-            **dict(zip(INFO_VALUES, values)),
+            **dict(zip(names, values)),
             "termination_reason": np.array(reasons, dtype=object),
             "push_impulse": np.array([0.0 if p is None else p.impulse for p in pushes]),
             "push_time": np.array([NO_PUSH_TIME if p is None else p.time for p in pushes]),

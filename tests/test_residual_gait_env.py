@@ -5,6 +5,7 @@ import re
 from dataclasses import asdict
 
 import gymnasium as gym
+import mujoco
 import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env as gym_check_env
@@ -22,7 +23,7 @@ from residual_gait.envs.residual_gait import (
 )
 from residual_gait.pattern.errors import UnreachableError
 from residual_gait.pattern.kinematics import leg_ik_point
-from residual_gait.pattern.models import MODEL_NAMES
+from residual_gait.pattern.models import MODEL_NAMES, make_model
 from residual_gait.pattern.multibody_zmp import standing_hip_offset
 from residual_gait.pattern.params import StepCommand
 
@@ -197,6 +198,38 @@ def test_reward_is_sum_of_terms():
             assert reward > 0
         else:
             break
+
+
+def test_dcm_term_scores_the_true_dcm_against_the_plan():
+    """dcm = w exp(-(e / sigma)^2) with e = info["dcm_error"], the whole-body CoM's DCM (MuJoCo's, c + c_dot / omega)
+    minus the plan's at the env's row; the reward stays the sum of its terms. Without a stabilizer or stepper there
+    is no error in info and a weight is refused."""
+    env = ResidualGaitEnv(plan_correction="multibody", stabilizer="kajita", action_mode="task", dcm_weight=0.7,
+                          dcm_sigma=0.03)  # fmt: skip
+    env.reset(seed=0)
+    omega = make_model("proposed", env.robot).time_constant
+    root = mujoco.mj_name2id(env.model, mujoco.mjtObj.mjOBJ_BODY, names.TORSO)
+    errors = []
+    for _ in range(120):
+        _, reward, terminated, _, info = env.step(np.full(6, 0.2))
+        assert not terminated
+        assert reward == sum(info[f"reward_{name}"] for name in REWARD_TERMS)
+        mujoco.mj_subtreeVel(env.model, env.data)
+        xi = env.data.subtree_com[root, 0] + env.data.subtree_linvel[root, 0] / omega
+        row = env.unwrapped._row
+        expected = xi - (row[nominal.COM_X] + row[nominal.COM_XD] / omega)
+        assert info["dcm_error"] == pytest.approx(expected, abs=1e-9)  # m; the CoM sensors read the same subtree
+        assert info["reward_dcm"] == pytest.approx(0.7 * np.exp(-((expected / 0.03) ** 2)), rel=1e-9, abs=1e-12)
+        errors.append(expected)
+    assert 0.002 < np.ptp(errors) < 0.1  # the DCM moves about the plan's, by mm to cm
+    plain = ResidualGaitEnv()
+    plain.reset(seed=0)
+    _, _, _, _, info = plain.step(np.zeros(6))
+    assert "dcm_error" not in info and info["reward_dcm"] == 0.0
+    with pytest.raises(ValueError, match="dcm_weight=0.5 needs the plan's CoM reference"):
+        ResidualGaitEnv(dcm_weight=0.5)
+    with pytest.raises(ValueError, match="dcm_sigma"):
+        ResidualGaitEnv(stabilizer="kajita", dcm_weight=0.5, dcm_sigma=0.0)
 
 
 def test_returned_arrays_are_not_views():
