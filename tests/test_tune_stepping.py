@@ -44,6 +44,15 @@ def test_bad_arguments():
         main(None, rounds=0, workers=1, json_path=None, write=False)
     with pytest.raises(ValueError, match="gains: bias unknown"):
         main(["multibody"], rounds=1, workers=1, json_path=None, write=False, gains=["bias"])
+    for walks in (0, 1001, 2.5):
+        with pytest.raises(ValueError, match=r"pushed_walks=.*valid is an integer in \[1, 1000\]"):
+            main(["multibody"], rounds=1, workers=1, json_path=None, write=False, pushed_walks=walks)
+
+
+def test_pushed_walks_take_seeds_from_1000_on_below_the_realism_study():
+    assert tune_stepping.pushed_seeds(None) == tune_stepping.PUSHED_SEEDS == range(1000, 1180)
+    assert tune_stepping.pushed_seeds(540) == range(1000, 1540)
+    assert tune_stepping.pushed_seeds(tune_stepping.MAX_PUSHED_WALKS).stop <= 2000
 
 
 def test_a_sweep_of_some_gains_keeps_their_order():
@@ -61,9 +70,9 @@ def test_the_cli_passes_the_gains_on(monkeypatch):
     cli.main(["tune-stepping", "--plan-corrections", "multibody", "--gains", "dcm_bias_time", "ankle_share"])
     assert seen["args"][0] == ["multibody"] and seen["args"][5] == ["dcm_bias_time", "ankle_share"]
     cli.main(["tune-stepping", "--newton-correction", "--stabilizer-gains", "s.yaml", "--gains-out", "o.yaml"])
-    assert seen["args"][6:] == (False, True, "s.yaml", "o.yaml", None, None)
-    cli.main(["tune-stepping", "--sole", "compliant", "--start-gains", "start.yaml"])
-    assert seen["args"][-2:] == ("compliant", "start.yaml")
+    assert seen["args"][6:] == (False, True, "s.yaml", "o.yaml", None, None, None)
+    cli.main(["tune-stepping", "--sole", "compliant", "--start-gains", "start.yaml", "--pushed-walks", "540"])
+    assert seen["args"][-3:] == ("compliant", "start.yaml", 540)
 
 
 def test_options_and_a_stabilizer_gains_file_reach_the_walks(monkeypatch, tmp_path):

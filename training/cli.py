@@ -168,6 +168,9 @@ def build_parser() -> argparse.ArgumentParser:
                     help="start the sweep from this YAML file's gains (the form of envs/assets/stepping.yaml, as "
                          "--gains-out writes it) for the nominals it names, not from the committed ones; not with "
                          "--write")  # fmt: skip
+    ts.add_argument("--pushed-walks", type=int, metavar="N",
+                    help="score each point on N pushed tuning walks, seeds 1000 on (default: 180, seeds 1000-1179; "
+                         "at most 1000)")  # fmt: skip
 
     en = sub.add_parser("envelope", help="speed grid and push recovery of the baseline, comparators and policies")
     en.add_argument("--policy", nargs="+", default=["none"], metavar="[NAME=]RUN",
@@ -294,7 +297,7 @@ def _run(args: argparse.Namespace) -> int:
 
         return tune_stepping(args.plan_corrections, args.rounds, args.workers, args.json_path, args.write, args.gains,
                              args.servo_feedforward, args.newton_correction, args.stabilizer_gains,
-                             args.gains_out, args.sole, args.start_gains)  # fmt: skip
+                             args.gains_out, args.sole, args.start_gains, args.pushed_walks)  # fmt: skip
     if args.command == "envelope":
         from residual_gait.training.envelope import main as envelope
 

@@ -34,7 +34,23 @@ TUNING_SEEDS = range(1000, 1060)
 realism study 2000+)."""
 PUSHED_SEEDS = range(1000, 1180)
 """Episode seeds of the pushed tuning walks. With 60 of them (before 2026-12-17) one fall more or less decided
-between gains: two gain sets 50 points apart in the envelope's mid-swing survival scored 40 % and 42 % falls."""
+between gains: two gain sets 50 points apart in the envelope's mid-swing survival scored 40 % and 42 % falls.
+``--pushed-walks N`` takes the first N from 1000 on instead (:func:`pushed_seeds`)."""
+MAX_PUSHED_WALKS = 1000
+"""The most pushed tuning walks: their seeds stay below the realism study's 2000."""
+
+
+def pushed_seeds(walks: int | None) -> range:
+    """The seeds of ``walks`` pushed tuning walks from :data:`PUSHED_SEEDS`' first on (None: :data:`PUSHED_SEEDS`).
+
+    Raises:
+        ValueError: ``walks`` not an integer in [1, :data:`MAX_PUSHED_WALKS`].
+    """
+    if walks is None:
+        return PUSHED_SEEDS
+    if isinstance(walks, bool) or not isinstance(walks, int) or not 1 <= walks <= MAX_PUSHED_WALKS:
+        raise ValueError(f"pushed_walks={walks!r}; valid is an integer in [1, {MAX_PUSHED_WALKS}]")
+    return range(PUSHED_SEEDS.start, PUSHED_SEEDS.start + walks)
 WALKS = "random-envelope"
 """The tuning walks: random walks up to 1.22 m/s (``residual_gait.envs.random_walk``), as fast as the envelope's speed
 grid, so that the gains hold on fast walks too."""
@@ -74,11 +90,11 @@ def grid_for(gains: list[str] | None) -> dict[str, tuple[float, ...]]:
 
 
 def score(plan_correction: str, gains: dict[str, float] | None, seeds: range | None = None,
-          options: dict[str, Any] | None = None) -> dict[str, float]:  # fmt: skip
+          options: dict[str, Any] | None = None, pushed: range | None = None) -> dict[str, float]:  # fmt: skip
     """Zero-residual random walks of the stepping nominal (``gains=None``: the stabilized nominal without the stepper,
     the reference), pushed and unpushed: fall rates and ZMP RMSE [cm]. ``seeds`` (both kinds) defaults to
     :data:`PUSHED_SEEDS` pushed and :data:`TUNING_SEEDS` unpushed; ``options``: env keywords on every walk (env
-    options, and the stabilizer's gains under them)."""
+    options, and the stabilizer's gains under them); ``pushed``: the pushed walks' seeds where ``seeds`` is None."""
     from residual_gait.training.metrics import summarize
     from residual_gait.training.policy import Policy
     from residual_gait.training.rollout import make_eval_env, run_episode
@@ -89,7 +105,7 @@ def score(plan_correction: str, gains: dict[str, float] | None, seeds: range | N
         kwargs.update(stepping="capture_point", stepping_gains=gains)
     policy = Policy("stepping", kwargs)
     results: dict[str, float] = {}
-    for label, overrides, walk_seeds in (("pushed", PUSHES, PUSHED_SEEDS), ("unpushed", {}, TUNING_SEEDS)):
+    for label, overrides, walk_seeds in (("pushed", PUSHES, pushed or PUSHED_SEEDS), ("unpushed", {}, TUNING_SEEDS)):
         env = make_eval_env(policy, WALKS, overrides=overrides)
         try:
             summary = summarize([run_episode(env, policy, seed) for seed in (walk_seeds if seeds is None else seeds)])
@@ -108,21 +124,22 @@ def _key(result: dict[str, float]) -> tuple[float, float, float]:
 
 
 def tune(plan_correction: str, start: SteppingGains, rounds: int, workers: int,
-         grid: dict[str, tuple[float, ...]] | None = None, options: dict[str, Any] | None = None) -> dict[str, Any]:
+         grid: dict[str, tuple[float, ...]] | None = None, options: dict[str, Any] | None = None,
+         pushed: range | None = None) -> dict[str, Any]:  # fmt: skip
     """Coordinate descent for one nominal over ``grid`` (default :data:`GRID`; ``options``: env keywords on every
-    walk): the chosen gains, their result, the start's (with ``options``), the reference's, the last round's sweeps,
-    every point."""
-    search = coordinate_descent(partial(_score_tuning_walks, plan_correction, options), asdict(start), grid or GRID,
-                                rounds, workers, _key, plan_correction)  # fmt: skip
+    walk; ``pushed``: the pushed walks' seeds, default :data:`PUSHED_SEEDS`): the chosen gains, their result, the
+    start's (with ``options``), the reference's, the last round's sweeps, every point."""
+    walks = partial(score, plan_correction, options=options, pushed=pushed)
+    search = coordinate_descent(partial(_score_tuning_walks, plan_correction, options, pushed), asdict(start),
+                                grid or GRID, rounds, workers, _key, plan_correction)  # fmt: skip
     chosen = SteppingGains(**search["gains"])
-    extra = {"start_result": score(plan_correction, asdict(start), options=options)} if options else {}
-    return {**search, "gains": asdict(chosen), "result": score(plan_correction, asdict(chosen), options=options),
-            **extra, "reference": score(plan_correction, None, options=options)}  # fmt: skip
+    extra = {"start_result": walks(asdict(start))} if options else {}
+    return {**search, "gains": asdict(chosen), "result": walks(asdict(chosen)), **extra, "reference": walks(None)}
 
 
-def _score_tuning_walks(plan_correction: str, options: dict[str, Any] | None,
+def _score_tuning_walks(plan_correction: str, options: dict[str, Any] | None, pushed: range | None,
                         gains: dict[str, float]) -> dict[str, float]:  # fmt: skip
-    return score(plan_correction, gains, options=options)
+    return score(plan_correction, gains, options=options, pushed=pushed)
 
 
 def format_sweeps(results: dict[str, Any]) -> str:
@@ -145,20 +162,22 @@ def format_sweeps(results: dict[str, Any]) -> str:
 def main(corrections: list[str] | None, rounds: int, workers: int, json_path: str | None, write: bool,
          gains: list[str] | None = None, servo_feedforward: bool | str = False, newton_correction: bool = False,
          stabilizer_gains: str | None = None, gains_out: str | None = None,
-         sole: str | None = None, start_gains: str | None = None) -> int:  # fmt: skip
+         sole: str | None = None, start_gains: str | None = None, pushed_walks: int | None = None) -> int:  # fmt: skip
     """The CLI: sweep (``gains`` only, if given), print, and optionally write the JSON, the committed gains file
     (``write``) and a gains file of its own (``gains_out``). ``servo_feedforward``, ``newton_correction``, ``sole``:
     those env options on every walk; ``stabilizer_gains``: a gains file for the stabilizer under the stepper (then not
     the committed file either); ``start_gains``: a stepper gains file to start from, for the nominals it names (the
-    others start from the committed gains).
+    others start from the committed gains); ``pushed_walks``: that many pushed tuning walks (:func:`pushed_seeds`).
 
     Raises:
-        ValueError: ``write`` with an env option or a gains file, or a bad gains file.
+        ValueError: ``write`` with an env option or a gains file, or a bad gains file, or ``pushed_walks`` out of
+            range.
     """
     from residual_gait.training.evaluate import gain_file_overrides, option_overrides
     from residual_gait.training.rollout import GAIN_FILES
 
     grid = grid_for(gains)
+    pushed = pushed_seeds(pushed_walks)
     options = option_overrides(servo_feedforward=servo_feedforward, newton_correction=newton_correction, sole=sole)
     files = gain_file_overrides(stabilizer_gains, start_gains).get(GAIN_FILES, {})
     stabilizer_files, start_files = files.get("stabilizer_gains", {}), files.get("stepping_gains", {})
@@ -166,7 +185,7 @@ def main(corrections: list[str] | None, rounds: int, workers: int, json_path: st
              if path}  # the gains files given, by option
     refuse_options_with_write(write, [*options, *given], GAINS_FILE.name)
     settings = {"seeds": [TUNING_SEEDS.start, TUNING_SEEDS.stop - 1],
-                "pushed_seeds": [PUSHED_SEEDS.start, PUSHED_SEEDS.stop - 1], "pushes": PUSHES, "grid": grid,
+                "pushed_seeds": [pushed.start, pushed.stop - 1], "pushes": PUSHES, "grid": grid,
                 "options": options, "stabilizer_gains": stabilizer_files, "start_gains": start_files}  # fmt: skip
 
     def tune_one(correction: str, rounds: int) -> dict[str, Any]:
@@ -174,7 +193,7 @@ def main(corrections: list[str] | None, rounds: int, workers: int, json_path: st
         if correction in stabilizer_files:
             walk_options["stabilizer_gains"] = stabilizer_files[correction]
         start = SteppingGains.from_mapping(start_files.get(correction), committed_gains(correction))
-        return tune(correction, start, rounds, workers, grid, walk_options or None)
+        return tune(correction, start, rounds, workers, grid, walk_options or None, pushed)
 
     results = tune_nominals(corrections, rounds, tune_one, settings)
     print(format_sweeps(results))
