@@ -306,6 +306,35 @@ def task_gate_ablation_tables() -> dict[str, str]:
     return {"task-gate-ablation": push_phase_table(ablation, names, (50.0, 60.0, 70.0, 80.0, 90.0))}
 
 
+DCM_REWARD_DIR = ROOT / "training/results/v4_dcm_reward"
+"""The one-seed pilot of v4 with the ``dcm`` reward term (``training/configs/experiments/v4_dcm_reward.yaml``, run
+``dr_seed0``): ``resgait seeds`` beside the task-gate median seed, and its envelope on one speed cell."""
+
+
+def dcm_reward_pilot_tables(v1_seeds: dict[str, Any]) -> dict[str, str]:
+    """``docs/stepping.md``'s tables of the ``dcm`` reward pilot: the paper scenarios against v1's seeds, and the
+    pushes per phase."""
+    return {"dcm-reward-pilot-paper": runs_table(v1_seeds, _load(DCM_REWARD_DIR / "pilot_seeds.json")),
+            "dcm-reward-pilot-pushes": push_phase_table(_load(DCM_REWARD_DIR / "pilot_envelope.json"), ("dr_seed0",),
+                                                        (50.0, 60.0, 70.0, 80.0, 90.0))}  # fmt: skip
+
+
+def runs_table(reference: dict[str, Any], report: dict[str, Any]) -> str:
+    """Per scenario but :data:`RANDOM_DR`: the mean RMSE of the ``reference`` seeds (v1's ``resgait seeds`` report),
+    each run of ``report`` and the first run's ratio to that mean."""
+    runs = list(report["runs"])
+    lines = [f"| scenario | v1 residual, {len(reference['runs'])} seeds, mean [cm] | "
+             + " | ".join(f"{Path(r).name} [cm]" for r in runs) + f" | {Path(runs[0]).name} / v1 |",
+             "|---|---|" + "---|" * (len(runs) + 1)]  # fmt: skip
+    for scenario, ours in report["runs"][runs[0]]["scenarios"].items():
+        if scenario == RANDOM_DR:  # v1's report has it from before the CoM sensors' fix: not comparable
+            continue
+        v1 = reference["aggregate"][scenario]["zmp_rmse_cm"]["mean"]
+        cells = " | ".join(f"{report['runs'][r]['scenarios'][scenario]['zmp_rmse_cm']:.2f}" for r in runs)
+        lines.append(f"| {scenario} | {v1:.2f} | {cells} | {ours['zmp_rmse_cm'] / v1:.3f} |")
+    return "\n".join(lines)
+
+
 def _rmse_cell(r: dict[str, float]) -> str:
     return f"{r['zmp_rmse_cm']:.1f} ({r['zmp_rmse_ss_cm']:.1f} / {r['zmp_rmse_ds_cm']:.1f})"
 
@@ -977,6 +1006,7 @@ def tables() -> dict[Path, dict[str, str]]:
                                **refused_base_tables(seeds, envelope),
                                **task_gate_tables(seeds, envelope),
                                **task_gate_ablation_tables(),
+                               **dcm_reward_pilot_tables(seeds),
                                "stance-hip-stepping-sweep": stepping_sweep_table(
                                    _load(STANCE_HIP_DIR / "tune_stepping.json"), "the gains chosen, not committed"),
                                **{f"stance-hip-stepper-pushes-{label}": push_phase_table(
