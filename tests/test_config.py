@@ -80,3 +80,26 @@ def test_experiment_configs_load_and_build_envs():
     for path in paths:
         config = load_config(path)
         gym.make(config["env_id"], **config["env_kwargs"])
+
+
+def test_configs_and_gains_files_that_write_out_stepper_gains_name_every_gain():
+    """A config's ``stepping_gains`` and a results gains file name every stepper gain, so that a re-tuned committed
+    value (``envs/assets/stepping.yaml``) never leaks into a recorded run through a gain they leave out."""
+    from dataclasses import fields
+    from pathlib import Path
+
+    import yaml
+
+    from residual_gait.envs.stepping import SteppingGains
+
+    every = {f.name for f in fields(SteppingGains)}
+    folder = DEFAULT_CONFIG.parent
+    for path in sorted((folder / "experiments").glob("*.yaml")) + sorted(folder.glob("*.yaml")):
+        gains = load_config(path)["env_kwargs"].get("stepping_gains")
+        if isinstance(gains, dict):
+            assert set(gains) == every, path.name
+    results = sorted((Path(__file__).parents[1] / "training/results").rglob("stepping_gains*.yaml"))
+    assert len(results) >= 4
+    for path in results:
+        for nominal, entry in yaml.safe_load(path.read_text()).items():
+            assert set(entry) == every, f"{path.name}: {nominal}"

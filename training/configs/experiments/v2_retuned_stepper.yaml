@@ -8,10 +8,13 @@ env_kwargs:
     ankle_share: 0.5            # re-tuning must not change what this run trained on
     dcm_deadband: 0.02
     offset_weight: 0.25
+    backward_offset_share: 1.0  # as when this ran: named so that a re-tuned committed value does not leak in
     timing_weight: 5.0
     replan_fraction: 0.0
     max_backward_step: 0.3
     refused_replan_fraction: 0.0  # the run's: the committed 0.25 (2026-12-24) came later
+    dcm_bias_time: 0.0
+    dcm_bias_window: 0.0
   scenario: random-v2
   start: random                 # half the episodes start from rest, half already walking
   push_impulse: [20.0, 120.0]   # N s, forward or backward with equal odds

@@ -19,6 +19,7 @@ env_kwargs:
     ankle_share: 0.5
     dcm_deadband: 0.02
     offset_weight: 0.25
+    backward_offset_share: 1.0  # as when this ran: named so that a re-tuned committed value does not leak in
     timing_weight: 5.0
     replan_fraction: 0.0
     max_backward_step: 0.3

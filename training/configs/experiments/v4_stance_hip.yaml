@@ -35,6 +35,7 @@ env_kwargs:
     ankle_share: 0.25
     dcm_deadband: 0.02
     offset_weight: 0.0
+    backward_offset_share: 1.0  # as when this ran: named so that a re-tuned committed value does not leak in
     timing_weight: 1.0
     replan_fraction: 0.0
     max_backward_step: 0.3

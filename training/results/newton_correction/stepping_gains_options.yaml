@@ -10,6 +10,9 @@ multibody:
   offset_weight:
     value: 0.0
     unit: '-'
+  backward_offset_share:
+    value: 1.0
+    unit: '-'
   timing_weight:
     value: 1.0
     unit: 1/m^2
