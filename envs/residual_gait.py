@@ -221,10 +221,12 @@ class ResidualGaitEnv(gym.Env):
       ``tracking`` terms score against the changed plan. ``schedule_weight`` is 0 by default and in v0 and v1, 0.5
       in v2.
     * ``dcm = dcm_weight * exp(-(e_dcm / dcm_sigma)^2)``, e_dcm the whole-body CoM's DCM ``c + c_dot / omega``
-      minus the plan's in force [m] (``info["dcm_error"]``, from the true state; the term is 0 where the plan has
-      no CoM reference, that is without a stabilizer or a stepper). It asks the task residual to keep the DCM on
-      the plan, where the stepper's capture-point law reads a push as it is. ``dcm_weight`` is 0 by default and in
-      every id; a weight above 0 without a stabilizer or stepper is a ``ValueError``.
+      minus the plan's in force [m] (``info["dcm_error"]``, from the true state; the plan's CoM is the reference the
+      stabilizer and the stepper track: the multibody CoM with the corrected plan, the planner model's without;
+      the term is 0 where the plan has no CoM reference, that is without a stabilizer or a stepper). It asks a
+      residual to keep the DCM on the plan's. The stepper's DCM bias estimate (``dcm_bias_time``) does not enter it.
+      ``dcm_weight`` is 0 by default and in every id; a weight above 0 without a stabilizer or stepper is a
+      ``ValueError``.
 
     Every term is bounded and ``alive_weight > action_weight +
     smoothness_weight + step_weight`` is enforced, so a surviving step always earns more than

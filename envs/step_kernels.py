@@ -74,7 +74,8 @@ N_STATE = STATE.size
 
 INFO_VALUES = ("zmp_measured", "zmp_desired", "zmp_error", "zmp_sensed", "support_min", "support_max",
                "base_velocity", "phase", "support_progress", "commanded_speed", "dcm_error")  # fmt: skip
-"""Entries of ``out`` that the env's ``info`` reports as they are, under the same names."""
+"""Entries of ``out`` that the env's ``info`` reports as they are, under the same names (``dcm_error`` only where the
+plan has a CoM reference: the env's ``_info_values``)."""
 OUT = scalars(("reward", *(f"reward_{t}" for t in REWARD_TERMS), *INFO_VALUES, "step", "double_support", "fall",
                "body_contact", "normal_force"))  # fmt: skip
 """The float64 ``out`` array of this step's results, read into ``info``: the reward, its terms, the values of

@@ -90,6 +90,22 @@ def test_sub_env_i_is_bitwise_the_single_env_through_resets_and_autoresets():
     venv.close()
 
 
+def test_info_keys_follow_the_plan_without_a_com_reference():
+    """v0 has neither stabilizer nor stepper, so no ``dcm_error``: a sub-env's info keys are still the single env's."""
+    venv = gym.make_vec(envs.ENV_ID, num_envs=2, vectorization_mode="vector_entry_point")
+    single = gym.make(envs.ENV_ID)
+    info, expected = venv.reset(seed=3)[1], single.reset(seed=3)[1]
+    assert_info_row(info, 0, expected, "reset")
+    info, expected = venv.step(np.zeros((2, 6), dtype=np.float32))[4], single.step(np.zeros(6, dtype=np.float32))[4]
+    assert_info_row(info, 0, expected, "step")
+    assert "dcm_error" not in info
+    v1 = make_vector()  # with the stabilizer, the plan has its CoM reference
+    v1.reset(seed=3)
+    assert "dcm_error" in v1.step(np.zeros((N, 6), dtype=np.float32))[4]
+    venv.close()
+    v1.close()
+
+
 def test_same_seed_same_rollout():
     """Two vector envs with one seed roll out identically; another seed differs."""
     rollouts = []

@@ -48,6 +48,9 @@ ENVELOPE_V2_V5_JSON = ROOT / "training/results/envelope/envelope_v2_v5.json"
 """The v2-v5 policies' envelope rows of 2026-12-24, run after their pinned stepper gains were made whole: in
 :data:`ENVELOPE_JSON`'s own run they walked on the comparator's refused-step retry, which their pins then left out
 (kept there as a record; :func:`committed_envelope` takes these rows instead)."""
+ENVELOPE_COMPARATORS_JSON = ROOT / "training/results/envelope/envelope_comparators.json"
+"""The comparators' envelope on the stepping comparator's committed gains since 2026-12-24 (``backward_offset_share``
+0.25): :func:`committed_envelope` takes its ``stepping`` row; its other rows must equal :data:`ENVELOPE_JSON`'s."""
 PINNED_POLICY_ROWS = ("v2_residual", "v3_residual", "v4_residual", "v5_residual")
 """The envelope rows of the policies whose ids pin their stepper gains."""
 ENVELOPE_BEFORE_REFUSED_JSON = ROOT / "training/results/envelope/envelope_before_refused.json"
@@ -147,13 +150,26 @@ def _held_out() -> dict[str, Any]:
     return merged_rows(_load(HELD_OUT_JSON), _load(HELD_OUT_V5_JSON), "scenarios", 2)
 
 
-def committed_envelope() -> dict[str, Any]:
-    """Every controller's committed envelope: :data:`ENVELOPE_JSON`'s comparators and v1 with the pinned policies'
-    rows of :data:`ENVELOPE_V2_V5_JSON` (the two runs' settings and shared baseline row must agree,
-    :func:`merged_rows`)."""
+def committed_envelope(stepper_before_backward: bool = False) -> dict[str, Any]:
+    """Every controller's committed envelope: :data:`ENVELOPE_JSON`'s comparators but the stepper, and v1, with the
+    stepper's row of :data:`ENVELOPE_COMPARATORS_JSON` and the pinned policies' rows of :data:`ENVELOPE_V2_V5_JSON`
+    (the runs' settings and shared rows must agree, :func:`merged_rows`). ``stepper_before_backward``: the stepper's
+    row of :data:`ENVELOPE_JSON` instead, the gains before ``backward_offset_share`` 0.25, which the experiments of
+    2026-12-24 before it compared against."""
     first = _load(ENVELOPE_JSON)
-    kept = {name: row for name, row in first["controllers"].items() if name not in PINNED_POLICY_ROWS}
-    return merged_rows({**first, "controllers": kept}, _load(ENVELOPE_V2_V5_JSON), "controllers", 1)
+    dropped = (*PINNED_POLICY_ROWS, *(() if stepper_before_backward else ("stepping",)))
+    kept = {name: row for name, row in first["controllers"].items() if name not in dropped}
+    comparators = {**first, "controllers": kept}
+    if not stepper_before_backward:
+        later = _load(ENVELOPE_COMPARATORS_JSON)
+        if "stepping" not in later["controllers"]:
+            raise ValueError(f"{ENVELOPE_COMPARATORS_JSON.name} has no stepping row")
+        comparators = merged_rows(comparators, later, "controllers", 1)
+    rows = comparators["controllers"]
+    order = [*(name for name in first["controllers"] if name in rows), *(name for name in rows
+                                                                         if name not in first["controllers"])]
+    comparators["controllers"] = {name: rows[name] for name in order}  # the first run's row order
+    return merged_rows(comparators, _load(ENVELOPE_V2_V5_JSON), "controllers", 1)
 
 
 def v4_pushes_envelope() -> dict[str, Any]:
@@ -882,6 +898,7 @@ def tables() -> dict[Path, dict[str, str]]:
     v1, v1_dr = _load(V1_JSON), _load(V1_DR_JSON)
     v1_rows, seeds = _with_random_dr(v1, v1_dr), _load(SEEDS_JSON)
     envelope, held_out = committed_envelope(), _held_out()
+    envelope_before_backward = committed_envelope(stepper_before_backward=True)
     feedforward_envelope = _load(FEEDFORWARD_DIR / "envelope.json")
     retuned_envelope = _load(NEWTON_DIR / "envelope_retuned_servo_feedforward.json")
     targets = stepping_targets_table(envelope, held_out, seeds,
@@ -1003,8 +1020,8 @@ def tables() -> dict[Path, dict[str, str]]:
                                "v4-ff-pushes": stepping_headline(feedforward_envelope),
                                **retuned_base_tables(seeds, retuned_envelope),
                                **stance_hip_base_tables(seeds),
-                               **refused_base_tables(seeds, envelope),
-                               **task_gate_tables(seeds, envelope),
+                               **refused_base_tables(seeds, envelope_before_backward),
+                               **task_gate_tables(seeds, envelope_before_backward),
                                **task_gate_ablation_tables(),
                                **dcm_reward_pilot_tables(seeds),
                                "stance-hip-stepping-sweep": stepping_sweep_table(

@@ -3,7 +3,8 @@
 The capture-point stepper (``residual_gait.envs.stepping``) is tuned as the stabilizer was, and as the policies are
 trained: on random walks (``random-envelope``, up to 1.22 m/s), never on the envelope's push walk or the evaluation's
 walks, on seeds of their own (:data:`PUSHED_SEEDS` and :data:`TUNING_SEEDS`, disjoint from the evaluation's 0-19
-and the realism study's 2000+), with domain randomisation. Each point is scored on 180 walks with random pushes
+and the realism study's 2000+), with domain randomisation. Each point is scored on 180 walks (``--pushed-walks N``:
+N) with random pushes
 (:data:`PUSHES`: uniform 40-100 N s, forward or backward, about one per walk) and on 60 without. Best: fewest falls
 (pushed and unpushed pooled), then the lowest ZMP RMSE of the unpushed walks, then of the pushed ones (since
 2026-12-23: gains that differ only in how the stepper steps tie on the first two, and the first value in the grid
@@ -15,6 +16,7 @@ nominal; the stepper runs on top of the nominal with its committed stabilizer.
 
 from __future__ import annotations
 
+import operator
 from dataclasses import asdict
 from functools import partial
 from typing import Any
@@ -48,9 +50,13 @@ def pushed_seeds(walks: int | None) -> range:
     """
     if walks is None:
         return PUSHED_SEEDS
-    if isinstance(walks, bool) or not isinstance(walks, int) or not 1 <= walks <= MAX_PUSHED_WALKS:
+    try:
+        count = operator.index(walks)  # ints and numpy integers, not floats
+    except TypeError:
+        count = 0
+    if isinstance(walks, bool) or not 1 <= count <= MAX_PUSHED_WALKS:
         raise ValueError(f"pushed_walks={walks!r}; valid is an integer in [1, {MAX_PUSHED_WALKS}]")
-    return range(PUSHED_SEEDS.start, PUSHED_SEEDS.start + walks)
+    return range(PUSHED_SEEDS.start, PUSHED_SEEDS.start + count)
 WALKS = "random-envelope"
 """The tuning walks: random walks up to 1.22 m/s (``residual_gait.envs.random_walk``), as fast as the envelope's speed
 grid, so that the gains hold on fast walks too."""
@@ -105,7 +111,8 @@ def score(plan_correction: str, gains: dict[str, float] | None, seeds: range | N
         kwargs.update(stepping="capture_point", stepping_gains=gains)
     policy = Policy("stepping", kwargs)
     results: dict[str, float] = {}
-    for label, overrides, walk_seeds in (("pushed", PUSHES, pushed or PUSHED_SEEDS), ("unpushed", {}, TUNING_SEEDS)):
+    pushed = PUSHED_SEEDS if pushed is None else pushed
+    for label, overrides, walk_seeds in (("pushed", PUSHES, pushed), ("unpushed", {}, TUNING_SEEDS)):
         env = make_eval_env(policy, WALKS, overrides=overrides)
         try:
             summary = summarize([run_episode(env, policy, seed) for seed in (walk_seeds if seeds is None else seeds)])
@@ -203,7 +210,8 @@ def main(corrections: list[str] | None, rounds: int, workers: int, json_path: st
     if write:
         write_gains(GAINS_FILE, _HEADER, entries)
     if gains_out:
-        write_gains(gains_out, options_header(_HEADER, {**options, **given}, "tune-stepping"), entries)
+        walks = {"pushed_walks": pushed_walks} if pushed_walks is not None else {}
+        write_gains(gains_out, options_header(_HEADER, {**options, **given, **walks}, "tune-stepping"), entries)
     return 0
 
 

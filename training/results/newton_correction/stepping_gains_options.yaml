@@ -1,5 +1,6 @@
 # Gains of the capture-point stepper (envs/stepping.py, stepping="capture_point") per nominal plan.
 # Written by `resgait tune-stepping --gains-out`, env options: {'servo_feedforward': True, 'correction_solver': 'newton', 'stabilizer_gains': 'training/results/newton_correction/stabilizer_gains_options.yaml'}.
+# backward_offset_share 1 added by hand on 2026-12-24 (the value these ran with), so that a re-tuned committed value does not leak in.
 multibody:
   ankle_share:
     value: 0.25

@@ -1,5 +1,5 @@
 # Gains of the capture-point stepper (envs/stepping.py, stepping="capture_point") per nominal plan.
-# Written by `resgait tune-stepping --gains-out`, env options: none.
+# Written by `resgait tune-stepping --gains-out`, env options: {'pushed_walks': 540}.
 multibody:
   ankle_share:
     value: 0.5

@@ -1,5 +1,6 @@
 # Gains of the capture-point stepper (envs/stepping.py, stepping="capture_point") per nominal plan.
 # Written by `resgait tune-stepping --gains-out`, env options: none.
+# backward_offset_share 1 added by hand on 2026-12-24 (the value these ran with), so that a re-tuned committed value does not leak in.
 multibody:
   ankle_share:
     value: 0.5
