@@ -13,7 +13,7 @@ from gymnasium import spaces
 
 from residual_gait.envs import layout, names, sensing, step_kernels, terrain
 from residual_gait.envs import stabilizer as stab
-from residual_gait.envs.contact import MAX_CONTACTS, ContactSensorLayout
+from residual_gait.envs.contact import ContactSensorLayout
 from residual_gait.envs.latency import APPLY, Latency, schedule, step_split
 from residual_gait.envs.mjcf import ActuatorGains, load_model, require_sole, set_sole
 from residual_gait.envs.nominal import N_JOINT_VALUES, STEP, NominalTick, NominalTrajectory
@@ -63,7 +63,7 @@ touchdown shift [s] against its plan at the step's start, the time left to its t
 support), and the walk's drift from its commanded schedule [m] (``residual_gait.envs.stepping.CommandedSchedule``).
 They are read at the next control step's row, like the rest of the observation (on a new step's first tick, its
 drift; the reward's is the tick's own)."""
-TERMINATION_REASONS = (*FALL_REASONS, "non_finite_state", "mujoco_warning")
+TERMINATION_REASONS = (*FALL_REASONS, "non_finite_state", "mujoco_warning", "contact_overflow")
 STABILIZER_SCALARS = (("stabilizer_zmp_command", stab.ZMP_COMMAND), ("height_correction", stab.HEIGHT))
 STABILIZER_PAIRS = (("foot_cop", stab.COP), ("foot_cop_desired", stab.COP_DESIRED), ("foot_force", stab.FORCE),
                     ("foot_force_desired", stab.FORCE_DESIRED), ("ankle_correction", stab.ANKLE_PITCH))  # fmt: skip
@@ -252,7 +252,9 @@ class ResidualGaitEnv(gym.Env):
     outside [0.40, 0.85] m), ``torso_pitch`` (|pitch| > 0.6 rad),
     ``body_contact`` (a body other than a foot touches the floor),
     ``non_finite_state`` or ``mujoco_warning`` (the physics diverged; MuJoCo
-    would otherwise reset silently; ``info["mujoco_warning"]`` names it).
+    would otherwise reset silently; ``info["mujoco_warning"]`` names it), ``contact_overflow`` (a sole has more floor
+    contacts than its sensor reports, so the ZMP cannot be measured; seen once in 4M training steps on unknown ground;
+    that step's reward terms are 0).
     Truncation: the scenario's walk is complete (``info["walk_complete"]``), or
     the ``TimeLimit`` of ``max_episode_steps=1500`` (15 s) ends it. The limit counts control steps: with another
     ``frame_skip``, pass ``max_episode_steps`` to ``gym.make`` (``resgait evaluate`` and ``envelope --frame-skip``
@@ -712,6 +714,7 @@ class ResidualGaitEnv(gym.Env):
         self._out = np.zeros(step_kernels.N_OUT)
         self._obs = np.zeros(obs_size, dtype=np.float32)
         self._values: list[float] = []  # self._out as floats, for info
+        self._contact_overflow = False  # the last measurement found more floor contacts than a sole sensor reports
         self._row = np.zeros(0)  # the nominal row of the current tick
         self._generator: WalkingPatternGenerator | None = None
         self._nominal: NominalTrajectory | None = None
@@ -1097,6 +1100,8 @@ class ResidualGaitEnv(gym.Env):
         self._next_row()
         failed, warning = failure
         out = self._measure(failed=failed != "none")
+        if self._contact_overflow and failed == "none":
+            failed = "contact_overflow"
         return out[step_kernels.REWARD], termination_reason(out[step_kernels.FALL], failed), warning, \
             self._walk_complete(time)
 
@@ -1138,6 +1143,7 @@ class ResidualGaitEnv(gym.Env):
             self._stabilizer_state, self._obs, self._out,
         )  # fmt: skip
         self._check_measurement(status)
+        self._contact_overflow = status == step_kernels.TOO_MANY_CONTACTS
         if self._steps_by_action:
             self._step_observation()
         self._values = self._out.tolist()
@@ -1155,9 +1161,8 @@ class ResidualGaitEnv(gym.Env):
         return float(upcoming.length), float(upcoming.single_support), float(upcoming.double_support)
 
     def _check_measurement(self, status: int) -> None:
-        """Raise for a failed measurement (``status`` of ``residual_gait.envs.step_kernels.measure``)."""
-        if status == step_kernels.TOO_MANY_CONTACTS:
-            raise RuntimeError(f"a sole has more than {MAX_CONTACTS} floor contacts; the sensor misses some")
+        """Raise for a failed measurement (``status`` of ``residual_gait.envs.step_kernels.measure``; a sole with more
+        than ``MAX_CONTACTS`` floor contacts ends the episode instead, ``contact_overflow``)."""
         if status == step_kernels.NOMINAL_UNREACHABLE:
             self._nominal.joints(self._row, self._joints)  # raises UnreachableError with the details
 

@@ -98,7 +98,7 @@ FALL_NONE, FALL_HEIGHT, FALL_PITCH, FALL_BODY_CONTACT = range(len(FALL_REASONS))
 OK = 0
 NON_FINITE_ACTION = 1  # command_servos: nothing was changed
 IK_CLAMPED = 2  # command_servos: a leg's task-space target was out of reach; it kept its nominal target
-TOO_MANY_CONTACTS = 3  # measure: a sole has more contacts than the sensor reports
+TOO_MANY_CONTACTS = 3  # measure: a sole has more contacts than the sensor reports; measured as with ``failed``
 NOMINAL_UNREACHABLE = 4  # measure: the plan puts an ankle out of the leg's reach
 
 
@@ -191,7 +191,8 @@ def measure(qpos: np.ndarray, qvel: np.ndarray, sensordata: np.ndarray, sensed_q
         params, addresses, state: the arrays laid out above and in :mod:`residual_gait.envs.layout`.
         reward_params: :func:`residual_gait.envs.rewards.parameter_array`.
         failed: the physics diverged: no contact is read, the reward terms are 0, the state's actions are kept
-            and non-finite observation entries become 0.
+            and non-finite observation entries become 0. A sole with more contacts than its sensor reports is
+            measured the same way, and the return code says so (``TOO_MANY_CONTACTS``).
         stabilizer_params, stabilizer: the stabilizer's arrays (:mod:`residual_gait.envs.stabilizer`); its state
             is updated from this step's contact forces for the next :func:`command_servos` (not when ``failed``).
         obs: (55,) float32 observation, written in :mod:`residual_gait.envs.observation`'s layout.
@@ -203,13 +204,15 @@ def measure(qpos: np.ndarray, qvel: np.ndarray, sensordata: np.ndarray, sensed_q
     if not tick_joints(row, params[THIGH], params[SHANK], feedforward, joints):
         return NOMINAL_UNREACHABLE
     nan = math.nan
+    overflow = False
+    if not failed:
+        found_ok, zmp_measured, right, left, low, high, other_contact = contact_reading(sensordata, addresses)
+        overflow = not found_ok
+        failed = overflow  # the contact sensor missed some: measured as a diverged step's
     if failed:
         zmp_measured, right, left, low, high, other_contact = nan, 0.0, 0.0, nan, nan, False
         zmp_desired, zmp_sensed, sensed_right, sensed_left, sensed_desired, stance_x = nan, nan, 0.0, 0.0, nan, 0.0
     else:
-        found_ok, zmp_measured, right, left, low, high, other_contact = contact_reading(sensordata, addresses)
-        if not found_ok:
-            return TOO_MANY_CONTACTS
         zmp_desired, _ = desired_zmp(sensordata, addresses, row)
         sd = sensed_sensordata
         _, zmp_sensed, sensed_right, sensed_left, _, _, _ = contact_reading(sd, addresses)
@@ -254,7 +257,7 @@ def measure(qpos: np.ndarray, qvel: np.ndarray, sensordata: np.ndarray, sensed_q
     out[OUT_SUPPORT_PROGRESS], out[OUT_COMMANDED_SPEED] = row[nom.SUPPORT_PROGRESS], row[nom.COMMANDED_SPEED]
     out[FALL] = fall_code(qpos, params, addresses, other_contact)
     out[BODY_CONTACT], out[NORMAL_FORCE] = other_contact, right + left
-    return OK
+    return TOO_MANY_CONTACTS if overflow else OK
 
 
 @numba.njit

@@ -201,6 +201,8 @@ class ResidualGaitVectorEnv(VectorEnv):
                                  self._statuses)  # fmt: skip
         for i in np.flatnonzero(self._statuses):
             self.envs[i]._check_measurement(int(self._statuses[i]))
+            if self._statuses[i] == step_kernels.TOO_MANY_CONTACTS and i not in failures:
+                failures[int(i)] = ("contact_overflow", "")
         if self._steps_by_action:
             for env in self.envs:
                 env._step_observation()

@@ -12,7 +12,7 @@ from gymnasium.utils.env_checker import check_env as gym_check_env
 from stable_baselines3.common.env_checker import check_env as sb3_check_env
 
 from residual_gait import envs
-from residual_gait.envs import names, nominal, step_kernels
+from residual_gait.envs import layout, names, nominal, step_kernels
 from residual_gait.envs.residual_gait import (
     OBS_LAYOUT,
     OBS_SIZE,
@@ -529,6 +529,25 @@ def test_diverged_physics_ends_the_episode_and_says_why():
     assert info["termination_reason"] in ("non_finite_state", "mujoco_warning")
     assert info["mujoco_warning"].startswith("mjWARN_")
     assert np.all(np.isfinite(obs)) and reward == 0.0
+
+
+def test_a_sole_with_more_contacts_than_its_sensor_ends_the_episode():
+    """More floor contacts on a sole than its sensor reports (seen once on unknown ground in training, where it used
+    to raise): the step is measured as a diverged one (reward terms 0, observation finite) and the episode ends as
+    ``contact_overflow``."""
+    from residual_gait.envs.contact import MAX_CONTACTS
+
+    env = ResidualGaitEnv(scenario="paper-40-0.8", stabilizer="kajita")
+    env.reset(seed=0)
+    for _ in range(20):
+        env.step(np.zeros(6))
+    env._sensordata[env._addresses[layout.SOLES]] = MAX_CONTACTS + 1  # the right sole's `found` count
+    reward, reason, warning, _ = env._advance(env.data.time, ("none", ""))
+    assert (reward, reason, warning) == (0.0, "contact_overflow", "")
+    assert np.all(np.isfinite(env._obs)) and "contact_overflow" in TERMINATION_REASONS
+    info = env._info(reason, env.data.time)
+    assert info["termination_reason"] == "contact_overflow" and np.isnan(info["zmp_measured"])
+    assert all(info[f"reward_{name}"] == 0.0 for name in REWARD_TERMS)
 
 
 def test_unreachable_nominal_row_raises_not_nan():

@@ -8,6 +8,7 @@ import pytest
 from gymnasium.vector import AutoresetMode
 
 from residual_gait import envs
+from residual_gait.envs import step_kernels
 from residual_gait.envs.vector import ResidualGaitVectorEnv
 
 pytestmark = pytest.mark.float_paths
@@ -104,6 +105,26 @@ def test_info_keys_follow_the_plan_without_a_com_reference():
     assert "dcm_error" in v1.step(np.zeros((N, 6), dtype=np.float32))[4]
     venv.close()
     v1.close()
+
+
+def test_a_contact_overflow_ends_that_sub_env_only(monkeypatch):
+    """A sub-env whose measurement reports more sole contacts than the sensor holds terminates as
+    ``contact_overflow``; the others step on."""
+    from residual_gait.envs import vector
+
+    measure_all = step_kernels.measure_all
+
+    def overflowing(*args):
+        measure_all(*args)
+        args[-1][1] = step_kernels.TOO_MANY_CONTACTS  # statuses: sub-env 1's
+
+    venv = make_vector()
+    venv.reset(seed=0)
+    monkeypatch.setattr(vector.step_kernels, "measure_all", overflowing)
+    _, _, terminated, _, info = venv.step(np.zeros((N, 6), dtype=np.float32))
+    assert terminated.tolist() == [False, True, False]
+    assert info["final_info"]["termination_reason"][1] == "contact_overflow"
+    venv.close()
 
 
 def test_same_seed_same_rollout():

@@ -293,6 +293,19 @@ def task_gate_tables(v1_seeds: dict[str, Any], envelope: dict[str, Any]) -> dict
                                      envelope)  # fmt: skip
 
 
+BACKWARD_SHARE_DIR = ROOT / "training/results/v4_backward_share"
+"""v4 with the task gate on the stepper with ``backward_offset_share`` 0.25, the committed gains since 2026-12-24
+(``training/configs/experiments/v4_backward_share.yaml``, three seeds, run directories ``bs_seed0..2``): the files of
+:data:`REFUSED_BASE_DIR`'s form."""
+
+
+def backward_share_tables(v1_seeds: dict[str, Any], envelope: dict[str, Any]) -> dict[str, str]:
+    """``docs/stepping.md``'s tables of v4 with the task gate on the backward share's stepper
+    (:func:`stepper_experiment_tables`)."""
+    return stepper_experiment_tables("backward-share", "v4 on the backward share", BACKWARD_SHARE_DIR, "bs_seed",
+                                     v1_seeds, envelope)  # fmt: skip
+
+
 def stepper_experiment_tables(prefix: str, label: str, directory: Path, run: str, v1_seeds: dict[str, Any],
                               envelope: dict[str, Any]) -> dict[str, str]:  # fmt: skip
     """The tables of a three-seed experiment on the stepper (run directories ``{run}0..2``, results in
@@ -1024,6 +1037,7 @@ def tables() -> dict[Path, dict[str, str]]:
                                **task_gate_tables(seeds, envelope_before_backward),
                                **task_gate_ablation_tables(),
                                **dcm_reward_pilot_tables(seeds),
+                               **backward_share_tables(seeds, envelope),
                                "stance-hip-stepping-sweep": stepping_sweep_table(
                                    _load(STANCE_HIP_DIR / "tune_stepping.json"), "the gains chosen, not committed"),
                                **{f"stance-hip-stepper-pushes-{label}": push_phase_table(
