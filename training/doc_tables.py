@@ -1037,7 +1037,7 @@ def tables() -> dict[Path, dict[str, str]]:
                                **task_gate_tables(seeds, envelope_before_backward),
                                **task_gate_ablation_tables(),
                                **dcm_reward_pilot_tables(seeds),
-                               # **backward_share_tables(seeds, envelope),  TODO-S45
+                               **backward_share_tables(seeds, envelope),
                                "stance-hip-stepping-sweep": stepping_sweep_table(
                                    _load(STANCE_HIP_DIR / "tune_stepping.json"), "the gains chosen, not committed"),
                                **{f"stance-hip-stepper-pushes-{label}": push_phase_table(
