@@ -1073,7 +1073,7 @@ def tables() -> dict[Path, dict[str, str]]:
                                    "the gain chosen, committed on 2026-12-24"),
                                "committed-stepper-pushes-backward-540": push_phase_table(
                                    _load(STEPPING_DIR / "envelope_backward_540.json"), ("stepping",),
-                                   (50.0, 60.0, 70.0, 80.0, 90.0)),
+                                   (40.0, 50.0, 60.0, 70.0, 80.0, 90.0)),  # not a prefix of another table
                                "stance-hip-refused-sweep": stepping_sweep_table(
                                    _load(STANCE_HIP_DIR / "tune_stepping_refused.json"),
                                    "the gains chosen, not committed", "the start's (the re-tuned stepper's)"),
