@@ -53,6 +53,15 @@ leg_ik_rates_compiled = numba.njit(leg_ik_rates)
 
 
 @numba.njit
+def dcm_deviation(com: float, com_velocity: float, row: np.ndarray, omega: float) -> float:
+    """The DCM ``c + c_dot / omega`` of a CoM x [m] and velocity [m/s] minus the plan's at ``row`` (its reference
+    CoM, :data:`COM_X` and :data:`COM_XD`) [m]; ``omega`` [1/s] the planner model's."""
+    xi = com + com_velocity / omega
+    xi_ref = row[COM_X] + row[COM_XD] / omega
+    return xi - xi_ref
+
+
+@numba.njit
 def tick_joints(row: np.ndarray, thigh: float, shank: float, feedforward: np.ndarray, joints: np.ndarray) -> bool:
     """Joint angles, rates and servo targets ``q + feedforward * qd + servo offset`` of one row into ``joints`` (18,)
     (the offset: the row's SERVO_OFFSET columns, the legs' torque feed-forward).

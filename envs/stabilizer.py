@@ -261,9 +261,7 @@ def update(sensordata: np.ndarray, soles: int, ankle_x: tuple[float, float], leg
     if params[ENABLED] == 0.0:
         return
     dt, omega = params[DT], params[OMEGA]
-    xi = com + com_velocity / omega
-    xi_ref = row[nom.COM_X] + row[nom.COM_XD] / omega
-    zmp_cmd = zmp_desired + (1.0 + params[DCM_GAIN] / omega) * (xi - xi_ref)
+    zmp_cmd = zmp_desired + (1.0 + params[DCM_GAIN] / omega) * nom.dcm_deviation(com, com_velocity, row, omega)
     state[ZMP_COMMAND] = zmp_cmd
     total = forces[0] + forces[1]
     stance = int(row[nom.STANCE])

@@ -226,7 +226,9 @@ def measure(qpos: np.ndarray, qvel: np.ndarray, sensordata: np.ndarray, sensed_q
         stab.update(sd, addresses[SOLES], ankles, legs, sd[addresses[COM_X]], sd[addresses[COM_XD]], row,
                     sensed_desired, zmp_sensed, stabilizer_params, stabilizer)  # fmt: skip
     zmp_error = zmp_measured - zmp_desired
-    dcm_error = dcm_deviation(sensordata, addresses, row, params[OMEGA])
+    omega = params[OMEGA]  # 0 without the plan's CoM reference
+    dcm_error = nom.dcm_deviation(sensordata[addresses[COM_X]], sensordata[addresses[COM_XD]], row, omega) \
+        if omega != 0.0 else nan
     sensed_error = zmp_sensed - sensed_desired
     terms = out[REWARD_TERMS_START : REWARD_TERMS_START + len(REWARD_TERMS)]
     if failed:
@@ -258,16 +260,6 @@ def measure(qpos: np.ndarray, qvel: np.ndarray, sensordata: np.ndarray, sensed_q
     out[FALL] = fall_code(qpos, params, addresses, other_contact)
     out[BODY_CONTACT], out[NORMAL_FORCE] = other_contact, right + left
     return TOO_MANY_CONTACTS if overflow else OK
-
-
-@numba.njit
-def dcm_deviation(sensordata: np.ndarray, addresses: np.ndarray, row: np.ndarray, omega: float) -> float:
-    """The whole-body CoM's DCM ``c + c_dot / omega`` (the CoM sensors of ``sensordata``) minus the plan's at ``row``
-    (its reference CoM, ``residual_gait.envs.nominal``) [m]; NaN for ``omega`` 0 (no reference)."""
-    if omega == 0.0:
-        return math.nan
-    xi = sensordata[addresses[COM_X]] + sensordata[addresses[COM_XD]] / omega
-    return xi - (row[nom.COM_X] + row[nom.COM_XD] / omega)
 
 
 @numba.njit

@@ -122,6 +122,7 @@ class ResidualGaitVectorEnv(VectorEnv):
         self._reward_params = np.stack([env._reward_params for env in self.envs])
         self._stabilizer_params = np.stack([env._stabilizer_params for env in self.envs])
         self._addresses = first._addresses
+        self._info_columns = [OUT[name] for name in first._info_values]  # the out entries info reports
         self._rows = np.zeros((n, nominal.WIDTH))  # each sub-env's current nominal row, gathered for the kernels
         self._upcoming = np.zeros((n, 3))
         self._statuses = np.zeros(n, dtype=np.int64)
@@ -334,8 +335,7 @@ class ResidualGaitVectorEnv(VectorEnv):
         built by column from the stacked kernel buffers. ``reset`` marks sub-envs whose reward terms are a reset's
         (0)."""
         n = self.num_envs
-        names = self.envs[0]._info_values
-        values = self._out[:, [OUT[name] for name in names]].T.copy()  # one gather: a row per key
+        values = self._out[:, self._info_columns].T.copy()  # one gather: a row per key
         rewards = self._out[:, REWARD_COLUMNS].T.copy()
         rewards[:, reset] = 0.0
         pushes = [env._push for env in self.envs]
@@ -343,7 +343,7 @@ class ResidualGaitVectorEnv(VectorEnv):
             "time": times,
             "step_index": self._out[:, OUT["step"]].astype(np.int64),
             "support_phase": SUPPORT_PHASES[(self._out[:, OUT["double_support"]] != 0).astype(np.int64)],
-            **dict(zip(names, values)),
+            **dict(zip(self.envs[0]._info_values, values)),
             "termination_reason": np.array(reasons, dtype=object),
             "push_impulse": np.array([0.0 if p is None else p.impulse for p in pushes]),
             "push_time": np.array([NO_PUSH_TIME if p is None else p.time for p in pushes]),
