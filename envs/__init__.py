@@ -1,4 +1,4 @@
-"""Gymnasium environments. Importing this package registers ``ResidualGait-v0`` to ``-v5``.
+"""Gymnasium environments. Importing this package registers ``ResidualGait-v0`` to ``-v6``.
 
 ``gym.make("ResidualGait-v1")`` after ``import residual_gait.envs``, or
 ``gym.make("residual_gait.envs:ResidualGait-v1")`` without it (a fresh interpreter, a subprocess worker).
@@ -23,6 +23,11 @@ Both ids are the same class, :class:`residual_gait.envs.residual_gait.ResidualGa
   ``dcm_bias_time=1`` s), so that neither the law nor the gate reads a steady offset of the measured DCM as a push.
   That offset came from the env's CoM sensors under domain randomisation, fixed on 2026-12-17 (the env's Version
   History); v5 trained without randomisation, as every shipped policy.
+* ``ResidualGait-v6``: :data:`V6_DEFAULTS`, the v6 stepping policy's settings
+  (``training/configs/ppo_residual_v6.yaml``): v4's, with the task residual gated by the DCM too
+  (``task_residual_gate=0.03``: the six task-space offsets fade out while the measured DCM is 3-6 cm from the plan),
+  on the stepper with the backward landing weight (:data:`V6_STEPPING_GAINS`: ``backward_offset_share`` 0.25 and the
+  refused-step retry, the committed gains of 2026-12-24).
 
 Any keyword still overrides an id's defaults.
 """
@@ -35,6 +40,7 @@ ENV_ID_V2 = "ResidualGait-v2"
 ENV_ID_V3 = "ResidualGait-v3"
 ENV_ID_V4 = "ResidualGait-v4"
 ENV_ID_V5 = "ResidualGait-v5"
+ENV_ID_V6 = "ResidualGait-v6"
 MAX_EPISODE_STEPS = 1500
 """TimeLimit: 15 s at the default 100 Hz control."""
 
@@ -119,6 +125,21 @@ if ENV_ID_V5 not in registry:
     register(id=ENV_ID_V5, entry_point=_ENTRY_POINT, vector_entry_point=_VECTOR_ENTRY_POINT,
              max_episode_steps=MAX_EPISODE_STEPS, kwargs=dict(V5_DEFAULTS))  # fmt: skip
 
-__all__ = ["ENV_ID", "ENV_ID_V1", "ENV_ID_V2", "ENV_ID_V3", "ENV_ID_V4", "ENV_ID_V5", "MAX_EPISODE_STEPS",
+V6_STEPPING_GAINS = {**V3_STEPPING_GAINS, "backward_offset_share": 0.25, "refused_replan_fraction": 0.25}
+"""The stepper's gains that the shipped v6 policy was trained on: ``envs/assets/stepping.yaml``'s corrected-plan entry
+of 2026-12-24, v3's with the refused-step retry (``refused_replan_fraction`` 0.25) and a quarter of the landing
+weight on a backward DCM error (``backward_offset_share`` 0.25, chosen on 540 pushed tuning walks), pinned as v2's
+are."""
+
+V6_DEFAULTS = {**V4_DEFAULTS, "task_residual_gate": 0.03, "stepping_gains": V6_STEPPING_GAINS}
+"""ResidualGait-v6's defaults, where they differ from the class's: v4's, with the task residual gated by the DCM too,
+on the stepper of :data:`V6_STEPPING_GAINS`. The v6 policy trained as ``ResidualGait-v4`` with these keywords
+(``training/configs/experiments/v4_backward_share.yaml``, seed 0): the same env."""
+
+if ENV_ID_V6 not in registry:
+    register(id=ENV_ID_V6, entry_point=_ENTRY_POINT, vector_entry_point=_VECTOR_ENTRY_POINT,
+             max_episode_steps=MAX_EPISODE_STEPS, kwargs=dict(V6_DEFAULTS))  # fmt: skip
+
+__all__ = ["ENV_ID", "ENV_ID_V1", "ENV_ID_V2", "ENV_ID_V3", "ENV_ID_V4", "ENV_ID_V5", "ENV_ID_V6", "MAX_EPISODE_STEPS",
            "V1_DEFAULTS", "V2_DEFAULTS", "V2_STEPPING_GAINS", "V3_DEFAULTS", "V3_STEPPING_GAINS", "V4_DEFAULTS",
-           "V5_DEFAULTS", "V5_STEPPING_GAINS"]  # fmt: skip
+           "V5_DEFAULTS", "V5_STEPPING_GAINS", "V6_DEFAULTS", "V6_STEPPING_GAINS"]  # fmt: skip

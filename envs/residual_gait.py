@@ -465,6 +465,10 @@ class ResidualGaitEnv(gym.Env):
       ``backward_offset_share`` are new (0 and 1, off, by default and in v0-v5); the stepping ``info`` has
       ``task_residual_gain``. The reward term ``dcm`` (weight 0 by default and in every id, so every reward is as
       it was) and ``info["dcm_error"]`` are new.
+    * v6: v4's defaults with the task residual gated by the DCM too (``residual_gait.envs.V6_DEFAULTS``,
+      ``task_residual_gate=0.03``), on the stepper with the backward landing weight and the refused-step retry
+      (``V6_STEPPING_GAINS``: ``backward_offset_share`` 0.25, ``refused_replan_fraction`` 0.25). Spaces, rewards
+      and termination are v4's.
     """
 
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 100}

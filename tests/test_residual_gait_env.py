@@ -3,6 +3,7 @@
 import pickle
 import re
 from dataclasses import asdict
+from pathlib import Path
 
 import gymnasium as gym
 import mujoco
@@ -100,7 +101,8 @@ def test_v2_pins_the_stepper_gains_it_was_trained_on():
     assert gym.make(envs.ENV_ID_V2, stepping="none", stepping_gains=None).unwrapped.stepping_gains is None
 
 
-@pytest.mark.parametrize("pinned", ["V2_STEPPING_GAINS", "V3_STEPPING_GAINS", "V5_STEPPING_GAINS"])
+@pytest.mark.parametrize("pinned", ["V2_STEPPING_GAINS", "V3_STEPPING_GAINS", "V5_STEPPING_GAINS",
+                                    "V6_STEPPING_GAINS"])
 def test_pinned_stepper_gains_name_every_gain(pinned):
     """A pinned gain set names every stepper gain, so that no committed value (``stepping.yaml``) leaks into an id:
     the comparator's ``refused_replan_fraction`` 0.25 once reached v2-v5 through the gains their pins left out."""
@@ -144,6 +146,22 @@ def test_v5_is_v4_on_the_debiased_stepper():
     assert v4.stepping_gains.dcm_bias_time == 0.0 and v5.step_residual_gate == v4.step_residual_gate
     assert envs.V5_DEFAULTS == {**envs.V4_DEFAULTS, "stepping_gains": envs.V5_STEPPING_GAINS}
     assert v5.observation_space == v4.observation_space and v5.action_space == v4.action_space
+
+
+def test_v6_is_the_backward_share_experiments_env():
+    """ResidualGait-v6 with its config's keywords is the env the backward-share experiment trained on
+    (``ResidualGait-v4`` with the task gate and the stepper gains written out), keyword for keyword; v4's spaces."""
+    from residual_gait.training.config import load_config
+
+    def resolved(config_name: str) -> dict:
+        config = load_config(Path(__file__).parents[1] / "training/configs" / config_name)
+        return {**gym.spec(config["env_id"]).kwargs, **config["env_kwargs"]}
+
+    assert resolved("ppo_residual_v6.yaml") == resolved("experiments/v4_backward_share.yaml")
+    v4, v6 = gym.make(envs.ENV_ID_V4).unwrapped, gym.make(envs.ENV_ID_V6).unwrapped
+    assert v6.task_residual_gate == 0.03 and v4.task_residual_gate == 0.0
+    assert (v6.stepping_gains.backward_offset_share, v4.stepping_gains.backward_offset_share) == (0.25, 1.0)
+    assert v6.observation_space == v4.observation_space and v6.action_space == v4.action_space
 
 
 @pytest.mark.float_paths

@@ -247,12 +247,12 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``resgait`` console script."""
-    # The baseline and comparator rows, and the older policies, run on ResidualGait-v0 to -v4 on purpose: Gymnasium's
+    # The baseline and comparator rows, and the older policies, run on ResidualGait-v0 to -v5 on purpose: Gymnasium's
     # note that a newer version exists is not news here. (gymnasium.logger installs its own filter on import: ours goes
     # after.)
     import gymnasium.logger  # noqa: F401
 
-    warnings.filterwarnings("ignore", message=".*ResidualGait-v[0-4] is out of date")
+    warnings.filterwarnings("ignore", message=".*ResidualGait-v[0-5] is out of date")
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
