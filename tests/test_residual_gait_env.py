@@ -101,8 +101,7 @@ def test_v2_pins_the_stepper_gains_it_was_trained_on():
     assert gym.make(envs.ENV_ID_V2, stepping="none", stepping_gains=None).unwrapped.stepping_gains is None
 
 
-@pytest.mark.parametrize("pinned", ["V2_STEPPING_GAINS", "V3_STEPPING_GAINS", "V5_STEPPING_GAINS",
-                                    "V6_STEPPING_GAINS"])
+@pytest.mark.parametrize("pinned", ["V2_STEPPING_GAINS", "V3_STEPPING_GAINS", "V5_STEPPING_GAINS", "V6_STEPPING_GAINS"])
 def test_pinned_stepper_gains_name_every_gain(pinned):
     """A pinned gain set names every stepper gain, so that no committed value (``stepping.yaml``) leaks into an id:
     the comparator's ``refused_replan_fraction`` 0.25 once reached v2-v5 through the gains their pins left out."""

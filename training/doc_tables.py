@@ -51,6 +51,8 @@ ENVELOPE_V2_V5_JSON = ROOT / "training/results/envelope/envelope_v2_v5.json"
 ENVELOPE_COMPARATORS_JSON = ROOT / "training/results/envelope/envelope_comparators.json"
 """The comparators' envelope on the stepping comparator's committed gains since 2026-12-24 (``backward_offset_share``
 0.25): :func:`committed_envelope` takes its ``stepping`` row; its other rows must equal :data:`ENVELOPE_JSON`'s."""
+ENVELOPE_V6_JSON = ROOT / "training/results/envelope/envelope_v6.json"
+"""The v6 policy's envelope row (``resgait envelope --policy v6_residual=...``), run after the others'."""
 PINNED_POLICY_ROWS = ("v2_residual", "v3_residual", "v4_residual", "v5_residual")
 """The envelope rows of the policies whose ids pin their stepper gains."""
 ENVELOPE_BEFORE_REFUSED_JSON = ROOT / "training/results/envelope/envelope_before_refused.json"
@@ -68,6 +70,8 @@ PILOT_DIR = STEPPING_DIR / "pilot"
 HELD_OUT_JSON = ROOT / "training/results/held_out/held_out.json"
 HELD_OUT_V5_JSON = ROOT / "training/results/held_out/held_out_v5.json"
 """The held-out walks of the v5 policy (and the comparators), run after the others'."""
+HELD_OUT_V6_JSON = ROOT / "training/results/held_out/held_out_v6.json"
+"""The held-out walks of the v6 policy (and the comparators and v4), run after v5's."""
 RANDOM_DR_FIXED_JSON = ROOT / "training/results/stepping/random_dr_fixed_com.json"
 """Every controller on 20 random walks with domain randomisation, on the fixed CoM sensors."""
 FEEDFORWARD_DIR = ROOT / "training/results/servo_feedforward"
@@ -146,16 +150,29 @@ def same_result(a: Any, b: Any) -> bool:
     return bool(a == b)
 
 
+LATER_EVALUATION_OPTIONS: dict[str, Any] = {"servo_feedforward": False, "touchdown_adaptation": False,
+                                           "newton_correction": False, "zmp_tick_mean": False, "frame_skip": None,
+                                           "sole": None, "gain_files": {}}  # fmt: skip
+"""The ``resgait evaluate`` options a result records since they were added, each at its off value."""
+
+
+def with_later_options(result: dict[str, Any]) -> dict[str, Any]:
+    """``result`` (an evaluation) with the options it predates recorded as off, as they were when it ran, so that
+    it merges with a later run's (:func:`merged_rows`)."""
+    return {**LATER_EVALUATION_OPTIONS, **result}
+
+
 def _held_out() -> dict[str, Any]:
-    return merged_rows(_load(HELD_OUT_JSON), _load(HELD_OUT_V5_JSON), "scenarios", 2)
+    merged = merged_rows(_load(HELD_OUT_JSON), _load(HELD_OUT_V5_JSON), "scenarios", 2)
+    return merged_rows(with_later_options(merged), _load(HELD_OUT_V6_JSON), "scenarios", 2)
 
 
 def committed_envelope(stepper_before_backward: bool = False) -> dict[str, Any]:
     """Every controller's committed envelope: :data:`ENVELOPE_JSON`'s comparators but the stepper, and v1, with the
-    stepper's row of :data:`ENVELOPE_COMPARATORS_JSON` and the pinned policies' rows of :data:`ENVELOPE_V2_V5_JSON`
-    (the runs' settings and shared rows must agree, :func:`merged_rows`). ``stepper_before_backward``: the stepper's
-    row of :data:`ENVELOPE_JSON` instead, the gains before ``backward_offset_share`` 0.25, which the experiments of
-    2026-12-24 before it compared against."""
+    stepper's row of :data:`ENVELOPE_COMPARATORS_JSON`, the pinned policies' rows of :data:`ENVELOPE_V2_V5_JSON` and
+    v6's of :data:`ENVELOPE_V6_JSON` (the runs' settings and shared rows must agree, :func:`merged_rows`).
+    ``stepper_before_backward``: the stepper's row of :data:`ENVELOPE_JSON` instead, the gains before
+    ``backward_offset_share`` 0.25, which the experiments of 2026-12-24 before it compared against."""
     first = _load(ENVELOPE_JSON)
     dropped = (*PINNED_POLICY_ROWS, *(() if stepper_before_backward else ("stepping",)))
     kept = {name: row for name, row in first["controllers"].items() if name not in dropped}
@@ -169,7 +186,8 @@ def committed_envelope(stepper_before_backward: bool = False) -> dict[str, Any]:
     order = [*(name for name in first["controllers"] if name in rows), *(name for name in rows
                                                                          if name not in first["controllers"])]
     comparators["controllers"] = {name: rows[name] for name in order}  # the first run's row order
-    return merged_rows(comparators, _load(ENVELOPE_V2_V5_JSON), "controllers", 1)
+    pinned = merged_rows(comparators, _load(ENVELOPE_V2_V5_JSON), "controllers", 1)
+    return merged_rows(pinned, _load(ENVELOPE_V6_JSON), "controllers", 1)
 
 
 def v4_pushes_envelope() -> dict[str, Any]:
@@ -727,7 +745,8 @@ def seeds_comparison_table(reference: dict[str, Any], candidate: dict[str, Any],
     return "\n".join(lines)
 
 
-TARGET_COLUMNS = (("v5 residual", "v5_residual", "residual_ppo_residual_v5"),
+TARGET_COLUMNS = (("v6 residual", "v6_residual", "residual_ppo_residual_v6"),
+                  ("v5 residual", "v5_residual", "residual_ppo_residual_v5"),
                   ("v4 residual", "v4_residual", "residual_ppo_residual_v4"),
                   ("v3 residual", "v3_residual", "residual_ppo_residual_v3"),
                   ("v2 residual", "v2_residual", "residual_ppo_residual_v2"),
@@ -789,6 +808,21 @@ def _paper_cell(seeds: dict[str, Any], v1_seeds: dict[str, Any]) -> str:
              for s in seeds["aggregate"] if s != RANDOM_DR]  # fmt: skip
     falls = max(seeds["aggregate"][s]["fall_rate"]["max"] for s in seeds["aggregate"])
     return f"{min(paper):.2f}-{max(paper):.2f}, " + ("no falls" if not falls else f"falls up to {falls:.0%}")
+
+
+PRESET_V6_JSON = V2_REALISM_DIR / "preset_v6.json"
+"""The comparators and the v6 policy on :data:`V2_REALISM_DIR`'s 20 preset walks, on the stepper's committed gains
+since 2026-12-24 (``backward_offset_share`` 0.25; ``preset.json``'s stepper row is from before)."""
+
+
+def targets_realism() -> tuple[dict[str, Any], dict[str, Any]]:
+    """The targets table's realism runs: :data:`V2_REALISM_DIR`'s clean walks, and its preset walks with the
+    stepper's and v6's rows from :data:`PRESET_V6_JSON` (the runs' settings and other shared rows must agree)."""
+    preset = _load(V2_REALISM_DIR / "preset.json")
+    without_stepper = {scenario: {name: row for name, row in rows.items() if name != "stepping"}
+                       for scenario, rows in preset["scenarios"].items()}  # fmt: skip
+    merged = merged_rows({**preset, "scenarios": without_stepper}, _load(PRESET_V6_JSON), "scenarios", 2)
+    return _load(V2_REALISM_DIR / "clean.json"), merged
 
 
 def stepping_targets_table(envelope: dict[str, Any], held_out: dict[str, Any], v1_seeds: dict[str, Any],
@@ -915,10 +949,10 @@ def tables() -> dict[Path, dict[str, str]]:
     feedforward_envelope = _load(FEEDFORWARD_DIR / "envelope.json")
     retuned_envelope = _load(NEWTON_DIR / "envelope_retuned_servo_feedforward.json")
     targets = stepping_targets_table(envelope, held_out, seeds,
-                                        {"v5 residual": _load(V5_SEEDS_JSON), "v4 residual": _load(V4_SEEDS_JSON),
-                                         "v3 residual": _load(V3_SEEDS_JSON),
-                                         "v2 residual": _load(V2_SEEDS_JSON)},
-                                        _load(V2_REALISM_DIR / "clean.json"), _load(V2_REALISM_DIR / "preset.json"))
+                                     {"v6 residual": _load(BACKWARD_SHARE_DIR / "seeds.json"),
+                                      "v5 residual": _load(V5_SEEDS_JSON), "v4 residual": _load(V4_SEEDS_JSON),
+                                      "v3 residual": _load(V3_SEEDS_JSON), "v2 residual": _load(V2_SEEDS_JSON)},
+                                     *targets_realism())
     return {
         README: {"headline-table": headline_table(seeds, v1_rows),
                  "algorithms-table": comparison_table(_load(COMPARISON_JSON)),
@@ -977,6 +1011,8 @@ def tables() -> dict[Path, dict[str, str]]:
                                                                 "first v3 (unanchored)"),  # fmt: skip
             "v4-seeds-table": seeds_comparison_table(seeds, _load(V4_SEEDS_JSON), "v4 residual"),
             "v5-seeds-table": seeds_comparison_table(seeds, _load(V5_SEEDS_JSON), "v5 residual"),
+            "v6-seeds-table": seeds_comparison_table(seeds, _load(BACKWARD_SHARE_DIR / "seeds.json"), "v6 residual",
+                                                     (RANDOM_DR,)),  # walked after the CoM sensors' fix, v1's before
         },
         DOCS / "comparators.md": {
             "comparators-table": comparators_table(_load(COMPARATORS_JSON), _load(COMPARATORS_DR_JSON)),
