@@ -155,7 +155,8 @@ class ResidualGaitEnv(gym.Env):
       than ``g`` from the step's plan as it was at the step's start (less the stepper's bias estimate, with its gain
       ``dcm_bias_time``); on the others it is 0 (in force and in the
       ``step`` reward term): the step then follows the stepper's request alone, and while the stepper is quiet too
-      it keeps its plan, with any shift that an open tick gave it. A held request that the
+      it keeps its plan, with any shift that an open tick gave it (with ``timing_residual_gated=False`` the gate
+      shuts the landing residual only: the touchdown residual acts on every tick). A held request that the
       legs could not reach (only part of it was taken, ``info["step_rejected"]``) is tried again on the next ticks.
       With ``task_residual_gate = g > 0`` (``"task"`` or ``"task+step"``, with the stepper) the six task-space
       offsets are gated the other way round: the clipped action is scaled by 1 while the measured DCM is within ``g``
@@ -312,6 +313,7 @@ class ResidualGaitEnv(gym.Env):
     | step_decision_period | 1 | ``task+step``: control steps between readings of the step residual, integers [1, 100] |
     | step_residual_gate | 0.0 | ``task+step``, stepper: DCM deviation [m] that opens the step residual, in [0, 0.5] |
     | task_residual_gate | 0.0 | task modes, stepper: DCM deviation [m] where the task residual fades, in [0, 0.5] |
+    | timing_residual_gated | True | False: the step gate shuts the landing residual only, the timing one always acts |
     | action_filter | 0.0 | low-pass factor in [0, 0.95]: applied = f * applied_prev + (1 - f) * action |
     | frame_skip | 10 | physics steps (1 ms) per control step: 100 Hz control |
     | zmp_tick_mean | False | True: also measure each control step's mean centre of pressure (see Info) |
@@ -464,7 +466,8 @@ class ResidualGaitEnv(gym.Env):
     * 2026-12-24, every id unchanged: the keyword ``task_residual_gate`` and the stepper gain
       ``backward_offset_share`` are new (0 and 1, off, by default and in v0-v5); the stepping ``info`` has
       ``task_residual_gain``. The reward term ``dcm`` (weight 0 by default and in every id, so every reward is as
-      it was) and ``info["dcm_error"]`` are new.
+      it was) and ``info["dcm_error"]`` are new. The keyword ``timing_residual_gated`` is new (True, as before, by
+      default and in every id).
     * v6: v4's defaults with the task residual gated by the DCM too (``residual_gait.envs.V6_DEFAULTS``,
       ``task_residual_gate=0.03``), on the stepper with the backward landing weight and the refused-step retry
       (``V6_STEPPING_GAINS``: ``backward_offset_share`` 0.25, ``refused_replan_fraction`` 0.25). Spaces, rewards
@@ -495,6 +498,7 @@ class ResidualGaitEnv(gym.Env):
         step_decision_period: int = 1,
         step_residual_gate: float = 0.0,
         task_residual_gate: float = 0.0,
+        timing_residual_gated: bool = True,
         action_filter: float = 0.0,
         frame_skip: int = DEFAULT_FRAME_SKIP,
         zmp_tick_mean: bool = False,
@@ -573,6 +577,13 @@ class ResidualGaitEnv(gym.Env):
                 f"step_residual_gate={step_residual_gate!r} needs action_mode='task+step' and "
                 f"stepping='capture_point' (got {action_mode!r}, {stepping!r}): it gates on the stepper's DCM"
             )
+        if not isinstance(timing_residual_gated, (bool, np.bool_)):
+            raise InvalidParameterError(f"timing_residual_gated={timing_residual_gated!r} must be True or False")
+        if not timing_residual_gated and not step_residual_gate:
+            raise InvalidParameterError(
+                "timing_residual_gated=False needs step_residual_gate > 0 (got 0): without the gate the timing "
+                "residual acts on every tick anyway"
+            )
         require_range("task_residual_gate", task_residual_gate, 0.0, 0.5)
         if task_residual_gate and (action_mode == "joint" or stepping != "capture_point"):
             raise InvalidParameterError(
@@ -636,6 +647,7 @@ class ResidualGaitEnv(gym.Env):
         self.step_decision_period = int(step_decision_period)
         self.step_residual_gate = float(step_residual_gate)
         self.task_residual_gate = float(task_residual_gate)
+        self.timing_residual_gated = bool(timing_residual_gated)
         self._steps_by_action = action_mode == "task+step"
         self.action_filter = float(action_filter)
         self.frame_skip = int(frame_skip)
@@ -689,7 +701,7 @@ class ResidualGaitEnv(gym.Env):
         )  # fmt: skip
         self._stepper = None if stepping_used is None and not self._steps_by_action else Stepper(
             stepping_used, planner_model, self.control_dt, self.robot.ankle_to_heel, self.robot.ankle_to_toe,
-            self.step_decision_period, self.step_residual_gate, self.task_residual_gate)
+            self.step_decision_period, self.step_residual_gate, self.task_residual_gate, self.timing_residual_gated)
         self._bind_data_views()
         # What the controllers read (residual_gait.envs.sensing) and the delay lines (residual_gait.envs.latency), per
         # episode; with every perturbation off the controllers read the true arrays.

@@ -301,11 +301,13 @@ class Stepper:
         task_gate: the task residual's gate, the other way round [m]: :meth:`task_gain` is 1 while the measured
             DCM is within ``task_gate`` of the plan, 0 beyond twice that, and linear between (released slowly:
             :data:`TASK_GATE_RELEASE`); 0: always 1. Needs ``gains``, as ``residual_gate``.
+        timing_gated: False: ``residual_gate`` shuts the landing residual only; the touchdown residual acts on
+            every tick.
     """
 
     def __init__(self, gains: SteppingGains | None, model: CoMModel, control_dt: float, heel: float,
                  toe: float, decision_period: int = 1, residual_gate: float = 0.0,
-                 task_gate: float = 0.0) -> None:  # fmt: skip
+                 task_gate: float = 0.0, timing_gated: bool = True) -> None:  # fmt: skip
         for name, gate in (("residual_gate", residual_gate), ("task_gate", task_gate)):
             if gate and gains is None:
                 raise InvalidParameterError(f"{name}={gate!r} needs the capture-point stepper (gains): the gate "
@@ -315,6 +317,7 @@ class Stepper:
         self.decision_period = decision_period
         self.residual_gate = residual_gate
         self.task_gate = task_gate
+        self.timing_gated = timing_gated
         self.reset()
 
     def reset(self, generator: WalkingPatternGenerator | None = None) -> None:
@@ -392,7 +395,7 @@ class Stepper:
             self._law_deviation = deviation
             request = self._law(generator, plan, time, row, xi, deviation)
         if self.residual_gate and abs(deviation) <= self.residual_gate:  # the gate is shut
-            residual = (0.0, 0.0)
+            residual = (0.0, 0.0 if self.timing_gated else residual[1])
         self.residual_in_force = residual
         if request is None and residual == (0.0, 0.0):
             return False

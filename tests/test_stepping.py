@@ -464,13 +464,16 @@ def test_task_step_rejects_bad_actions_before_touching_the_plan():
     assert env._stepper.adjustments == 0
 
 
-def _gated_walk(gate: float, pushes: list) -> list[dict]:
-    """The push walk in task+step mode on the stepper, with a constant step residual of +5 cm, the step term priced
-    (weight 0.4) and ``gate``: every control step's info, with the landing residual in force [m] as ``"in_force"``."""
-    env = _task_env("task+step", stepping="capture_point", step_residual_gate=gate, step_weight=0.4, alive_weight=1.0)
+def _gated_walk(gate: float, pushes: list, timing: float = 0.0, **kwargs: bool) -> list[dict]:
+    """The push walk in task+step mode on the stepper, with a constant step residual of +5 cm (and ``timing`` of
+    the touchdown action), the step term priced (weight 0.4) and ``gate``: every control step's info, with the
+    landing residual in force [m] as ``"in_force"``."""
+    env = _task_env("task+step", stepping="capture_point", step_residual_gate=gate, step_weight=0.4, alive_weight=1.0,
+                    **kwargs)  # fmt: skip
     env.reset(seed=0, options={"pushes": pushes})
     action = np.zeros(8, dtype=np.float32)
     action[6] = 0.2  # 5 cm longer
+    action[7] = timing
     infos = []
     for _ in range(400):
         _, reward, terminated, truncated, info = env.step(action)
@@ -488,6 +491,21 @@ def test_a_shut_gate_keeps_the_step_residual_off_an_unpushed_walk():
     assert not any(i["step_adjusted"] for i in gated) and all(i["landing_shift"] == 0.0 for i in gated)
     assert all(i["in_force"] == 0.0 and i["reward_step"] == 0.0 for i in gated)
     assert sum(i["step_adjusted"] for i in open_) >= 3 and min(i["reward_step"] for i in open_) < 0.0
+
+
+def test_an_ungated_timing_residual_acts_behind_a_shut_gate():
+    """timing_residual_gated=False: on the unpushed walk the shut gate keeps the landing residual off, while a
+    constant touchdown residual of +20 ms re-times steps; gated (the default) it re-times none."""
+    gated = _gated_walk(0.1, [], timing=0.1)
+    ungated = _gated_walk(0.1, [], timing=0.1, timing_residual_gated=False)
+    assert all(i["touchdown_shift"] == 0.0 and i["landing_shift"] == 0.0 for i in gated)
+    assert all(i["in_force"] == 0.0 and i["landing_shift"] == 0.0 for i in ungated)
+    assert max(i["touchdown_shift"] for i in ungated) == pytest.approx(0.02, abs=1e-9)
+
+
+def test_an_ungated_timing_residual_needs_the_gate():
+    with pytest.raises(ValueError, match="timing_residual_gated"):
+        ResidualGaitEnv(action_mode="task+step", stepping="capture_point", timing_residual_gated=False)
 
 
 def test_the_gate_opens_under_a_push():
