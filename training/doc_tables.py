@@ -366,6 +366,34 @@ def dcm_reward_pilot_tables(v1_seeds: dict[str, Any]) -> dict[str, str]:
                                                         (50.0, 60.0, 70.0, 80.0, 90.0))}  # fmt: skip
 
 
+TIMING_PILOT_DIR = ROOT / "training/results/v6_timing_ungated"
+"""The one-seed pilot of v6 with the touchdown residual acting behind the shut gate
+(``training/configs/experiments/v6_timing_ungated.yaml``, run ``tu_seed0``): the held-out and paper walks beside v6,
+and its envelope."""
+
+
+def rmse_speed_table(result: dict[str, Any], names: tuple[str, ...]) -> str:
+    """Per scenario of a ``resgait evaluate`` result: each of ``names``' ZMP RMSE [cm], its double-support part, and
+    its achieved over its commanded speed (falls, when any)."""
+    lines = [f"| scenario | {' | '.join(names)} |", "|---" * (len(names) + 1) + "|"]
+    for scenario, by_row in result["scenarios"].items():
+        cells = [f"{r['zmp_rmse_cm']:.2f} (DS {r['zmp_rmse_ds_cm']:.2f}), {r['mean_speed'] / r['commanded_speed']:.2f}"
+                 + (f", {r['fall_rate']:.0%} falls" if r["fall_rate"] else "")
+                 for r in (by_row[name] for name in names)]  # fmt: skip
+        lines.append(f"| {scenario} | {' | '.join(cells)} |")
+    return "\n".join(lines)
+
+
+def timing_pilot_tables() -> dict[str, str]:
+    """``docs/stepping.md``'s tables of the ungated-timing pilot: the held-out and paper walks (RMSE, double
+    support, speed) beside v6 (and the stepper on the held-out walks), and the pilot's pushes per phase."""
+    pilot = ("residual_ppo_residual_v6", "residual_tu_seed0")
+    return {"timing-pilot-held-out": rmse_speed_table(_load(TIMING_PILOT_DIR / "held_out.json"), ("stepping", *pilot)),
+            "timing-pilot-paper": rmse_speed_table(_load(TIMING_PILOT_DIR / "paper.json"), pilot),
+            "timing-pilot-pushes": push_phase_table(_load(TIMING_PILOT_DIR / "envelope.json"), ("tu_seed0",),
+                                                    (50.0, 60.0, 70.0, 80.0, 90.0))}  # fmt: skip
+
+
 def runs_table(reference: dict[str, Any], report: dict[str, Any]) -> str:
     """Per scenario but :data:`RANDOM_DR`: the mean RMSE of the ``reference`` seeds (v1's ``resgait seeds`` report),
     each run of ``report`` and the first run's ratio to that mean."""
@@ -1073,7 +1101,7 @@ def tables() -> dict[Path, dict[str, str]]:
                                **task_gate_tables(seeds, envelope_before_backward),
                                **task_gate_ablation_tables(),
                                **dcm_reward_pilot_tables(seeds),
-                               **backward_share_tables(seeds, envelope),
+                               **backward_share_tables(seeds, envelope), **timing_pilot_tables(),
                                "stance-hip-stepping-sweep": stepping_sweep_table(
                                    _load(STANCE_HIP_DIR / "tune_stepping.json"), "the gains chosen, not committed"),
                                **{f"stance-hip-stepper-pushes-{label}": push_phase_table(
