@@ -156,7 +156,9 @@ class ResidualGaitEnv(gym.Env):
       ``dcm_bias_time``); on the others it is 0 (in force and in the
       ``step`` reward term): the step then follows the stepper's request alone, and while the stepper is quiet too
       it keeps its plan, with any shift that an open tick gave it (with ``timing_residual_gated=False`` the gate
-      shuts the landing residual only: the touchdown residual acts on every tick). A held request that the
+      shuts the landing residual only: the touchdown residual acts on every tick, and a shut tick with a quiet
+      stepper re-plans the step to its plan at its start with that residual alone, undoing earlier shifts). A held
+      request that the
       legs could not reach (only part of it was taken, ``info["step_rejected"]``) is tried again on the next ticks.
       With ``task_residual_gate = g > 0`` (``"task"`` or ``"task+step"``, with the stepper) the six task-space
       offsets are gated the other way round: the clipped action is scaled by 1 while the measured DCM is within ``g``

@@ -302,12 +302,17 @@ class Stepper:
             DCM is within ``task_gate`` of the plan, 0 beyond twice that, and linear between (released slowly:
             :data:`TASK_GATE_RELEASE`); 0: always 1. Needs ``gains``, as ``residual_gate``.
         timing_gated: False: ``residual_gate`` shuts the landing residual only; the touchdown residual acts on
-            every tick.
+            every tick. On a shut tick whose law is quiet, the step is then re-planned to its plan at its start with
+            the touchdown residual alone (a shift that an open tick or the law gave it is undone, where a gated
+            stepper keeps it). Needs ``residual_gate``.
     """
 
     def __init__(self, gains: SteppingGains | None, model: CoMModel, control_dt: float, heel: float,
                  toe: float, decision_period: int = 1, residual_gate: float = 0.0,
                  task_gate: float = 0.0, timing_gated: bool = True) -> None:  # fmt: skip
+        if not timing_gated and not residual_gate:
+            raise InvalidParameterError("timing_gated=False needs residual_gate > 0: without the gate the touchdown "
+                                        "residual acts on every tick anyway")  # fmt: skip
         for name, gate in (("residual_gate", residual_gate), ("task_gate", task_gate)):
             if gate and gains is None:
                 raise InvalidParameterError(f"{name}={gate!r} needs the capture-point stepper (gains): the gate "

@@ -503,9 +503,12 @@ def test_an_ungated_timing_residual_acts_behind_a_shut_gate():
     assert max(i["touchdown_shift"] for i in ungated) == pytest.approx(0.02, abs=1e-9)
 
 
-def test_an_ungated_timing_residual_needs_the_gate():
+@pytest.mark.parametrize("value", [False, "no", 0])
+def test_an_ungated_timing_residual_needs_the_gate_and_a_bool(value):
     with pytest.raises(ValueError, match="timing_residual_gated"):
-        ResidualGaitEnv(action_mode="task+step", stepping="capture_point", timing_residual_gated=False)
+        ResidualGaitEnv(action_mode="task+step", stepping="capture_point", timing_residual_gated=value)
+    with pytest.raises(ValueError, match="timing_gated"):
+        Stepper(SteppingGains(), make_model("proposed", RobotParams()), TICK, *ROOM, timing_gated=False)
 
 
 def test_the_gate_opens_under_a_push():

@@ -4,8 +4,8 @@
 # The multibody entry's refused_replan_fraction from `resgait tune-stepping --gains refused_replan_fraction` on the same
 # walks (2026-12-23, training/results/stepping/tune_refused.json), its backward_offset_share from `resgait
 # tune-stepping --gains backward_offset_share --pushed-walks 540` (2026-12-24, tune_backward_540.json: the 180 walks
-# tied). ResidualGait-v2 to -v5 pin the multibody gains they were trained on (residual_gait.envs.V2_STEPPING_GAINS,
-# V3_STEPPING_GAINS, V5_STEPPING_GAINS).
+# tied). ResidualGait-v2 to -v6 pin the multibody gains they were trained on (residual_gait.envs.V2_STEPPING_GAINS,
+# V3_STEPPING_GAINS, V5_STEPPING_GAINS, V6_STEPPING_GAINS).
 none:
   ankle_share:
     value: 0.0
