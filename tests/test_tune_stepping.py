@@ -100,6 +100,16 @@ def test_options_and_a_stabilizer_gains_file_reach_the_walks(monkeypatch, tmp_pa
             main(["multibody"], rounds=1, workers=1, json_path=None, write=True, **kwargs)
 
 
+def test_the_gains_out_header_keeps_tuning_settings_apart_from_env_options():
+    """``--pushed-walks`` is a tuning setting, not an env option: the header names it on its own."""
+    from residual_gait.training.tuning import options_header
+
+    header = options_header("# Gains.\n# more", {"servo_feedforward": True}, "tune-stepping", {"pushed_walks": 540})
+    assert header == ("# Gains.\n# Written by `resgait tune-stepping --gains-out`, env options: "
+                      "{'servo_feedforward': True}; tuning: {'pushed_walks': 540}.\n")  # fmt: skip
+    assert options_header("# Gains.", {}, "tune-stabilizer").endswith("env options: none.\n")
+
+
 def test_the_sweep_starts_from_a_start_gains_file(monkeypatch, tmp_path):
     """``--start-gains FILE``: the nominals it names start from its gains over the committed ones, the others from
     the committed ones; a gain out of range is refused before any simulation."""

@@ -210,8 +210,8 @@ def main(corrections: list[str] | None, rounds: int, workers: int, json_path: st
     if write:
         write_gains(GAINS_FILE, _HEADER, entries)
     if gains_out:
-        walks = {"pushed_walks": pushed_walks} if pushed_walks is not None else {}
-        write_gains(gains_out, options_header(_HEADER, {**options, **given, **walks}, "tune-stepping"), entries)
+        walks = {"pushed_walks": pushed_walks} if pushed_walks is not None else None
+        write_gains(gains_out, options_header(_HEADER, {**options, **given}, "tune-stepping", walks), entries)
     return 0
 
 
