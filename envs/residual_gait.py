@@ -29,7 +29,7 @@ from residual_gait.envs.stabilizer import STABILIZERS, StabilizerGains, committe
 from residual_gait.envs.step_kernels import FALL_REASONS, INFO_VALUES, OUT, OUT_DOUBLE_SUPPORT, OUT_STEP
 from residual_gait.envs.stepping import STEPPERS, Stepper, SteppingGains
 from residual_gait.envs.stepping import committed_gains as committed_stepping_gains
-from residual_gait.pattern.errors import InvalidParameterError, require_range
+from residual_gait.pattern.errors import InvalidParameterError, require_bool, require_range
 from residual_gait.pattern.generator import STARTS, WalkingPatternGenerator
 from residual_gait.pattern.joints import joint_targets
 from residual_gait.pattern.models import MODEL_NAMES, make_model
@@ -553,14 +553,11 @@ class ResidualGaitEnv(gym.Env):
         if feedforward_mode is None:
             raise InvalidParameterError(f"servo_feedforward={servo_feedforward!r} is invalid; valid values are False "
                                         "(or 'none'), True (or 'legs') and 'stance_hip'")  # fmt: skip
-        if not isinstance(touchdown_adaptation, (bool, np.bool_)):
-            raise InvalidParameterError(f"touchdown_adaptation={touchdown_adaptation!r} is invalid; valid values are "
-                                        "True and False")  # fmt: skip
+        require_bool("touchdown_adaptation", touchdown_adaptation)
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise InvalidParameterError(f"render_mode={render_mode!r} is unknown; valid modes are human, rgb_array")
         require_frame_skip(frame_skip)
-        if not isinstance(zmp_tick_mean, (bool, np.bool_)):
-            raise InvalidParameterError(f"zmp_tick_mean={zmp_tick_mean!r} is invalid; valid values are True and False")
+        require_bool("zmp_tick_mean", zmp_tick_mean)
         if action_mode not in ACTION_MODES:
             raise InvalidParameterError(
                 f"action_mode={action_mode!r} is unknown; valid modes are {', '.join(ACTION_MODES)}"
@@ -579,8 +576,7 @@ class ResidualGaitEnv(gym.Env):
                 f"step_residual_gate={step_residual_gate!r} needs action_mode='task+step' and "
                 f"stepping='capture_point' (got {action_mode!r}, {stepping!r}): it gates on the stepper's DCM"
             )
-        if not isinstance(timing_residual_gated, (bool, np.bool_)):
-            raise InvalidParameterError(f"timing_residual_gated={timing_residual_gated!r} must be True or False")
+        require_bool("timing_residual_gated", timing_residual_gated)
         if not timing_residual_gated and not step_residual_gate:
             raise InvalidParameterError(
                 "timing_residual_gated=False needs step_residual_gate > 0 (got 0): without the gate the timing "

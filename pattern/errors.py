@@ -7,6 +7,8 @@ raised it.
 
 from __future__ import annotations
 
+import numpy as np
+
 
 class InvalidParameterError(ValueError):
     """A parameter is outside its valid range. The message names the parameter."""
@@ -14,6 +16,12 @@ class InvalidParameterError(ValueError):
 
 class UnreachableError(ValueError):
     """A kinematic target lies outside the leg's workspace."""
+
+
+def require_bool(name: str, value: object) -> None:
+    """Raise :class:`InvalidParameterError` naming ``name`` unless ``value`` is a bool (Python's or numpy's)."""
+    if not isinstance(value, (bool, np.bool_)):
+        raise InvalidParameterError(f"{name}={value!r} is invalid; valid values are True and False")
 
 
 def require_range(name: str, value: float, low: float, high: float, *, low_open: bool = False) -> None:
