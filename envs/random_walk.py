@@ -11,6 +11,9 @@ distributions (:data:`WALKS`):
 * ``"random-v2"``: the envelope's lengths and T_ss, and T_ds in [0.05, 0.3] s, for the stepping policy (issue 21).
   A length, T_ss or T_ds inside ``residual_gait.pattern.scenarios.HELD_OUT_BANDS`` is drawn again, so the held-out
   scenarios' values never appear in these walks.
+* ``"random-v2-fast"``: ``random-v2`` with a third of the commands' timings drawn from its fast corner, T_ss in
+  [0.35, 0.5] s and T_ds in [0.05, 0.1] s (:data:`FAST_CORNER`), where a uniform draw puts about 7 % of them; the
+  lengths, the bands and the stops as ``random-v2``.
 
 The change happens at a step drawn uniformly from 2 to N_STEPS - 3. A ``random-v2`` walk ends in a stop with odds
 ``stop_probability`` (a half: :func:`stopping_steps`): its last steps halve their length, down to at most 0.15 m,
@@ -35,6 +38,8 @@ STOP_STEP = 0.15
 """A stop halves the step length until it is at most this [m] (:func:`stopping_steps`)."""
 CLOSING_SINGLE_SUPPORT = 0.6
 """A stop's closing step, which brings the feet together, has a single support at least this long [s]."""
+FAST_CORNER = ((0.35, 0.5), (0.05, 0.1))
+"""The fast corner of ``random-v2``'s timings: (T_ss, T_ds) ranges [s] (``"random-v2-fast"``)."""
 
 
 @dataclass(frozen=True)
@@ -49,6 +54,9 @@ class WalkDistribution:
         held_out: draw again a value inside ``HELD_OUT_BANDS``.
         stop_probability: the odds that the walk ends in a stop (:func:`stopping_steps`), in [0, 1]; drawn after
             the commands and the change step, and only when above 0.
+        fast_share: the odds, in [0, 1], that a command's T_ss and T_ds come from ``fast_corner`` instead of their
+            ranges; drawn after the length, and only when above 0 (which needs a ranged T_ds).
+        fast_corner: (T_ss, T_ds) ranges [s] of the fast draws, inside the T_ss and T_ds ranges.
     """
 
     step_length: tuple[float, float]
@@ -57,9 +65,20 @@ class WalkDistribution:
     check_reach: bool = False
     held_out: bool = False
     stop_probability: float = 0.0
+    fast_share: float = 0.0
+    fast_corner: tuple[tuple[float, float], tuple[float, float]] = FAST_CORNER
 
     def __post_init__(self) -> None:
         require_range("stop_probability", self.stop_probability, 0.0, 1.0)
+        require_range("fast_share", self.fast_share, 0.0, 1.0)
+        if self.fast_share > 0.0:
+            if isinstance(self.double_support, float):
+                raise ValueError(f"fast_share={self.fast_share!r} needs a (low, high) double_support, not "
+                                 f"{self.double_support!r}")  # fmt: skip
+            for name, fast, full in zip(("single_support", "double_support"), self.fast_corner,
+                                        (self.single_support, self.double_support)):  # fmt: skip
+                if not full[0] <= fast[0] <= fast[1] <= full[1]:
+                    raise ValueError(f"fast_corner's {name} {fast!r}; valid is a range inside {full!r}")
 
     @property
     def max_speed(self) -> float:
@@ -73,6 +92,8 @@ WALKS: dict[str, WalkDistribution] = {
     "random-envelope": WalkDistribution((0.1, 0.55), (0.35, 0.9), check_reach=True),
     "random-v2": WalkDistribution((0.1, 0.55), (0.35, 0.9), (0.05, 0.3), check_reach=True, held_out=True,
                                   stop_probability=0.5),
+    "random-v2-fast": WalkDistribution((0.1, 0.55), (0.35, 0.9), (0.05, 0.3), check_reach=True, held_out=True,
+                                       stop_probability=0.5, fast_share=1 / 3),
 }
 """Random-walk scenarios by name."""
 
@@ -82,13 +103,15 @@ MAX_REDRAWS = 20
 
 def _command(rng: np.random.Generator, walk: WalkDistribution) -> StepCommand:
     """One command: its length, then its T_ss (the draw order the committed results were made with), then a ranged
-    T_ds."""
+    T_ds; with ``fast_share``, a draw between the length and the T_ss picks the fast corner's ranges."""
     length = _draw(rng, walk.step_length, walk.held_out and HELD_OUT_BANDS["length"])
-    single = _draw(rng, walk.single_support, walk.held_out and HELD_OUT_BANDS["single_support"])
-    double = walk.double_support
-    if not isinstance(double, float):
-        double = _draw(rng, double, walk.held_out and HELD_OUT_BANDS["double_support"])
-    return StepCommand(length, single, double)
+    singles, doubles = walk.single_support, walk.double_support
+    if walk.fast_share > 0.0 and rng.random() < walk.fast_share:
+        singles, doubles = walk.fast_corner
+    single = _draw(rng, singles, walk.held_out and HELD_OUT_BANDS["single_support"])
+    if isinstance(doubles, float):
+        return StepCommand(length, single, doubles)
+    return StepCommand(length, single, _draw(rng, doubles, walk.held_out and HELD_OUT_BANDS["double_support"]))
 
 
 def _draw(rng: np.random.Generator, bounds: tuple[float, float], band: tuple[float, float] | bool) -> float:

@@ -296,7 +296,7 @@ class ResidualGaitEnv(gym.Env):
     | argument | default | meaning |
     |---|---|---|
     | model | "proposed" | CoM model of the planner: "one_mass", "three_mass", "proposed" |
-    | scenario | "random" | "random", "random-envelope", "random-v2" (``envs/random_walk.py``), a scenario, or steps |
+    | scenario | "random" | a random walk ("random", "random-v2", ...: ``envs/random_walk.py``), a scenario, or steps |
     | plan_correction | "none" | "none", or "multibody": each replan corrected by its multibody ZMP (see below) |
     | correction_solver | "fixed_point" | the multibody correction's solver: "fixed_point" or "newton" (see below) |
     | stabilizer | "none" | "none", or "kajita": the ZMP stabilizer of ``residual_gait.envs.stabilizer`` (see below) |

@@ -159,3 +159,40 @@ def test_a_stopping_walk_ends_standing_in_the_env():
 def test_bad_stop_probability_is_named():
     with pytest.raises(ValueError, match="stop_probability"):
         dataclasses.replace(WALKS["random-v2"], stop_probability=1.5)
+
+
+def test_fast_walks_put_a_third_of_the_commands_in_the_fast_corner():
+    """random-v2-fast: about 1/3 + 2/3 x 7 % of the commands in the fast corner (random-v2: about 7 %), the held-out
+    bands still never drawn; without its share it draws as random-v2."""
+    from residual_gait.envs.random_walk import FAST_CORNER
+    from residual_gait.pattern.scenarios import HELD_OUT_BANDS
+
+    (ss_low, ss_high), (ds_low, ds_high) = FAST_CORNER
+    shares = {}
+    for name in ("random-v2", "random-v2-fast"):
+        rng = np.random.default_rng(0)
+        commands = [sample_walk(rng, dataclasses.replace(WALKS[name], stop_probability=0.0))[k]
+                    for _ in range(1000) for k in (0, -1)]  # fmt: skip
+        fast = [ss_low <= c.single_support <= ss_high and ds_low <= c.double_support <= ds_high for c in commands]
+        shares[name] = np.mean(fast)
+        for c in commands:
+            for band, value in ((HELD_OUT_BANDS["single_support"], c.single_support),
+                                (HELD_OUT_BANDS["double_support"], c.double_support)):  # fmt: skip
+                assert not band[0] <= value <= band[1]
+    assert 0.05 < shares["random-v2"] < 0.10
+    assert 0.33 < shares["random-v2-fast"] < 0.43
+    plain = dataclasses.replace(WALKS["random-v2-fast"], fast_share=0.0)
+    rng_a, rng_b = np.random.default_rng(3), np.random.default_rng(3)
+    assert [sample_walk(rng_a, plain) for _ in range(20)] == [sample_walk(rng_b, WALKS["random-v2"]) for _ in range(20)]
+
+
+@pytest.mark.parametrize(("kwargs", "message"), [
+    ({"fast_share": 1.5}, "fast_share"),
+    ({"fast_share": 0.3}, "needs a \\(low, high\\) double_support"),
+    ({"fast_share": 0.3, "double_support": (0.05, 0.3), "fast_corner": ((0.2, 0.5), (0.05, 0.1))}, "single_support"),
+])  # fmt: skip
+def test_fast_share_is_checked(kwargs, message):
+    from residual_gait.envs.random_walk import WalkDistribution
+
+    with pytest.raises(ValueError, match=message):
+        WalkDistribution((0.1, 0.5), (0.35, 0.9), **kwargs)

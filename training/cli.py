@@ -124,7 +124,7 @@ def build_parser() -> argparse.ArgumentParser:
                     help=f"add the model-based rows: {COMPARATOR_LIST}")  # fmt: skip
     ev.add_argument("--models", nargs="+", help="evaluate the zero residual on these models' nominal gaits")
     ev.add_argument("--scenarios", nargs="+",
-                    help="paper-*, fast-*, held-out-*, random, random-envelope or random-v2 "
+                    help="paper-*, fast-*, held-out-*, random, random-envelope, random-v2 or random-v2-fast "
                          "(default: the paper's four)")  # fmt: skip
     ev.add_argument("--domain-randomization", action="store_true", help="randomise masses, friction, gains per episode")
     ev.add_argument("--realism", metavar="PRESET", help="sensor noise, latency and unknown ground (preset: default)")
