@@ -370,6 +370,9 @@ TIMING_PILOT_DIR = ROOT / "training/results/v6_timing_ungated"
 """The one-seed pilot of v6 with the touchdown residual acting behind the shut gate
 (``training/configs/experiments/v6_timing_ungated.yaml``, run ``tu_seed0``): the held-out and paper walks beside v6,
 and its envelope."""
+FAST_WALKS_PILOT_DIR = ROOT / "training/results/v6_fast_walks"
+"""The one-seed pilot of v6 on ``random-v2-fast`` walks (``training/configs/experiments/v6_fast_walks.yaml``, run
+``fw_seed0``): the held-out and paper walks beside v6."""
 
 
 def rmse_speed_table(result: dict[str, Any], names: tuple[str, ...]) -> str:
@@ -384,14 +387,17 @@ def rmse_speed_table(result: dict[str, Any], names: tuple[str, ...]) -> str:
     return "\n".join(lines)
 
 
-def timing_pilot_tables() -> dict[str, str]:
-    """``docs/stepping.md``'s tables of the ungated-timing pilot: the held-out and paper walks (RMSE, double
-    support, speed) beside v6 (and the stepper on the held-out walks), and the pilot's pushes per phase."""
-    pilot = ("residual_ppo_residual_v6", "residual_tu_seed0")
-    return {"timing-pilot-held-out": rmse_speed_table(_load(TIMING_PILOT_DIR / "held_out.json"), ("stepping", *pilot)),
-            "timing-pilot-paper": rmse_speed_table(_load(TIMING_PILOT_DIR / "paper.json"), pilot),
-            "timing-pilot-pushes": push_phase_table(_load(TIMING_PILOT_DIR / "envelope.json"), ("tu_seed0",),
-                                                    (50.0, 60.0, 70.0, 80.0, 90.0))}  # fmt: skip
+def one_seed_pilot_tables(prefix: str, directory: Path, run: str, pushes: bool = True) -> dict[str, str]:
+    """``docs/stepping.md``'s tables of a one-seed pilot of v6 (``run``, evaluated as in ``directory``): the
+    held-out and paper walks (RMSE, double support, speed) beside v6 (and the stepper on the held-out walks), and with
+    ``pushes`` the pilot's pushes per phase, as ``{prefix}-held-out``, ``-paper`` and ``-pushes``."""
+    pilot = ("residual_ppo_residual_v6", f"residual_{run}")
+    tables = {f"{prefix}-held-out": rmse_speed_table(_load(directory / "held_out.json"), ("stepping", *pilot)),
+              f"{prefix}-paper": rmse_speed_table(_load(directory / "paper.json"), pilot)}  # fmt: skip
+    if pushes:
+        tables[f"{prefix}-pushes"] = push_phase_table(_load(directory / "envelope.json"), (run,),
+                                                      (50.0, 60.0, 70.0, 80.0, 90.0))  # fmt: skip
+    return tables
 
 
 def runs_table(reference: dict[str, Any], report: dict[str, Any]) -> str:
@@ -1101,7 +1107,10 @@ def tables() -> dict[Path, dict[str, str]]:
                                **task_gate_tables(seeds, envelope_before_backward),
                                **task_gate_ablation_tables(),
                                **dcm_reward_pilot_tables(seeds),
-                               **backward_share_tables(seeds, envelope), **timing_pilot_tables(),
+                               **backward_share_tables(seeds, envelope),
+                               **one_seed_pilot_tables("timing-pilot", TIMING_PILOT_DIR, "tu_seed0"),
+                               **one_seed_pilot_tables("fast-walks-pilot", FAST_WALKS_PILOT_DIR, "fw_seed0",
+                                                       pushes=False),
                                "stance-hip-stepping-sweep": stepping_sweep_table(
                                    _load(STANCE_HIP_DIR / "tune_stepping.json"), "the gains chosen, not committed"),
                                **{f"stance-hip-stepper-pushes-{label}": push_phase_table(
