@@ -112,7 +112,8 @@ def test_the_gains_out_header_keeps_tuning_settings_apart_from_env_options():
 
 def test_the_sweep_starts_from_a_start_gains_file(monkeypatch, tmp_path):
     """``--start-gains FILE``: the nominals it names start from its gains over the committed ones, the others from
-    the committed ones; a gain out of range is refused before any simulation."""
+    the committed ones, and ``--gains-out`` names it as a tuning setting; a gain out of range is refused before any
+    simulation."""
     from residual_gait.envs.stepping import SteppingGains, committed_gains
 
     starts = {}
@@ -120,7 +121,10 @@ def test_the_sweep_starts_from_a_start_gains_file(monkeypatch, tmp_path):
                         or {"gains": asdict(start), "sweeps": {}, "result": {}})  # fmt: skip
     start_file = tmp_path / "start.yaml"
     start_file.write_text("multibody:\n  refused_replan_fraction: 0.5\n  ankle_share: 0.0\n")
-    main(["none", "multibody"], rounds=1, workers=1, json_path=None, write=False, start_gains=str(start_file))
+    out = tmp_path / "gains.yaml"
+    main(["none", "multibody"], rounds=1, workers=1, json_path=None, write=False, start_gains=str(start_file),
+         gains_out=str(out))  # fmt: skip
+    assert f"env options: none; tuning: {{'start_gains': '{start_file}'}}." in out.read_text()  # not an env option
     assert starts["multibody"] == SteppingGains.from_mapping({"refused_replan_fraction": 0.5, "ankle_share": 0.0},
                                                              committed_gains("multibody"))  # fmt: skip
     assert starts["none"] == committed_gains("none")

@@ -210,8 +210,9 @@ def main(corrections: list[str] | None, rounds: int, workers: int, json_path: st
     if write:
         write_gains(GAINS_FILE, _HEADER, entries)
     if gains_out:
-        walks = {"pushed_walks": pushed_walks} if pushed_walks is not None else None
-        write_gains(gains_out, options_header(_HEADER, {**options, **given}, "tune-stepping", walks), entries)
+        env_options = {**options, **{k: v for k, v in given.items() if k != "start_gains"}}
+        tuning = {k: v for k, v in (("pushed_walks", pushed_walks), ("start_gains", start_gains)) if v is not None}
+        write_gains(gains_out, options_header(_HEADER, env_options, "tune-stepping", tuning or None), entries)
     return 0
 
 

@@ -118,7 +118,7 @@ def refuse_options_with_write(write: bool, options: Iterable[str], gains_file: s
 
 def options_header(header: str, options: dict[str, Any], command: str, tuning: dict[str, Any] | None = None) -> str:
     """The header of a ``--gains-out`` file: the first line of the committed file's ``header``, then the command, its
-    env options (and gains files) and, if any, its ``tuning`` settings (``--pushed-walks``)."""
+    env options (and gains files) and, if any, its ``tuning`` settings (``--pushed-walks``, ``--start-gains``)."""
     settings = f"; tuning: {tuning}" if tuning else ""
     written = f"# Written by `resgait {command} --gains-out`, env options: {options or 'none'}{settings}."
     return f"{header.splitlines()[0]}\n{written}\n"
