@@ -172,3 +172,28 @@ def test_another_frame_skip_keeps_the_time_limit_in_seconds():
         env = make_eval_env(policy, "paper-40-0.8", overrides=overrides)
         assert env.spec.max_episode_steps == steps
         env.close()
+
+
+@pytest.mark.parametrize(("argv", "names"), [
+    ([], []),
+    (["--comparators"], ["corrected", "stabilized", "corrected+stabilized", "stepping"]),
+    (["--comparators", "stepping", "corrected"], ["corrected", "stepping"]),
+])  # fmt: skip
+def test_comparators_takes_all_or_named_rows(argv, names):
+    """``--comparators`` alone adds every comparator, with names those (in the table's order); the baseline always
+    comes first, and each row carries its comparator's env keywords."""
+    from residual_gait.training.cli import build_parser
+    from residual_gait.training.comparators import COMPARATORS
+    from residual_gait.training.evaluate import build_policies
+
+    for command in ("evaluate", "envelope", "realism"):
+        args = build_parser().parse_args([command, *argv, "--policy", "none"])
+        policies = build_policies(args.policy, None, args.comparators)
+        assert [p.name for p in policies] == ["baseline", *names]
+        for policy in policies[1:]:
+            assert policy.env_kwargs == {"model": "proposed", **COMPARATORS[policy.name]}
+
+
+def test_an_unknown_comparator_is_named_before_simulating():
+    with pytest.raises(ValueError, match=r"comparators: 'steping' unknown; valid comparators are corrected, "):
+        evaluate_main(["none"], None, ["paper-40-0.6"], 1, None, None, False, comparators=["steping"])

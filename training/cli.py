@@ -37,6 +37,11 @@ USER_ERRORS = (ValueError, FileNotFoundError)
 missing files or run folders."""
 
 
+def _comparators_argument(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--comparators", nargs="*", metavar="NAME",
+                        help=f"add the model-based rows: all, or those named ({COMPARATOR_LIST})")  # fmt: skip
+
+
 def _floats(text: str) -> list[float]:
     """``0.3,0.4`` -> [0.3, 0.4] (argparse names the option on a ValueError)."""
     return [float(v) for v in text.split(",") if v.strip()]
@@ -120,8 +125,7 @@ def build_parser() -> argparse.ArgumentParser:
     ev = sub.add_parser("evaluate", help="baseline vs residual policies in physics: metrics, plots, videos")
     ev.add_argument("--policy", nargs="+", default=["none"], metavar="RUN|none",
                     help="run directories; the zero-residual baseline is always evaluated too")  # fmt: skip
-    ev.add_argument("--comparators", action="store_true",
-                    help=f"add the model-based rows: {COMPARATOR_LIST}")  # fmt: skip
+    _comparators_argument(ev)
     ev.add_argument("--models", nargs="+", help="evaluate the zero residual on these models' nominal gaits")
     ev.add_argument("--scenarios", nargs="+",
                     help="paper-*, fast-*, held-out-*, random, random-envelope, random-v2 or random-v2-fast "
@@ -175,7 +179,7 @@ def build_parser() -> argparse.ArgumentParser:
     en = sub.add_parser("envelope", help="speed grid and push recovery of the baseline, comparators and policies")
     en.add_argument("--policy", nargs="+", default=["none"], metavar="[NAME=]RUN",
                     help="run directories, optionally named; the zero-residual baseline is always swept")  # fmt: skip
-    en.add_argument("--comparators", action="store_true", help=f"add {COMPARATOR_LIST}")
+    _comparators_argument(en)
     en.add_argument("--episodes", type=int, help="episodes per grid cell and push trials per cell (default: 10)")
     en.add_argument("--quick", action="store_true", help="a coarse grid with 2 episodes per cell (under 2 minutes)")
     en.add_argument("--step-lengths", type=_floats, metavar="L1,L2,...", help="grid step lengths [m]")
@@ -231,7 +235,7 @@ def build_parser() -> argparse.ArgumentParser:
     re_ = sub.add_parser("realism", help="every controller under sensor noise, latency and unknown ground")
     re_.add_argument("--policy", nargs="+", default=["none"], metavar="RUN|NAME=RUN",
                      help="policies besides the baseline (run folders or shipped names)")  # fmt: skip
-    re_.add_argument("--comparators", action="store_true", help=f"add the model-based rows: {COMPARATOR_LIST}")
+    _comparators_argument(re_)
     re_.add_argument("--preset", default="default", help="the realism preset of the last row (default: default)")
     re_.add_argument("--episodes", type=int, default=10, help="random walks per cell (default: 10)")
     re_.add_argument("--workers", type=int, help="worker processes (default: the machine's cores)")

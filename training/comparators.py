@@ -8,6 +8,7 @@ adds the capture-point stepper to corrected+stabilized, with its committed gains
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import Any
 
 BASELINE = "baseline"
@@ -23,6 +24,26 @@ BEST_NOMINAL = "corrected+stabilized"
 """The comparator the v1 residual runs on (``ResidualGait-v1``), against which the envelope's ratios are taken."""
 COMPARATOR_LIST = ", ".join(COMPARATORS)
 """The names for help texts."""
+ComparatorSelection = bool | Sequence[str] | None
+"""Which comparators to add (``--comparators [NAME ...]``): True or an empty list for all of them, names for those,
+False or None for none."""
+
+
+def comparator_names(selection: ComparatorSelection) -> list[str]:
+    """The comparators that ``selection`` adds, in :data:`COMPARATORS`' order.
+
+    Raises:
+        ValueError: a name that is not a comparator.
+    """
+    if selection is None or selection is False:
+        return []
+    if selection is True or len(selection) == 0:
+        return list(COMPARATORS)
+    unknown = [name for name in selection if name not in COMPARATORS]
+    if unknown:
+        raise ValueError(f"comparators: {', '.join(map(repr, unknown))} unknown; valid comparators are "
+                         f"{COMPARATOR_LIST}")  # fmt: skip
+    return [name for name in COMPARATORS if name in selection]
 
 
 def stabilized_comparator(plan_correction: str) -> str:

@@ -53,6 +53,7 @@ from residual_gait.pattern.errors import require_range
 from residual_gait.pattern.generator import MIN_REMAINING_SWING, WalkingPatternGenerator
 from residual_gait.pattern.models import make_model
 from residual_gait.pattern.params import MAX_STEP_LENGTH, RobotParams, StepCommand
+from residual_gait.training.comparators import ComparatorSelection
 from residual_gait.training.evaluate import build_policies, policy_name
 from residual_gait.training.metrics import TICK_MEAN_RMSE, summarize
 from residual_gait.training.output import write_json
@@ -278,9 +279,10 @@ def push_survived_ns(push_grid: list[dict], direction: str, threshold: float = S
     return survived
 
 
-def controllers_for(policy_args: list[str], comparators: bool, ablate: tuple[str, ...] = ()) -> list[Controller]:
-    """The baseline, the comparators if asked, then each run: ``RUN`` (named as ``resgait evaluate`` names it) or
-    ``NAME=RUN``, each followed by its copies with a part of its action at zero, one per part in ``ablate``
+def controllers_for(policy_args: list[str], comparators: ComparatorSelection,
+                    ablate: tuple[str, ...] = ()) -> list[Controller]:  # fmt: skip
+    """The baseline, the comparators ``comparators`` selects, then each run: ``RUN`` (named as ``resgait evaluate``
+    names it) or ``NAME=RUN``, each followed by its copies with a part of its action at zero, one per part in ``ablate``
     (``Policy.ablated``: named ``NAME-no-PART``)."""
     runs = [p for p in policy_args if p != "none"]
     policies = build_policies([], None, comparators)
@@ -434,8 +436,9 @@ def format_summary(result: dict[str, Any]) -> str:
 
 
 def main(
-    policy_args: list[str], comparators: bool, episodes: int | None, json_path: str | None, out: str | None,
-    quick: bool = False, step_lengths: list[float] | None = None, single_supports: list[float] | None = None,
+    policy_args: list[str], comparators: ComparatorSelection, episodes: int | None, json_path: str | None,
+    out: str | None, quick: bool = False, step_lengths: list[float] | None = None,
+    single_supports: list[float] | None = None,
     impulses: list[float] | None = None, workers: int | None = None, domain_randomization: bool = True,
     video: bool = False, realism: str | None = None, video_impulse: float | None = None,
     video_phase: str | None = None, servo_feedforward: bool | str = False, touchdown_adaptation: bool = False,

@@ -11,7 +11,7 @@ from tqdm import tqdm
 from residual_gait.envs.random_walk import WALKS
 from residual_gait.pattern.models import MODEL_NAMES
 from residual_gait.pattern.scenarios import PAPER_SCENARIOS, SCENARIOS
-from residual_gait.training.comparators import COMPARATORS
+from residual_gait.training.comparators import COMPARATORS, ComparatorSelection, comparator_names
 from residual_gait.training.metrics import TICK_MEAN_RMSE, Episode, summarize
 from residual_gait.training.output import write_json
 from residual_gait.training.policy import Policy, baseline, load_policy
@@ -34,15 +34,18 @@ TABLE_KEYS = (
 )
 
 
-def build_policies(policy_args: list[str], models: list[str] | None, comparators: bool = False) -> list[Policy]:
-    """Policies to evaluate: the zero-residual ``baseline`` always, the comparators if asked, then each run.
+def build_policies(policy_args: list[str], models: list[str] | None,
+                   comparators: ComparatorSelection = False) -> list[Policy]:  # fmt: skip
+    """Policies to evaluate: the zero-residual ``baseline`` always, the comparators ``comparators`` selects
+    (:func:`residual_gait.training.comparators.comparator_names`), then each run.
 
     ``none`` in ``policy_args`` is the baseline (accepted for compatibility; it is always there). With ``models``,
     the zero residual is evaluated on each model's nominal gait instead.
 
     Raises:
-        ValueError: an unknown model name or a missing run directory.
+        ValueError: an unknown model or comparator name, or a missing run directory.
     """
+    names = comparator_names(comparators)
     for model in models or []:
         if model not in MODEL_NAMES:
             raise ValueError(f"models: {model!r} is unknown; valid models are {', '.join(MODEL_NAMES)}")
@@ -55,8 +58,7 @@ def build_policies(policy_args: list[str], models: list[str] | None, comparators
             policies.append(policy)
     else:
         policies.append(baseline("proposed"))
-    if comparators:
-        policies += [Policy(name, {"model": "proposed", **kwargs}) for name, kwargs in COMPARATORS.items()]
+    policies += [Policy(name, {"model": "proposed", **COMPARATORS[name]}) for name in names]
     for run in runs:
         policies.append(load_policy(run, name=policy_name(run, len(runs))))
     return policies
@@ -250,7 +252,7 @@ def main(
     out: str | None,
     video: bool,
     domain_randomization: bool = False,
-    comparators: bool = False,
+    comparators: ComparatorSelection = False,
     realism: str | None = None,
     push_impulse: Sequence[float] | None = None,
     push_probability: float | None = None,

@@ -27,6 +27,7 @@ from pathlib import Path
 from typing import Any
 
 from residual_gait.envs.realism import FORCE_SENSOR, PRESETS, SENSOR_NOISE, Realism
+from residual_gait.training.comparators import ComparatorSelection
 from residual_gait.training.envelope import Controller, controller_policy, controllers_for, run_tasks, worker_count
 from residual_gait.training.metrics import summarize
 from residual_gait.training.output import write_json
@@ -155,7 +156,7 @@ def level_text(row: dict[str, Any], settings: dict[str, Any]) -> str:
     return f"{row['level']:g} {settings['axes'][row['axis']]['unit']}"
 
 
-def main(policy_args: list[str], comparators: bool, preset: str, episodes: int, json_path: str | None,
+def main(policy_args: list[str], comparators: ComparatorSelection, preset: str, episodes: int, json_path: str | None,
          out: str | None, workers: int | None = None, touchdown_adaptation: bool = False,
          servo_feedforward: bool | str = False, newton_correction: bool = False, stabilizer_gains: str | None = None,
          stepping_gains: str | None = None, sole: str | None = None) -> int:  # fmt: skip
