@@ -1147,6 +1147,15 @@ def tables() -> dict[Path, dict[str, str]]:
                                "committed-stepper-pushes-backward-540": push_phase_table(
                                    _load(STEPPING_DIR / "envelope_backward_540.json"), ("stepping",),
                                    (40.0, 50.0, 60.0, 70.0, 80.0, 90.0)),  # not a prefix of another table
+                               "bias-window-sweep": stepping_sweep_table(
+                                   _load(STEPPING_DIR / "tune_bias_window.json"), "the gains chosen, not committed",
+                                   "the start's (dcm_bias_time 1 s)"),
+                               "bias-window-540-sweep": stepping_sweep_table(
+                                   _load(STEPPING_DIR / "tune_bias_540.json"), "the gain chosen, not committed",
+                                   "the start's (dcm_bias_window 2 cm)"),
+                               "bias-window-pushes": push_phase_table(
+                                   _load(STEPPING_DIR / "envelope_bias_window.json"), ("stepping",),
+                                   (60.0, 70.0, 80.0, 90.0, 100.0)),
                                "stance-hip-refused-sweep": stepping_sweep_table(
                                    _load(STANCE_HIP_DIR / "tune_stepping_refused.json"),
                                    "the gains chosen, not committed", "the start's (the re-tuned stepper's)"),
