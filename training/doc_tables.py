@@ -371,8 +371,8 @@ TIMING_PILOT_DIR = ROOT / "training/results/v6_timing_ungated"
 (``training/configs/experiments/v6_timing_ungated.yaml``, run ``tu_seed0``): the held-out and paper walks beside v6,
 and its envelope."""
 FAST_WALKS_PILOT_DIR = ROOT / "training/results/v6_fast_walks"
-"""The one-seed pilot of v6 on ``random-v2-fast`` walks (``training/configs/experiments/v6_fast_walks.yaml``, run
-``fw_seed0``): the held-out and paper walks beside v6."""
+"""v6 trained on ``random-v2-fast`` walks (``training/configs/experiments/v6_fast_walks.yaml``, runs ``fw_seed0`` to
+``fw_seed2``): the held-out and paper walks beside v6, and each seed's envelope."""
 
 
 def rmse_speed_table(result: dict[str, Any], names: tuple[str, ...]) -> str:
@@ -398,6 +398,28 @@ def one_seed_pilot_tables(prefix: str, directory: Path, run: str, pushes: bool =
         tables[f"{prefix}-pushes"] = push_phase_table(_load(directory / "envelope.json"), (run,),
                                                       (50.0, 60.0, 70.0, 80.0, 90.0))  # fmt: skip
     return tables
+
+
+FAST_WALKS_SEEDS = ("fw_seed0", "fw_seed1", "fw_seed2")
+
+
+def fast_walks_tables() -> dict[str, str]:
+    """``docs/stepping.md``'s tables of v6 trained on ``random-v2-fast`` walks, three seeds
+    (:data:`FAST_WALKS_PILOT_DIR`: seed 0's runs beside v6, then seeds 1 and 2's, merged): the held-out walks and the
+    envelope's summary beside v6's three seeds (:data:`BACKWARD_SHARE_DIR`'s ``bs_seed0``-``2``; ``bs_seed0`` is v6),
+    and the paper walks beside the shipped v6."""
+    d = FAST_WALKS_PILOT_DIR
+    runs = tuple(f"residual_{seed}" for seed in FAST_WALKS_SEEDS)
+    v6_seeds = tuple(f"residual_bs_seed{k}" for k in range(3))  # v6's seeds: the backward-share experiment's
+    held_out = merged_rows(_load(d / "held_out.json"), _load(d / "held_out_seeds12.json"), "scenarios", 2)
+    held_out = merged_rows(held_out, _load(BACKWARD_SHARE_DIR / "held_out.json"), "scenarios", 2)
+    paper = merged_rows(_load(d / "paper.json"), _load(d / "paper_seeds12.json"), "scenarios", 2)
+    envelope = _load(BACKWARD_SHARE_DIR / "envelope_seeds.json")
+    for seed in FAST_WALKS_SEEDS:
+        envelope = merged_rows(envelope, _load(d / f"envelope_{seed}.json"), "controllers", 1)
+    return {"fast-walks-held-out": rmse_speed_table(held_out, ("stepping", *v6_seeds, *runs)),
+            "fast-walks-paper": rmse_speed_table(paper, ("residual_ppo_residual_v6", *runs)),
+            "fast-walks-envelope": envelope_table(envelope)}
 
 
 def runs_table(reference: dict[str, Any], report: dict[str, Any]) -> str:
@@ -1109,8 +1131,7 @@ def tables() -> dict[Path, dict[str, str]]:
                                **dcm_reward_pilot_tables(seeds),
                                **backward_share_tables(seeds, envelope),
                                **one_seed_pilot_tables("timing-pilot", TIMING_PILOT_DIR, "tu_seed0"),
-                               **one_seed_pilot_tables("fast-walks-pilot", FAST_WALKS_PILOT_DIR, "fw_seed0",
-                                                       pushes=False),
+                               **fast_walks_tables(),
                                "stance-hip-stepping-sweep": stepping_sweep_table(
                                    _load(STANCE_HIP_DIR / "tune_stepping.json"), "the gains chosen, not committed"),
                                **{f"stance-hip-stepper-pushes-{label}": push_phase_table(
