@@ -370,7 +370,7 @@ TIMING_PILOT_DIR = ROOT / "training/results/v6_timing_ungated"
 """The one-seed pilot of v6 with the touchdown residual acting behind the shut gate
 (``training/configs/experiments/v6_timing_ungated.yaml``, run ``tu_seed0``): the held-out and paper walks beside v6,
 and its envelope."""
-FAST_WALKS_PILOT_DIR = ROOT / "training/results/v6_fast_walks"
+FAST_WALKS_DIR = ROOT / "training/results/v6_fast_walks"
 """v6 trained on ``random-v2-fast`` walks (``training/configs/experiments/v6_fast_walks.yaml``, runs ``fw_seed0`` to
 ``fw_seed2``): the held-out and paper walks beside v6, and each seed's envelope."""
 
@@ -387,17 +387,15 @@ def rmse_speed_table(result: dict[str, Any], names: tuple[str, ...]) -> str:
     return "\n".join(lines)
 
 
-def one_seed_pilot_tables(prefix: str, directory: Path, run: str, pushes: bool = True) -> dict[str, str]:
+def one_seed_pilot_tables(prefix: str, directory: Path, run: str) -> dict[str, str]:
     """``docs/stepping.md``'s tables of a one-seed pilot of v6 (``run``, evaluated as in ``directory``): the
-    held-out and paper walks (RMSE, double support, speed) beside v6 (and the stepper on the held-out walks), and with
-    ``pushes`` the pilot's pushes per phase, as ``{prefix}-held-out``, ``-paper`` and ``-pushes``."""
+    held-out and paper walks (RMSE, double support, speed) beside v6 (and the stepper on the held-out walks), and the
+    pilot's pushes per phase, as ``{prefix}-held-out``, ``-paper`` and ``-pushes``."""
     pilot = ("residual_ppo_residual_v6", f"residual_{run}")
-    tables = {f"{prefix}-held-out": rmse_speed_table(_load(directory / "held_out.json"), ("stepping", *pilot)),
-              f"{prefix}-paper": rmse_speed_table(_load(directory / "paper.json"), pilot)}  # fmt: skip
-    if pushes:
-        tables[f"{prefix}-pushes"] = push_phase_table(_load(directory / "envelope.json"), (run,),
-                                                      (50.0, 60.0, 70.0, 80.0, 90.0))  # fmt: skip
-    return tables
+    return {f"{prefix}-held-out": rmse_speed_table(_load(directory / "held_out.json"), ("stepping", *pilot)),
+            f"{prefix}-paper": rmse_speed_table(_load(directory / "paper.json"), pilot),
+            f"{prefix}-pushes": push_phase_table(_load(directory / "envelope.json"), (run,),
+                                                 (50.0, 60.0, 70.0, 80.0, 90.0))}  # fmt: skip
 
 
 FAST_WALKS_SEEDS = ("fw_seed0", "fw_seed1", "fw_seed2")
@@ -405,10 +403,10 @@ FAST_WALKS_SEEDS = ("fw_seed0", "fw_seed1", "fw_seed2")
 
 def fast_walks_tables() -> dict[str, str]:
     """``docs/stepping.md``'s tables of v6 trained on ``random-v2-fast`` walks, three seeds
-    (:data:`FAST_WALKS_PILOT_DIR`: seed 0's runs beside v6, then seeds 1 and 2's, merged): the held-out walks and the
+    (:data:`FAST_WALKS_DIR`: seed 0's runs beside v6, then seeds 1 and 2's, merged): the held-out walks and the
     envelope's summary beside v6's three seeds (:data:`BACKWARD_SHARE_DIR`'s ``bs_seed0``-``2``; ``bs_seed0`` is v6),
     and the paper walks beside the shipped v6."""
-    d = FAST_WALKS_PILOT_DIR
+    d = FAST_WALKS_DIR
     runs = tuple(f"residual_{seed}" for seed in FAST_WALKS_SEEDS)
     v6_seeds = tuple(f"residual_bs_seed{k}" for k in range(3))  # v6's seeds: the backward-share experiment's
     held_out = merged_rows(_load(d / "held_out.json"), _load(d / "held_out_seeds12.json"), "scenarios", 2)
